@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(cgda VERSION 0.1.0 DESCRIPTION "Continuous Goal-Directed Actions: a plugin framework" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CGDA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(CGDA_BUILD_TESTS "Build the test suites" ON)
+option(CGDA_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+# Plugins land in one folder of the build tree, which the loader searches.
+set(CGDA_BUILD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/cgda/plugins)
+set(CGDA_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/cgda/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Where the public demonstrations and the reference TEO model live (read, never copied).
+get_filename_component(CGDA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(CGDA_SHARED_DIR "${CGDA_SHARED_DIR}" CACHE PATH "Folder holding datasets/, models/ and papers/")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for the project's own code (never for generated DDS code).
+add_library(cgda_warnings INTERFACE)
+target_compile_options(cgda_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       $<$<BOOL:${CGDA_WERROR}>:-Werror>)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/framework/cmake)
+include(CgdaPlugin)
+include(CgdaTesting)
+
+if(CGDA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(framework)
+# Every folder under plugins/ with a CMakeLists.txt is a plugin (or a set of them).
+file(GLOB _plugin_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/plugins/*)
+foreach(_dir IN LISTS _plugin_dirs)
+  if(EXISTS ${_dir}/CMakeLists.txt)
+    add_subdirectory(${_dir})
+  endif()
+endforeach()
+if(EXISTS ${PROJECT_SOURCE_DIR}/idl/CMakeLists.txt)
+  add_subdirectory(idl)
+endif()
+if(CGDA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,27 @@
+# libcgda: the model, plugin interfaces and loader, config, transport helpers,
+# run reports; and the apps (one apps/NAME.cc per executable NAME).
+file(GLOB CGDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(cgda SHARED ${CGDA_SOURCES})
+add_library(cgda::cgda ALIAS cgda)
+target_include_directories(cgda PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cgda
+  PUBLIC Eigen3::Eigen Boost::headers Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_definitions(cgda PRIVATE
+  CGDA_BUILD_PLUGIN_DIR="${CGDA_BUILD_PLUGIN_DIR}"
+  CGDA_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${CGDA_INSTALL_PLUGIN_DIR}")
+set_target_properties(cgda PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+install(TARGETS cgda EXPORT cgdaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/cgda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# Apps: apps/NAME.cc -> NAME, linked with libcgda and the CLI/logging/JSON libraries.
+file(GLOB CGDA_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
+foreach(app_src IN LISTS CGDA_APPS)
+  get_filename_component(app ${app_src} NAME_WE)
+  add_executable(${app} ${app_src})
+  target_link_libraries(${app} PRIVATE cgda cgda_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt
+                        nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+  install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

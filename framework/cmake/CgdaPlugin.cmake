@@ -1,0 +1,34 @@
+# cgda_add_plugin(NAME KIND SOURCES...)
+# Builds a plugin library: hidden visibility, -Wl,--no-undefined (a missing
+# symbol fails at link time, not at load time), linked to the framework, and
+# placed where the loader looks. KIND is checked against the plugin kinds;
+# the ABI record itself is emitted by CGDA_PLUGIN in the source.
+function(cgda_add_plugin name kind)
+  set(_kinds feature simulator optimizer strategy robot)
+  if(NOT kind IN_LIST _kinds)
+    message(FATAL_ERROR "cgda_add_plugin(${name}): kind '${kind}' is not one of ${_kinds}")
+  endif()
+  set(_target cgda_plugin_${name})
+  add_library(${_target} MODULE ${ARGN})
+  if(TARGET cgda::cgda)
+    target_link_libraries(${_target} PRIVATE cgda::cgda)
+  else()
+    target_link_libraries(${_target} PRIVATE cgda)
+  endif()
+  if(TARGET cgda_warnings)
+    target_link_libraries(${_target} PRIVATE cgda_warnings)
+  endif()
+  set_target_properties(${_target} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    PREFIX "lib"
+    OUTPUT_NAME cgda_plugin_${name}
+    CGDA_PLUGIN_KIND ${kind})
+  if(DEFINED CGDA_BUILD_PLUGIN_DIR)
+    set_target_properties(${_target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CGDA_BUILD_PLUGIN_DIR})
+  endif()
+  target_link_options(${_target} PRIVATE -Wl,--no-undefined)
+  if(DEFINED CGDA_INSTALL_PLUGIN_DIR)
+    install(TARGETS ${_target} LIBRARY DESTINATION ${CGDA_INSTALL_PLUGIN_DIR})
+  endif()
+endfunction()

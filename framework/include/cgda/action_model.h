@@ -1,0 +1,73 @@
+// The action model: demonstrations, their generalization into a trajectory
+// of intermediate goals in feature space (SPEC §1–2, paper eq. 1–2), and the
+// model file format.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace cgda {
+
+// A demonstration source: files matched by a glob, and which 0-based fields
+// of each row to take as features (field 0 = source id, field 1 = time [s]).
+struct DemonstrationSource {
+  std::string glob;
+  std::vector<int> fields;
+
+  // Parses "GLOB:FIELDS", e.g. "iron/jr3/*.csv:4" or "iron/teo/rightArm/*.csv:2,3,4".
+  static DemonstrationSource parse(const std::string& spec);
+};
+
+// One recorded demonstration of one source: timestamps and a row per sample.
+struct Demonstration {
+  std::filesystem::path file;
+  std::vector<double> time_s;          // as recorded, strictly non-decreasing
+  Eigen::MatrixXd values;              // samples x fields.size()
+  double duration_s() const { return time_s.back() - time_s.front(); }
+};
+
+// Reads one demonstration file. Errors (cgda::Error) name the file and line:
+// missing or empty file, too few fields, a non-number, time going backwards.
+Demonstration read_demonstration(const std::filesystem::path& file, const std::vector<int>& fields);
+
+// Expands the glob (sorted, so results are repeatable) and reads every file.
+// A glob matching nothing is an error naming the glob.
+std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source);
+
+// n = floor(mean_k(ceil(duration_k)) / T_min)  (SPEC §2).
+int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s);
+
+// x_ij = mean of all samples, pooled over demonstrations, whose normalised
+// time lies in [j/n, (j+1)/n). Returns an n x fields matrix (goal per row).
+// Errors: n < 1 (demonstrations shorter than T_min), an empty interval.
+Eigen::MatrixXd generalize(const std::vector<Demonstration>& demos, int n);
+
+// A generalized action: n intermediate goals (rows) x m features (columns).
+struct ActionModel {
+  Eigen::MatrixXd goals;  // n x m
+  std::vector<std::string> feature_names;  // m names, may be empty in files
+
+  int n() const { return static_cast<int>(goals.rows()); }
+  int m() const { return static_cast<int>(goals.cols()); }
+  Eigen::VectorXd goal(int j) const { return goals.row(j).transpose(); }
+};
+
+// Several sources are one action: all sliced into the same n (computed from
+// the first source), columns concatenated in the order given.
+ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, double t_min_s,
+                              int* n_out = nullptr, double* mean_duration_s = nullptr,
+                              int* demos_read = nullptr);
+
+// Model file: optional '#' comment lines (a "# features: a b c" line names the
+// features), then one row per goal, one column per feature, space-separated,
+// printed with max_digits10 so that write -> read is exact.
+void write_action_model(const ActionModel& model, std::ostream& out, const std::string& comment = {});
+void write_action_model(const ActionModel& model, const std::filesystem::path& file,
+                        const std::string& comment = {});  // atomic: temp file + rename
+ActionModel read_action_model(const std::filesystem::path& file);
+
+}  // namespace cgda

@@ -1,0 +1,83 @@
+// Config: a view over one TOML table (toml++) that remembers which keys were
+// read, so that a key nobody read is reported as unknown. Every error names
+// the file, line, column and dotted key, what was expected and what was found.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cgda {
+
+class Config {
+ public:
+  // Parses a TOML file. Throws cgda::Error("FILE:LINE:COL: ...") on a syntax
+  // error or a missing/unreadable file.
+  static Config load(const std::filesystem::path& file);
+  // Parses TOML text; `source` names it in messages (e.g. a file name).
+  static Config parse(std::string_view toml, const std::string& source);
+
+  // --set KEY=VALUE: VALUE is parsed as a TOML value (a bare word that is not
+  // valid TOML is taken as a string). Creates intermediate tables as needed.
+  void set(const std::string& dotted_key, const std::string& value);
+
+  bool has(std::string_view key) const;
+  Config section(std::string_view key) const;  // required table
+  std::optional<Config> optional_section(std::string_view key) const;
+  std::vector<std::string> keys() const;       // keys of this table, in file order
+
+  // Required values; wrong type or missing key -> cgda::Error.
+  std::string get_string(std::string_view key) const;
+  double get_number(std::string_view key) const;  // integer or float
+  std::int64_t get_int(std::string_view key) const;
+  bool get_bool(std::string_view key) const;
+  std::vector<double> get_numbers(std::string_view key) const;
+  std::vector<std::string> get_strings(std::string_view key) const;
+  std::vector<Config> get_tables(std::string_view key) const;  // array of tables
+
+  // Optional values with defaults (the key is still type-checked if present).
+  std::string get_string(std::string_view key, const std::string& def) const;
+  double get_number(std::string_view key, double def) const;
+  std::int64_t get_int(std::string_view key, std::int64_t def) const;
+  bool get_bool(std::string_view key, bool def) const;
+
+  // Range-checked numbers: out of [lo, hi] -> cgda::Error naming the range.
+  double get_number(std::string_view key, double def, double lo, double hi) const;
+  std::int64_t get_int(std::string_view key, std::int64_t def, std::int64_t lo,
+                       std::int64_t hi) const;
+  // One of a fixed set of strings.
+  std::string get_choice(std::string_view key, const std::string& def,
+                         const std::vector<std::string>& choices) const;
+  // A path, relative paths resolved against the config file's folder; with
+  // must_exist, a missing file is an error naming the key.
+  std::filesystem::path get_path(std::string_view key, bool must_exist = true) const;
+
+  // "FILE:LINE:COL: key 'a.b.c'" (or the table's position when key is empty).
+  std::string where(std::string_view key = {}) const;
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+
+  // Throws for the first key under this table (recursively) that was never
+  // read, listing the keys that were read at the same level.
+  void check_all_used() const;
+
+  const std::string& source() const;  // file name or source label
+  std::string prefix() const;         // dotted path of this table ("" for root)
+
+  Config();  // an empty root table
+  ~Config();
+  Config(const Config&);
+  Config& operator=(const Config&);
+
+  struct State;  // implementation detail (toml++ document + used-key set)
+
+ private:
+  Config(std::shared_ptr<State> state, std::string prefix);
+  std::shared_ptr<State> state_;
+  std::string prefix_;
+};
+
+}  // namespace cgda

@@ -1,0 +1,35 @@
+// Driving an optimizer: the loop every strategy shares, so that evaluation
+// counting, NaN checks and the paper's termination conditions live once.
+#pragma once
+
+#include <functional>
+
+#include <Eigen/Dense>
+
+#include "cgda/optimizer.h"
+
+namespace cgda {
+
+// Paper §V: stop at best fitness <= target, after max_generations, or after
+// max_stagnation generations without strict improvement.
+struct Termination {
+  int max_generations = 300;  // tc
+  int max_stagnation = 75;    // tcf
+  double target_fitness = 0;  // f = 0
+};
+
+struct EvolutionResult {
+  Eigen::VectorXd best;
+  double fitness = 0;
+  long evaluations = 0;
+  int generations = 0;
+};
+
+using Fitness = std::function<double(const Eigen::VectorXd& genes)>;
+
+// Runs ask/tell until a termination condition holds. The optimizer must be
+// started (and retargeted, if the fitness changed). A non-finite fitness is a
+// cgda::Error naming the candidate.
+EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination);
+
+}  // namespace cgda

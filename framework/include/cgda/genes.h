@@ -1,0 +1,50 @@
+// Genes to joints (SPEC §5): which joints the genes drive, in which order,
+// with sign, offset and bounds in degrees; every other joint holds a
+// configured value.
+//   joint = held value for undriven joints
+//   joint = deg2rad(sign * gene + offset_deg) for driven ones
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cgda/config.h"
+#include "cgda/optimizer.h"
+
+namespace cgda {
+
+struct GeneJoint {
+  std::string joint;
+  double sign = 1;          // +1 or -1
+  double offset_deg = 0;
+  double lower_deg = -15;   // gene bounds
+  double upper_deg = 100;
+};
+
+class GeneMap {
+ public:
+  GeneMap() = default;
+  // [genes] table: `joints = [{joint, sign, offset_deg, lower_deg, upper_deg}, ...]`
+  // and `hold = { joint = deg, ... }`; joint names checked against `joint_names`.
+  GeneMap(const Config& genes, const std::vector<std::string>& joint_names);
+  GeneMap(std::vector<GeneJoint> genes, std::vector<std::string> joint_names,
+          std::vector<double> hold_rad);
+
+  int size() const { return static_cast<int>(genes_.size()); }  // DoF
+  const std::vector<GeneJoint>& genes() const { return genes_; }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  Bounds bounds() const;  // degrees, per gene
+  // Full joint vector [rad] for one DoF-sized slice of genes [deg].
+  void to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const;
+  std::vector<double> to_joints(std::span<const double> genes_deg) const;
+  const std::vector<double>& hold() const { return hold_rad_; }  // joints when no gene drives them
+
+ private:
+  std::vector<GeneJoint> genes_;
+  std::vector<std::string> joint_names_;
+  std::vector<int> index_;        // joint index of each gene
+  std::vector<double> hold_rad_;  // full vector of held values
+};
+
+}  // namespace cgda

@@ -1,0 +1,111 @@
+// Plugins: shared libraries loaded with Boost.DLL. Each library holds one
+// plugin and exports two symbols through CGDA_PLUGIN: a plain-data record
+// (ABI version, kind, name, version), read and checked before anything else
+// is called, and a factory. Every object a plugin makes holds a reference to
+// its library, so the library stays loaded as long as any object lives.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <boost/config.hpp>
+#include <boost/dll/alias.hpp>
+
+#include "cgda/config.h"
+
+namespace cgda {
+
+// Bumped whenever an interface in framework/include/cgda changes shape.
+inline constexpr int kPluginAbiVersion = 1;
+
+enum class PluginKind : int { feature = 1, simulator = 2, optimizer = 3, strategy = 4, robot = 5 };
+const char* to_string(PluginKind kind);
+
+// Plain data: read from the library before any C++ object crosses.
+struct PluginInfo {
+  int abi_version;
+  PluginKind kind;
+  const char* name;
+  const char* version;
+  const char* compiler;  // __VERSION__ of the compiler the plugin was built with
+};
+
+class Feature;
+class Simulator;
+class Optimizer;
+class Strategy;
+class Robot;
+
+template <class T> struct KindOf;
+template <> struct KindOf<Feature> { static constexpr PluginKind value = PluginKind::feature; };
+template <> struct KindOf<Simulator> { static constexpr PluginKind value = PluginKind::simulator; };
+template <> struct KindOf<Optimizer> { static constexpr PluginKind value = PluginKind::optimizer; };
+template <> struct KindOf<Strategy> { static constexpr PluginKind value = PluginKind::strategy; };
+template <> struct KindOf<Robot> { static constexpr PluginKind value = PluginKind::robot; };
+
+// A factory takes the plugin's own config table (keys it does not read are
+// reported as unknown by the host) and returns a new object.
+template <class T>
+using Factory = T* (*)(const Config& config);
+
+struct FoundPlugin {
+  PluginInfo info;     // strings copied into the fields below
+  std::string name;
+  std::string version;
+  std::filesystem::path library;
+};
+
+// Finds and loads plugins. Search order: `extra_paths` (from the config),
+// CGDA_PLUGIN_PATH (':'-separated), the build tree, the install prefix.
+class PluginLoader {
+ public:
+  explicit PluginLoader(std::vector<std::filesystem::path> extra_paths = {});
+
+  const std::vector<std::filesystem::path>& search_paths() const { return paths_; }
+
+  // Every plugin library in the search paths (first one wins for a name).
+  // Libraries whose record is missing or has another ABI are skipped and
+  // reported in `rejected` ("path: reason").
+  std::vector<FoundPlugin> list(std::vector<std::string>* rejected = nullptr) const;
+
+  // Loads plugin `name` of kind T and calls its factory. Errors name what was
+  // asked, the kind, the paths searched and the plugins of that kind found;
+  // a wrong ABI or kind names the library and both values.
+  template <class T>
+  std::shared_ptr<T> create(const std::string& name, const Config& config) const {
+    return std::static_pointer_cast<T>(create_any(KindOf<T>::value, name, config));
+  }
+
+ private:
+  std::shared_ptr<void> create_any(PluginKind kind, const std::string& name,
+                                   const Config& config) const;
+  std::vector<std::filesystem::path> paths_;
+};
+
+// Wraps an object made by plugin code so that it keeps `like`'s library
+// loaded (for objects a plugin object creates, e.g. Simulator::clone()).
+std::shared_ptr<void> keep_library_of(const std::shared_ptr<const void>& like, void* object,
+                                      void (*destroy)(void*));
+template <class T>
+std::shared_ptr<T> adopt(const std::shared_ptr<const T>& like, std::unique_ptr<T> object) {
+  return std::static_pointer_cast<T>(keep_library_of(
+      like, object.release(), [](void* p) { delete static_cast<T*>(p); }));
+}
+
+}  // namespace cgda
+
+// One per plugin library: CGDA_PLUGIN(Simulator, SimbodySimulator, "simbody", "0.1.0")
+// Class must be constructible from `const cgda::Config&`.
+#define CGDA_PLUGIN(Interface, Class, Name, Version)                                          \
+  extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info;                   \
+  extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info = {                \
+      ::cgda::kPluginAbiVersion, ::cgda::KindOf<::cgda::Interface>::value, Name, Version,     \
+      __VERSION__};                                                                           \
+  namespace {                                                                                 \
+  ::cgda::Interface* cgda_plugin_make(const ::cgda::Config& config) {                         \
+    return new Class(config);                                                                 \
+  }                                                                                           \
+  }                                                                                           \
+  BOOST_DLL_ALIAS(cgda_plugin_make, cgda_plugin_factory)

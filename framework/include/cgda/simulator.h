@@ -1,0 +1,48 @@
+// Simulator plugin: the robot's "mental" model of itself and the world.
+// One instance per thread; copies by clone(); deterministic.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cgda/plugin.h"
+#include "cgda/sensors.h"
+
+namespace cgda {
+
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+
+  // The joints every joint vector below refers to, in order.
+  virtual const std::vector<std::string>& joint_names() const = 0;
+  // Back to the configured initial state (initial joints, clean world).
+  virtual void reset() = 0;
+  // Sets the mental state from what the robot perceived: joint positions
+  // (matched by name) and world estimates the simulator understands.
+  virtual void sync(const SensorData& perceived) = 0;
+  // Motor execution in the mind: follows a joint-space path from the current
+  // positions to `target` [rad], affecting the world along the whole path.
+  // Targets are clamped to the joint limits; NaN is a cgda::Error.
+  virtual void move(std::span<const double> target) = 0;
+  virtual std::vector<double> joint_positions() const = 0;
+
+  // Features straight from the state (the fast path of mental execution).
+  virtual std::vector<std::string> feature_names() const = 0;
+  virtual void features(std::span<double> out) const = 0;  // feature_names().size()
+
+  // What the robot's sensors would read in this state (joints, wrench,
+  // camera image), for a simulated robot and for testing feature plugins.
+  virtual SensorData sense() const = 0;
+
+  // Scripted change of the world by someone else (a person painting cells,
+  // moving the board, pushing a joint). `what` names the intervention and
+  // `params` holds its keys; unknown names are a cgda::Error.
+  virtual void intervene(const std::string& what, const Config& params) = 0;
+
+  virtual std::unique_ptr<Simulator> clone() const = 0;
+};
+
+}  // namespace cgda

@@ -1,0 +1,94 @@
+// Strategy plugin: FTE, IE, IET, OET (SPEC §4). A strategy orchestrates the
+// others through a Context the host builds: the action model, mental
+// execution (in-process simulator), the optimizer, and motor execution /
+// sensor perception on the robot.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cgda/action_model.h"
+#include "cgda/evolution.h"
+#include "cgda/genes.h"
+#include "cgda/optimizer.h"
+#include "cgda/plugin.h"
+#include "cgda/recognition.h"
+#include "cgda/sensors.h"
+#include "cgda/simulator.h"
+
+namespace cgda {
+
+// A mental simulator plus the map from its feature names to the action
+// model's feature order. Cheap to use in a hot loop: no allocation per call.
+class MentalExecution {
+ public:
+  MentalExecution(std::shared_ptr<Simulator> simulator, const std::vector<std::string>& model_features);
+  Simulator& simulator() { return *simulator_; }
+  // Moves to the joints of `genes_deg` (through `map`) and returns the features.
+  const Eigen::VectorXd& move(const GeneMap& map, std::span<const double> genes_deg);
+  const Eigen::VectorXd& features();  // current state, action model order
+
+ private:
+  std::shared_ptr<Simulator> simulator_;
+  std::vector<int> index_;  // model feature i = simulator feature index_[i]
+  std::vector<double> raw_;
+  std::vector<double> joints_;
+  Eigen::VectorXd features_;
+};
+
+// What sensor perception returns: the raw data and the features in the
+// action model's order.
+struct Perception {
+  SensorData sensors;
+  Eigen::VectorXd features;
+};
+
+// One motor execution a strategy asks for.
+struct Move {
+  int goal = 0;                     // index of the intermediate goal it aims at
+  std::vector<double> joints_rad;   // full joint vector (GeneMap order)
+  long evaluations = 0;             // evaluations spent since the previous move
+  double fitness = 0;               // fitness of the chosen candidate
+};
+
+struct StepRecord {
+  Move move;
+  Eigen::VectorXd features;  // perceived after the move, model order
+  double rit_s = 0;          // Real Iteration Time before this move
+};
+
+struct Context {
+  const ActionModel* model = nullptr;
+  Eigen::VectorXd scales;                    // m feature scales
+  DtwMode dtw_mode = DtwMode::independent;
+  const GeneMap* genes = nullptr;
+  Optimizer* optimizer = nullptr;
+  std::uint64_t seed = 1;
+  // A fresh mental simulator in its initial state (one per thread).
+  std::function<std::unique_ptr<MentalExecution>()> mental;
+  // Sensor perception P_t (eq. 4).
+  std::function<Perception()> perceive;
+  // Motor execution, then perception. The host measures RIT (time since the
+  // previous motor execution ended), prints progress and records the step.
+  std::function<Perception(const Move&)> execute;
+};
+
+struct RunResult {
+  long evaluations = 0;
+  double fitness = 0;       // final fitness the strategy achieved
+  int goals_reached = 0;    // intermediate goals executed
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  virtual RunResult run(Context& context) = 0;
+};
+
+}  // namespace cgda

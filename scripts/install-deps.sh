@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency from Debian 12 packages (run as root).
+# Quiet and idempotent: packages already present are skipped by apt.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libeigen3-dev libsimbody-dev liburdfdom-dev libopencv-dev
+  libboost-dev libboost-filesystem-dev libtomlplusplus-dev
+  libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtbb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,11 @@
+# Framework suites: tests/framework/*_test.cc, one executable each.
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/*_test.cc)
+foreach(_src IN LISTS _tests)
+  get_filename_component(_name ${_src} NAME_WE)
+  cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus)
+endforeach()
+foreach(_sub e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
+    add_subdirectory(${_sub})
+  endif()
+endforeach()
