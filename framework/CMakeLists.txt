@@ -25,3 +25,9 @@ foreach(app_src IN LISTS CGDA_APPS)
                         nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# The DDS transport (Fast DDS) is a library of its own so that no DDS type
+# leaks into libcgda or the plugin interfaces that do not need it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+  add_subdirectory(dds)
+endif()

@@ -5,6 +5,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cgda/plugin.h"
@@ -18,6 +19,8 @@ class Simulator {
 
   // The joints every joint vector below refers to, in order.
   virtual const std::vector<std::string>& joint_names() const = 0;
+  // [lower, upper] of each joint [rad], from the model.
+  virtual std::vector<std::pair<double, double>> joint_limits() const = 0;
   // Back to the configured initial state (initial joints, clean world).
   virtual void reset() = 0;
   // Sets the mental state from what the robot perceived: joint positions
