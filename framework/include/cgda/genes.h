@@ -7,6 +7,7 @@
 
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cgda/config.h"
@@ -35,6 +36,10 @@ class GeneMap {
   const std::vector<GeneJoint>& genes() const { return genes_; }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
   Bounds bounds() const;  // degrees, per gene
+  // Narrows every gene's bounds to what its joint's limits [rad] allow (the
+  // paper's [-15, 100] deg exceeds some of TEO's joints) and returns one
+  // warning per gene narrowed; bounds entirely outside the limits throw.
+  std::vector<std::string> clamp_to(const std::vector<std::pair<double, double>>& limits_rad);
   // Full joint vector [rad] for one DoF-sized slice of genes [deg].
   void to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const;
   std::vector<double> to_joints(std::span<const double> genes_deg) const;

@@ -1,0 +1,130 @@
+#include "cgda/genes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+
+namespace cgda {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+GeneMap::GeneMap(const Config& config, const std::vector<std::string>& joint_names) {
+  std::vector<GeneJoint> genes;
+  const auto tables = config.get_tables("joints");
+  if (tables.empty()) config.fail("joints", "expected at least one gene joint, found an empty list");
+  for (const auto& t : tables) {
+    GeneJoint g;
+    g.joint = t.get_string("joint");
+    if (index_of(joint_names, g.joint) < 0)
+      t.fail("joint", fmt::format("no joint named '{}' in the model; joints: {}", g.joint, joined(joint_names)));
+    g.sign = t.get_number("sign", 1.0);
+    if (g.sign != 1.0 && g.sign != -1.0) t.fail("sign", fmt::format("expected 1 or -1, found {}", g.sign));
+    g.offset_deg = t.get_number("offset_deg", 0.0, -360.0, 360.0);
+    g.lower_deg = t.get_number("lower_deg", -15.0, -360.0, 360.0);
+    g.upper_deg = t.get_number("upper_deg", 100.0, -360.0, 360.0);
+    if (!(g.lower_deg < g.upper_deg))
+      t.fail("upper_deg", fmt::format("expected upper_deg > lower_deg = {}, found {}", g.lower_deg, g.upper_deg));
+    for (const auto& other : genes)
+      if (other.joint == g.joint) t.fail("joint", fmt::format("joint '{}' is driven by two genes", g.joint));
+    genes.push_back(g);
+  }
+  std::vector<double> hold(joint_names.size(), 0.0);
+  if (const auto held = config.optional_section("hold_deg")) {
+    for (const auto& name : held->keys()) {
+      const int j = index_of(joint_names, name);
+      if (j < 0) held->fail(name, fmt::format("no joint named '{}' in the model; joints: {}", name, joined(joint_names)));
+      hold[static_cast<std::size_t>(j)] = held->get_number(name, 0.0, -360.0, 360.0) * kDegToRad;
+    }
+  }
+  *this = GeneMap(std::move(genes), joint_names, std::move(hold));
+}
+
+GeneMap::GeneMap(std::vector<GeneJoint> genes, std::vector<std::string> joint_names,
+                 std::vector<double> hold_rad)
+    : genes_(std::move(genes)), joint_names_(std::move(joint_names)), hold_rad_(std::move(hold_rad)) {
+  require(hold_rad_.size() == joint_names_.size(),
+          fmt::format("gene map: {} held values for {} joints", hold_rad_.size(), joint_names_.size()));
+  for (const auto& g : genes_) {
+    const int j = index_of(joint_names_, g.joint);
+    require(j >= 0, fmt::format("gene map: no joint named '{}'; joints: {}", g.joint, joined(joint_names_)));
+    require(g.lower_deg < g.upper_deg && std::isfinite(g.lower_deg) && std::isfinite(g.upper_deg),
+            fmt::format("gene map: joint '{}': bounds [{}, {}] are not an interval", g.joint, g.lower_deg,
+                        g.upper_deg));
+    index_.push_back(j);
+  }
+}
+
+std::vector<std::string> GeneMap::clamp_to(const std::vector<std::pair<double, double>>& limits_rad) {
+  require(limits_rad.size() == joint_names_.size(),
+          fmt::format("gene map: {} joint limits for {} joints", limits_rad.size(), joint_names_.size()));
+  std::vector<std::string> warnings;
+  for (std::size_t i = 0; i < genes_.size(); ++i) {
+    auto& g = genes_[i];
+    const auto [lo_rad, hi_rad] = limits_rad[static_cast<std::size_t>(index_[i])];
+    // joint = sign * gene + offset  =>  gene = sign * (joint - offset)
+    double a = g.sign * (lo_rad / kDegToRad - g.offset_deg);
+    double b = g.sign * (hi_rad / kDegToRad - g.offset_deg);
+    if (a > b) std::swap(a, b);
+    const double lower = std::max(g.lower_deg, a), upper = std::min(g.upper_deg, b);
+    if (!(lower < upper))
+      throw Error(fmt::format("gene {} (joint '{}'): bounds [{}, {}] deg lie outside the joint's limits, which allow "
+                              "genes in [{:.3f}, {:.3f}] deg",
+                              i, g.joint, g.lower_deg, g.upper_deg, a, b));
+    if (lower != g.lower_deg || upper != g.upper_deg) {
+      warnings.push_back(fmt::format("gene {} (joint '{}'): bounds [{}, {}] deg clamped to [{:.3f}, {:.3f}] deg, the "
+                                     "joint's limits",
+                                     i, g.joint, g.lower_deg, g.upper_deg, lower, upper));
+      g.lower_deg = lower;
+      g.upper_deg = upper;
+    }
+  }
+  return warnings;
+}
+
+Bounds GeneMap::bounds() const {
+  Bounds b{Eigen::VectorXd(size()), Eigen::VectorXd(size())};
+  for (int i = 0; i < size(); ++i) {
+    b.lower[i] = genes_[static_cast<std::size_t>(i)].lower_deg;
+    b.upper[i] = genes_[static_cast<std::size_t>(i)].upper_deg;
+  }
+  return b;
+}
+
+void GeneMap::to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const {
+  require(genes_deg.size() == genes_.size(),
+          fmt::format("gene map: expected {} genes, found {}", genes_.size(), genes_deg.size()));
+  require(joints_rad.size() == joint_names_.size(),
+          fmt::format("gene map: expected {} joints, found {}", joint_names_.size(), joints_rad.size()));
+  std::copy(hold_rad_.begin(), hold_rad_.end(), joints_rad.begin());
+  for (std::size_t i = 0; i < genes_.size(); ++i) {
+    const double gene = genes_deg[i];
+    require(std::isfinite(gene), fmt::format("gene {} (joint '{}') is not finite", i, genes_[i].joint));
+    joints_rad[static_cast<std::size_t>(index_[i])] = (genes_[i].sign * gene + genes_[i].offset_deg) * kDegToRad;
+  }
+}
+
+std::vector<double> GeneMap::to_joints(std::span<const double> genes_deg) const {
+  std::vector<double> joints(joint_names_.size());
+  to_joints(genes_deg, joints);
+  return joints;
+}
+
+}  // namespace cgda
