@@ -1,0 +1,111 @@
+#include "cgda/genes.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/config.h"
+#include "cgda/error.h"
+
+namespace cgda {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const std::vector<std::string> kJoints = {"a", "b", "c", "d"};
+
+GeneMap three_genes() {
+  return GeneMap({{"c", 1, 0, -15, 100}, {"a", -1, 10, -15, 100}, {"b", 1, -5, 0, 50}}, kJoints,
+                 {0.1, 0.2, 0.3, 45 * kDeg});
+}
+
+TEST(GeneMap, MapsGenesToJointsWithSignOffsetAndHeldValues) {
+  const auto map = three_genes();
+  ASSERT_EQ(map.size(), 3);
+  const std::vector<double> genes = {30, 20, 40};
+  const auto joints = map.to_joints(genes);
+  ASSERT_EQ(joints.size(), 4u);
+  EXPECT_DOUBLE_EQ(joints[2], 30 * kDeg);          // c = +gene
+  EXPECT_DOUBLE_EQ(joints[0], (-20 + 10) * kDeg);  // a = -gene + 10
+  EXPECT_DOUBLE_EQ(joints[1], (40 - 5) * kDeg);    // b = gene - 5
+  EXPECT_DOUBLE_EQ(joints[3], 45 * kDeg);          // d held
+}
+
+TEST(GeneMap, BoundsAreThePerGeneDegrees) {
+  const auto b = three_genes().bounds();
+  EXPECT_EQ(b.lower[0], -15);
+  EXPECT_EQ(b.upper[0], 100);
+  EXPECT_EQ(b.lower[2], 0);
+  EXPECT_EQ(b.upper[2], 50);
+}
+
+TEST(GeneMap, ClampsBoundsToJointLimitsWithAWarning) {
+  auto map = three_genes();
+  // c limited to [-10, 70] deg; a (sign -1, offset 10) limited to [-90, 90] -> genes in [-80, 100]
+  std::vector<std::pair<double, double>> limits = {
+      {-90 * kDeg, 90 * kDeg}, {-3, 3}, {-10 * kDeg, 70 * kDeg}, {-3, 3}};
+  const auto warnings = map.clamp_to(limits);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("joint 'c'"));
+  EXPECT_NEAR(map.bounds().lower[0], -10, 1e-9);
+  EXPECT_NEAR(map.bounds().upper[0], 70, 1e-9);
+  EXPECT_EQ(map.bounds().lower[1], -15);
+  EXPECT_EQ(map.bounds().upper[1], 100);
+}
+
+TEST(GeneMap, BoundsOutsideTheLimitsAreAnError) {
+  auto map = GeneMap({{"a", 1, 0, 50, 100}}, {"a"}, {0.0});
+  try {
+    map.clamp_to({{-10 * kDeg, 10 * kDeg}});
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("outside the joint's limits"));
+    EXPECT_THAT(e.what(), HasSubstr("'a'"));
+  }
+}
+
+TEST(GeneMap, RejectsUnknownJointsWrongSizesAndNaN) {
+  EXPECT_THROW(GeneMap({{"zz", 1, 0, -15, 100}}, kJoints, {0, 0, 0, 0}), Error);
+  EXPECT_THROW(GeneMap({{"a", 1, 0, 10, 5}}, kJoints, {0, 0, 0, 0}), Error);
+  const auto map = three_genes();
+  const std::vector<double> two = {1, 2};
+  EXPECT_THROW(map.to_joints(two), Error);
+  const std::vector<double> nan = {1, std::nan(""), 3};
+  EXPECT_THROW(map.to_joints(nan), Error);
+}
+
+TEST(GeneMap, ReadsItsConfigTable) {
+  auto config = Config::parse(R"(
+[genes]
+joints = [ { joint = "b", sign = -1.0, lower_deg = -15.0, upper_deg = 100.0 }, { joint = "d" } ]
+hold_deg = { a = 45.0 }
+)", "genes.toml");
+  const GeneMap map(config.section("genes"), kJoints);
+  ASSERT_EQ(map.size(), 2);
+  const std::vector<double> genes = {10, 20};
+  const auto joints = map.to_joints(genes);
+  EXPECT_DOUBLE_EQ(joints[0], 45 * kDeg);
+  EXPECT_DOUBLE_EQ(joints[1], -10 * kDeg);
+  EXPECT_DOUBLE_EQ(joints[3], 20 * kDeg);
+  EXPECT_NO_THROW(config.check_all_used());
+}
+
+TEST(GeneMap, ConfigErrorsNameTheKeyAndTheJoints) {
+  auto config = Config::parse("[genes]\njoints = [ { joint = \"elbow\" } ]\n", "genes.toml");
+  try {
+    GeneMap map(config.section("genes"), kJoints);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("genes.toml:2"));
+    EXPECT_THAT(e.what(), HasSubstr("'elbow'"));
+    EXPECT_THAT(e.what(), HasSubstr("a, b, c, d"));
+  }
+  auto sign = Config::parse("[genes]\njoints = [ { joint = \"a\", sign = 2.0 } ]\n", "genes.toml");
+  EXPECT_THROW(GeneMap(sign.section("genes"), kJoints), Error);
+}
+
+}  // namespace
+}  // namespace cgda
