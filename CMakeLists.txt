@@ -65,3 +65,15 @@ endif()
 if(CGDA_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Install: headers, libcgda, plugins, IDL, apps, configs and a CMake package
+# (find_package(cgda) -> cgda::cgda and cgda_add_plugin()).
+include(CMakePackageConfigHelpers)
+install(EXPORT cgdaTargets NAMESPACE cgda:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
+configure_package_config_file(framework/cmake/cgdaConfig.cmake.in ${PROJECT_BINARY_DIR}/cgdaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cgdaConfig.cmake ${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake
+  framework/cmake/CgdaPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
+install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cgda/idl FILES_MATCHING PATTERN "*.idl")
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cgda/configs)
