@@ -26,6 +26,8 @@ foreach(app_src IN LISTS CGDA_APPS)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
+add_subdirectory(plot)
+
 # The DDS transport (Fast DDS) is a library of its own so that no DDS type
 # leaks into libcgda or the plugin interfaces that do not need it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)

@@ -2,7 +2,7 @@
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/*_test.cc)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
-  cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus)
+  cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus cgda_plot opencv_imgcodecs)
 endforeach()
 foreach(_sub e2e)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
