@@ -1,0 +1,344 @@
+#include "cgda/plugin.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <set>
+#include <system_error>
+#include <utility>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+#include "cgda/feature.h"
+#include "cgda/optimizer.h"
+#include "cgda/robot.h"
+#include "cgda/simulator.h"
+#include "cgda/strategy.h"
+
+#ifndef CGDA_BUILD_PLUGIN_DIR
+#define CGDA_BUILD_PLUGIN_DIR ""
+#endif
+#ifndef CGDA_INSTALL_PLUGIN_DIR
+#define CGDA_INSTALL_PLUGIN_DIR ""
+#endif
+
+namespace cgda {
+
+const char* to_string(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::feature: return "feature";
+    case PluginKind::simulator: return "simulator";
+    case PluginKind::optimizer: return "optimizer";
+    case PluginKind::strategy: return "strategy";
+    case PluginKind::robot: return "robot";
+  }
+  return "unknown";
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using Library = boost::dll::shared_library;
+
+constexpr const char* kInfoSymbol = "cgda_plugin_info";
+constexpr const char* kFactorySymbol = "cgda_plugin_factory";
+constexpr const char* kFilePrefix = "libcgda_plugin_";
+constexpr const char* kFileSuffix = ".so";
+
+// Holds the library of a plugin-made object: the object is destroyed first
+// (its destructor is plugin code), then the library may be unloaded.
+struct PluginDeleter {
+  std::shared_ptr<Library> library;
+  void (*destroy)(void*) = nullptr;
+  void operator()(void* object) {
+    destroy(object);
+    library.reset();
+  }
+};
+
+// One load per library file while anything from it lives (Boost.DLL would
+// reference-count dlopen anyway; this keeps a single handle per path).
+std::shared_ptr<Library> load_library(const fs::path& file) {
+  static std::mutex mutex;
+  static std::map<fs::path, std::weak_ptr<Library>> cache;
+  std::lock_guard lock(mutex);
+  if (auto lib = cache[file].lock()) return lib;
+  auto lib = std::make_shared<Library>(boost::dll::fs::path(file.string()), boost::dll::load_mode::default_mode);
+  cache[file] = lib;
+  return lib;
+}
+
+// Plugin records point into their library; FoundPlugin outlives it, so its
+// PluginInfo points at host-owned copies that live as long as the process.
+const char* intern(const char* text) {
+  static std::mutex mutex;
+  static std::set<std::string> strings;
+  std::lock_guard lock(mutex);
+  return strings.insert(text ? text : "").first->c_str();
+}
+
+bool is_plugin_file(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.size() > std::strlen(kFilePrefix) + std::strlen(kFileSuffix) && name.starts_with(kFilePrefix) &&
+         name.ends_with(kFileSuffix);
+}
+
+// "libcgda_plugin_simbody.so" -> "simbody"
+std::string name_from_file(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.substr(std::strlen(kFilePrefix), name.size() - std::strlen(kFilePrefix) - std::strlen(kFileSuffix));
+}
+
+struct Entry {
+  FoundPlugin plugin;
+  std::shared_ptr<Library> library;
+};
+
+struct Rejected {
+  fs::path library;
+  std::string reason;
+};
+
+// Reads and checks a library's record; the factory is not touched here.
+std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
+  std::shared_ptr<Library> lib;
+  try {
+    lib = load_library(file);
+  } catch (const std::exception& e) {
+    *reason = fmt::format("cannot be loaded: {}", e.what());
+    return std::nullopt;
+  }
+  if (!lib->has(kInfoSymbol)) {
+    *reason = fmt::format("no '{}' record (not built with CGDA_PLUGIN)", kInfoSymbol);
+    return std::nullopt;
+  }
+  const PluginInfo& info = lib->get<const PluginInfo>(kInfoSymbol);
+  if (info.abi_version != kPluginAbiVersion) {
+    *reason = fmt::format("plugin ABI version {}, this host expects {} (rebuild the plugin against this framework)",
+                          info.abi_version, kPluginAbiVersion);
+    return std::nullopt;
+  }
+  const int kind = static_cast<int>(info.kind);
+  if (kind < static_cast<int>(PluginKind::feature) || kind > static_cast<int>(PluginKind::robot)) {
+    *reason = fmt::format("unknown plugin kind {}", kind);
+    return std::nullopt;
+  }
+  if (!info.name || !*info.name) {
+    *reason = "the record has no plugin name";
+    return std::nullopt;
+  }
+  const char* compiler = info.compiler ? info.compiler : "";
+  if (std::strcmp(compiler, __VERSION__) != 0) {
+    *reason = fmt::format("built with compiler '{}', this host with '{}'", compiler, __VERSION__);
+    return std::nullopt;
+  }
+  if (!lib->has(kFactorySymbol)) {
+    *reason = fmt::format("no '{}' factory", kFactorySymbol);
+    return std::nullopt;
+  }
+  Entry e;
+  e.plugin.name = info.name;
+  e.plugin.version = info.version ? info.version : "";
+  e.plugin.library = file;
+  e.plugin.info = PluginInfo{info.abi_version, info.kind, intern(info.name), intern(info.version), intern(compiler)};
+  e.library = std::move(lib);
+  return e;
+}
+
+struct Scan {
+  std::vector<Entry> found;
+  std::vector<Rejected> rejected;
+};
+
+Scan scan(const std::vector<fs::path>& paths) {
+  Scan out;
+  std::set<std::pair<int, std::string>> seen;
+  std::set<fs::path> visited;
+  for (const auto& dir : paths) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (is_plugin_file(entry.path())) files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+      const fs::path canonical = fs::weakly_canonical(file, ec);
+      if (!visited.insert(canonical).second) continue;
+      std::string reason;
+      auto e = inspect(file, &reason);
+      if (!e) {
+        out.rejected.push_back({file, reason});
+        continue;
+      }
+      // The first library that provides a (kind, name) wins.
+      if (!seen.insert({static_cast<int>(e->plugin.info.kind), e->plugin.name}).second) continue;
+      out.found.push_back(std::move(*e));
+    }
+  }
+  return out;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+template <class T>
+void* call_factory(const Library& lib, const Config& config) {
+  auto& factory = lib.get_alias<T*(const Config&)>(kFactorySymbol);
+  return static_cast<void*>(factory(config));
+}
+
+template <class T>
+void destroy_as(void* p) {
+  delete static_cast<T*>(p);
+}
+
+// The factory and deleter for a kind (the object is deleted through its
+// interface type, whose destructor is virtual).
+std::pair<void* (*)(const Library&, const Config&), void (*)(void*)> kind_ops(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::feature: return {&call_factory<Feature>, &destroy_as<Feature>};
+    case PluginKind::simulator: return {&call_factory<Simulator>, &destroy_as<Simulator>};
+    case PluginKind::optimizer: return {&call_factory<Optimizer>, &destroy_as<Optimizer>};
+    case PluginKind::strategy: return {&call_factory<Strategy>, &destroy_as<Strategy>};
+    case PluginKind::robot: return {&call_factory<Robot>, &destroy_as<Robot>};
+  }
+  throw Error(fmt::format("unknown plugin kind {}", static_cast<int>(kind)));
+}
+
+std::string join_paths(const std::vector<fs::path>& paths) {
+  if (paths.empty()) return "(no folders)";
+  std::string out;
+  for (const auto& p : paths) out += (out.empty() ? "" : ", ") + p.string();
+  return out;
+}
+
+}  // namespace
+
+PluginLoader::PluginLoader(std::vector<fs::path> extra_paths) {
+  auto add = [&](const fs::path& p, bool only_if_exists) {
+    if (p.empty()) return;
+    std::error_code ec;
+    if (only_if_exists && !fs::is_directory(p, ec)) return;
+    const fs::path norm = fs::absolute(p, ec).lexically_normal();
+    if (std::find(paths_.begin(), paths_.end(), norm) == paths_.end()) paths_.push_back(norm);
+  };
+  for (const auto& p : extra_paths) add(p, false);
+  if (const char* env = std::getenv("CGDA_PLUGIN_PATH")) {
+    std::string_view rest(env);
+    while (!rest.empty()) {
+      const std::size_t colon = rest.find(':');
+      add(fs::path(std::string(rest.substr(0, colon))), false);
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  add(fs::path(CGDA_BUILD_PLUGIN_DIR), true);
+  add(fs::path(CGDA_INSTALL_PLUGIN_DIR), true);
+  // A relocated install: <prefix>/bin/cgda-host next to <prefix>/lib/cgda/plugins.
+  try {
+    const fs::path exe = boost::dll::program_location().string();
+    add(exe.parent_path() / ".." / "lib" / "cgda" / "plugins", true);
+  } catch (const std::exception&) {
+    // No program location (unusual platforms): the other paths still apply.
+  }
+}
+
+std::vector<FoundPlugin> PluginLoader::list(std::vector<std::string>* rejected) const {
+  Scan s = scan(paths_);
+  std::vector<FoundPlugin> out;
+  for (auto& e : s.found) out.push_back(e.plugin);
+  if (rejected)
+    for (auto& r : s.rejected) rejected->push_back(fmt::format("{}: {}", r.library.string(), r.reason));
+  return out;
+}
+
+std::shared_ptr<void> PluginLoader::create_any(PluginKind kind, const std::string& name,
+                                               const Config& config) const {
+  const char* kind_name = to_string(kind);
+  Scan s = scan(paths_);
+  const Entry* match = nullptr;
+  const Entry* other_kind = nullptr;
+  for (const auto& e : s.found) {
+    if (e.plugin.name != name) continue;
+    if (e.plugin.info.kind == kind) {
+      match = &e;
+      break;
+    }
+    if (!other_kind) other_kind = &e;
+  }
+  if (!match) {
+    // A library named after the plugin that was rejected says why.
+    for (const auto& r : s.rejected)
+      if (name_from_file(r.library) == name)
+        throw Error(fmt::format("{} plugin '{}': library {} rejected: {}", kind_name, name, r.library.string(),
+                                r.reason));
+    if (other_kind)
+      throw Error(fmt::format("{} plugin '{}': library {} holds a {} plugin named '{}', not a {} plugin", kind_name,
+                              name, other_kind->plugin.library.string(), to_string(other_kind->plugin.info.kind),
+                              name, kind_name));
+    std::string list;
+    std::string best;
+    std::size_t best_d = std::string::npos;
+    for (const auto& e : s.found) {
+      if (e.plugin.info.kind != kind) continue;
+      list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.plugin.name, e.plugin.library.string());
+      const std::size_t d = edit_distance(name, e.plugin.name);
+      if (d < best_d) {
+        best_d = d;
+        best = e.plugin.name;
+      }
+    }
+    const std::string hint = !best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)
+                                 ? fmt::format(" (did you mean '{}'?)", best)
+                                 : "";
+    throw Error(fmt::format("no {} plugin named '{}'{}; {} plugins found: {}; searched: {}", kind_name, name, hint,
+                            kind_name, list.empty() ? "none" : list, join_paths(paths_)));
+  }
+
+  // The library stays referenced by `library` until the object owns it, so an
+  // exception from the factory is copied while its code is still loaded.
+  std::shared_ptr<Library> library = match->library;
+  auto [factory, destroy] = kind_ops(kind);
+  void* object = nullptr;
+  std::string failure;
+  try {
+    object = factory(*library, config);
+  } catch (const std::exception& e) {
+    failure = e.what();
+  } catch (...) {
+    failure = "unknown exception";
+  }
+  s = Scan{};  // drop the other libraries of the scan
+  if (!failure.empty() || !object) {
+    if (failure.empty()) failure = "the factory returned no object";
+    throw Error(fmt::format("{} plugin '{}': {}", kind_name, name, failure));
+  }
+  return std::shared_ptr<void>(object, PluginDeleter{std::move(library), destroy});
+}
+
+std::shared_ptr<void> keep_library_of(const std::shared_ptr<const void>& like, void* object,
+                                      void (*destroy)(void*)) {
+  require(object != nullptr, "keep_library_of: no object to adopt");
+  std::shared_ptr<Library> library;
+  if (const PluginDeleter* d = std::get_deleter<PluginDeleter>(like)) library = d->library;
+  return std::shared_ptr<void>(object, PluginDeleter{std::move(library), destroy});
+}
+
+}  // namespace cgda
