@@ -1,0 +1,68 @@
+#include "text.h"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+namespace cgda::internal {
+namespace {
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+
+}  // namespace
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = s.find(sep, start);
+    if (at == std::string_view::npos) {
+      parts.push_back(s.substr(start));
+      return parts;
+    }
+    parts.push_back(s.substr(start, at - start));
+    start = at + 1;
+  }
+}
+
+void split_whitespace(std::string_view s, std::vector<std::string_view>* out) {
+  out->clear();
+  std::size_t k = 0;
+  while (k < s.size()) {
+    while (k < s.size() && is_space(s[k])) ++k;
+    const std::size_t start = k;
+    while (k < s.size() && !is_space(s[k])) ++k;
+    if (k > start) out->push_back(s.substr(start, k - start));
+  }
+}
+
+ParseResult parse_double(std::string_view token, double* value) {
+  std::string_view t = token;
+  if (t.size() > 1 && t.front() == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
+  if (t.empty()) return ParseResult::not_a_number;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ptr != t.data() + t.size()) return ParseResult::not_a_number;
+  if (ec == std::errc::result_out_of_range) return ParseResult::not_finite;
+  if (ec != std::errc{}) return ParseResult::not_a_number;
+  if (!std::isfinite(v)) return ParseResult::not_finite;
+  *value = v;
+  return ParseResult::ok;
+}
+
+std::string format_double(double value) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), value);
+  if (ec != std::errc{}) return "?";  // cannot happen: 64 chars hold any double
+  return std::string(buf, ptr);
+}
+
+}  // namespace cgda::internal

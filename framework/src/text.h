@@ -1,0 +1,28 @@
+// Private to libcgda: the few text routines the model and demonstration files
+// need, locale-independent and exact (std::from_chars / std::to_chars).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cgda::internal {
+
+std::string_view trim(std::string_view s);
+
+// Splits on `sep`, keeping empty pieces ("a,,b" -> "a", "", "b").
+std::vector<std::string_view> split(std::string_view s, char sep);
+
+// Splits on runs of white space (space, tab, CR, ...); `out` is reused.
+void split_whitespace(std::string_view s, std::vector<std::string_view>* out);
+
+enum class ParseResult { ok, not_a_number, not_finite };
+
+// The whole token must be a decimal number (an optional leading '+' is
+// accepted); "nan", "inf" and values out of double range are not_finite.
+ParseResult parse_double(std::string_view token, double* value);
+
+// Shortest text that reads back as the same double, bit for bit.
+std::string format_double(double value);
+
+}  // namespace cgda::internal
