@@ -1,10 +1,11 @@
 # Framework suites: tests/framework/*_test.cc, one executable each.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/*_test.cc)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
   cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus cgda_plot opencv_imgcodecs)
 endforeach()
-foreach(_sub e2e)
+foreach(_sub plugins toy e2e)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
     add_subdirectory(${_sub})
   endif()
