@@ -43,6 +43,7 @@ struct Segment {
 
 std::string join(const std::string& prefix, std::string_view key) {
   if (prefix.empty()) return std::string(key);
+  if (key.empty()) return prefix;
   return prefix + "." + std::string(key);
 }
 
@@ -302,7 +303,8 @@ std::string Config::where(std::string_view key) const {
       auto it = t->find(seg.key);
       if (it == t->end()) break;
       cur = &it->second;
-      at = position(s.source, it->first.source());
+      // A [table] header: its line start; a key = value: the key.
+      at = position(s.source, cur->is_table() && cur->source().begin.line ? cur->source() : it->first.source());
       if (seg.index) {
         const toml::array* a = cur->as_array();
         if (!a || *seg.index >= a->size()) break;

@@ -1,0 +1,51 @@
+// Robot plugin "testrobot": an ideal robot of the toy world (goes exactly
+// where told); `fail_after` makes motor execution fail, for the host's
+// run-failure path.
+#include <algorithm>
+#include <cmath>
+
+#include "cgda/robot.h"
+#include "toy_world.h"
+
+namespace cgda::test {
+namespace {
+
+class TestRobot final : public Robot {
+ public:
+  explicit TestRobot(const Config& config)
+      : joints_(config.has("joints") ? config.get_strings("joints")
+                                     : std::vector<std::string>{"j1", "j2", "j3"}),
+        fail_after_(config.get_int("fail_after", -1, -1, 1000000)) {
+    position_.assign(joints_.size(), 0.0);
+  }
+  const std::vector<std::string>& joint_names() const override { return joints_; }
+  void execute(std::span<const double> target) override {
+    require(target.size() == joints_.size(),
+            fmt::format("testrobot: expected {} joint targets, found {}", joints_.size(), target.size()));
+    if (fail_after_ >= 0 && moves_ >= fail_after_)
+      throw Error(fmt::format("testrobot: motor execution {} failed (fail_after = {})", moves_ + 1, fail_after_));
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      require(std::isfinite(target[i]), "testrobot: non-finite joint target");
+      position_[i] = target[i];
+    }
+    ++moves_;
+  }
+  SensorData perceive() override {
+    SensorData s;
+    s.time_s = static_cast<double>(moves_);
+    s.joint_names = joints_;
+    s.joint_positions = position_;
+    return s;
+  }
+
+ private:
+  std::vector<std::string> joints_;
+  std::int64_t fail_after_;
+  std::int64_t moves_ = 0;
+  std::vector<double> position_;
+};
+
+}  // namespace
+}  // namespace cgda::test
+
+CGDA_PLUGIN(Robot, cgda::test::TestRobot, "testrobot", "0.1.0")
