@@ -1,0 +1,22 @@
+// The project's DDS types as JSON (nlohmann::json, found by ADL), one object
+// per sample, for cgda-echo and tools: field names as in the IDL, stamps as
+// {"sec", "nanosec"}. Images give their size and a byte count, not the pixels.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "cgda/dds/types.h"
+
+namespace cgda::msg {
+
+void to_json(nlohmann::json& j, const Time& v);
+void to_json(nlohmann::json& j, const JointState& v);
+void to_json(nlohmann::json& j, const JointCommand& v);
+void to_json(nlohmann::json& j, const Wrench& v);
+void to_json(nlohmann::json& j, const Image& v);
+void to_json(nlohmann::json& j, const FeatureVector& v);
+void to_json(nlohmann::json& j, const ExecutionProgress& v);
+void to_json(nlohmann::json& j, const RunSummary& v);
+void to_json(nlohmann::json& j, const ActionModel& v);
+
+}  // namespace cgda::msg

@@ -1,0 +1,91 @@
+// A DDS domain participant that stays on this host unless told otherwise
+// (DESIGN.md "DDS stays on loopback"). Fast DDS defaults discover by
+// multicast on every interface; the framework never uses them:
+//  - builtin transports off; one UDPv4 transport whitelisted to 127.0.0.1
+//    (plus `interfaces`) and the shared-memory transport;
+//  - discovery by unicast only: initial peers and metatraffic locators on
+//    127.0.0.1 (plus `peers` / `interfaces`), avoid_builtin_multicast, and
+//    maxInitialPeersRange raised so that many participants on one host find
+//    each other.
+// When FASTRTPS_DEFAULT_PROFILES_FILE is set (or a `profile` is named) the
+// XML profile decides instead: reaching other hosts is an explicit choice.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cgda/config.h"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}  // namespace eprosima::fastdds::dds
+
+namespace cgda::dds {
+
+// A remote writer or reader seen by discovery (builtin topics).
+struct DiscoveredEndpoint {
+  enum class Kind { writer, reader };
+  Kind kind = Kind::writer;
+  bool alive = true;  // false: the endpoint (or its participant) went away
+  std::string topic;
+  std::string type;
+  bool reliable = false;
+  bool transient_local = false;
+  std::string guid;
+};
+
+inline constexpr int kMaxDomainId = 232;  // RTPS well-known ports fit in 16 bits up to here
+
+struct ParticipantOptions {
+  std::optional<int> domain_id;  // unset: env CGDA_DOMAIN, else 0
+  std::string name = "cgda";     // participant name others see in discovery
+  // Extra IPv4 addresses of this host's interfaces to talk on (beyond 127.0.0.1).
+  std::vector<std::string> interfaces;
+  // Extra IPv4 addresses of remote hosts to discover by unicast.
+  std::vector<std::string> peers;
+  // Participants per host an initial peer is probed for (Fast DDS default: 4).
+  int max_initial_peers_range = 32;
+  // Shared-memory segment per participant [bytes]: room for a few camera frames.
+  int shm_segment_bytes = 8 * 1024 * 1024;
+  // Name of a participant profile in the XML file of FASTRTPS_DEFAULT_PROFILES_FILE.
+  std::string profile;
+  // Called (from a DDS thread) for every remote writer/reader discovered or lost.
+  std::function<void(const DiscoveredEndpoint&)> on_endpoint;
+
+  // Reads a [dds] table: domain, name, interfaces, peers,
+  // max_initial_peers_range, shm_segment_bytes, profile. Unknown keys are
+  // left for Config::check_all_used(); bad values throw naming the key.
+  static ParticipantOptions from_config(const Config& dds);
+};
+
+// The domain id to use: `configured` if set, else env CGDA_DOMAIN, else 0;
+// anything outside 0..kMaxDomainId (or a non-number in the env) is a cgda::Error.
+int resolve_domain_id(std::optional<int> configured);
+
+// True when the XML profile decides (FASTRTPS_DEFAULT_PROFILES_FILE set and
+// not empty, or options.profile named).
+bool uses_xml_profile(const ParticipantOptions& options);
+
+// Copies share one DDS participant; it is deleted when the last copy and
+// the last Publisher/Subscriber made from it are gone.
+class Participant {
+ public:
+  explicit Participant(ParticipantOptions options = {});
+
+  int domain_id() const;
+  const std::string& name() const;
+  bool from_xml_profile() const;
+  // The Fast DDS participant, for what the helpers do not cover.
+  eprosima::fastdds::dds::DomainParticipant* native() const;
+
+  struct Impl;  // defined in the library (participant_impl.h)
+  const std::shared_ptr<Impl>& impl() const { return impl_; }
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace cgda::dds

@@ -1,0 +1,52 @@
+// Publishes a run as it goes, for tools that join at any time (cgda-echo,
+// dashboards, another vendor's DDS): the action model once, one progress
+// sample per motor execution, and the run summary at the end, on
+// cgda/action_model, cgda/progress, cgda/summary (latched QoS, see
+// docs/topics.md). Plain C++ in, so the host never sees a DDS type.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "cgda/action_model.h"
+#include "cgda/dds/participant.h"
+#include "cgda/strategy.h"
+
+namespace cgda::dds {
+
+struct RunSummaryRecord {
+  long evaluations = 0;
+  double fitness = 0;          // final fitness the strategy achieved
+  double discrepancy = 0;      // DTW discrepancy of the achieved trajectory (SPEC §7)
+  int goals_reached = 0;
+  std::optional<double> painted_percent;  // paint only
+  double median_rit_s = 0;
+};
+
+class ProgressPublisher {
+ public:
+  // Publishes the action model at once. `scales` has model.m() entries or is
+  // empty (all 1). Non-finite goals or scales are a cgda::Error.
+  ProgressPublisher(const Participant& participant, std::string action, std::string strategy,
+                    const ActionModel& model, const Eigen::VectorXd& scales = {});
+  ~ProgressPublisher();
+  ProgressPublisher(const ProgressPublisher&) = delete;
+  ProgressPublisher& operator=(const ProgressPublisher&) = delete;
+
+  // One motor execution: step counter and total evaluations accumulate here.
+  // Features must have model.m() finite values; fitness and RIT finite.
+  void publish_step(const StepRecord& step);
+  void publish_summary(const RunSummaryRecord& summary);
+
+  int steps() const;
+  long evaluations() const;  // sum of the steps' evaluations so far
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cgda::dds

@@ -1,0 +1,74 @@
+// A typed DDS reader on one topic of a Participant: a callback per sample,
+// or a poll of the latest sample with its arrival time (for stale-stream
+// detection: a stream whose latest sample is too old has gone quiet).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "cgda/dds/detail/endpoint.h"
+#include "cgda/dds/types.h"
+
+namespace cgda::dds {
+
+template <class T>
+struct Received {
+  T data;
+  std::chrono::steady_clock::time_point arrival;  // when the listener took it
+  std::uint64_t index = 0;                        // 1 for the first sample received
+
+  std::chrono::duration<double> age() const { return std::chrono::steady_clock::now() - arrival; }
+};
+
+template <class T, class PubSub = PubSubType<T>>
+class Subscriber : public detail::ReaderBase {
+ public:
+  // Called from a DDS thread for every sample, one at a time; it must not
+  // block for long (other samples of this topic wait) nor throw.
+  using Callback = std::function<void(const Received<T>& sample)>;
+
+  Subscriber(const Participant& participant, const std::string& topic, const Qos& qos,
+             Callback callback = {})
+      : detail::ReaderBase(participant, spec(topic), qos), callback_(std::move(callback)) {
+    start(&scratch_, [this](const void* scratch, detail::Clock::time_point arrival) {
+      Received<T> received{*static_cast<const T*>(scratch), arrival, 0};
+      {
+        std::lock_guard lock(mutex_);
+        received.index = ++count_;
+        latest_ = received;
+      }
+      if (callback_) callback_(received);
+    });
+  }
+  ~Subscriber() { stop(); }
+
+  // The newest sample, or nullopt when none arrived yet.
+  std::optional<Received<T>> latest() const {
+    std::lock_guard lock(mutex_);
+    return latest_;
+  }
+
+  // Waits (at most `timeout`) for a sample with index > `seen`; nullopt on timeout.
+  std::optional<Received<T>> wait_for_newer(std::uint64_t seen, std::chrono::duration<double> timeout) const {
+    if (wait_for_sample(seen, timeout) <= seen) return std::nullopt;
+    return latest();
+  }
+
+ private:
+  static detail::TopicSpec spec(const std::string& topic) {
+    return {topic, type_name<T, PubSub>(),
+            []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); }};
+  }
+
+  Callback callback_;
+  T scratch_;  // only the listener thread touches it
+  mutable std::mutex mutex_;
+  std::optional<Received<T>> latest_;
+  std::uint64_t count_ = 0;
+};
+
+}  // namespace cgda::dds

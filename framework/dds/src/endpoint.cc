@@ -1,0 +1,226 @@
+#include "cgda/dds/detail/endpoint.h"
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "cgda/error.h"
+#include "participant_impl.h"
+
+namespace cgda::dds::detail {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+void check_qos(const Qos& qos, const std::string& topic) {
+  require(qos.depth >= 1, "DDS topic '" + topic + "': QoS depth must be >= 1, found " + std::to_string(qos.depth));
+}
+
+template <class EntityQos>
+void apply(const Qos& qos, EntityQos& out) {
+  out.reliability().kind = qos.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  out.durability().kind = qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  out.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  out.history().depth = qos.depth;
+  // Unbounded types (sequences): samples are sized as they come.
+  out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+// Matched-count bookkeeping shared by both endpoint kinds.
+class Matching {
+ public:
+  void update(int current) {
+    {
+      std::lock_guard lock(mutex_);
+      count_ = current;
+    }
+    changed_.notify_all();
+  }
+  int count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+  bool wait_for(int wanted, std::chrono::duration<double> timeout) const {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return count_ >= wanted; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  int count_ = 0;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- writer
+
+struct WriterBase::Impl : fdds::DataWriterListener {
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
+    matching.update(info.current_count);
+  }
+
+  std::shared_ptr<Participant::Impl> participant;
+  std::string topic_name;
+  Qos qos;
+  Matching matching;
+  fdds::Publisher* publisher = nullptr;
+  fdds::DataWriter* writer = nullptr;
+};
+
+WriterBase::WriterBase(const Participant& participant, const TopicSpec& spec, const Qos& qos)
+    : impl_(std::make_unique<Impl>()) {
+  check_qos(qos, spec.topic);
+  impl_->participant = participant.impl();
+  impl_->topic_name = spec.topic;
+  impl_->qos = qos;
+  auto* native = impl_->participant->participant;
+  fdds::Topic* topic = impl_->participant->topic(spec);
+  impl_->publisher = native->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  require(impl_->publisher != nullptr, "DDS topic '" + spec.topic + "': could not create a publisher");
+  fdds::DataWriterQos writer_qos = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(qos, writer_qos);
+  impl_->writer = impl_->publisher->create_datawriter(topic, writer_qos, impl_.get(),
+                                                      fdds::StatusMask::publication_matched());
+  if (impl_->writer == nullptr) {
+    native->delete_publisher(impl_->publisher);
+    throw Error("DDS topic '" + spec.topic + "': could not create a writer of type '" + spec.type_name + "'");
+  }
+}
+
+WriterBase::~WriterBase() {
+  if (!impl_) return;
+  impl_->publisher->delete_datawriter(impl_->writer);
+  impl_->participant->participant->delete_publisher(impl_->publisher);
+}
+
+const std::string& WriterBase::topic() const { return impl_->topic_name; }
+const Qos& WriterBase::qos() const { return impl_->qos; }
+int WriterBase::matched() const { return impl_->matching.count(); }
+bool WriterBase::wait_for_matched(int count, std::chrono::duration<double> timeout) const {
+  return impl_->matching.wait_for(count, timeout);
+}
+
+bool WriterBase::write_erased(const void* sample) {
+  // Fast DDS takes a non-const pointer but does not modify the sample.
+  return impl_->writer->write(const_cast<void*>(sample));
+}
+
+// ---------------------------------------------------------------- reader
+
+struct ReaderBase::Impl : fdds::DataReaderListener {
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
+    matching.update(info.current_count);
+  }
+
+  void on_data_available(fdds::DataReader* from) override {
+    std::lock_guard delivering(deliver_mutex);
+    if (closing) return;
+    fdds::SampleInfo info;
+    while (from->take_next_sample(scratch, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;  // disposal / unregistration notices carry no data
+      deliver(scratch, Clock::now());
+      {
+        std::lock_guard lock(count_mutex);
+        ++count;
+      }
+      arrived.notify_all();
+    }
+  }
+
+  std::shared_ptr<Participant::Impl> participant;
+  std::string topic_name;
+  Qos qos;
+  Matching matching;
+  fdds::Subscriber* subscriber = nullptr;
+  fdds::DataReader* reader = nullptr;
+  fdds::Topic* topic = nullptr;
+  std::string type_name;
+
+  std::mutex deliver_mutex;  // one delivery at a time; stop() waits for the current one
+  bool closing = false;
+  void* scratch = nullptr;
+  Deliver deliver;
+
+  mutable std::mutex count_mutex;
+  mutable std::condition_variable arrived;
+  std::uint64_t count = 0;
+};
+
+ReaderBase::ReaderBase(const Participant& participant, const TopicSpec& spec, const Qos& qos)
+    : impl_(std::make_unique<Impl>()) {
+  check_qos(qos, spec.topic);
+  impl_->participant = participant.impl();
+  impl_->topic_name = spec.topic;
+  impl_->type_name = spec.type_name;
+  impl_->qos = qos;
+  impl_->topic = impl_->participant->topic(spec);
+  impl_->subscriber = impl_->participant->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  require(impl_->subscriber != nullptr, "DDS topic '" + spec.topic + "': could not create a subscriber");
+}
+
+void ReaderBase::start(void* scratch, Deliver deliver) {
+  impl_->scratch = scratch;
+  impl_->deliver = std::move(deliver);
+  fdds::DataReaderQos reader_qos = fdds::DATAREADER_QOS_DEFAULT;
+  apply(impl_->qos, reader_qos);
+  impl_->reader = impl_->subscriber->create_datareader(
+      impl_->topic, reader_qos, impl_.get(),
+      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+  if (impl_->reader == nullptr) {
+    impl_->participant->participant->delete_subscriber(impl_->subscriber);
+    impl_->subscriber = nullptr;
+    throw Error("DDS topic '" + impl_->topic_name + "': could not create a reader of type '" + impl_->type_name +
+                "'");
+  }
+}
+
+void ReaderBase::stop() {
+  if (!impl_ || impl_->subscriber == nullptr) return;
+  {
+    std::lock_guard delivering(impl_->deliver_mutex);
+    impl_->closing = true;
+  }
+  if (impl_->reader != nullptr) {
+    impl_->reader->set_listener(nullptr);
+    impl_->subscriber->delete_datareader(impl_->reader);
+    impl_->reader = nullptr;
+  }
+  impl_->participant->participant->delete_subscriber(impl_->subscriber);
+  impl_->subscriber = nullptr;
+}
+
+ReaderBase::~ReaderBase() { stop(); }
+
+const std::string& ReaderBase::topic() const { return impl_->topic_name; }
+const Qos& ReaderBase::qos() const { return impl_->qos; }
+int ReaderBase::matched() const { return impl_->matching.count(); }
+bool ReaderBase::wait_for_matched(int count, std::chrono::duration<double> timeout) const {
+  return impl_->matching.wait_for(count, timeout);
+}
+
+std::uint64_t ReaderBase::received() const {
+  std::lock_guard lock(impl_->count_mutex);
+  return impl_->count;
+}
+
+std::uint64_t ReaderBase::wait_for_sample(std::uint64_t seen, std::chrono::duration<double> timeout) const {
+  std::unique_lock lock(impl_->count_mutex);
+  impl_->arrived.wait_for(lock, timeout, [&] { return impl_->count > seen; });
+  return impl_->count;
+}
+
+}  // namespace cgda::dds::detail

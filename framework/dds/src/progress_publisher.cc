@@ -1,0 +1,130 @@
+#include "cgda/dds/progress_publisher.h"
+
+#include <cmath>
+
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/stamp.h"
+#include "cgda/dds/topics.h"
+#include "cgda/error.h"
+
+namespace cgda::dds {
+
+namespace {
+
+void require_finite(double v, const std::string& what) {
+  require(std::isfinite(v), "progress publisher: " + what + " must be a finite number, found " + std::to_string(v));
+}
+
+}  // namespace
+
+struct ProgressPublisher::Impl {
+  Impl(const Participant& participant)
+      : model_writer(participant, std::string(topics::kActionModel), topics::qos_for(topics::kActionModel)),
+        progress_writer(participant, std::string(topics::kProgress), topics::qos_for(topics::kProgress)),
+        summary_writer(participant, std::string(topics::kSummary), topics::qos_for(topics::kSummary)) {}
+
+  Publisher<msg::ActionModel> model_writer;
+  Publisher<msg::ExecutionProgress> progress_writer;
+  Publisher<msg::RunSummary> summary_writer;
+  std::string action;
+  std::string strategy;
+  std::vector<std::string> feature_names;
+  int n_goals = 0;
+  int steps = 0;
+  long evaluations = 0;
+};
+
+ProgressPublisher::ProgressPublisher(const Participant& participant, std::string action, std::string strategy,
+                                     const ActionModel& model, const Eigen::VectorXd& scales)
+    : impl_(std::make_unique<Impl>(participant)) {
+  require(scales.size() == 0 || scales.size() == model.m(),
+          "progress publisher: expected " + std::to_string(model.m()) + " feature scales (one per feature), found " +
+              std::to_string(scales.size()));
+  impl_->action = std::move(action);
+  impl_->strategy = std::move(strategy);
+  impl_->n_goals = model.n();
+  impl_->feature_names = model.feature_names;
+  impl_->feature_names.resize(static_cast<std::size_t>(model.m()));
+
+  msg::ActionModel sample;
+  sample.stamp(now_stamp());
+  sample.action(impl_->action);
+  sample.feature_names(impl_->feature_names);
+  std::vector<double> s(static_cast<std::size_t>(model.m()), 1.0);
+  for (int i = 0; i < scales.size(); ++i) {
+    require_finite(scales[i], "scale " + std::to_string(i));
+    s[static_cast<std::size_t>(i)] = scales[i];
+  }
+  sample.scales(s);
+  sample.n(model.n());
+  sample.m(model.m());
+  std::vector<double> goals;
+  goals.reserve(static_cast<std::size_t>(model.n() * model.m()));
+  for (int j = 0; j < model.n(); ++j) {
+    for (int i = 0; i < model.m(); ++i) {
+      require_finite(model.goals(j, i), "goal " + std::to_string(j) + " feature " + std::to_string(i));
+      goals.push_back(model.goals(j, i));  // row-major: goal j, feature i at j * m + i
+    }
+  }
+  sample.goals(std::move(goals));
+  require(impl_->model_writer.write(sample), "progress publisher: DDS refused the action model sample on '" +
+                                                 std::string(topics::kActionModel) + "'");
+}
+
+ProgressPublisher::~ProgressPublisher() = default;
+
+void ProgressPublisher::publish_step(const StepRecord& step) {
+  const auto m = static_cast<long>(impl_->feature_names.size());
+  require(step.features.size() == m, "progress publisher: expected " + std::to_string(m) +
+                                         " perceived features (the action model's), found " +
+                                         std::to_string(step.features.size()));
+  require(step.move.evaluations >= 0,
+          "progress publisher: evaluations of a step must be >= 0, found " + std::to_string(step.move.evaluations));
+  require_finite(step.move.fitness, "fitness");
+  require_finite(step.rit_s, "rit_s");
+  for (long i = 0; i < m; ++i) require_finite(step.features[i], "feature '" + impl_->feature_names[i] + "'");
+
+  impl_->steps += 1;
+  impl_->evaluations += step.move.evaluations;
+  msg::ExecutionProgress sample;
+  sample.stamp(now_stamp());
+  sample.action(impl_->action);
+  sample.strategy(impl_->strategy);
+  sample.step(static_cast<uint32_t>(impl_->steps));
+  sample.goal(step.move.goal);
+  sample.n_goals(impl_->n_goals);
+  sample.evaluations(impl_->evaluations);
+  sample.step_evaluations(step.move.evaluations);
+  sample.fitness(step.move.fitness);
+  sample.rit_s(step.rit_s);
+  sample.feature_names(impl_->feature_names);
+  sample.features(std::vector<double>(step.features.data(), step.features.data() + m));
+  require(impl_->progress_writer.write(sample), "progress publisher: DDS refused the progress sample on '" +
+                                                    std::string(topics::kProgress) + "'");
+}
+
+void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
+  require_finite(summary.fitness, "summary fitness");
+  require_finite(summary.discrepancy, "summary discrepancy");
+  require_finite(summary.median_rit_s, "summary median RIT");
+  if (summary.painted_percent) require_finite(*summary.painted_percent, "summary painted percent");
+  msg::RunSummary sample;
+  sample.stamp(now_stamp());
+  sample.action(impl_->action);
+  sample.strategy(impl_->strategy);
+  sample.evaluations(summary.evaluations);
+  sample.fitness(summary.fitness);
+  sample.discrepancy(summary.discrepancy);
+  sample.goals_reached(summary.goals_reached);
+  sample.n_goals(impl_->n_goals);
+  sample.has_painted_percent(summary.painted_percent.has_value());
+  sample.painted_percent(summary.painted_percent.value_or(0.0));
+  sample.median_rit_s(summary.median_rit_s);
+  require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
+                                                   std::string(topics::kSummary) + "'");
+}
+
+int ProgressPublisher::steps() const { return impl_->steps; }
+long ProgressPublisher::evaluations() const { return impl_->evaluations; }
+
+}  // namespace cgda::dds

@@ -1,0 +1,72 @@
+// A DDS peer process for the multi-process tests: publishes or receives
+// msg::JointState samples on one topic with the framework's default
+// (localhost-only) participant. Exit code 0 when the exchange happened.
+//   cgda_dds_peer publish TOPIC --domain D [--count N] [--timeout S]
+//   cgda_dds_peer receive TOPIC --domain D [--count N] [--timeout S]
+#include <chrono>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "cgda/dds/participant.h"
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/stamp.h"
+#include "cgda/dds/subscriber.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"DDS test peer"};
+  std::string role;
+  std::string topic;
+  int domain = 0;
+  long count = 5;
+  double timeout_s = 10;
+  app.add_option("role", role, "publish or receive")->required()->check(CLI::IsMember({"publish", "receive"}));
+  app.add_option("topic", topic, "topic name")->required();
+  app.add_option("--domain", domain, "domain id")->required();
+  app.add_option("--count", count, "samples to receive (receive) / readers to wait for is 1 (publish)");
+  app.add_option("--timeout", timeout_s, "seconds before giving up");
+  CLI11_PARSE(app, argc, argv);
+
+  using namespace std::chrono;
+  const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
+  try {
+    cgda::dds::ParticipantOptions options;
+    options.domain_id = domain;
+    options.name = "cgda_dds_peer_" + role;
+    cgda::dds::Participant participant(options);
+    if (role == "publish") {
+      // Reliable: every sample reaches the matched reader; keep publishing
+      // until the deadline or until the reader went away after matching.
+      cgda::dds::Publisher<cgda::msg::JointState> publisher(participant, topic, cgda::dds::Qos::command());
+      if (!publisher.wait_for_matched(1, deadline - steady_clock::now())) {
+        std::cerr << "peer publish: no reader matched on '" << topic << "' within " << timeout_s << " s\n";
+        return 1;
+      }
+      unsigned long long id = 0;
+      while (steady_clock::now() < deadline && publisher.matched() > 0) {
+        cgda::msg::JointState sample;
+        sample.stamp(cgda::dds::now_stamp());
+        sample.part("rightArm");
+        sample.names({"r_shoulder_pitch"});
+        sample.positions({0.25 * static_cast<double>(id)});
+        sample.command_id(++id);
+        publisher.write(sample);
+        std::this_thread::sleep_for(milliseconds(20));
+      }
+      std::cout << "published " << id << '\n';
+      return 0;
+    }
+    cgda::dds::Subscriber<cgda::msg::JointState> subscriber(participant, topic, cgda::dds::Qos::command());
+    std::uint64_t seen = 0;
+    while (seen < static_cast<std::uint64_t>(count) && steady_clock::now() < deadline) {
+      seen = subscriber.wait_for_sample(seen, deadline - steady_clock::now());
+    }
+    std::cout << "received " << seen << '\n';
+    return seen >= static_cast<std::uint64_t>(count) ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "peer " << role << ": " << e.what() << '\n';
+    return 2;
+  }
+}

@@ -1,0 +1,26 @@
+// Every DDS test case runs on a domain of its own, so that ctest can run
+// them in parallel (one ctest entry per test case) without one hearing
+// another. tests/dds owns domains 100..149 (docs/topics.md).
+#pragma once
+
+namespace cgda::dds::test_domain {
+
+inline constexpr int kParticipantLocators = 100;
+inline constexpr int kParticipantTwoInstances = 101;
+inline constexpr int kReliable = 110;
+inline constexpr int kBestEffort = 111;
+inline constexpr int kLateJoiner = 112;
+inline constexpr int kImage = 113;
+inline constexpr int kTypeMismatch = 114;
+inline constexpr int kDiscovery = 115;
+inline constexpr int kStale = 116;
+inline constexpr int kVolatileMissesHistory = 117;
+inline constexpr int kTwoProcesses = 120;
+inline constexpr int kNamespace = 121;
+inline constexpr int kNamespaceEcho = 122;
+inline constexpr int kEchoSamples = 130;
+inline constexpr int kEchoList = 131;
+inline constexpr int kEchoLatched = 132;
+inline constexpr int kProgress = 140;
+
+}  // namespace cgda::dds::test_domain
