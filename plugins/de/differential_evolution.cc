@@ -1,0 +1,144 @@
+#include "differential_evolution.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+
+namespace cgda::de {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+DifferentialEvolution::DifferentialEvolution(const Config& config) : best_fitness_(kInf) {
+  const auto population = config.get_int("population", 20);
+  if (population < 4)
+    config.fail("population",
+                fmt::format("expected an integer >= 4 (a target and three distinct donors), found {}", population));
+  if (population > 1000000) config.fail("population", fmt::format("expected at most 1000000, found {}", population));
+  population_size_ = static_cast<int>(population);
+  weight_ = config.get_number("differential_weight", 0.5);
+  if (!(weight_ > 0 && weight_ <= 2))
+    config.fail("differential_weight", fmt::format("expected F in (0, 2], found {}", weight_));
+  crossover_probability_ = config.get_number("crossover_probability", 0.9);
+  if (!(crossover_probability_ >= 0 && crossover_probability_ <= 1))
+    config.fail("crossover_probability", fmt::format("expected a probability in [0, 1], found {}",
+                                                     crossover_probability_));
+}
+
+void DifferentialEvolution::start(const Bounds& bounds, std::uint64_t seed) {
+  require(bounds.size() >= 1 && bounds.upper.size() == bounds.lower.size(),
+          fmt::format("de: bounds: expected lower and upper of the same size >= 1, found {} and {}",
+                      bounds.lower.size(), bounds.upper.size()));
+  for (int i = 0; i < bounds.size(); ++i) {
+    const double lo = bounds.lower[i], hi = bounds.upper[i];
+    require(std::isfinite(lo) && std::isfinite(hi) && lo <= hi,
+            fmt::format("de: bounds of gene {}: expected finite lower <= upper, found [{}, {}]", i, lo, hi));
+  }
+  bounds_ = bounds;
+  rng_.seed(seed);
+  started_ = true;
+  initialise();
+  retarget(false);
+}
+
+void DifferentialEvolution::initialise() {
+  population_.assign(static_cast<std::size_t>(population_size_), Eigen::VectorXd(bounds_.size()));
+  std::uniform_real_distribution<double> u(0, 1);
+  for (auto& x : population_)
+    for (int i = 0; i < bounds_.size(); ++i)
+      x[i] = bounds_.lower[i] + (bounds_.upper[i] - bounds_.lower[i]) * u(rng_);
+}
+
+void DifferentialEvolution::retarget(bool reinitialise) {
+  require(started_, "de: retarget() before start()");
+  if (reinitialise) initialise();
+  fitness_.assign(population_.size(), kInf);
+  evaluate_all_ = true;
+  pending_ = false;
+  generation_ = 0;
+  stagnation_ = 0;
+  best_fitness_ = kInf;
+  best_ = population_.front();
+}
+
+const std::vector<Eigen::VectorXd>& DifferentialEvolution::ask() {
+  require(started_, "de: ask() before start()");
+  if (pending_) return candidates_;
+  if (evaluate_all_) {
+    candidates_ = population_;
+  } else {
+    make_trials();
+  }
+  pending_ = true;
+  return candidates_;
+}
+
+void DifferentialEvolution::make_trials() {
+  const int np = population_size_, d = bounds_.size();
+  std::uniform_int_distribution<int> pick(0, np - 1);
+  std::uniform_int_distribution<int> pick_gene(0, d - 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  candidates_.resize(static_cast<std::size_t>(np));
+  for (int i = 0; i < np; ++i) {
+    // Three donors distinct from each other and from the target.
+    int r[3];
+    for (int k = 0; k < 3; ++k) {
+      do r[k] = pick(rng_);
+      while (r[k] == i || (k > 0 && r[k] == r[0]) || (k > 1 && r[k] == r[1]));
+    }
+    const auto& base = population_[static_cast<std::size_t>(r[0])];
+    const auto& x1 = population_[static_cast<std::size_t>(r[1])];
+    const auto& x2 = population_[static_cast<std::size_t>(r[2])];
+    const auto& target = population_[static_cast<std::size_t>(i)];
+    auto& trial = candidates_[static_cast<std::size_t>(i)];
+    trial = target;
+    const int forced = pick_gene(rng_);  // binomial crossover takes at least one mutant gene
+    for (int j = 0; j < d; ++j) {
+      if (j != forced && u(rng_) >= crossover_probability_) continue;
+      double v = base[j] + weight_ * (x1[j] - x2[j]);
+      if (v < bounds_.lower[j]) v = 0.5 * (base[j] + bounds_.lower[j]);
+      if (v > bounds_.upper[j]) v = 0.5 * (base[j] + bounds_.upper[j]);
+      trial[j] = v;
+    }
+  }
+}
+
+void DifferentialEvolution::tell(std::span<const double> fitness) {
+  require(pending_, "de: tell() without a pending ask()");
+  require(fitness.size() == candidates_.size(),
+          fmt::format("de: tell(): expected {} fitness values, found {}", candidates_.size(), fitness.size()));
+  for (std::size_t i = 0; i < fitness.size(); ++i)
+    require(std::isfinite(fitness[i]), fmt::format("de: tell(): fitness {} is not finite ({})", i, fitness[i]));
+  pending_ = false;
+  if (evaluate_all_) {
+    std::copy(fitness.begin(), fitness.end(), fitness_.begin());
+    evaluate_all_ = false;
+  } else {
+    // Greedy one-to-one selection; ties go to the trial so the population
+    // can drift across plateaus.
+    for (std::size_t i = 0; i < fitness.size(); ++i)
+      if (fitness[i] <= fitness_[i]) {
+        population_[i] = candidates_[i];
+        fitness_[i] = fitness[i];
+      }
+    ++generation_;
+  }
+  end_generation();
+}
+
+void DifferentialEvolution::end_generation() {
+  const auto it = std::min_element(fitness_.begin(), fitness_.end());
+  if (*it < best_fitness_) {
+    best_fitness_ = *it;
+    best_ = population_[static_cast<std::size_t>(it - fitness_.begin())];
+    stagnation_ = 0;
+  } else {
+    ++stagnation_;
+  }
+}
+
+}  // namespace cgda::de
