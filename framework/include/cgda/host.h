@@ -1,0 +1,105 @@
+// Host: builds a CGDA run from a config and runs it. from_config() loads and
+// constructs every plugin, reads or generalizes the action model, checks
+// that the feature plugins give the model's columns and that every config
+// key was read; run() builds the strategy's Context (mental execution on
+// clones of the simulator, motor execution and sensor perception on the
+// robot), measures Real Iteration Time, prints one progress line per motor
+// execution and returns the run report.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cgda/action_model.h"
+#include "cgda/config.h"
+#include "cgda/feature.h"
+#include "cgda/genes.h"
+#include "cgda/host_report.h"
+#include "cgda/optimizer.h"
+#include "cgda/plugin.h"
+#include "cgda/recognition.h"
+#include "cgda/robot.h"
+#include "cgda/simulator.h"
+#include "cgda/strategy.h"
+
+namespace cgda {
+
+struct HostOptions {
+  std::vector<std::string> overrides;  // "a.b=VALUE", as given to --set
+  std::optional<std::uint64_t> seed;   // --seed: replaces run.seed
+  std::ostream* progress = nullptr;    // progress lines and summary; nullptr: silent
+};
+
+// One plugin the host constructed, for --check and logs.
+struct LoadedPlugin {
+  PluginKind kind;
+  std::string name;
+  std::string version;
+  std::filesystem::path library;
+  std::string table;  // its config table, e.g. "features[1]"
+};
+
+// [plugins] paths of a config (relative ones against the config's folder):
+// searched before CGDA_PLUGIN_PATH and the built-in folders.
+std::vector<std::filesystem::path> plugin_search_paths(const Config& config);
+
+class Host {
+ public:
+  // Every error here is a problem of the config (or of what it names) and is
+  // a cgda::Error whose message names the file, line and key.
+  static Host from_config(const std::filesystem::path& file, const HostOptions& options = {});
+  static Host from_config(Config config, const HostOptions& options = {});
+
+  // Runs the strategy once. Errors of the run (a robot that fails, a
+  // strategy that throws) propagate as exceptions.
+  RunReport run();
+
+  // Called after every motor execution, in order (e.g. a DDS progress publisher).
+  std::vector<std::function<void(const StepRecord&)>>& observers() { return observers_; }
+
+  const ActionModel& model() const { return model_; }
+  const std::string& action_name() const { return action_; }
+  const std::string& strategy_name() const { return strategy_name_; }
+  std::uint64_t seed() const { return seed_; }
+  const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
+  const std::vector<std::filesystem::path>& plugin_paths() const { return plugin_paths_; }
+  // What the action model was made from ("models/paint.txt" or "generalized
+  // from N demonstrations").
+  const std::string& model_origin() const { return model_origin_; }
+
+ private:
+  Host() = default;
+  Perception perceive();
+  std::string progress_line(const StepRecord& step, long total_evaluations) const;
+
+  Config config_;
+  std::string action_;
+  std::string model_origin_;
+  ActionModel model_;
+  Eigen::VectorXd scales_;
+  DtwMode dtw_mode_ = DtwMode::independent;
+  std::vector<std::shared_ptr<Feature>> features_;
+  std::vector<int> feature_width_;  // names().size() of each feature plugin
+  std::shared_ptr<Simulator> simulator_;
+  std::shared_ptr<Robot> robot_;
+  std::shared_ptr<Optimizer> optimizer_;
+  std::shared_ptr<Strategy> strategy_;
+  std::string strategy_name_;
+  GeneMap genes_;
+  std::vector<int> robot_index_;  // robot joint k = gene-map joint robot_index_[k]
+  std::uint64_t seed_ = 1;
+  std::ostream* progress_ = nullptr;
+  std::vector<LoadedPlugin> loaded_;
+  std::vector<std::filesystem::path> plugin_paths_;
+  std::vector<std::function<void(const StepRecord&)>> observers_;
+};
+
+}  // namespace cgda

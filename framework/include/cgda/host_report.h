@@ -1,0 +1,43 @@
+// The machine-readable record of one run: what the host measured while a
+// strategy drove the robot (per motor execution: goal, joints, perceived
+// features, evaluations, fitness, Real Iteration Time) and the summary
+// figures (discrepancy of the achieved trajectory, paper eq. 3).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cgda/strategy.h"
+
+namespace cgda {
+
+struct RunReport {
+  std::string action;                    // [action] name
+  std::string strategy;                  // strategy plugin name
+  std::string config;                    // the config file (or source label)
+  std::uint64_t seed = 0;
+  std::vector<std::string> feature_names;  // model column order
+  int n_goals = 0;
+  int goals_reached = 0;
+  long evaluations = 0;                  // as the strategy reports them
+  double fitness = 0;                    // final fitness the strategy achieved
+  // DTW of the perceived features after each step against the model, with
+  // the configured scales and mode; empty when no motor execution happened.
+  std::optional<double> discrepancy;
+  // The last value of a feature named "painted_percent", when the model has one.
+  std::optional<double> painted_percent;
+  std::vector<double> rit_s;             // Real Iteration Time before each step
+  std::vector<StepRecord> steps;
+  double wall_time_s = 0;
+};
+
+// The report as JSON (UTF-8, one object; numbers finite, absent values null).
+std::string to_json(const RunReport& report);
+// Writes to_json() atomically: a temporary file in the same folder, then a
+// rename, so a reader never sees half a report. Errors name the file.
+void write_report(const RunReport& report, const std::filesystem::path& file);
+
+}  // namespace cgda

@@ -1,0 +1,107 @@
+#include "cgda/host_report.h"
+
+#include <cmath>
+#include <fstream>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "cgda/error.h"
+
+namespace cgda {
+namespace {
+
+// JSON by hand: the report is small and flat, and libcgda stays free of a
+// JSON dependency. Numbers are printed shortest-exact; non-finite as null.
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20)
+          out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        else
+          out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+std::string number(const std::optional<double>& v) { return v ? number(*v) : "null"; }
+
+template <class Range, class F>
+std::string array(const Range& range, F&& item) {
+  std::string out = "[";
+  bool first = true;
+  for (const auto& v : range) {
+    out += (first ? "" : ", ") + item(v);
+    first = false;
+  }
+  return out + "]";
+}
+
+}  // namespace
+
+std::string to_json(const RunReport& r) {
+  auto num = [](double v) { return number(v); };
+  std::string out = "{\n";
+  out += fmt::format("  \"action\": {},\n", quote(r.action));
+  out += fmt::format("  \"strategy\": {},\n", quote(r.strategy));
+  out += fmt::format("  \"config\": {},\n", quote(r.config));
+  out += fmt::format("  \"seed\": {},\n", r.seed);
+  out += fmt::format("  \"feature_names\": {},\n", array(r.feature_names, quote));
+  out += fmt::format("  \"n_goals\": {},\n", r.n_goals);
+  out += fmt::format("  \"goals_reached\": {},\n", r.goals_reached);
+  out += fmt::format("  \"evaluations\": {},\n", r.evaluations);
+  out += fmt::format("  \"fitness\": {},\n", number(r.fitness));
+  out += fmt::format("  \"discrepancy\": {},\n", number(r.discrepancy));
+  out += fmt::format("  \"painted_percent\": {},\n", number(r.painted_percent));
+  out += fmt::format("  \"wall_time_s\": {},\n", number(r.wall_time_s));
+  out += fmt::format("  \"rit_s\": {},\n", array(r.rit_s, num));
+  out += "  \"steps\": [";
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const StepRecord& s = r.steps[i];
+    std::vector<double> features(s.features.data(), s.features.data() + s.features.size());
+    out += fmt::format(
+        "{}\n    {{\"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"evaluations\": {}, \"fitness\": {}, "
+        "\"rit_s\": {}}}",
+        i == 0 ? "" : ",", s.move.goal, array(s.move.joints_rad, num), array(features, num), s.move.evaluations,
+        number(s.move.fitness), number(s.rit_s));
+  }
+  out += r.steps.empty() ? "]\n" : "\n  ]\n";
+  out += "}\n";
+  return out;
+}
+
+void write_report(const RunReport& report, const std::filesystem::path& file) {
+  const std::string text = to_json(report);
+  std::filesystem::path tmp = file;
+  tmp += fmt::format(".tmp.{}", ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(fmt::format("{}: cannot write the run report (cannot create {})", file.string(), tmp.string()));
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error(fmt::format("{}: cannot write the run report (write failed)", file.string()));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(fmt::format("{}: cannot write the run report: {}", file.string(), ec.message()));
+  }
+}
+
+}  // namespace cgda
