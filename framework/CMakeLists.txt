@@ -27,6 +27,9 @@ foreach(app_src IN LISTS CGDA_APPS)
 endforeach()
 
 add_subdirectory(plot)
+if(TARGET cgda-experiment)
+  target_link_libraries(cgda-experiment PRIVATE cgda_plot)
+endif()
 
 # The DDS transport (Fast DDS) is a library of its own so that no DDS type
 # leaks into libcgda or the plugin interfaces that do not need it.
