@@ -590,7 +590,7 @@ TEST(ActionModelFile, RoundTripIsBitExact) {
   for (int trial = 0; trial < 20; ++trial) {
     ActionModel model = random_model(rng, 1 + trial % 13, 1 + trial % 4);
     if (trial % 2 == 0) {
-      for (int i = 0; i < model.m(); ++i) model.feature_names.push_back("f" + std::to_string(i));
+      for (int i = 0; i < model.m(); ++i) model.feature_names.push_back(std::string("f").append(std::to_string(i)));
     }
     const fs::path file = dir.path() / "model.txt";
     write_action_model(model, file, trial % 3 == 0 ? "line one\n\nline three" : "");
