@@ -1,0 +1,93 @@
+#include "individual_evolution.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+#include "cgda/recognition.h"
+
+namespace cgda::ie {
+namespace {
+
+std::span<const double> as_span(const Eigen::VectorXd& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+
+void check(const Context& c) {
+  require(c.model && c.genes && c.optimizer && c.mental && c.execute,
+          "ie: the context lacks one of model, genes, optimizer, mental, execute");
+  require(c.model->n() >= 1 && c.model->m() >= 1,
+          fmt::format("ie: the action model has {} goals of {} features; expected at least 1 x 1", c.model->n(),
+                      c.model->m()));
+  require(c.scales.size() == 0 || c.scales.size() == c.model->m(),
+          fmt::format("ie: {} feature scales for {} features", c.scales.size(), c.model->m()));
+  require(c.genes->size() >= 1, "ie: no genes (DoF = 0)");
+}
+
+}  // namespace
+
+IndividualEvolution::IndividualEvolution(const Config& config) {
+  termination_.max_generations = static_cast<int>(config.get_int("tc", 300, 0, 1000000));
+  termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 75, 1, 1000000));
+  termination_.target_fitness = config.get_number("target_fitness", 0.0);
+  if (config.has("scale_by")) scale_by_ = static_cast<int>(config.get_int("scale_by", 1, 1, 1000000));
+  reinitialise_ = config.get_bool("reinitialise", false);
+}
+
+Termination IndividualEvolution::termination(int n) const {
+  const int by = scale_by_.value_or(n);
+  Termination t = termination_;
+  t.max_generations = std::max(1, termination_.max_generations / by);
+  t.max_stagnation = std::max(1, termination_.max_stagnation / by);
+  return t;
+}
+
+RunResult IndividualEvolution::run(Context& context) {
+  check(context);
+  const ActionModel& model = *context.model;
+  const GeneMap& genes = *context.genes;
+  const int n = model.n();
+  const Termination per_goal = termination(n);
+
+  auto mental = context.mental();
+  std::vector<Eigen::VectorXd> plan;
+  std::vector<double> plan_fitness;
+  long evaluations = 0;
+  for (int j = 0; j < n; ++j) {
+    if (j == 0)
+      context.optimizer->start(genes.bounds(), context.seed);
+    else
+      context.optimizer->retarget(reinitialise_);
+    const Eigen::VectorXd goal = model.goal(j);
+    // Mental execution from the initial state, mental recognition against X_j.
+    const Fitness fitness = [&](const Eigen::VectorXd& u) {
+      mental->simulator().reset();
+      return point_distance(mental->move(genes, as_span(u)), goal, context.scales);
+    };
+    const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_goal);
+    evaluations += evolved.evaluations;
+    plan.push_back(evolved.best);
+    plan_fitness.push_back(evolved.fitness);
+  }
+
+  Eigen::MatrixXd achieved(n, model.m());
+  for (int j = 0; j < n; ++j) {
+    Move move;
+    move.goal = j;
+    move.joints_rad = genes.to_joints(as_span(plan[static_cast<std::size_t>(j)]));
+    move.evaluations = j == 0 ? evaluations : 0;
+    move.fitness = plan_fitness[static_cast<std::size_t>(j)];
+    const Perception p = context.execute(move);
+    require(p.features.size() == model.m(),
+            fmt::format("ie: perception has {} features, the action model {}", p.features.size(), model.m()));
+    achieved.row(j) = p.features.transpose();
+  }
+  RunResult result;
+  result.evaluations = evaluations;
+  result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
+  result.goals_reached = n;
+  return result;
+}
+
+}  // namespace cgda::ie

@@ -1,0 +1,50 @@
+// Online Evolved Trajectories (OET, paper Alg. 7, SPEC §4), the paper's
+// contribution: motor execution inside the planning loop. Each step t:
+//   1. sensor perception P_t (eq. 4), from the robot; the first one before
+//      any move, later ones returned by the previous motor execution;
+//   2. localization j = argmin_{j in [j_prev, n-1]} ||P_t - X_j|| (eq. 5,
+//      scaled; `window` optionally limits the search to j_prev + window);
+//      j == n-1 means the final goal is reached: stop;
+//   3. sync the mental simulator to P_t (joints and world estimates);
+//   4. evolve U_{j+1}: every candidate runs on a clone of the synced state,
+//      fitness = point distance(O_{j+1}, X_{j+1});
+//   5. motor execution of U_{j+1}.
+// At most `otc` steps (motor executions). The population is initialised at
+// the first step and carried over (Optimizer::retarget) unless reinitialise.
+// Because it perceives before every move, OET adapts when the world changes
+// between moves: a goal done by someone else is skipped by localization, a
+// pushed arm or a moved board is synced into the mental simulator.
+//
+// Config keys ([strategy] table): otc (30, >= 1), tc (300), tcf (75): per
+// step tc / otc and tcf / otc generations (integer division, at least 1;
+// paper §V), target_fitness (0), reinitialise (false), window (optional,
+// >= 1).
+//
+// RunResult: evaluations; fitness = DTW discrepancy of the features perceived
+// after each motor execution against X (just P_0 when no move was needed);
+// goals_reached = motor executions done.
+#pragma once
+
+#include <optional>
+
+#include "cgda/config.h"
+#include "cgda/evolution.h"
+#include "cgda/strategy.h"
+
+namespace cgda::oet {
+
+class OnlineEvolvedTrajectories final : public Strategy {
+ public:
+  explicit OnlineEvolvedTrajectories(const Config& config);
+  RunResult run(Context& context) override;
+  int otc() const { return otc_; }
+  Termination termination() const;  // per step
+
+ private:
+  int otc_ = 30;
+  Termination termination_;
+  bool reinitialise_ = false;
+  std::optional<int> window_;
+};
+
+}  // namespace cgda::oet

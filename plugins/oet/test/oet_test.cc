@@ -1,0 +1,183 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/error.h"
+#include "cgda/plugin.h"
+#include "cgda/recognition.h"
+#include "online_evolved_trajectories.h"
+#include "steady_state_tournament.h"
+#include "toy_world.h"
+
+namespace cgda::oet {
+namespace {
+
+using ::testing::HasSubstr;
+using toy::ToyWorld;
+
+OnlineEvolvedTrajectories make(const std::string& toml = {}) {
+  return OnlineEvolvedTrajectories(Config::parse(toml, "strategy.toml"));
+}
+
+std::vector<int> goals_of(const ToyWorld& world) {
+  std::vector<int> out;
+  for (const auto& m : world.moves) out.push_back(m.goal);
+  return out;
+}
+
+TEST(OnlineEvolvedTrajectories, TerminationIsScaledByOtc) {
+  EXPECT_EQ(make().termination().max_generations, 10);  // paper §V: 300 / 30
+  EXPECT_EQ(make().termination().max_stagnation, 2);    // 75 / 30, integer division
+  EXPECT_EQ(make("otc = 500").termination().max_generations, 1);  // at least one
+  EXPECT_EQ(make("otc = 500").termination().max_stagnation, 1);
+}
+
+TEST(OnlineEvolvedTrajectories, ReachesTheFinalPoseGoalAndStops) {
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{20, 30}, {40, 50}, {60, 70}, {80, 10}, {90, 40}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, 5);
+  const auto result = make("target_fitness = 0.01").run(context);
+  ASSERT_FALSE(world.moves.empty());
+  EXPECT_LE(world.moves.size(), 30u);
+  // It stopped because the last perception localizes at X_{n-1} (eq. 5),
+  // well before otc = 30 motor executions.
+  EXPECT_EQ(localize(world.perceived.back(), world.model.goals), 4);
+  EXPECT_LT(point_distance(world.perceived.back(), world.model.goal(4)), 0.2);
+  EXPECT_EQ(world.moves.back().goal, 4);
+  EXPECT_LT(world.moves.size(), 10u) << ::testing::PrintToString(goals_of(world));
+  long sum = 0;
+  for (const auto& m : world.moves) {
+    EXPECT_EQ(m.evaluations % 10, 0);
+    EXPECT_LE(m.evaluations, 10 * (10 + 1));  // at most tc / otc = 10 generations a step
+    sum += m.evaluations;
+  }
+  EXPECT_EQ(result.evaluations, sum);
+  EXPECT_EQ(result.goals_reached, static_cast<int>(world.moves.size()));
+  EXPECT_EQ(world.perceptions, 1 + static_cast<int>(world.moves.size()));  // P_0, then one per move
+  EXPECT_EQ(world.mentals, 1);  // one synced simulator, cloned per candidate
+}
+
+TEST(OnlineEvolvedTrajectories, AtMostOtcMotorExecutionsWithExactEvaluations) {
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{0, 10}, {10, 20}, {20, 30}, {30, 40}, {40, 50}, {50, 60}, {60, 70}, {70, 80}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  const auto result = make("otc = 3\ntc = 30\ntcf = 30\ntarget_fitness = -1").run(context);
+  ASSERT_EQ(world.moves.size(), 3u);
+  for (const auto& m : world.moves) EXPECT_EQ(m.evaluations, 10 * (10 + 1));  // retarget re-evaluates, then 10 gens
+  EXPECT_EQ(result.evaluations, 3 * 110);
+  // Each step aims at the goal after the one it localized.
+  EXPECT_EQ(world.moves[0].goal, 1);
+  for (std::size_t k = 1; k < 3; ++k) EXPECT_GT(world.moves[k].goal, world.moves[k - 1].goal - 1);
+}
+
+// Paint 10 cells over q0 in [0, 90] deg; goals 20, 40, ... 100 % painted.
+ToyWorld paint_world() {
+  ToyWorld world({"painted"});
+  Eigen::MatrixXd goals(5, 1);
+  goals << 20, 40, 60, 80, 100;
+  world.set_goals(goals);
+  return world;
+}
+
+TEST(OnlineEvolvedTrajectories, PaintsTheWallStepByStep) {
+  auto world = paint_world();
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, 3);
+  make().run(context);
+  ASSERT_FALSE(world.moves.empty());
+  EXPECT_EQ(world.perceived.back()[0], 100.0);
+  // P_0 = 0 % localizes at X_0 (20 %), so the first move aims at X_1.
+  EXPECT_EQ(world.moves.front().goal, 1);
+  EXPECT_GE(world.moves.size(), 3u);  // 40, 60, 80, 100: a goal a step when all goes well
+}
+
+TEST(OnlineEvolvedTrajectories, AdaptsWhenSomeoneElsePaintsPartOfTheWall) {
+  auto world = paint_world();
+  // After the first motor execution a person paints cells 0..7 (80 %).
+  world.after_move = [](int k, toy::ToySimulator& real) {
+    if (k == 1) real.intervene("paint_cells", Config::parse("cells = [0, 1, 2, 3, 4, 5, 6, 7]", "intervention"));
+  };
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, 3);
+  make().run(context);
+  // Localization skips the goals already done: the next move aims at X_4.
+  ASSERT_EQ(world.moves.size(), 2u) << ::testing::PrintToString(goals_of(world));
+  EXPECT_EQ(world.moves[1].goal, 4);
+  EXPECT_EQ(world.perceived.back()[0], 100.0);
+  // The mind was synced to the painted cells: it planned the last two cells,
+  // not the whole wall.
+  EXPECT_EQ(world.moves[1].fitness, 0.0);
+}
+
+TEST(OnlineEvolvedTrajectories, AdaptsWhenTheArmIsPushed) {
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{20, 30}, {40, 50}, {60, 70}});
+  world.after_move = [](int k, toy::ToySimulator& real) {
+    if (k == 1) real.intervene("push_joint", Config::parse("joint = \"q0\"\ndelta_deg = -60", "intervention"));
+  };
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, 2);
+  make("target_fitness = 0.01").run(context);
+  EXPECT_LT(point_distance(world.perceived.back(), world.model.goal(2)), 0.05);
+}
+
+TEST(OnlineEvolvedTrajectories, NothingToDoWhenAlreadyAtTheFinalGoal) {
+  ToyWorld world({"x", "y"});
+  Eigen::MatrixXd goals(1, 2);
+  goals << 2, 0;  // the initial pose
+  world.set_goals(goals);
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  const auto result = make().run(context);
+  EXPECT_EQ(result.evaluations, 0);
+  EXPECT_EQ(result.goals_reached, 0);
+  EXPECT_TRUE(world.moves.empty());
+  EXPECT_EQ(result.fitness, 0.0);
+}
+
+TEST(OnlineEvolvedTrajectories, ReinitialiseDrawsANewPopulationEachStep) {
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{0, 10}, {10, 20}, {20, 30}, {30, 40}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  make("otc = 2\nreinitialise = true\ntc = 20").run(context);
+  EXPECT_EQ(world.moves.size(), 2u);
+}
+
+TEST(OnlineEvolvedTrajectories, RejectsBadConfigAndContext) {
+  for (const auto* toml : {"otc = 0", "otc = -2", "window = 0", "tcf = 0", "reinitialise = \"yes\""}) {
+    try {
+      make(toml);
+      FAIL() << toml;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("strategy.toml")) << toml;
+    }
+  }
+  try {
+    make("otc = 0");
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("otc"));
+    EXPECT_THAT(e.what(), HasSubstr("found 0"));
+  }
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{20, 30}, {40, 50}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  context.perceive = nullptr;
+  EXPECT_THROW(make().run(context), Error);
+}
+
+TEST(OnlineEvolvedTrajectories, LoadsAsPlugin) {
+  const PluginLoader loader({CGDA_PLUGIN_DIR});
+  const auto strategy = loader.create<Strategy>("oet", Config::parse("otc = 2\nwindow = 1", "strategy.toml"));
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{20, 30}, {40, 50}, {60, 70}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  strategy->run(context);
+  EXPECT_LE(world.moves.size(), 2u);
+}
+
+}  // namespace
+}  // namespace cgda::oet
