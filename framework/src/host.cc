@@ -244,7 +244,8 @@ std::string Host::progress_line(const StepRecord& step, long total_evaluations) 
     if (names[j] == "painted_percent") {
       line += fmt::format("  painted {:.1f} %", v);
       shown = true;
-    } else if (names[j].find("force") != std::string::npos) {
+    } else if (names[j].find("force") != std::string::npos || names[j] == "fx" || names[j] == "fy" ||
+               names[j] == "fz") {
       line += fmt::format("  {} {:.2f} N", names[j], v);
       shown = true;
     }
@@ -302,12 +303,15 @@ RunReport Host::run() {
     for (std::size_t k = 0; k < robot_index_.size(); ++k)
       robot_target[k] = move.joints_rad[static_cast<std::size_t>(robot_index_[k])];
     robot_->execute(robot_target);
+    // RIT (SPEC §7): from the end of one motor execution to the start of the
+    // next; the motion itself is excluded, perception and planning are not.
+    const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
+    last_motor_end = Clock::now();
     Perception perception = perceive();
     StepRecord step;
     step.move = move;
     step.features = perception.features;
-    step.rit_s = std::chrono::duration<double>(now - last_motor_end).count();
-    last_motor_end = Clock::now();
+    step.rit_s = rit_s;
     total_evaluations += move.evaluations;
     report.rit_s.push_back(step.rit_s);
     report.steps.push_back(step);

@@ -1,0 +1,372 @@
+// Host and cgda-host: building a run from a config (on the test plugins'
+// toy world), the run loop (RIT, steps, report), and the command line's exit
+// codes and messages.
+#include "cgda/host.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/error.h"
+#include "cgda/host_report.h"
+#include "cgda/recognition.h"
+
+namespace cgda {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const fs::path kTestPlugins = fs::path(CGDA_BINARY_DIR) / "lib/cgda/test-plugins";
+const fs::path kHostExe = fs::path(CGDA_BINARY_DIR) / "bin/cgda-host";
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a cgda::Error";
+  return {};
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A folder with a toy config (and its model) using the test plugins.
+class HostTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / fmt_name(info->test_suite_name(), info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "model.txt") << "# features: reach\n0.2\n0.4\n0.6\n0.8\n";
+    std::ofstream(dir_ / "model2.txt") << "# features: reach first\n0.2 0.1\n0.4 0.2\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string fmt_name(const std::string& a, const std::string& b) {
+    return "cgda_host_test_" + std::to_string(::getpid()) + "_" + a + "_" + b;
+  }
+
+  // The toy run; `extra` is appended (more tables or keys).
+  fs::path write_config(const std::string& extra = {}, const std::string& robot_extra = {}) {
+    const fs::path file = dir_ / "toy.toml";
+    std::ofstream(file) << "[plugins]\npaths = [\"" << kTestPlugins.string() << "\"]\n\n"
+                        << "[action]\nname = \"reach\"\nmodel = \"model.txt\"\nscales = [0.1]\n\n"
+                        << "[[features]]\nplugin = \"testfeature\"\n\n"
+                        << "[simulator]\nplugin = \"testsimulator\"\njoints = [\"j1\", \"j2\", \"j3\"]\n\n"
+                        << "[robot]\nplugin = \"testrobot\"\njoints = [\"j3\", \"j2\", \"j1\"]\n"
+                        << robot_extra << "\n"
+                        << "[genes]\njoints = [\n  { joint = \"j1\", lower_deg = -30.0, upper_deg = 60.0 },\n"
+                        << "  { joint = \"j2\", sign = -1.0, lower_deg = -60.0, upper_deg = 30.0 },\n]\n"
+                        << "hold_deg = { j3 = 5.0 }\n\n"
+                        << "[optimizer]\nplugin = \"testoptimizer\"\npopulation = 6\n\n"
+                        << "[strategy]\nplugin = \"teststrategy\"\ntc = 30\ntcf = 8\ntarget = 0.05\n\n"
+                        << "[run]\nseed = 7\n"
+                        << extra;
+    return file;
+  }
+
+  // Runs cgda-host; returns the exit status, stdout and stderr.
+  struct Outcome {
+    int status = -1;
+    std::string out;
+    std::string err;
+  };
+  Outcome host(const std::string& args, const std::string& env = "CGDA_PLUGIN_PATH=") {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd =
+        env + " " + kHostExe.string() + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int raw = std::system(cmd.c_str());
+    Outcome o;
+    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    o.out = read(out);
+    o.err = read(err);
+    return o;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(HostTest, BuildsTheRunFromTheConfig) {
+  Host h = Host::from_config(write_config());
+  EXPECT_EQ(h.action_name(), "reach");
+  EXPECT_EQ(h.strategy_name(), "teststrategy");
+  EXPECT_EQ(h.seed(), 7u);
+  EXPECT_EQ(h.model().n(), 4);
+  EXPECT_EQ(h.model().feature_names, (std::vector<std::string>{"reach"}));
+  ASSERT_EQ(h.loaded().size(), 5u);
+  EXPECT_EQ(h.loaded()[0].kind, PluginKind::feature);
+  EXPECT_EQ(h.loaded()[0].name, "testfeature");
+  EXPECT_EQ(h.loaded()[0].version, "1.2.3");
+  EXPECT_EQ(h.loaded()[0].library, kTestPlugins / "libcgda_plugin_testfeature.so");
+  EXPECT_EQ(h.loaded()[0].table, "features[0]");
+  EXPECT_EQ(h.loaded()[4].kind, PluginKind::strategy);
+}
+
+TEST_F(HostTest, RunRecordsEveryMotorExecution) {
+  std::ostringstream progress;
+  HostOptions options;
+  options.progress = &progress;
+  Host h = Host::from_config(write_config(), options);
+  int observed = 0;
+  h.observers().push_back([&](const StepRecord& step) {
+    EXPECT_EQ(step.move.goal, observed);
+    ++observed;
+  });
+  const RunReport r = h.run();
+  EXPECT_EQ(observed, 4);
+  ASSERT_EQ(r.steps.size(), 4u);
+  EXPECT_EQ(r.goals_reached, 4);
+  EXPECT_EQ(r.n_goals, 4);
+  EXPECT_EQ(r.seed, 7u);
+  ASSERT_EQ(r.rit_s.size(), 4u);
+  long evaluations = 0;
+  Eigen::MatrixXd achieved(4, 1);
+  for (int i = 0; i < 4; ++i) {
+    const StepRecord& s = r.steps[static_cast<std::size_t>(i)];
+    EXPECT_GE(s.rit_s, 0.0);
+    EXPECT_EQ(s.rit_s, r.rit_s[static_cast<std::size_t>(i)]);
+    ASSERT_EQ(s.move.joints_rad.size(), 3u);
+    EXPECT_NEAR(s.move.joints_rad[2], 5.0 * std::numbers::pi / 180.0, 1e-12);  // held joint
+    // The toy world: the perceived reach is the sum of the executed joints,
+    // whatever order the robot lists them in.
+    EXPECT_NEAR(s.features[0], std::accumulate(s.move.joints_rad.begin(), s.move.joints_rad.end(), 0.0), 1e-12);
+    evaluations += s.move.evaluations;
+    achieved(i, 0) = s.features[0];
+  }
+  EXPECT_EQ(r.evaluations, evaluations);
+  Eigen::VectorXd scales(1);
+  scales << 0.1;
+  ASSERT_TRUE(r.discrepancy.has_value());
+  EXPECT_DOUBLE_EQ(*r.discrepancy, discrepancy(achieved, h.model().goals, scales));
+  EXPECT_FALSE(r.painted_percent.has_value());
+  // The optimizer reaches near every goal of this easy world.
+  EXPECT_LT(*r.discrepancy, 4 * 1.0);
+  const std::string text = progress.str();
+  EXPECT_THAT(text, HasSubstr("[teststrategy] goal 1/4  evals "));
+  EXPECT_THAT(text, HasSubstr("[teststrategy] goal 4/4  evals "));
+  EXPECT_THAT(text, HasSubstr("  reach "));
+  EXPECT_THAT(text, HasSubstr("[teststrategy] done: 4 of 4 goals"));
+}
+
+TEST_F(HostTest, SameSeedSameRun) {
+  const fs::path file = write_config();
+  const RunReport a = Host::from_config(file).run();
+  const RunReport b = Host::from_config(file).run();
+  HostOptions other;
+  other.seed = 8;
+  const RunReport c = Host::from_config(file, other).run();
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) EXPECT_EQ(a.steps[i].move.joints_rad, b.steps[i].move.joints_rad);
+  EXPECT_EQ(c.seed, 8u);
+  EXPECT_NE(a.steps[0].move.joints_rad, c.steps[0].move.joints_rad);
+}
+
+TEST_F(HostTest, ReportIsJsonWithTheRun) {
+  const RunReport r = Host::from_config(write_config()).run();
+  const fs::path file = dir_ / "report.json";
+  write_report(r, file);
+  const std::string json = read(file);
+  EXPECT_THAT(json, AllOf(HasSubstr("\"action\": \"reach\""), HasSubstr("\"strategy\": \"teststrategy\""),
+                          HasSubstr("\"seed\": 7"), HasSubstr("\"n_goals\": 4"), HasSubstr("\"goals_reached\": 4"),
+                          HasSubstr("\"painted_percent\": null"), HasSubstr("\"rit_s\": ["),
+                          HasSubstr("\"steps\": ["), HasSubstr("\"joints_rad\": ["),
+                          HasSubstr("\"evaluations\": " + std::to_string(r.evaluations))));
+  EXPECT_THAT(json, Not(HasSubstr("nan")));
+  // No temporary file is left behind.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename().string().starts_with("report") ? 1 : 0;
+  EXPECT_EQ(files, 1);
+  EXPECT_THAT(error_of([&] { write_report(r, dir_ / "no/such/folder/r.json"); }),
+              HasSubstr("cannot write the run report"));
+}
+
+TEST_F(HostTest, UnknownKeyInAPluginTable) {
+  HostOptions options;
+  options.overrides = {"optimizer.populaton=3"};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("--set optimizer.populaton"), HasSubstr("unknown key"),
+                    HasSubstr("did you mean 'population'?")));
+  const std::string plain = read(write_config());
+  const auto line = std::count(plain.begin(), plain.end(), '\n') + 1;
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config("[extra]\nkey = 1\n")); }),
+              HasSubstr("toy.toml:" + std::to_string(line) + ":1: key 'extra': unknown key"));
+}
+
+TEST_F(HostTest, UnknownPluginListsThoseFound) {
+  HostOptions options;
+  options.overrides = {"simulator.plugin=testsimulatr"};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("--set simulator.plugin"), HasSubstr("no simulator plugin named 'testsimulatr'"),
+                    HasSubstr("did you mean 'testsimulator'?"), HasSubstr(kTestPlugins.string())));
+}
+
+TEST_F(HostTest, FeatureCountMustMatchTheModel) {
+  HostOptions options;
+  options.overrides = {"features[0].names=[\"reach\", \"first\"]"};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("key 'features'"), HasSubstr("give 2 columns (reach, first)"), HasSubstr("m = 1"),
+                    HasSubstr("model.txt")));
+  // With a two-column model it runs; "first" is the robot's first joint (j3,
+  // held at 5 deg): the robot got its joints by name.
+  options.overrides.push_back("action.model=\"model2.txt\"");
+  options.overrides.push_back("action.scales=[0.1, 0.1]");
+  const RunReport r = Host::from_config(write_config(), options).run();
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_NEAR(r.steps[0].features[1], 5.0 * std::numbers::pi / 180.0, 1e-12);
+  // Columns named in the model file must match the plugins' names.
+  options.overrides = {"features[0].names=[\"first\", \"reach\"]", "action.model=\"model2.txt\""};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              HasSubstr("names its columns (reach, first)"));
+}
+
+TEST_F(HostTest, ModelOrSourcesNotBoth) {
+  HostOptions options;
+  options.overrides = {"action.sources=[\"x/*.csv:2\"]", "action.t_min_s=1.0"};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              HasSubstr("expected either 'model' or 'sources', found both"));
+}
+
+TEST_F(HostTest, GeneralizesDemonstrationsAtStartUp) {
+  // The iron demonstrations' force axis (field 4 of the jr3 files) as the
+  // single column: only the shape matters here.
+  const std::string text = read(write_config());
+  std::string config = text;
+  const std::string model_line = "model = \"model.txt\"\nscales = [0.1]\n";
+  config.replace(config.find(model_line), model_line.size(),
+                 "sources = [\"iron/jr3/*.csv:4\"]\nt_min_s = 3.0\ndata_dir = \"" +
+                     (fs::path(CGDA_SHARED_DIR) / "datasets/icra2018").string() + "\"\n");
+  std::ofstream(dir_ / "toy.toml") << config;
+  Host h = Host::from_config(dir_ / "toy.toml");
+  EXPECT_GE(h.model().n(), 2);
+  EXPECT_EQ(h.model().m(), 1);
+  EXPECT_THAT(h.model_origin(), HasSubstr("generalized from"));
+  // A glob matching nothing names the key.
+  config.replace(config.find("iron/jr3/*.csv:4"), 16, "iron/none/*.csv:4");
+  std::ofstream(dir_ / "toy.toml") << config;
+  EXPECT_THAT(error_of([&] { Host::from_config(dir_ / "toy.toml"); }),
+              AllOf(HasSubstr("key 'action.sources'"), HasSubstr("iron/none")));
+}
+
+TEST_F(HostTest, RobotJointsMustBeKnown) {
+  HostOptions options;
+  options.overrides = {"robot.joints=[\"j1\", \"elbow\"]"};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("joint 'elbow'"), HasSubstr("simulator joints: j1, j2, j3")));
+}
+
+// ---- the command line ------------------------------------------------------
+
+TEST_F(HostTest, CliHelp) {
+  const Outcome o = host("--help");
+  EXPECT_EQ(o.status, 0);
+  EXPECT_THAT(o.out, AllOf(HasSubstr("--config"), HasSubstr("--check"), HasSubstr("--list-plugins"),
+                           HasSubstr("--set"), HasSubstr("--seed"), HasSubstr("--report"), HasSubstr("--quiet")));
+}
+
+TEST_F(HostTest, CliCheck) {
+  const fs::path file = write_config();
+  const Outcome o = host("--config " + file.string() + " --check");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr(file.string() + ": ok"), HasSubstr("testfeature"), HasSubstr("1.2.3"),
+                           HasSubstr("teststrategy"), HasSubstr("4 intermediate goals x 1 feature (reach)")));
+}
+
+TEST_F(HostTest, CliConfigErrorsExitTwo) {
+  EXPECT_THAT(host("--check"), ::testing::Field(&Outcome::status, 2));
+  Outcome o = host("--check");
+  EXPECT_THAT(o.err, HasSubstr("cgda-host: error: --config FILE is required"));
+
+  o = host("--config " + (dir_ / "missing.toml").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, AllOf(HasSubstr("cgda-host: error: "), HasSubstr("missing.toml: cannot read config file")));
+
+  std::ofstream(dir_ / "broken.toml") << "[run]\nseed = = 1\n";
+  o = host("--config " + (dir_ / "broken.toml").string() + " --check");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, HasSubstr("broken.toml:2:"));
+
+  o = host("--config " + write_config().string() + " --check --set optimizer.population=ten");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, AllOf(HasSubstr("--set optimizer.population"), HasSubstr("found string \"ten\"")));
+
+  o = host("--config " + write_config().string() + " --check --set novalue");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, HasSubstr("expected KEY=VALUE"));
+
+  o = host("--no-such-option");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, HasSubstr("cgda-host: error: "));
+}
+
+TEST_F(HostTest, CliRunWritesReport) {
+  const fs::path report = dir_ / "run.json";
+  const Outcome o = host("--config " + write_config().string() + " --seed 11 --report " + report.string());
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("[teststrategy] goal 1/4"), HasSubstr("[teststrategy] done:")));
+  EXPECT_THAT(read(report), AllOf(HasSubstr("\"seed\": 11"), HasSubstr("\"steps\": [")));
+  const Outcome quiet = host("--config " + write_config().string() + " --quiet");
+  EXPECT_EQ(quiet.status, 0);
+  EXPECT_EQ(quiet.out, "");
+}
+
+TEST_F(HostTest, CliRunFailureExitsOne) {
+  const Outcome o = host("--config " + write_config({}, "fail_after = 1\n").string());
+  EXPECT_EQ(o.status, 1);
+  EXPECT_THAT(o.out, HasSubstr("goal 1/4"));
+  EXPECT_THAT(o.err, HasSubstr("cgda-host: error: testrobot: motor execution 2 failed"));
+}
+
+TEST_F(HostTest, CliListPlugins) {
+  const Outcome o = host("--list-plugins", "CGDA_PLUGIN_PATH=" + kTestPlugins.string());
+  EXPECT_EQ(o.status, 0);
+  EXPECT_THAT(o.out, AllOf(HasSubstr("feature"), HasSubstr("testfeature"), HasSubstr("1.2.3"),
+                           HasSubstr((kTestPlugins / "libcgda_plugin_testfeature.so").string())));
+  EXPECT_THAT(o.err, AllOf(HasSubstr("rejected"), HasSubstr("libcgda_plugin_badabi.so"), HasSubstr("ABI version 999")));
+}
+
+
+// ---- the real run configs --------------------------------------------------
+
+class RealConfigTest : public HostTest, public ::testing::WithParamInterface<const char*> {};
+
+// --check on configs/paint.toml and configs/iron.toml with the real plugins.
+// Skipped (naming what is missing) only while a plugin library is not built.
+TEST_P(RealConfigTest, CheckPasses) {
+  const fs::path file = fs::path(CGDA_SOURCE_DIR) / "configs" / GetParam();
+  std::vector<std::string> needed = {"simbody", "simulated", "sst", "oet", "painted_area"};
+  if (std::string(GetParam()) == "iron.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position", "wrench_axis"};
+  std::string missing;
+  for (const auto& name : needed)
+    if (!fs::exists(fs::path(CGDA_PLUGIN_DIR) / ("libcgda_plugin_" + name + ".so"))) missing += " " + name;
+  if (!missing.empty()) GTEST_SKIP() << "plugins not built yet:" << missing;
+  const Outcome o = host("--config " + file.string() + " --check");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr(file.string() + ": ok"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest, ::testing::Values("paint.toml", "iron.toml"),
+                         [](const auto& info) { return fs::path(info.param).stem().string(); });
+
+}  // namespace
+}  // namespace cgda
