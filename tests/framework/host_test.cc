@@ -366,7 +366,7 @@ TEST_P(RealConfigTest, CheckPasses) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest, ::testing::Values("paint.toml", "iron.toml"),
-                         [](const auto& info) { return fs::path(info.param).stem().string(); });
+                         [](const auto& param_info) { return fs::path(param_info.param).stem().string(); });
 
 }  // namespace
 }  // namespace cgda
