@@ -1,0 +1,112 @@
+#include "simulated_robot.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+#include "cgda/plugin.h"
+
+namespace cgda::simulated {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> search_paths(const Config& config) {
+  std::vector<fs::path> out;
+  if (!config.has("plugin_paths")) return out;
+  std::error_code ec;
+  const fs::path dir = fs::absolute(fs::path(config.source()), ec).parent_path();
+  for (const auto& p : config.get_strings("plugin_paths")) {
+    const fs::path path(p);
+    out.push_back(path.is_relative() ? (dir / path).lexically_normal() : path);
+  }
+  return out;
+}
+
+std::shared_ptr<Simulator> make_world(const Config& config) {
+  const Config table = config.section("simulator");
+  const std::string name = table.get_string("plugin");
+  if (name.empty()) table.fail("plugin", "expected a simulator plugin name, found an empty string");
+  const PluginLoader loader(search_paths(config));
+  return loader.create<Simulator>(name, table);
+}
+
+std::vector<Intervention> read_interventions(const Config& config) {
+  std::vector<Intervention> out;
+  if (!config.has("interventions")) return out;
+  const auto tables = config.get_tables("interventions");
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const Config& t = tables[i];
+    Intervention iv;
+    iv.where = t.where();
+    iv.what = t.get_string("what");
+    if (iv.what.empty()) t.fail("what", "expected the name of an intervention, found an empty string");
+    const bool by_step = t.has("after_step"), by_time = t.has("at_time_s");
+    if (by_step == by_time)
+      t.fail(by_step ? "at_time_s" : "",
+             by_step ? "expected either after_step or at_time_s, found both"
+                     : "expected after_step = k (after the k-th motor execution) or at_time_s = t, found neither");
+    if (by_step) iv.after_step = static_cast<int>(t.get_int("after_step", 1, 1, 1000000));
+    if (by_time) iv.at_time_s = t.get_number("at_time_s", 0.0, 0.0, 1e9);
+    iv.params = t;
+    out.push_back(std::move(iv));
+  }
+  return out;
+}
+
+}  // namespace
+
+SimulatedRobot::SimulatedRobot(const Config& config)
+    : SimulatedRobot(make_world(config), read_interventions(config)) {}
+
+SimulatedRobot::SimulatedRobot(std::shared_ptr<Simulator> world, std::vector<Intervention> interventions)
+    : world_(std::move(world)), interventions_(std::move(interventions)), start_(std::chrono::steady_clock::now()) {
+  require(world_ != nullptr, "simulated robot: no simulator");
+  // A dry run on a clone: checks the name and marks the keys as read, so
+  // that a misspelt one is reported before the run starts.
+  for (const auto& iv : interventions_) {
+    const auto probe = world_->clone();
+    try {
+      probe->intervene(iv.what, iv.params);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: intervention \"{}\": {}", iv.where, iv.what, e.what()));
+    }
+  }
+}
+
+void SimulatedRobot::apply(Intervention& iv, const std::string& when) {
+  world_->intervene(iv.what, iv.params);
+  iv.done = true;
+  std::cerr << fmt::format("[simulated] intervention \"{}\" {} ({})\n", iv.what, when, iv.where);
+}
+
+void SimulatedRobot::apply_due_by_time() {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  for (auto& iv : interventions_)
+    if (!iv.done && iv.at_time_s && elapsed >= *iv.at_time_s)
+      apply(iv, fmt::format("at {:.3f} s (due at {} s)", elapsed, *iv.at_time_s));
+}
+
+void SimulatedRobot::execute(std::span<const double> target) {
+  const auto& names = world_->joint_names();
+  require(target.size() == names.size(),
+          fmt::format("simulated robot: expected {} joint targets, found {}", names.size(), target.size()));
+  for (std::size_t i = 0; i < target.size(); ++i)
+    require(std::isfinite(target[i]), fmt::format("simulated robot: target of joint '{}' is not finite", names[i]));
+  apply_due_by_time();
+  world_->move(target);
+  ++steps_;
+  for (auto& iv : interventions_)
+    if (!iv.done && iv.after_step && *iv.after_step == steps_)
+      apply(iv, fmt::format("after motor execution {}", steps_));
+}
+
+SensorData SimulatedRobot::perceive() {
+  apply_due_by_time();
+  return world_->sense();
+}
+
+}  // namespace cgda::simulated
