@@ -1,0 +1,271 @@
+// cgda-generalize and cgda-recognize run as processes, as a user runs them.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/action_model.h"
+#include "cgda/recognition.h"
+
+namespace cgda {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
+const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
+const fs::path kIcra = fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018";
+const fs::path kDemos = kRepo / "tests" / "data" / "demos";
+const fs::path kRecognition = kRepo / "tests" / "data" / "recognition";
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+class Tools : public ::testing::Test {
+ protected:
+  struct Result {
+    int status = -1;
+    std::string out, err;
+  };
+
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = "cgda_tools_";
+    name.append(info->name()).append("_").append(std::to_string(::getpid()));
+    tmp_ = fs::path(::testing::TempDir()) / name;
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+
+  // Runs bin/tool with args in folder cwd; no shell expansion of the args.
+  Result run(const std::string& tool, const std::vector<std::string>& args, const fs::path& cwd) {
+    const fs::path exe = kBin / tool;
+    EXPECT_TRUE(fs::exists(exe)) << exe << " is not built (build the target " << tool << ")";
+    std::string cmd = "cd ";
+    cmd.append(shell_quote(cwd.string())).append(" && ").append(shell_quote(exe.string()));
+    for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
+    const fs::path out = tmp_ / "stdout", err = tmp_ / "stderr";
+    cmd.append(" >").append(shell_quote(out.string())).append(" 2>").append(shell_quote(err.string()));
+    const int raw = std::system(cmd.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path file = tmp_ / name;
+    fs::create_directories(file.parent_path());
+    std::ofstream(file, std::ios::binary) << text;
+    return file;
+  }
+
+  fs::path tmp_;
+};
+
+double parse_output(const std::string& out) {
+  double v = NAN;
+  const auto [ptr, ec] = std::from_chars(out.data(), out.data() + out.size(), v);
+  EXPECT_EQ(ec, std::errc{}) << out;
+  EXPECT_EQ(std::string(ptr), "\n") << out;
+  return v;
+}
+
+// ---------------------------------------------------------------- cgda-generalize
+
+TEST_F(Tools, GeneralizeHelp) {
+  const Result r = run("cgda-generalize", {"--help"}, tmp_);
+  EXPECT_EQ(r.status, 0);
+  EXPECT_THAT(r.out, AllOf(HasSubstr("--tmin"), HasSubstr("--out"), HasSubstr("--names"), HasSubstr("GLOB:FIELDS"),
+                           HasSubstr("D_time is the mean"), HasSubstr("rounded up to whole seconds")));
+}
+
+TEST_F(Tools, RegeneratesTheCommittedPaintModel) {
+  const Result r = run("cgda-generalize",
+                       {"--tmin", "10", "--names", "painted_percent", "paint/paintSquaresOnScreen/*.csv:2"}, kIcra);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "n=13 D_time=131.75 demonstrations=4\n");
+  EXPECT_EQ(r.out, slurp(kRepo / "configs" / "models" / "paint.txt"));
+  const ActionModel model = read_action_model(kRepo / "configs" / "models" / "paint.txt");
+  EXPECT_EQ(model.n(), 13);
+  EXPECT_EQ(model.m(), 1);
+  EXPECT_EQ(model.feature_names, std::vector<std::string>{"painted_percent"});
+}
+
+TEST_F(Tools, RegeneratesTheCommittedIronModel) {
+  const Result r = run("cgda-generalize",
+                       {"--tmin", "3", "--names", "ee_x,ee_y,ee_z,fz", "iron/teo/rightArm/*.csv:2,3,4",
+                        "iron/jr3/*.csv:4"},
+                       kIcra);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "n=9 D_time=27.25 demonstrations=4\n");
+  EXPECT_EQ(r.out, slurp(kRepo / "configs" / "models" / "iron.txt"));
+  const ActionModel model = read_action_model(kRepo / "configs" / "models" / "iron.txt");
+  EXPECT_EQ(model.n(), 9);
+  EXPECT_EQ(model.m(), 4);
+  EXPECT_EQ(model.feature_names, (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "fz"}));
+}
+
+TEST_F(Tools, OutWritesTheSameBytesAsStdout) {
+  const fs::path out = tmp_ / "paint.txt";
+  const Result r = run("cgda-generalize",
+                       {"--tmin", "10", "--out", out.string(), "--names", "painted_percent",
+                        "paint/paintSquaresOnScreen/*.csv:2"},
+                       kIcra);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "n=13 D_time=131.75 demonstrations=4\n");
+  EXPECT_EQ(slurp(out), slurp(kRepo / "configs" / "models" / "paint.txt"));
+}
+
+TEST_F(Tools, GeneralizesTheHandMadeDataset) {
+  const Result r = run("cgda-generalize", {"--tmin", "1.25", "a/*.txt:2,3", "b/*.txt:2"}, kDemos);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "n=3 D_time=4 demonstrations=3\n");
+  EXPECT_THAT(r.out, HasSubstr("# made by: cgda-generalize --tmin 1.25 'a/*.txt:2,3' 'b/*.txt:2'\n"));
+  const ActionModel model = read_action_model(write("model.txt", r.out));
+  ASSERT_EQ(model.n(), 3);
+  ASSERT_EQ(model.m(), 3);
+  EXPECT_TRUE(model.feature_names.empty());
+  // The values worked out by hand in action_model_test.cc.
+  EXPECT_DOUBLE_EQ(model.goals(0, 0), 26.6);
+  EXPECT_DOUBLE_EQ(model.goals(1, 0), 55.4);
+  EXPECT_DOUBLE_EQ(model.goals(2, 0), 90.25);
+  EXPECT_DOUBLE_EQ(model.goals(2, 1), 27.875);
+  EXPECT_DOUBLE_EQ(model.goals(1, 2), 5.0);
+}
+
+TEST_F(Tools, GeneralizeErrors) {
+  auto expect_error = [&](const std::vector<std::string>& args, const fs::path& cwd, const std::string& text) {
+    const Result r = run("cgda-generalize", args, cwd);
+    EXPECT_NE(r.status, 0) << text;
+    EXPECT_EQ(r.out, "") << text;
+    EXPECT_THAT(r.err, AllOf(StartsWith("cgda-generalize: error: "), HasSubstr(text)));
+  };
+  expect_error({"a/*.txt:2"}, kDemos, "--tmin is required");
+  expect_error({"--tmin", "1"}, kDemos, "SOURCE is required");
+  expect_error({"--tmin", "abc", "a/*.txt:2"}, kDemos, "--tmin");
+  expect_error({"--tmin", "-1", "a/*.txt:2"}, kDemos, "T_min: expected a positive number of seconds, found -1");
+  expect_error({"--tmin", "1", "a/*.txt"}, kDemos, "expected GLOB:FIELDS");
+  expect_error({"--tmin", "1", "a/*.txt:"}, kDemos, "expected comma-separated field numbers");
+  expect_error({"--tmin", "1", "c/*.txt:2"}, kDemos, "glob 'c/*.txt' matches no file");
+  expect_error({"--tmin", "100", "a/*.txt:2"}, kDemos, "demonstrations shorter than T_min");
+  expect_error({"--tmin", "1", "--names", "x,y", "a/*.txt:2"}, kDemos, "--names: 2 names given for 1 feature");
+  expect_error({"--tmin", "1", "--names", "x,,z", "a/*.txt:2"}, kDemos, "name 2 is empty");
+  expect_error({"--tmin", "1", "--out", (tmp_ / "no" / "m.txt").string(), "a/*.txt:2"}, kDemos,
+               "cannot create a temporary file");
+  EXPECT_FALSE(fs::exists(tmp_ / "no"));
+  write("bad/1.csv", "0 0 1\n0 1 2\n0 2 3\n");
+  write("bad/2.csv", "0 0 1\n0 1 x\n");
+  expect_error({"--tmin", "1", "bad/*.csv:2"}, tmp_, "bad/2.csv:2: field 2: expected a number, found 'x'");
+  write("short/1.csv", "0 0 1\n0 1\n");
+  expect_error({"--tmin", "1", "short/*.csv:2"}, tmp_, "short/1.csv:2: expected at least 3 fields, found 2");
+}
+
+// ---------------------------------------------------------------- cgda-recognize
+
+TEST_F(Tools, RecognizeHelp) {
+  const Result r = run("cgda-recognize", {"--help"}, tmp_);
+  EXPECT_EQ(r.status, 0);
+  EXPECT_THAT(r.out, AllOf(HasSubstr("--model"), HasSubstr("--observed"), HasSubstr("--mode"), HasSubstr("--scales")));
+}
+
+TEST_F(Tools, RecognizeHandMadeCases) {
+  // goals.txt: (2,20), (3,30), (5,50); observed.txt: (1,10), (4,40). Per feature
+  // the 2x3 DTW is 3 (a) and 30 (b); scaled by (1,10) both are 3. Multivariate:
+  // each local cost is |da| sqrt(101), or |da| sqrt(2) scaled.
+  const std::vector<std::string> files{"--model", "goals.txt", "--observed", "observed.txt"};
+  auto recognize = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = files;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run("cgda-recognize", args, kRecognition);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    return parse_output(r.out);
+  };
+  EXPECT_EQ(recognize({}), 33.0);
+  EXPECT_EQ(recognize({"--mode", "independent", "--scales", "1,10"}), 6.0);
+  EXPECT_DOUBLE_EQ(recognize({"--mode", "multivariate"}), 3 * std::sqrt(101.0));
+  EXPECT_DOUBLE_EQ(recognize({"--mode", "multivariate", "--scales", "1,10"}), 3 * std::sqrt(2.0));
+}
+
+TEST_F(Tools, RecognizePrintsTheLibrarysValueExactly) {
+  const fs::path model_file = kRepo / "configs" / "models" / "iron.txt";
+  const ActionModel model = read_action_model(model_file);
+  // An "observation": the model with goals repeated and shifted a little.
+  ActionModel observed;
+  observed.goals.resize(2 * model.n(), model.m());
+  for (int j = 0; j < model.n(); ++j) {
+    observed.goals.row(2 * j) = model.goals.row(j);
+    observed.goals.row(2 * j + 1) = model.goals.row(j) + Eigen::RowVector4d(0.01, -0.02, 0.003, 1.5);
+  }
+  const fs::path observed_file = tmp_ / "observed.txt";
+  write_action_model(observed, observed_file);
+  const Eigen::Vector4d scales(1, 1, 1, 300);
+  const Result r = run("cgda-recognize",
+                       {"--model", model_file.string(), "--observed", observed_file.string(), "--scales", "1,1,1,300"},
+                       tmp_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(parse_output(r.out), discrepancy(observed.goals, model.goals, scales));
+  EXPECT_GT(parse_output(r.out), 0.0);
+
+  const Result same = run("cgda-recognize", {"--model", model_file.string(), "--observed", model_file.string()}, tmp_);
+  ASSERT_EQ(same.status, 0) << same.err;
+  EXPECT_EQ(same.out, "0\n");
+}
+
+TEST_F(Tools, RecognizeErrors) {
+  auto expect_error = [&](const std::vector<std::string>& args, const std::string& text) {
+    const Result r = run("cgda-recognize", args, kRecognition);
+    EXPECT_NE(r.status, 0) << text;
+    EXPECT_EQ(r.out, "") << text;
+    EXPECT_THAT(r.err, AllOf(StartsWith("cgda-recognize: error: "), HasSubstr(text)));
+  };
+  expect_error({"--observed", "observed.txt"}, "--model is required");
+  expect_error({"--model", "goals.txt"}, "--observed is required");
+  expect_error({"--model", "nope.txt", "--observed", "observed.txt"}, "nope.txt: cannot open action model file");
+  expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--mode", "dtw"}, "--mode");
+  expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--scales", "1"},
+               "--scales: 1 scales given for 2 features");
+  expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--scales", "1,abc"},
+               "scale 2: expected a number, found 'abc'");
+  expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--scales", "1,-3"},
+               "scale 1 is -3; expected a positive finite number");
+  const fs::path one = write("one.txt", "1\n2\n");
+  expect_error({"--model", "goals.txt", "--observed", one.string()},
+               one.string() + ": 1 feature columns; expected 2 as in the model goals.txt");
+  const fs::path bad = write("bad.txt", "1 2\n3\n");
+  expect_error({"--model", "goals.txt", "--observed", bad.string()},
+               bad.string() + ":2: expected 2 columns (as on line 1), found 1");
+}
+
+}  // namespace
+}  // namespace cgda
