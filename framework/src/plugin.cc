@@ -272,7 +272,22 @@ std::vector<FoundPlugin> PluginLoader::list(std::vector<std::string>* rejected) 
 std::shared_ptr<void> PluginLoader::create_any(PluginKind kind, const std::string& name,
                                                const Config& config) const {
   const char* kind_name = to_string(kind);
-  Scan s = scan(paths_);
+  // Fast path: the conventional file name, first folder that has it. Only
+  // when that fails is every library scanned (to say what exists and why
+  // others were rejected), so a run does not load every plugin it could.
+  std::optional<Entry> direct;
+  for (const auto& dir : paths_) {
+    const fs::path file = dir / (kFilePrefix + name + kFileSuffix);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) continue;
+    std::string reason;
+    auto e = inspect(file, &reason);
+    if (e && e->plugin.info.kind == kind && e->plugin.name == name) direct = std::move(e);
+    break;
+  }
+  Scan s;
+  if (direct) s.found.push_back(std::move(*direct));
+  else s = scan(paths_);
   const Entry* match = nullptr;
   const Entry* other_kind = nullptr;
   for (const auto& e : s.found) {
