@@ -102,7 +102,6 @@ double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals
   require(observed.cols() == m, "discrepancy: the observed trajectory has " + std::to_string(observed.cols()) +
                                     " features, the goals have " + std::to_string(m) + "; expected the same");
   check_scales(scales, m, "discrepancy");
-
   std::vector<double> row;
   row.reserve(static_cast<std::size_t>(goals.rows()));
   double total = 0.0;
@@ -118,6 +117,10 @@ double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals
       return std::sqrt(squared_distance(observed, r, goals, j, scales));
     });
   }
+  // Inputs are checked through the result, which costs the hot path nothing: a
+  // non-finite value makes the cost of its whole row (or column) of the grid
+  // non-finite, every warping path crosses every row and column, so the
+  // accumulated cost at (n'-1, n-1) cannot step around it.
   if (!std::isfinite(total)) {
     fail_non_finite({{&observed, "observed", false}, {&goals, "goal", false}}, "discrepancy");
   }

@@ -181,6 +181,14 @@ TEST(Discrepancy, RejectsBadInput) {
   EXPECT_THAT(error_of([&] { discrepancy(bad, x); }), HasSubstr("observed row 1, feature 0 is nan"));
   EXPECT_THAT(error_of([&] { discrepancy(x, bad, {}, DtwMode::multivariate); }),
               HasSubstr("goal row 1, feature 0 is nan"));
+  // A NaN or inf anywhere, not only on the optimal path, is found.
+  Eigen::MatrixXd long_series = column({0, 1, 2, 3, 4, 5});
+  long_series(2, 0) = kNaN;
+  EXPECT_THAT(error_of([&] { discrepancy(long_series, column({0, 5})); }), HasSubstr("observed row 2, feature 0 is nan"));
+  EXPECT_THAT(error_of([&] { discrepancy(column({0, 5}), long_series, {}, DtwMode::multivariate); }),
+              HasSubstr("goal row 2, feature 0 is nan"));
+  long_series(2, 0) = kInf;
+  EXPECT_THAT(error_of([&] { discrepancy(column({0, 5}), long_series); }), HasSubstr("goal row 2, feature 0 is inf"));
   bad(1, 0) = kInf;
   EXPECT_THAT(error_of([&] { discrepancy(x, bad); }), HasSubstr("goal row 1, feature 0 is inf"));
   EXPECT_THAT(error_of([] { discrepancy(column({1e308, -1e308}), column({-1e308, 1e308})); }),
