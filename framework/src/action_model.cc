@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <limits>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -31,7 +30,7 @@ namespace fs = std::filesystem;
 // beyond this is a T_min typed in the wrong unit, not a model.
 constexpr double kMaxIntermediateGoals = 1e6;
 
-std::string quoted(const fs::path& file) { return file.string(); }
+std::string name_of(const fs::path& file) { return file.string(); }
 
 std::string join_fields(const std::vector<int>& fields) {
   std::string out;
@@ -51,22 +50,25 @@ std::string source_spec(const DemonstrationSource& source) {
 std::ifstream open_text(const fs::path& file, const char* what) {
   std::error_code ec;
   if (!fs::exists(file, ec)) {
-    throw Error(quoted(file) + ": cannot open " + what + ": no such file");
+    throw Error(name_of(file) + ": cannot open " + what + ": no such file");
   }
   if (fs::is_directory(file, ec)) {
-    throw Error(quoted(file) + ": cannot open " + what + ": it is a directory");
+    throw Error(name_of(file) + ": cannot open " + what + ": it is a directory");
   }
   std::ifstream in(file);
   if (!in) {
-    throw Error(quoted(file) + ": cannot open " + what + ": " + std::strerror(errno));
+    throw Error(name_of(file) + ": cannot open " + what + ": " + std::strerror(errno));
   }
   return in;
 }
 
 // The interval index j with j/n <= (t - t0)/(t_last - t0) < (j+1)/n, decided
-// exactly: with a 64-bit significand, dt·n and j·D are exact products of the
-// recorded doubles (n < 2^11 here), so a sample exactly at j/n lands in j
-// however the quotient would round. Returns n for the final sample (t_norm = 1).
+// by comparing dt·n with j·D instead of rounding t_norm·n: in plain double
+// arithmetic (15/22)·22 < 15, which would move a sample lying exactly on a
+// boundary into the interval below (and could leave that interval empty). With
+// the 64-bit significand of long double, dt·n and j·D of recorded doubles are
+// exact for n < 2^11 (and off by one rounding at 2^-64 beyond). Returns n for
+// the final sample (t_norm = 1), which belongs to no interval (SPEC §2).
 int interval_index(long double dt, long double duration, int n) {
   const long double scaled = dt * n;
   long double guess = std::floor(scaled / duration);
@@ -98,7 +100,7 @@ double mean_ceiled_duration(const std::vector<Demonstration>& demos) {
   require(!demos.empty(), "intermediate goal count: no demonstrations given");
   double sum = 0.0;
   for (const Demonstration& demo : demos) {
-    require(!demo.time_s.empty(), quoted(demo.file) + ": demonstration has no samples");
+    require(!demo.time_s.empty(), name_of(demo.file) + ": demonstration has no samples");
     sum += std::ceil(demo.duration_s());
   }
   return sum / static_cast<double>(demos.size());
@@ -108,7 +110,7 @@ std::string list_files(const std::vector<Demonstration>& demos) {
   std::string out;
   for (std::size_t k = 0; k < demos.size(); ++k) {
     if (k > 0) out += ", ";
-    out += quoted(demos[k].file);
+    out += name_of(demos[k].file);
   }
   return out;
 }
@@ -209,9 +211,9 @@ DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
 }
 
 Demonstration read_demonstration(const fs::path& file, const std::vector<int>& fields) {
-  require(!fields.empty(), quoted(file) + ": no fields requested; expected at least one value field");
+  require(!fields.empty(), name_of(file) + ": no fields requested; expected at least one value field");
   for (int f : fields) {
-    require(f >= 2, quoted(file) + ": field " + std::to_string(f) +
+    require(f >= 2, name_of(file) + ": field " + std::to_string(f) +
                         " requested; expected value fields >= 2 (0 = source id, 1 = time)");
   }
   const int needed = *std::max_element(fields.begin(), fields.end()) + 1;
@@ -228,7 +230,7 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
     ++line_no;
     internal::split_whitespace(line, &tokens);
     if (tokens.empty()) continue;  // blank line
-    const std::string where = quoted(file) + ":" + std::to_string(line_no) + ": ";
+    const std::string where = name_of(file) + ":" + std::to_string(line_no) + ": ";
     require(static_cast<int>(tokens.size()) >= needed,
             where + "expected at least " + std::to_string(needed) + " fields, found " +
                 std::to_string(tokens.size()));
@@ -256,8 +258,8 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
     previous_line = line_no;
     for (int f : fields) values.push_back(number(f));
   }
-  if (in.bad()) throw Error(quoted(file) + ": read error: " + std::strerror(errno));
-  require(!demo.time_s.empty(), quoted(file) + ": empty file; expected one sample a line (id, time, values)");
+  if (in.bad()) throw Error(name_of(file) + ": read error: " + std::strerror(errno));
+  require(!demo.time_s.empty(), name_of(file) + ": empty file; expected one sample a line (id, time, values)");
 
   const auto rows = static_cast<Eigen::Index>(demo.time_s.size());
   const auto cols = static_cast<Eigen::Index>(fields.size());
@@ -309,20 +311,20 @@ Eigen::MatrixXd generalize(const std::vector<Demonstration>& demos, int n) {
   require(n >= 1, "generalize: expected n >= 1 intermediate goals, found n = " + std::to_string(n) +
                       " (demonstrations shorter than T_min?) (files: " + list_files(demos) + ")");
   const Eigen::Index m = demos.front().values.cols();
-  require(m >= 1, quoted(demos.front().file) + ": demonstration has no value columns");
+  require(m >= 1, name_of(demos.front().file) + ": demonstration has no value columns");
 
   std::vector<CompensatedSum> sums(static_cast<std::size_t>(n) * static_cast<std::size_t>(m));
   std::vector<long> counts(static_cast<std::size_t>(n), 0);
   for (const Demonstration& demo : demos) {
-    require(demo.values.cols() == m, quoted(demo.file) + ": " + std::to_string(demo.values.cols()) +
+    require(demo.values.cols() == m, name_of(demo.file) + ": " + std::to_string(demo.values.cols()) +
                                          " value columns; expected " + std::to_string(m) + " as in " +
-                                         quoted(demos.front().file));
+                                         name_of(demos.front().file));
     require(static_cast<std::size_t>(demo.values.rows()) == demo.time_s.size() && !demo.time_s.empty(),
-            quoted(demo.file) + ": " + std::to_string(demo.time_s.size()) + " timestamps for " +
+            name_of(demo.file) + ": " + std::to_string(demo.time_s.size()) + " timestamps for " +
                 std::to_string(demo.values.rows()) + " rows of values");
     const long double t0 = demo.time_s.front();
     const long double duration = static_cast<long double>(demo.time_s.back()) - t0;
-    require(duration > 0.0L, quoted(demo.file) + ": duration " + internal::format_double(demo.duration_s()) +
+    require(duration > 0.0L, name_of(demo.file) + ": duration " + internal::format_double(demo.duration_s()) +
                                  " s over " + std::to_string(demo.time_s.size()) +
                                  " samples; expected a duration > 0 s to normalise time");
     for (std::size_t s = 0; s < demo.time_s.size(); ++s) {
@@ -418,7 +420,7 @@ void write_action_model(const ActionModel& model, const fs::path& file, const st
     if (fd < 0 && errno != EEXIST) break;
   }
   if (fd < 0) {
-    throw Error(quoted(file) + ": cannot write action model: cannot create a temporary file in '" +
+    throw Error(name_of(file) + ": cannot write action model: cannot create a temporary file in '" +
                 (folder.empty() ? std::string(".") : folder.string()) + "': " + std::strerror(errno));
   }
   const bool written = write_all(fd, text) && ::fsync(fd) == 0;
@@ -426,13 +428,13 @@ void write_action_model(const ActionModel& model, const fs::path& file, const st
   const bool closed = ::close(fd) == 0;
   if (!written || !closed) {
     ::unlink(temp.c_str());
-    throw Error(quoted(file) + ": cannot write action model: " +
+    throw Error(name_of(file) + ": cannot write action model: " +
                 std::strerror(written ? errno : write_errno));
   }
   if (::rename(temp.c_str(), file.c_str()) != 0) {
     const int rename_errno = errno;
     ::unlink(temp.c_str());
-    throw Error(quoted(file) + ": cannot write action model: " + std::strerror(rename_errno));
+    throw Error(name_of(file) + ": cannot write action model: " + std::strerror(rename_errno));
   }
 }
 
@@ -448,7 +450,7 @@ ActionModel read_action_model(const fs::path& file) {
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string where = quoted(file) + ":" + std::to_string(line_no) + ": ";
+    const std::string where = name_of(file) + ":" + std::to_string(line_no) + ": ";
     const std::string_view trimmed = internal::trim(line);
     if (trimmed.empty()) continue;
     if (trimmed.front() == '#') {
@@ -483,10 +485,10 @@ ActionModel read_action_model(const fs::path& file) {
       values.push_back(v);
     }
   }
-  if (in.bad()) throw Error(quoted(file) + ": read error: " + std::strerror(errno));
-  require(m > 0, quoted(file) + ": no goal rows; expected one row per intermediate goal, one column per feature");
+  if (in.bad()) throw Error(name_of(file) + ": read error: " + std::strerror(errno));
+  require(m > 0, name_of(file) + ": no goal rows; expected one row per intermediate goal, one column per feature");
   require(model.feature_names.empty() || static_cast<Eigen::Index>(model.feature_names.size()) == m,
-          quoted(file) + ":" + std::to_string(names_line) + ": '# features:' names " +
+          name_of(file) + ":" + std::to_string(names_line) + ": '# features:' names " +
               std::to_string(model.feature_names.size()) + " features but the rows have " + std::to_string(m) +
               " columns");
   const auto n = static_cast<Eigen::Index>(values.size()) / m;
