@@ -8,6 +8,6 @@ cgda_add_plugin(simulated robot plugin.cc)
 target_link_libraries(cgda_plugin_simulated PRIVATE cgda_simulated_core)
 
 if(CGDA_BUILD_TESTS)
-  cgda_add_test(simulated_test SOURCES test/simulated_test.cc LIBS cgda_simulated_core cgda_toy)
+  cgda_add_test(simulated_test SOURCES test/simulated_test.cc LIBS cgda_simulated_core cgda_oet_core cgda_sst_core cgda_toy)
   add_dependencies(simulated_test cgda_plugin_simulated cgda_plugin_toy)
 endif()

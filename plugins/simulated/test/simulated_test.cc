@@ -122,3 +122,61 @@ TEST(SimulatedRobot, RejectsBadTargetsAndAMissingSimulator) {
 
 }  // namespace
 }  // namespace cgda::simulated
+
+// OET against the simulated robot, the way the host wires them: the mental
+// world is a toy of its own, the real one is the robot's, and a scripted
+// intervention (someone paints most of the wall after the first move) comes
+// from the robot's config.
+#include "online_evolved_trajectories.h"
+#include "steady_state_tournament.h"
+#include "toy_simulator.h"
+
+namespace cgda::simulated {
+namespace {
+
+TEST(SimulatedRobot, OetAdaptsToAScriptedIntervention) {
+  SimulatedRobot robot(robot_config("[[interventions]]\nafter_step = 1\nwhat = \"paint_cells\"\n"
+                                    "cells = [0, 1, 2, 3, 4, 5, 6, 7]\n"));
+  ActionModel model;
+  model.feature_names = {"painted"};
+  model.goals.resize(5, 1);
+  model.goals << 20, 40, 60, 80, 100;
+  const GeneMap genes({GeneJoint{"q0", 1, 0, -15, 100}, GeneJoint{"q1", 1, 0, -15, 100}}, {"q0", "q1"}, {0, 0});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  const auto toy_config = Config::parse("cells = 10", "mental.toml");
+  const auto perceive = [&] {
+    Perception p{robot.perceive(), Eigen::VectorXd(1)};
+    toy::ToySimulator view(toy_config);  // features of the sensed world, as a feature plugin would
+    view.sync(p.sensors);
+    std::vector<double> raw(3);  // x, y, painted
+    view.features(raw);
+    p.features[0] = raw[2];
+    return p;
+  };
+  std::vector<Move> moves;
+  Context context;
+  context.model = &model;
+  context.scales = Eigen::VectorXd::Ones(1);
+  context.genes = &genes;
+  context.optimizer = &optimizer;
+  context.seed = 3;
+  context.mental = [&] {
+    return std::make_unique<MentalExecution>(std::make_shared<toy::ToySimulator>(toy_config), model.feature_names);
+  };
+  context.perceive = perceive;
+  context.execute = [&](const Move& m) {
+    moves.push_back(m);
+    robot.execute(m.joints_rad);
+    return perceive();
+  };
+  testing::internal::CaptureStderr();
+  oet::OnlineEvolvedTrajectories(Config::parse("", "strategy.toml")).run(context);
+  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("paint_cells"));
+  ASSERT_EQ(moves.size(), 2u);
+  EXPECT_EQ(moves[0].goal, 1);
+  EXPECT_EQ(moves[1].goal, 4);  // 80 % painted by someone else: X_2, X_3 skipped
+  EXPECT_EQ(perceive().features[0], 100.0);
+}
+
+}  // namespace
+}  // namespace cgda::simulated
