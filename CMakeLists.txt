@@ -39,7 +39,10 @@ find_package(Threads REQUIRED)
 # Warnings for the project's own code (never for generated DDS code).
 add_library(cgda_warnings INTERFACE)
 target_compile_options(cgda_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                       $<$<BOOL:${CGDA_WERROR}>:-Werror>)
+                       $<$<BOOL:${CGDA_WERROR}>:-Werror>
+                       # GCC 12 reports false -Wrestrict overlaps inside libstdc++ for
+                       # `"literal" + std::string` at -O2/-O3 (GCC bug 105329).
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/framework/cmake)
 include(CgdaPlugin)
