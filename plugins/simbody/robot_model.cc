@@ -1,0 +1,216 @@
+#include "robot_model.h"
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "cgda/error.h"
+
+namespace cgda::sim {
+namespace {
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return t;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix3d rpy_to_matrix(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
+  std::ifstream in(urdf_file);
+  require(in.good(), fmt::format("{}: cannot read the robot model (URDF)", urdf_file.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text.str());
+  require(urdf != nullptr && urdf->getRoot() != nullptr,
+          fmt::format("{}: not a valid URDF (urdfdom could not parse it; expected a <robot> with links "
+                      "and joints forming one tree)",
+                      urdf_file.string()));
+
+  RobotModel model;
+  model.file_ = urdf_file;
+  model.root_ = urdf->getRoot()->name;
+  // Depth-first from the root: parents before children, so the joint vector
+  // runs along each chain from the trunk outwards.
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
+                                                                          int parent_joint) {
+    ModelLink l;
+    l.name = link->name;
+    l.parent_joint = parent_joint;
+    if (link->inertial) {
+      l.mass = link->inertial->mass;
+      const Eigen::Isometry3d o = to_isometry(link->inertial->origin);
+      l.com = o.translation();
+      Eigen::Matrix3d i;
+      const auto& in_ = *link->inertial;
+      i << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
+      l.inertia = o.linear() * i * o.linear().transpose();
+    }
+    model.links_.push_back(l);
+    for (const auto& j : link->child_joints) {
+      ModelJoint mj;
+      mj.name = j->name;
+      mj.parent_link = j->parent_link_name;
+      mj.child_link = j->child_link_name;
+      mj.origin = to_isometry(j->parent_to_joint_origin_transform);
+      switch (j->type) {
+        case urdf::Joint::REVOLUTE: {
+          mj.movable = true;
+          const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+          require(axis.norm() > 1e-9, fmt::format("{}: joint '{}' has a zero axis", urdf_file.string(), j->name));
+          mj.axis = axis.normalized();
+          require(j->limits != nullptr && j->limits->lower <= j->limits->upper,
+                  fmt::format("{}: revolute joint '{}' needs <limit lower upper> with lower <= upper",
+                              urdf_file.string(), j->name));
+          mj.lower = j->limits->lower;
+          mj.upper = j->limits->upper;
+          mj.index = static_cast<int>(model.joint_names_.size());
+          model.joint_names_.push_back(mj.name);
+          break;
+        }
+        case urdf::Joint::FIXED:
+          break;
+        default:
+          throw Error(fmt::format("{}: joint '{}' has a type the simulator does not handle "
+                                  "(expected revolute or fixed)",
+                                  urdf_file.string(), j->name));
+      }
+      model.joints_.push_back(mj);
+      const int here = static_cast<int>(model.joints_.size()) - 1;
+      visit(urdf->getLink(j->child_link_name), here);
+    }
+  };
+  visit(urdf->getRoot(), -1);
+  return model;
+}
+
+std::vector<std::pair<double, double>> RobotModel::joint_limits() const {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& j : joints_)
+    if (j.movable) out.emplace_back(j.lower, j.upper);
+  return out;
+}
+
+int RobotModel::joint_index(const std::string& name, const std::string& what) const {
+  for (std::size_t i = 0; i < joint_names_.size(); ++i)
+    if (joint_names_[i] == name) return static_cast<int>(i);
+  throw Error(fmt::format("{}: joint '{}' is not a movable joint of the robot model {} (its joints: {})", what,
+                          name, file_.string(), joined(joint_names_)));
+}
+
+int RobotModel::link_index(const std::string& name, const std::string& what) const {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].name == name) return static_cast<int>(i);
+    names.push_back(links_[i].name);
+  }
+  throw Error(fmt::format("{}: link '{}' is not in the robot model {} (its links: {})", what, name,
+                          file_.string(), joined(names)));
+}
+
+KinematicChain RobotModel::chain(const std::string& link, const Eigen::Isometry3d& tool,
+                                 const Eigen::Isometry3d& base) const {
+  int l = link_index(link, "tool frame");
+  std::vector<KinematicChain::Step> steps;
+  while (links_[l].parent_joint >= 0) {
+    const ModelJoint& j = joints_[links_[l].parent_joint];
+    steps.push_back({j.origin, j.axis, j.index});
+    l = link_index(j.parent_link, "chain");
+  }
+  std::reverse(steps.begin(), steps.end());
+  return KinematicChain(std::move(steps), base, tool);
+}
+
+KinematicChain::KinematicChain(std::vector<Step> steps, Eigen::Isometry3d base, Eigen::Isometry3d tool)
+    : steps_(std::move(steps)), base_(base), tool_(tool) {}
+
+Eigen::Isometry3d KinematicChain::pose(std::span<const double> q) const {
+  Eigen::Isometry3d t = base_;
+  for (const Step& s : steps_) {
+    t = t * s.origin;
+    if (s.index >= 0) t.rotate(Eigen::AngleAxisd(q[s.index], s.axis));
+  }
+  return t * tool_;
+}
+
+KinematicChain::Sweep KinematicChain::sweep(std::span<const double> from, std::span<const double> to) const {
+  Sweep sw;
+  int first = -1, last = -1;
+  for (int k = 0; k < static_cast<int>(steps_.size()); ++k) {
+    const int i = steps_[k].index;
+    if (i >= 0 && from[i] != to[i]) {
+      if (first < 0) first = k;
+      last = k;
+    }
+  }
+  if (first < 0) {
+    sw.fixed_tip_ = pose(from).translation();
+    return sw;
+  }
+  sw.fixed_ = false;
+  // Everything before the first moving joint's rotation.
+  Eigen::Isometry3d t = base_;
+  for (int k = 0; k < first; ++k) {
+    t = t * steps_[k].origin;
+    if (steps_[k].index >= 0) t.rotate(Eigen::AngleAxisd(from[steps_[k].index], steps_[k].axis));
+  }
+  sw.before_ = t * steps_[first].origin;
+  for (int k = first; k <= last; ++k) {
+    const Step& s = steps_[k];
+    if (s.index < 0 || from[s.index] == to[s.index]) continue;
+    Sweep::Moving m{s.axis, from[s.index], to[s.index] - from[s.index], Eigen::Isometry3d::Identity()};
+    // From this joint's rotated frame to the next moving joint's frame (its origin included).
+    Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+    int n = k + 1;
+    for (; n <= last; ++n) {
+      const Step& sn = steps_[n];
+      a = a * sn.origin;
+      if (sn.index >= 0 && from[sn.index] != to[sn.index]) break;
+      if (sn.index >= 0) a.rotate(Eigen::AngleAxisd(from[sn.index], sn.axis));
+    }
+    m.after = a;
+    sw.moving_.push_back(m);
+  }
+  // Tool point in the last moving joint's rotated frame.
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+  for (int k = last + 1; k < static_cast<int>(steps_.size()); ++k) {
+    a = a * steps_[k].origin;
+    if (steps_[k].index >= 0) a.rotate(Eigen::AngleAxisd(from[steps_[k].index], steps_[k].axis));
+  }
+  sw.tip_ = (a * tool_).translation();
+  return sw;
+}
+
+Eigen::Vector3d KinematicChain::Sweep::position(double s) const {
+  if (fixed_) return fixed_tip_;
+  // Accumulate right to left: p is the tool point expressed in successively
+  // earlier frames, so each moving joint costs one rotation and one transform.
+  Eigen::Vector3d p = tip_;
+  for (auto it = moving_.rbegin(); it != moving_.rend(); ++it) {
+    if (it != moving_.rbegin()) p = it->after * p;
+    p = Eigen::AngleAxisd(it->from + s * it->delta, it->axis) * p;
+  }
+  return before_ * p;
+}
+
+}  // namespace cgda::sim
