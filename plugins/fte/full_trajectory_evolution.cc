@@ -25,6 +25,12 @@ FullTrajectoryEvolution::FullTrajectoryEvolution(const Config& config) {
   termination_.max_generations = static_cast<int>(config.get_int("tc", 300, 0, 1000000));
   termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 75, 1, 1000000));
   termination_.target_fitness = config.get_number("target_fitness", 0.0);
+  // One [strategy] table serves every strategy (cgda-experiment switches only
+  // `plugin`): the other strategies' keys are checked but do not apply here.
+  config.get_int("otc", 30, 1, 1000000);
+  config.get_int("scale_by", 1, 1, 1000000);
+  config.get_bool("reinitialise", false);
+  config.get_int("window", 1, 1, 1000000);
 }
 
 RunResult FullTrajectoryEvolution::run(Context& context) {

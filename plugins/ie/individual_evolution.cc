@@ -33,6 +33,10 @@ IndividualEvolution::IndividualEvolution(const Config& config) {
   termination_.target_fitness = config.get_number("target_fitness", 0.0);
   if (config.has("scale_by")) scale_by_ = static_cast<int>(config.get_int("scale_by", 1, 1, 1000000));
   reinitialise_ = config.get_bool("reinitialise", false);
+  // One [strategy] table serves every strategy (cgda-experiment switches only
+  // `plugin`): the other strategies' keys are checked but do not apply here.
+  config.get_int("otc", 30, 1, 1000000);
+  config.get_int("window", 1, 1, 1000000);
 }
 
 Termination IndividualEvolution::termination(int n) const {

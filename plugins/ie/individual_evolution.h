@@ -9,6 +9,8 @@
 // generations, integer division but at least 1, as the paper does for IET),
 // reinitialise (false: the population is initialised once and carried over
 // between goals, as in Alg. 2; true: drawn anew for every goal).
+// Accepted and checked, without effect here, so that one [strategy] table
+// serves all four strategies: otc, window.
 //
 // RunResult: evaluations = passes through mental recognition; fitness = DTW
 // discrepancy of the features perceived after each motor execution against

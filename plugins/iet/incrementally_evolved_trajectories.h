@@ -11,6 +11,8 @@
 // scale_by (default n: per goal tc / scale_by and tcf / scale_by
 // generations, integer division but at least 1; paper §V), reinitialise
 // (false: one population carried over between goals, as in Alg. 3).
+// Accepted and checked, without effect here, so that one [strategy] table
+// serves all four strategies: otc, window.
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features
 // perceived after each motor execution against X; goals_reached = n.

@@ -43,6 +43,9 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
   termination_.target_fitness = config.get_number("target_fitness", 0.0);
   reinitialise_ = config.get_bool("reinitialise", false);
   if (config.has("window")) window_ = static_cast<int>(config.get_int("window", 1, 1, 1000000));
+  // One [strategy] table serves every strategy (cgda-experiment switches only
+  // `plugin`): IE's and IET's scale_by is checked but does not apply here.
+  config.get_int("scale_by", 1, 1, 1000000);
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {

@@ -19,6 +19,8 @@
 // step tc / otc and tcf / otc generations (integer division, at least 1;
 // paper §V), target_fitness (0), reinitialise (false), window (optional,
 // >= 1).
+// Accepted and checked, without effect here, so that one [strategy] table
+// serves all four strategies: scale_by.
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features perceived
 // after each motor execution against X (just P_0 when no move was needed);

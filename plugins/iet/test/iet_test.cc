@@ -79,3 +79,22 @@ TEST(IncrementallyEvolvedTrajectories, LoadsAsPlugin) {
 
 }  // namespace
 }  // namespace cgda::iet
+
+namespace cgda::iet {
+namespace {
+
+TEST(IncrementallyEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
+  // cgda-experiment runs every strategy on one config, switching only plugin.
+  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
+                              "window = 3\n", "strategy.toml");
+  config.get_string("plugin");  // read by the host
+  IncrementallyEvolvedTrajectories strategy(config);
+  EXPECT_NO_THROW(config.check_all_used());
+  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
+  IncrementallyEvolvedTrajectories other(misspelt);
+  EXPECT_THROW(misspelt.check_all_used(), Error);
+  EXPECT_THROW(IncrementallyEvolvedTrajectories(Config::parse("otc = 0\n", "strategy.toml")), Error);
+}
+
+}  // namespace
+}  // namespace cgda::iet

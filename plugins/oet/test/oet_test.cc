@@ -181,3 +181,22 @@ TEST(OnlineEvolvedTrajectories, LoadsAsPlugin) {
 
 }  // namespace
 }  // namespace cgda::oet
+
+namespace cgda::oet {
+namespace {
+
+TEST(OnlineEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
+  // cgda-experiment runs every strategy on one config, switching only plugin.
+  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
+                              "window = 3\n", "strategy.toml");
+  config.get_string("plugin");  // read by the host
+  OnlineEvolvedTrajectories strategy(config);
+  EXPECT_NO_THROW(config.check_all_used());
+  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
+  OnlineEvolvedTrajectories other(misspelt);
+  EXPECT_THROW(misspelt.check_all_used(), Error);
+  EXPECT_THROW(OnlineEvolvedTrajectories(Config::parse("otc = 0\n", "strategy.toml")), Error);
+}
+
+}  // namespace
+}  // namespace cgda::oet
