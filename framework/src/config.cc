@@ -232,11 +232,9 @@ struct Lookup {
   std::string leaf;
 };
 
-}  // namespace
-
 // Resolution of `key` (which may itself be dotted) below this view. Records
 // the key as known at its level; does not mark it used.
-static Lookup resolve(Config::State& s, const std::string& prefix, std::string_view key) {
+Lookup resolve(Config::State& s, const std::string& prefix, std::string_view key) {
   Lookup out;
   out.full = join(prefix, key);
   auto [parent, leaf] = split_last(out.full);
@@ -261,7 +259,7 @@ static Lookup resolve(Config::State& s, const std::string& prefix, std::string_v
   return out;
 }
 
-static void mark_used(Config::State& s, const std::string& full) {
+void mark_used(Config::State& s, const std::string& full) {
   // A dotted read also uses the tables on its way.
   std::string path;
   auto segments = split_path(full);
@@ -273,7 +271,7 @@ static void mark_used(Config::State& s, const std::string& full) {
   }
 }
 
-static std::optional<std::string> override_of(const Config::State& s, const std::string& full) {
+std::optional<std::string> override_of(const Config::State& s, const std::string& full) {
   // The key itself or a table above it was given with --set.
   std::string path = full;
   while (true) {
@@ -283,6 +281,8 @@ static std::optional<std::string> override_of(const Config::State& s, const std:
     path.resize(dot);
   }
 }
+
+}  // namespace
 
 std::string Config::where(std::string_view key) const {
   State& s = *state_;
