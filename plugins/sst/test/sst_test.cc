@@ -317,3 +317,20 @@ TEST(SteadyStateTournament, DegenerateBoundsHoldTheGene) {
 
 }  // namespace
 }  // namespace cgda::sst
+
+#include "cgda/plugin.h"
+
+namespace cgda::sst {
+namespace {
+
+TEST(SteadyStateTournament, LoadsAsPluginAndReportsUnreadKeys) {
+  const PluginLoader loader({CGDA_PLUGIN_DIR});
+  auto config = Config::parse("population = 6\ntournament = 3\ntournamnet = 4", "optimizer.toml");
+  const auto sst = loader.create<Optimizer>("sst", config);
+  sst->start(box(2, 0, 1), 1);
+  EXPECT_EQ(sst->ask().size(), 6u);
+  EXPECT_THROW(config.check_all_used(), Error);  // the misspelt key is reported
+}
+
+}  // namespace
+}  // namespace cgda::sst
