@@ -1,8 +1,8 @@
 // A DDS peer process for the multi-process tests: publishes or receives
 // msg::JointState samples on one topic with the framework's default
 // (localhost-only) participant. Exit code 0 when the exchange happened.
-//   cgda_dds_peer publish TOPIC --domain D [--count N] [--timeout S]
-//   cgda_dds_peer receive TOPIC --domain D [--count N] [--timeout S]
+//   cgda_dds_peer publish TOPIC --domain D [--timeout S] [--qos command|sensor|latched]
+//   cgda_dds_peer receive TOPIC --domain D [--count N] [--timeout S] [--qos ...]
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -22,15 +22,20 @@ int main(int argc, char** argv) {
   int domain = 0;
   long count = 5;
   double timeout_s = 10;
+  std::string qos_name = "command";
   app.add_option("role", role, "publish or receive")->required()->check(CLI::IsMember({"publish", "receive"}));
   app.add_option("topic", topic, "topic name")->required();
   app.add_option("--domain", domain, "domain id")->required();
   app.add_option("--count", count, "samples to receive (receive) / readers to wait for is 1 (publish)");
   app.add_option("--timeout", timeout_s, "seconds before giving up");
+  app.add_option("--qos", qos_name, "command, sensor or latched")->check(CLI::IsMember({"command", "sensor", "latched"}));
   CLI11_PARSE(app, argc, argv);
 
   using namespace std::chrono;
   const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
+  const cgda::dds::Qos qos = qos_name == "sensor"    ? cgda::dds::Qos::sensor()
+                            : qos_name == "latched" ? cgda::dds::Qos::latched(10)
+                                                    : cgda::dds::Qos::command();
   try {
     cgda::dds::ParticipantOptions options;
     options.domain_id = domain;
@@ -39,7 +44,7 @@ int main(int argc, char** argv) {
     if (role == "publish") {
       // Reliable: every sample reaches the matched reader; keep publishing
       // until the deadline or until the reader went away after matching.
-      cgda::dds::Publisher<cgda::msg::JointState> publisher(participant, topic, cgda::dds::Qos::command());
+      cgda::dds::Publisher<cgda::msg::JointState> publisher(participant, topic, qos);
       if (!publisher.wait_for_matched(1, deadline - steady_clock::now())) {
         std::cerr << "peer publish: no reader matched on '" << topic << "' within " << timeout_s << " s\n";
         return 1;
@@ -58,7 +63,7 @@ int main(int argc, char** argv) {
       std::cout << "published " << id << '\n';
       return 0;
     }
-    cgda::dds::Subscriber<cgda::msg::JointState> subscriber(participant, topic, cgda::dds::Qos::command());
+    cgda::dds::Subscriber<cgda::msg::JointState> subscriber(participant, topic, qos);
     std::uint64_t seen = 0;
     while (seen < static_cast<std::uint64_t>(count) && steady_clock::now() < deadline) {
       seen = subscriber.wait_for_sample(seen, deadline - steady_clock::now());

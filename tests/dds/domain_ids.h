@@ -21,6 +21,8 @@ inline constexpr int kNamespaceEcho = 122;
 inline constexpr int kEchoSamples = 130;
 inline constexpr int kEchoList = 131;
 inline constexpr int kEchoLatched = 132;
+inline constexpr int kEchoNobody = 133;
 inline constexpr int kProgress = 140;
+inline constexpr int kProgressChecks = 141;
 
 }  // namespace cgda::dds::test_domain

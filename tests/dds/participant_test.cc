@@ -58,6 +58,7 @@ TEST(LocalhostParticipantQos, NoBuiltinTransportsNoMulticast) {
   EXPECT_TRUE(qos.wire_protocol().default_multicast_locator_list.empty());
   EXPECT_EQ(addresses(builtin.initialPeersList), std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(addresses(builtin.metatrafficUnicastLocatorList), std::vector<std::string>{"127.0.0.1"});
+  EXPECT_DOUBLE_EQ(builtin.discovery_config.leaseDuration_announcementperiod.to_ns() * 1e-9, 0.5);
 }
 
 TEST(LocalhostParticipantQos, OtherHostsOnlyWhenAsked) {

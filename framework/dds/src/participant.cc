@@ -84,6 +84,8 @@ ParticipantOptions ParticipantOptions::from_config(const Config& dds) {
       static_cast<int>(dds.get_int("max_initial_peers_range", options.max_initial_peers_range, 1, 120));
   options.shm_segment_bytes = static_cast<int>(
       dds.get_int("shm_segment_bytes", options.shm_segment_bytes, 64 * 1024, 1024 * 1024 * 1024));
+  options.announcement_period_s =
+      dds.get_number("announcement_period_s", options.announcement_period_s, 0.01, 60.0);
   options.profile = dds.get_string("profile", options.profile);
   for (const auto& address : options.interfaces) {
     try {
@@ -106,6 +108,9 @@ fdds::DomainParticipantQos localhost_participant_qos(const ParticipantOptions& o
   require(options.max_initial_peers_range >= 1,
           "DDS participant option 'max_initial_peers_range': expected >= 1, found " +
               std::to_string(options.max_initial_peers_range));
+  require(options.announcement_period_s >= 0.01 && options.announcement_period_s <= 60,
+          "DDS participant option 'announcement_period_s': expected 0.01..60 s, found " +
+              std::to_string(options.announcement_period_s));
   require(options.shm_segment_bytes >= 64 * 1024,
           "DDS participant option 'shm_segment_bytes': expected >= 65536, found " +
               std::to_string(options.shm_segment_bytes));
@@ -141,6 +146,11 @@ fdds::DomainParticipantQos localhost_participant_qos(const ParticipantOptions& o
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address));
   }
   qos.wire_protocol().default_multicast_locator_list.clear();
+  // A newcomer hears of the participants already running only when they
+  // announce again (measured here: up to the whole period, Fast DDS default
+  // 3 s), so announce often; on loopback that is a few datagrams a second.
+  builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(options.announcement_period_s);
   return qos;
 }
 

@@ -6,7 +6,8 @@
 //  - discovery by unicast only: initial peers and metatraffic locators on
 //    127.0.0.1 (plus `peers` / `interfaces`), avoid_builtin_multicast, and
 //    maxInitialPeersRange raised so that many participants on one host find
-//    each other.
+//    each other, announcements every 0.5 s so that a late joiner finds the
+//    others at once.
 // When FASTRTPS_DEFAULT_PROFILES_FILE is set (or a `profile` is named) the
 // XML profile decides instead: reaching other hosts is an explicit choice.
 #pragma once
@@ -48,6 +49,10 @@ struct ParticipantOptions {
   std::vector<std::string> peers;
   // Participants per host an initial peer is probed for (Fast DDS default: 4).
   int max_initial_peers_range = 32;
+  // Period of the participant announcements [s]: how long a participant
+  // that joins late may wait to hear of one already running (Fast DDS
+  // default: 3 s).
+  double announcement_period_s = 0.5;
   // Shared-memory segment per participant [bytes]: room for a few camera frames.
   int shm_segment_bytes = 8 * 1024 * 1024;
   // Name of a participant profile in the XML file of FASTRTPS_DEFAULT_PROFILES_FILE.
@@ -56,7 +61,7 @@ struct ParticipantOptions {
   std::function<void(const DiscoveredEndpoint&)> on_endpoint;
 
   // Reads a [dds] table: domain, name, interfaces, peers,
-  // max_initial_peers_range, shm_segment_bytes, profile. Unknown keys are
+  // max_initial_peers_range, announcement_period_s, shm_segment_bytes, profile. Unknown keys are
   // left for Config::check_all_used(); bad values throw naming the key.
   static ParticipantOptions from_config(const Config& dds);
 };

@@ -1,0 +1,136 @@
+// The progress publisher: what a subscriber sees of a run, and the checks
+// that keep NaN and wrong sizes off the bus.
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/dds/participant.h"
+#include "cgda/dds/progress_publisher.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/topics.h"
+#include "cgda/error.h"
+#include "domain_ids.h"
+
+namespace cgda::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::HasSubstr;
+
+ActionModel iron_like() {
+  ActionModel model;
+  model.goals.resize(2, 4);
+  model.goals << 0.1, 0.2, 0.3, -1.0,  //
+      0.4, 0.5, 0.6, -30.0;
+  model.feature_names = {"x", "y", "z", "fz"};
+  return model;
+}
+
+StepRecord step(int goal, long evaluations, double fz) {
+  StepRecord s;
+  s.move.goal = goal;
+  s.move.evaluations = evaluations;
+  s.move.fitness = 0.25;
+  s.move.joints_rad = {0.1, 0.2, 0.3};
+  s.features = Eigen::Vector4d(0.4, 0.5, 0.6, fz);
+  s.rit_s = 0.004;
+  return s;
+}
+
+TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
+  ParticipantOptions options;
+  options.domain_id = test_domain::kProgress;
+  Participant host(options);
+  Participant tool(options);
+  const auto model = iron_like();
+  Subscriber<msg::ActionModel> models(tool, std::string(topics::kActionModel), topics::qos_for(topics::kActionModel));
+  Subscriber<msg::ExecutionProgress> progress(tool, std::string(topics::kProgress), topics::qos_for(topics::kProgress));
+  Subscriber<msg::RunSummary> summaries(tool, std::string(topics::kSummary), topics::qos_for(topics::kSummary));
+
+  ProgressPublisher publisher(host, "iron", "oet", model, Eigen::Vector4d(1, 1, 1, 300));
+  publisher.publish_step(step(0, 10, -5));
+  publisher.publish_step(step(1, 30, -29.5));
+  EXPECT_EQ(publisher.steps(), 2);
+  EXPECT_EQ(publisher.evaluations(), 40);
+  RunSummaryRecord summary;
+  summary.evaluations = 40;
+  summary.fitness = 0.25;
+  summary.discrepancy = 0.3;
+  summary.goals_reached = 2;
+  summary.median_rit_s = 0.004;
+  publisher.publish_summary(summary);
+
+  const auto m = models.wait_for_newer(0, 10s);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->data.action(), "iron");
+  EXPECT_EQ(m->data.n(), 2);
+  EXPECT_EQ(m->data.m(), 4);
+  EXPECT_EQ(m->data.goals(), (std::vector<double>{0.1, 0.2, 0.3, -1.0, 0.4, 0.5, 0.6, -30.0}));  // row-major
+  EXPECT_EQ(m->data.scales(), (std::vector<double>{1, 1, 1, 300}));
+  EXPECT_EQ(m->data.feature_names(), (std::vector<std::string>{"x", "y", "z", "fz"}));
+
+  std::uint64_t seen = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (seen < 2 && std::chrono::steady_clock::now() < deadline) {
+    seen = progress.wait_for_sample(seen, deadline - std::chrono::steady_clock::now());
+  }
+  ASSERT_EQ(seen, 2u);
+  const auto last = progress.latest();
+  EXPECT_EQ(last->data.step(), 2u);
+  EXPECT_EQ(last->data.goal(), 1);
+  EXPECT_EQ(last->data.n_goals(), 2);
+  EXPECT_EQ(last->data.evaluations(), 40);
+  EXPECT_EQ(last->data.step_evaluations(), 30);
+  EXPECT_EQ(last->data.strategy(), "oet");
+  EXPECT_DOUBLE_EQ(last->data.rit_s(), 0.004);
+  EXPECT_EQ(last->data.features(), (std::vector<double>{0.4, 0.5, 0.6, -29.5}));
+
+  const auto s = summaries.wait_for_newer(0, 10s);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->data.evaluations(), 40);
+  EXPECT_FALSE(s->data.has_painted_percent());
+  EXPECT_DOUBLE_EQ(s->data.discrepancy(), 0.3);
+  EXPECT_EQ(s->data.goals_reached(), 2);
+}
+
+TEST(ProgressPublisher, RefusesNaNAndWrongSizes) {
+  ParticipantOptions options;
+  options.domain_id = test_domain::kProgressChecks;
+  Participant host(options);
+  const auto model = iron_like();
+  try {
+    ProgressPublisher wrong_scales(host, "iron", "oet", model, Eigen::Vector2d(1, 300));
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected 4 feature scales"));
+  }
+  auto bad_model = model;
+  bad_model.goals(1, 3) = std::nan("");
+  EXPECT_THROW(ProgressPublisher(host, "iron", "oet", bad_model), Error);
+
+  ProgressPublisher publisher(host, "iron", "oet", model);
+  auto nan_feature = step(0, 10, std::nan(""));
+  try {
+    publisher.publish_step(nan_feature);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("feature 'fz'"));
+  }
+  auto short_features = step(0, 10, 1);
+  short_features.features = Eigen::Vector2d(1, 2);
+  EXPECT_THROW(publisher.publish_step(short_features), Error);
+  auto nan_rit = step(0, 10, 1);
+  nan_rit.rit_s = INFINITY;
+  EXPECT_THROW(publisher.publish_step(nan_rit), Error);
+  EXPECT_EQ(publisher.steps(), 0);  // nothing was counted
+  RunSummaryRecord summary;
+  summary.painted_percent = std::nan("");
+  EXPECT_THROW(publisher.publish_summary(summary), Error);
+}
+
+}  // namespace
+}  // namespace cgda::dds
