@@ -11,3 +11,12 @@ if(CGDA_BUILD_TESTS)
   cgda_add_test(oet_test SOURCES test/oet_test.cc LIBS cgda_oet_core cgda_sst_core cgda_toy)
   add_dependencies(oet_test cgda_plugin_oet)
 endif()
+
+if(CGDA_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(oet_bench bench/oet_bench.cc)
+  target_link_libraries(oet_bench PRIVATE cgda cgda_warnings benchmark::benchmark)
+  target_compile_definitions(oet_bench PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               CGDA_PLUGIN_DIR="${CGDA_BUILD_PLUGIN_DIR}")
+  add_dependencies(oet_bench cgda_plugin_simbody)
+endif()
