@@ -289,7 +289,7 @@ std::string Config::where(std::string_view key) const {
   std::lock_guard lock(s.mutex);
   const std::string full = join(prefix_, key);
   if (auto o = override_of(s, full)) {
-    if (*o == full) return key.empty() ? fmt::format("--set {}", full) : fmt::format("--set {}: key '{}'", full, full);
+    if (*o == full) return fmt::format("--set {}", full);
     return fmt::format("--set {}: key '{}'", *o, full);
   }
   // Point at the key itself if present, else at the deepest table on its way.
