@@ -1,5 +1,6 @@
 #include "cgda/evolution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -17,6 +18,12 @@ std::string describe(const Eigen::VectorXd& genes) {
 }
 
 }  // namespace
+
+Termination Termination::divided_by(int parts) const {
+  require(parts >= 1, fmt::format("termination: cannot divide tc and tcf by {}", parts));
+  const auto share = [parts](int budget) { return std::max(1, (budget + parts - 1) / parts); };
+  return {share(max_generations), share(max_stagnation), target_fitness};
+}
 
 EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination) {
   require(termination.max_generations >= 0,

@@ -41,10 +41,7 @@ IndividualEvolution::IndividualEvolution(const Config& config) {
 
 Termination IndividualEvolution::termination(int n) const {
   const int by = scale_by_.value_or(n);
-  Termination t = termination_;
-  t.max_generations = std::max(1, termination_.max_generations / by);
-  t.max_stagnation = std::max(1, termination_.max_stagnation / by);
-  return t;
+  return termination_.divided_by(by);
 }
 
 RunResult IndividualEvolution::run(Context& context) {

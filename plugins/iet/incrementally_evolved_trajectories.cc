@@ -42,10 +42,7 @@ IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config&
 
 Termination IncrementallyEvolvedTrajectories::termination(int n) const {
   const int by = scale_by_.value_or(n);
-  Termination t = termination_;
-  t.max_generations = std::max(1, termination_.max_generations / by);
-  t.max_stagnation = std::max(1, termination_.max_stagnation / by);
-  return t;
+  return termination_.divided_by(by);
 }
 
 RunResult IncrementallyEvolvedTrajectories::run(Context& context) {

@@ -49,10 +49,7 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
-  Termination t = termination_;
-  t.max_generations = std::max(1, termination_.max_generations / otc_);
-  t.max_stagnation = std::max(1, termination_.max_stagnation / otc_);
-  return t;
+  return termination_.divided_by(otc_);
 }
 
 RunResult OnlineEvolvedTrajectories::run(Context& context) {

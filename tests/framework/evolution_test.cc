@@ -131,3 +131,21 @@ TEST(Minimize, RejectsNonsenseTermination) {
 
 }  // namespace
 }  // namespace cgda
+
+namespace cgda {
+namespace {
+
+TEST(Termination, DividedByRoundsUpAndKeepsAtLeastOneGeneration) {
+  const Termination paper{300, 75, 0};
+  const auto oet = paper.divided_by(30);  // SPEC §4: 10 generations, 3 without improvement
+  EXPECT_EQ(oet.max_generations, 10);
+  EXPECT_EQ(oet.max_stagnation, 3);
+  const auto iet = paper.divided_by(13);
+  EXPECT_EQ(iet.max_generations, 24);
+  EXPECT_EQ(iet.max_stagnation, 6);
+  EXPECT_EQ(Termination({0, 1, 0}).divided_by(5).max_generations, 1);
+  EXPECT_THROW(paper.divided_by(0), Error);
+}
+
+}  // namespace
+}  // namespace cgda

@@ -16,6 +16,11 @@ struct Termination {
   int max_generations = 300;  // tc
   int max_stagnation = 75;    // tcf
   double target_fitness = 0;  // f = 0
+
+  // The budget of one of `parts` sub-problems (IET: n goals, OET: otc
+  // steps): tc and tcf divided by parts, rounded up and at least 1, so that
+  // the paper's tcf = 75 over otc = 30 gives 3 generations (SPEC §4).
+  Termination divided_by(int parts) const;
 };
 
 struct EvolutionResult {
