@@ -1,0 +1,419 @@
+#include "teo_driver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/stamp.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/topics.h"
+#include "cgda/error.h"
+#include "velocity_limited_path.h"
+
+namespace cgda::teo {
+
+namespace msg = cgda::msg;
+using Clock = std::chrono::steady_clock;
+using Seconds = std::chrono::duration<double>;
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) {
+    field.erase(0, field.find_first_not_of(" \t\r"));
+    field.erase(field.find_last_not_of(" \t\r") + 1);
+    out.push_back(field);
+  }
+  return out;
+}
+
+// Joint -> (soft min, soft max) [rad] from a limits table like TEO's joint_limits.csv.
+std::map<std::string, std::pair<double, double>> read_limits_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  require(in.good(), fmt::format("{}: cannot read the joint limits file", file.string()));
+  std::string line;
+  require(static_cast<bool>(std::getline(in, line)), fmt::format("{}:1: empty joint limits file", file.string()));
+  const auto header = split_csv_line(line);
+  auto column = [&](const std::string& name) {
+    auto it = std::find(header.begin(), header.end(), name);
+    require(it != header.end(), fmt::format("{}:1: expected a column '{}' in the header, found: {}", file.string(),
+                                            name, line));
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const auto joint = column("Joint"), lo = column("Soft Min"), hi = column("Soft Max");
+  std::map<std::string, std::pair<double, double>> out;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto fields = split_csv_line(line);
+    require(fields.size() > std::max({joint, lo, hi}),
+            fmt::format("{}:{}: expected {} fields, found {}", file.string(), number, header.size(), fields.size()));
+    try {
+      out[fields[joint]] = {std::stod(fields[lo]), std::stod(fields[hi])};
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}:{}: expected numbers in 'Soft Min' and 'Soft Max', found '{}' and '{}'",
+                              file.string(), number, fields[lo], fields[hi]));
+    }
+  }
+  return out;
+}
+
+void check_options(const TeoOptions& o) {
+  require(!o.parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
+  auto positive = [](double v, const char* key) {
+    require(std::isfinite(v) && v > 0, fmt::format("teo: '{}' must be > 0, found {}", key, v));
+  };
+  positive(o.max_velocity, "max_velocity");
+  positive(o.command_period_s, "command_period_s");
+  positive(o.tolerance, "tolerance");
+  positive(o.settle_timeout_s, "settle_timeout_s");
+  positive(o.stale_after_s, "stale_after_s");
+  positive(o.startup_timeout_s, "startup_timeout_s");
+  std::map<std::string, std::string> seen;  // joint -> part
+  for (const auto& part : o.parts) {
+    require(!part.joints.empty(), fmt::format("teo: body part '{}' has no joints", part.name));
+    require(part.lower.size() == part.joints.size() && part.upper.size() == part.joints.size(),
+            fmt::format("teo: body part '{}': expected {} lower and upper limits (one per joint), found {} and {}",
+                        part.name, part.joints.size(), part.lower.size(), part.upper.size()));
+    for (std::size_t i = 0; i < part.joints.size(); ++i) {
+      const auto& joint = part.joints[i];
+      require(std::isfinite(part.lower[i]) && std::isfinite(part.upper[i]) && part.lower[i] <= part.upper[i],
+              fmt::format("teo: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad", joint,
+                          part.lower[i], part.upper[i]));
+      auto [it, fresh] = seen.emplace(joint, part.name);
+      require(fresh, fmt::format("teo: joint '{}' is listed in body parts '{}' and '{}'", joint, it->second,
+                                 part.name));
+    }
+  }
+}
+
+}  // namespace
+
+TeoOptions TeoOptions::from_config(const Config& config) {
+  TeoOptions o;
+  o.robot = config.get_string("name", o.robot);
+  o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
+  o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
+  o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
+  o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
+  o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
+  o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
+  o.wrench_sensor = config.get_string("wrench", "");
+  o.camera = config.get_string("camera", "");
+  if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
+  o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
+
+  std::optional<std::map<std::string, std::pair<double, double>>> csv;
+  if (config.has("limits_csv")) csv = read_limits_csv(config.get_path("limits_csv"));
+  if (!config.has("parts")) config.fail("parts", "expected [[robot.parts]] tables (name, joints), found none");
+  for (const auto& t : config.get_tables("parts")) {
+    BodyPart part;
+    part.name = t.get_string("name");
+    part.joints = t.get_strings("joints");
+    if (part.joints.empty()) t.fail("joints", "expected at least one joint name, found an empty list");
+    if (t.has("lower") || t.has("upper")) {
+      part.lower = t.get_numbers("lower");
+      part.upper = t.get_numbers("upper");
+      if (part.lower.size() != part.joints.size() || part.upper.size() != part.joints.size()) {
+        t.fail(part.lower.size() != part.joints.size() ? "lower" : "upper",
+               fmt::format("expected {} limits [rad] (one per joint), found {} lower and {} upper",
+                           part.joints.size(), part.lower.size(), part.upper.size()));
+      }
+    } else if (csv) {
+      for (const auto& joint : part.joints) {
+        auto it = csv->find(joint);
+        if (it == csv->end()) {
+          t.fail("joints", fmt::format("joint '{}' has no row in limits_csv '{}'", joint,
+                                       config.get_path("limits_csv").string()));
+        }
+        part.lower.push_back(it->second.first);
+        part.upper.push_back(it->second.second);
+      }
+    } else {
+      t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv in the robot table");
+    }
+    try {
+      dds::topics::joint_state(o.robot, part.name);  // checks the name segments
+    } catch (const Error& e) {
+      t.fail("name", e.what());
+    }
+    o.parts.push_back(std::move(part));
+  }
+  try {
+    check_options(o);
+  } catch (const Error& e) {
+    config.fail("parts", e.what());
+  }
+  return o;
+}
+
+// ----------------------------------------------------------------- driver
+
+struct PartLink {
+  BodyPart part;
+  std::string state_topic;
+  std::string command_topic;
+  std::size_t offset = 0;  // of this part's joints in the full joint vector
+  std::unique_ptr<dds::Subscriber<msg::JointState>> states;
+  std::unique_ptr<dds::Publisher<msg::JointCommand>> commands;
+};
+
+struct TeoDriver::Impl {
+  explicit Impl(TeoOptions o) : options(std::move(o)), participant(options.dds) {}
+
+  // The latest state of a part, checked for presence and freshness.
+  dds::Received<msg::JointState> fresh_state(const PartLink& link) const {
+    auto latest = link.states->latest();
+    require(latest.has_value(), fmt::format("teo: no joint state received on '{}'", link.state_topic));
+    const double age = latest->age().count();
+    require(age <= options.stale_after_s,
+            fmt::format("teo: the joint state stream '{}' went quiet: last sample {:.3f} s ago (stale_after_s = {})",
+                        link.state_topic, age, options.stale_after_s));
+    return *latest;
+  }
+
+  // The part's joint positions from one of its states, matched by name.
+  std::vector<double> positions(const PartLink& link, const msg::JointState& state) const {
+    require(state.names().size() == state.positions().size(),
+            fmt::format("teo: '{}': a state with {} names but {} positions", link.state_topic, state.names().size(),
+                        state.positions().size()));
+    std::vector<double> out;
+    out.reserve(link.part.joints.size());
+    for (const auto& joint : link.part.joints) {
+      auto it = std::find(state.names().begin(), state.names().end(), joint);
+      if (it == state.names().end()) {
+        std::string names;
+        for (const auto& n : state.names()) names += (names.empty() ? "" : ", ") + n;
+        throw Error(fmt::format("teo: '{}' has no joint '{}' (its states name: {})", link.state_topic, joint, names));
+      }
+      const double v = state.positions()[static_cast<std::size_t>(it - state.names().begin())];
+      require(std::isfinite(v), fmt::format("teo: '{}': joint '{}' position is not finite", link.state_topic, joint));
+      out.push_back(v);
+    }
+    return out;
+  }
+
+  std::vector<double> current_positions(double* newest_stamp_s = nullptr) const {
+    std::vector<double> out(joint_names.size());
+    double newest = 0;
+    for (const auto& link : parts) {
+      const auto state = fresh_state(link);
+      const auto p = positions(link, state.data);
+      std::copy(p.begin(), p.end(), out.begin() + static_cast<long>(link.offset));
+      newest = std::max(newest, dds::to_seconds(state.data.stamp()));
+    }
+    if (newest_stamp_s) *newest_stamp_s = newest;
+    return out;
+  }
+
+  void send(const std::vector<double>& setpoint) {
+    const auto stamp = dds::now_stamp();
+    for (auto& link : parts) {
+      msg::JointCommand command;
+      command.stamp(stamp);
+      command.part(link.part.name);
+      command.id(next_id++);
+      command.names(link.part.joints);
+      command.positions(std::vector<double>(setpoint.begin() + static_cast<long>(link.offset),
+                                            setpoint.begin() + static_cast<long>(link.offset + link.part.joints.size())));
+      command.max_velocity(options.max_velocity);
+      require(link.commands->write(command), fmt::format("teo: DDS refused the command on '{}'", link.command_topic));
+    }
+  }
+
+  // Throws if any state stream has gone quiet.
+  void check_streams() const {
+    for (const auto& link : parts) fresh_state(link);
+  }
+
+  TeoOptions options;
+  dds::Participant participant;
+  std::vector<PartLink> parts;
+  std::vector<std::string> joint_names;
+  std::vector<double> lower;
+  std::vector<double> upper;
+  std::string wrench_topic;
+  std::string image_topic;
+  std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
+  std::unique_ptr<dds::Subscriber<msg::Image>> image;
+  unsigned long long next_id = 1;
+};
+
+TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
+
+TeoDriver::TeoDriver(TeoOptions options) {
+  check_options(options);
+  impl_ = std::make_unique<Impl>(std::move(options));
+  auto& o = impl_->options;
+  for (const auto& part : o.parts) {
+    PartLink link;
+    link.part = part;
+    link.state_topic = dds::topics::joint_state(o.robot, part.name);
+    link.command_topic = dds::topics::joint_command(o.robot, part.name);
+    link.offset = impl_->joint_names.size();
+    link.states = std::make_unique<dds::Subscriber<msg::JointState>>(impl_->participant, link.state_topic,
+                                                                      dds::Qos::sensor());
+    link.commands = std::make_unique<dds::Publisher<msg::JointCommand>>(impl_->participant, link.command_topic,
+                                                                         dds::Qos::command());
+    impl_->joint_names.insert(impl_->joint_names.end(), part.joints.begin(), part.joints.end());
+    impl_->lower.insert(impl_->lower.end(), part.lower.begin(), part.lower.end());
+    impl_->upper.insert(impl_->upper.end(), part.upper.begin(), part.upper.end());
+    impl_->parts.push_back(std::move(link));
+  }
+  if (!o.wrench_sensor.empty()) {
+    impl_->wrench_topic = dds::topics::wrench(o.robot, o.wrench_sensor);
+    impl_->wrench = std::make_unique<dds::Subscriber<msg::Wrench>>(impl_->participant, impl_->wrench_topic,
+                                                                    dds::Qos::sensor());
+  }
+  if (!o.camera.empty()) {
+    impl_->image_topic = dds::topics::image(o.robot, o.camera);
+    impl_->image =
+        std::make_unique<dds::Subscriber<msg::Image>>(impl_->participant, impl_->image_topic, dds::Qos::sensor());
+  }
+
+  // The robot side must be there: a first sample of every stream and a
+  // reader of every command topic, within startup_timeout_s.
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(o.startup_timeout_s));
+  auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
+  const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the robot side running, on DDS domain {}?)",
+                                       o.startup_timeout_s, impl_->participant.domain_id());
+  for (const auto& link : impl_->parts) {
+    require(link.states->wait_for_newer(0, remaining()).has_value(),
+            fmt::format("teo: no joint state on '{}'{}", link.state_topic, hint));
+    require(link.commands->wait_for_matched(1, remaining()),
+            fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
+  }
+  if (impl_->wrench) {
+    require(impl_->wrench->wait_for_newer(0, remaining()).has_value(),
+            fmt::format("teo: no wrench on '{}'{}", impl_->wrench_topic, hint));
+  }
+  if (impl_->image) {
+    require(impl_->image->wait_for_newer(0, remaining()).has_value(),
+            fmt::format("teo: no image on '{}'{}", impl_->image_topic, hint));
+  }
+}
+
+TeoDriver::~TeoDriver() = default;
+
+const std::vector<std::string>& TeoDriver::joint_names() const { return impl_->joint_names; }
+const TeoOptions& TeoDriver::options() const { return impl_->options; }
+
+void TeoDriver::execute(std::span<const double> target_span) {
+  auto& d = *impl_;
+  const auto& o = d.options;
+  require(target_span.size() == d.joint_names.size(),
+          fmt::format("teo: expected {} joint targets ({}), found {}", d.joint_names.size(),
+                      fmt::join(d.joint_names, ", "), target_span.size()));
+  const std::vector<double> target(target_span.begin(), target_span.end());
+  // Refuse the whole move before anything is sent.
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    require(std::isfinite(target[i]), fmt::format("teo: target of joint '{}' is not finite; nothing was sent",
+                                                  d.joint_names[i]));
+    require(target[i] >= d.lower[i] && target[i] <= d.upper[i],
+            fmt::format("teo: target of joint '{}' is {} rad, outside its limits [{}, {}] rad; nothing was sent",
+                        d.joint_names[i], target[i], d.lower[i], d.upper[i]));
+  }
+  for (const auto& link : d.parts) {
+    require(link.commands->matched() > 0,
+            fmt::format("teo: nobody reads the commands on '{}' any more; nothing was sent", link.command_topic));
+  }
+  // From where the robot is (held inside the limits, so that no setpoint
+  // leaves them even if the robot rests slightly beyond one).
+  auto start = d.current_positions();
+  for (std::size_t i = 0; i < start.size(); ++i) start[i] = std::clamp(start[i], d.lower[i], d.upper[i]);
+  const VelocityLimitedPath path(start, target, o.max_velocity);
+
+  // Stream the path in real time: the setpoint sent at t is the path's at t,
+  // so the commanded motion never exceeds max_velocity.
+  const auto t0 = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(o.command_period_s));
+  for (auto tick = t0;; tick += period) {
+    const double t = Seconds(Clock::now() - t0).count();
+    d.send(path.at(t));
+    d.check_streams();
+    if (t >= path.duration_s()) break;
+    std::this_thread::sleep_until(tick + period);
+  }
+  const auto sent = Clock::now();
+
+  // Wait until every part reports, after the final command, being within
+  // the tolerance of the target.
+  const auto deadline = sent + std::chrono::duration_cast<Clock::duration>(Seconds(o.settle_timeout_s));
+  for (;;) {
+    std::string off;
+    const PartLink* waiting = nullptr;
+    for (const auto& link : d.parts) {
+      const auto state = d.fresh_state(link);
+      const auto p = d.positions(link, state.data);
+      bool there = state.arrival > sent;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double want = target[link.offset + i];
+        if (std::abs(p[i] - want) > o.tolerance) {
+          there = false;
+          off += fmt::format("{}{} at {:.4f} rad (target {:.4f}, on '{}')", off.empty() ? "" : "; ",
+                             link.part.joints[i], p[i], want, link.state_topic);
+        }
+      }
+      if (!there && waiting == nullptr) waiting = &link;
+    }
+    if (waiting == nullptr) return;
+    const auto now = Clock::now();
+    if (now >= deadline) {
+      throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}",
+                              o.settle_timeout_s,
+                              off.empty() ? std::string("no state arrived after the final command") : off));
+    }
+    const auto wait = std::min(Seconds(deadline - now), Seconds(o.stale_after_s / 4));
+    waiting->states->wait_for_sample(waiting->states->received(), wait);
+  }
+}
+
+SensorData TeoDriver::perceive() {
+  auto& d = *impl_;
+  SensorData out;
+  out.joint_names = d.joint_names;
+  out.joint_positions = d.current_positions(&out.time_s);
+  if (d.wrench) {
+    auto w = d.wrench->latest();
+    require(w.has_value(), fmt::format("teo: no wrench received on '{}'", d.wrench_topic));
+    require(w->age().count() <= d.options.stale_after_s,
+            fmt::format("teo: the wrench stream '{}' went quiet: last sample {:.3f} s ago (stale_after_s = {})",
+                        d.wrench_topic, w->age().count(), d.options.stale_after_s));
+    const auto& v = w->data;
+    out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
+    for (double x : *out.wrench) {
+      require(std::isfinite(x), fmt::format("teo: '{}': a wrench value is not finite", d.wrench_topic));
+    }
+  }
+  if (d.image) {
+    auto frame = d.image->latest();
+    require(frame.has_value(), fmt::format("teo: no image received on '{}'", d.image_topic));
+    require(frame->age().count() <= d.options.stale_after_s,
+            fmt::format("teo: the camera stream '{}' went quiet: last frame {:.3f} s ago (stale_after_s = {})",
+                        d.image_topic, frame->age().count(), d.options.stale_after_s));
+    const auto& f = frame->data;
+    require(f.encoding() == "rgb8",
+            fmt::format("teo: '{}': expected encoding 'rgb8', found '{}'", d.image_topic, f.encoding()));
+    const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
+    require(f.data().size() == bytes, fmt::format("teo: '{}': a {}x{} rgb8 frame needs {} bytes, found {}",
+                                                  d.image_topic, f.width(), f.height(), bytes, f.data().size()));
+    Image image;
+    image.width = static_cast<int>(f.width());
+    image.height = static_cast<int>(f.height());
+    image.rgb = f.data();
+    out.image = std::move(image);
+  }
+  return out;
+}
+
+}  // namespace cgda::teo

@@ -1,0 +1,71 @@
+// Robot plugin "teo": the TEO humanoid over DDS (docs/topics.md).
+// Motor execution streams a velocity-limited joint-space path as
+// JointCommands per body part (ROBOT/PART/command) and returns once the
+// joint states (ROBOT/PART/state) are within a tolerance of the target;
+// sensor perception reads the latest joint states, the wrist wrench
+// (ROBOT/SENSOR/wrench) and the camera (ROBOT/CAMERA/rgb).
+// Never sends a position outside the configured joint limits nor a path
+// faster than max_velocity; a state stream that goes quiet (or never
+// starts) is a cgda::Error naming its topic.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cgda/config.h"
+#include "cgda/dds/participant.h"
+#include "cgda/robot.h"
+
+namespace cgda::teo {
+
+struct BodyPart {
+  std::string name;                 // e.g. "rightArm": topic segment
+  std::vector<std::string> joints;  // joint names, the robot's order for this part
+  std::vector<double> lower;        // joint limits [rad], one per joint
+  std::vector<double> upper;
+};
+
+struct TeoOptions {
+  std::string robot = "teo";       // first topic segment
+  std::vector<BodyPart> parts;     // at least one
+  std::string wrench_sensor;       // e.g. "jr3"; empty: no wrench in perception
+  std::string camera;              // e.g. "camera"; empty: no image in perception
+  double max_velocity = 0.5;       // [rad/s], fastest any joint is commanded to move
+  double command_period_s = 0.02;  // between two setpoints of the path
+  double tolerance = 0.01;         // [rad], |state - target| for "there"
+  double settle_timeout_s = 5;     // after the path ends, to get there
+  double stale_after_s = 0.5;      // a stream whose latest sample is older has gone quiet
+  double startup_timeout_s = 5;    // for the first states and the command readers
+  dds::ParticipantOptions dds;
+
+  // The [robot] table: name, max_velocity, command_period_s, tolerance,
+  // settle_timeout_s, stale_after_s, startup_timeout_s, wrench, camera,
+  // limits_csv, [dds], [[parts]] {name, joints, lower, upper}. Limits come
+  // from the part (lower/upper [rad]) or else from limits_csv (columns
+  // "Joint", "Soft Min", "Soft Max" [rad], e.g. TEO's joint_limits.csv).
+  static TeoOptions from_config(const Config& config);
+};
+
+class TeoDriver : public Robot {
+ public:
+  explicit TeoDriver(const Config& config);
+  explicit TeoDriver(TeoOptions options);
+  ~TeoDriver() override;
+  TeoDriver(const TeoDriver&) = delete;
+  TeoDriver& operator=(const TeoDriver&) = delete;
+
+  // Every part's joints, parts in config order.
+  const std::vector<std::string>& joint_names() const override;
+  void execute(std::span<const double> target) override;
+  SensorData perceive() override;
+
+  const TeoOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cgda::teo

@@ -1,0 +1,271 @@
+// The TEO driver against a scripted fake robot in this process: it
+// converges, times out, refuses out-of-limit targets, stops on a stream
+// gone quiet, and never commands a path faster than max_velocity.
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cgda/config.h"
+#include "cgda/error.h"
+#include "cgda/plugin.h"
+#include "cgda/robot.h"
+#include "fake_teo.h"
+#include "teo_driver.h"
+
+namespace cgda::teo {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::HasSubstr;
+
+// One DDS domain per test case (ctest runs them in parallel); plugins/teo owns 150..169.
+constexpr int kConverges = 150;
+constexpr int kTimesOut = 151;
+constexpr int kOutOfLimits = 152;
+constexpr int kStale = 153;
+constexpr int kNoRobot = 154;
+constexpr int kPlugin = 155;
+constexpr int kPerceive = 156;
+
+const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
+const std::vector<std::string> kLeftArm = {"l_shoulder_pitch"};
+
+TeoOptions options(int domain) {
+  TeoOptions o;
+  o.parts = {{"rightArm", kRightArm, {-0.85, -0.65, -0.86}, {0.92, 0.19, 0.85}},
+             {"leftArm", kLeftArm, {-0.84}, {0.98}}};
+  o.max_velocity = 1.0;
+  o.command_period_s = 0.01;
+  o.tolerance = 0.005;
+  o.settle_timeout_s = 2;
+  o.stale_after_s = 0.25;
+  o.startup_timeout_s = 5;
+  o.dds.domain_id = domain;
+  return o;
+}
+
+std::vector<test::FakePart> fake_parts() {
+  return {{"rightArm", kRightArm, {0.0, 0.0, 0.0}}, {"leftArm", kLeftArm, {0.1}}};
+}
+
+TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
+  test::FakeTeo robot(kConverges, fake_parts(), /*speed_rad_s=*/5.0);
+  TeoDriver driver(options(kConverges));
+  EXPECT_EQ(driver.joint_names(),
+            (std::vector<std::string>{"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch", "l_shoulder_pitch"}));
+  const std::vector<double> target = {0.3, -0.2, 0.15, 0.1};
+  driver.execute(target);
+
+  const auto arm = robot.positions("rightArm");
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(arm[i], target[i], 0.005);
+  const auto sensed = driver.perceive();
+  ASSERT_EQ(sensed.joint_positions.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(sensed.joint_positions[i], target[i], 0.005);
+
+  // What the robot received: per part, inside the limits, the last one the
+  // target, and no faster than max_velocity between setpoints.
+  std::map<std::string, std::vector<test::ReceivedCommand>> by_part;
+  for (const auto& c : robot.commands()) by_part[c.part].push_back(c);
+  ASSERT_GE(by_part["rightArm"].size(), 2u);  // a path (0.3 rad at 1 rad/s), not a jump
+  ASSERT_FALSE(by_part["leftArm"].empty());
+  const auto& right = by_part["rightArm"];
+  EXPECT_EQ(right.back().positions, (std::vector<double>{0.3, -0.2, 0.15}));
+  EXPECT_EQ(right.back().names, kRightArm);
+  for (std::size_t k = 1; k < right.size(); ++k) {
+    EXPECT_GT(right[k].id, right[k - 1].id);
+    EXPECT_DOUBLE_EQ(right[k].max_velocity, 1.0);
+    const double dt = right[k].sent_s - right[k - 1].sent_s;
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_LE(std::abs(right[k].positions[i] - right[k - 1].positions[i]), 1.0 * dt * 1.02 + 1e-4)
+          << "setpoint " << k << " joint " << kRightArm[i];
+    }
+  }
+  const auto limits = options(0);
+  for (const auto& c : robot.commands()) {
+    const auto& part = c.part == "rightArm" ? limits.parts[0] : limits.parts[1];
+    for (std::size_t i = 0; i < c.positions.size(); ++i) {
+      EXPECT_GE(c.positions[i], part.lower[i]);
+      EXPECT_LE(c.positions[i], part.upper[i]);
+    }
+  }
+}
+
+TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
+  test::FakeTeo robot(kTimesOut, fake_parts());
+  auto o = options(kTimesOut);
+  o.settle_timeout_s = 0.3;
+  TeoDriver driver(o);
+  robot.set_stuck(true);
+  try {
+    driver.execute(std::vector<double>{0.2, 0.0, 0.0, 0.1});
+    FAIL() << "expected a timeout";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("timed out"));
+    EXPECT_THAT(e.what(), HasSubstr("r_shoulder_pitch at 0.0000 rad (target 0.2000"));
+    EXPECT_THAT(e.what(), HasSubstr("teo/rightArm/state"));
+  }
+}
+
+TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
+  test::FakeTeo robot(kOutOfLimits, fake_parts());
+  TeoDriver driver(options(kOutOfLimits));
+  const auto before = robot.commands().size();
+  try {
+    driver.execute(std::vector<double>{0.0, 0.5, 0.0, 0.1});  // shoulder roll upper limit 0.19
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("r_shoulder_roll"));
+    EXPECT_THAT(e.what(), HasSubstr("0.5 rad"));
+    EXPECT_THAT(e.what(), HasSubstr("[-0.65, 0.19]"));
+    EXPECT_THAT(e.what(), HasSubstr("nothing was sent"));
+  }
+  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0, std::nan(""), 0.1}), Error);
+  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0}), Error);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(robot.commands().size(), before);
+}
+
+TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
+  test::FakeTeo robot(kStale, fake_parts(), /*speed_rad_s=*/0.05);  // slow: the move lasts
+  TeoDriver driver(options(kStale));
+  std::thread silence([&] {
+    std::this_thread::sleep_for(150ms);
+    robot.set_quiet("leftArm", true);
+  });
+  try {
+    driver.execute(std::vector<double>{0.5, 0.0, 0.0, 0.1});
+    silence.join();
+    FAIL() << "expected the quiet stream to stop the move";
+  } catch (const Error& e) {
+    silence.join();
+    EXPECT_THAT(e.what(), HasSubstr("'teo/leftArm/state' went quiet"));
+  }
+  try {
+    driver.perceive();
+    FAIL() << "expected perception to refuse a stale state";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("teo/leftArm/state"));
+  }
+  robot.set_quiet("leftArm", false);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_NO_THROW(driver.perceive());  // the stream is back
+}
+
+TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
+  auto o = options(kNoRobot);
+  o.startup_timeout_s = 0.3;
+  try {
+    TeoDriver driver(o);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no joint state on 'teo/rightArm/state'"));
+    EXPECT_THAT(e.what(), HasSubstr("domain 154"));
+  }
+}
+
+TEST(TeoDriver, PerceivesWrenchAndImage) {
+  test::FakeTeo robot(kPerceive, fake_parts());
+  auto o = options(kPerceive);
+  o.wrench_sensor = "jr3";
+  o.camera = "camera";
+  TeoDriver driver(o);
+  const auto sensed = driver.perceive();
+  ASSERT_TRUE(sensed.wrench.has_value());
+  EXPECT_DOUBLE_EQ((*sensed.wrench)[2], -12.5);
+  ASSERT_TRUE(sensed.image.has_value());
+  EXPECT_EQ(sensed.image->width, 8);
+  EXPECT_EQ(sensed.image->height, 6);
+  EXPECT_EQ(sensed.image->rgb.size(), 8u * 6 * 3);
+  EXPECT_EQ(sensed.joint_names, driver.joint_names());
+  EXPECT_NEAR(sensed.joint_positions[3], 0.1, 1e-12);
+  EXPECT_GT(sensed.time_s, 1e9);  // a wall-clock stamp
+}
+
+TEST(TeoOptions, FromConfigWithLimitsFromTheTeoTable) {
+  const auto config = Config::parse(R"(
+name = "teo"
+max_velocity = 0.4
+limits_csv = ")" CGDA_SHARED_DIR R"(/models/teo/joint_limits.csv"
+wrench = "jr3"
+[dds]
+domain = 12
+[[parts]]
+name = "rightArm"
+joints = ["r_shoulder_pitch", "r_elbow_pitch"]
+[[parts]]
+name = "leftArm"
+joints = ["l_elbow_pitch"]
+lower = [-0.5]
+upper = [0.5]
+)",
+                                    "robot.toml");
+  const auto o = TeoOptions::from_config(config);
+  EXPECT_NO_THROW(config.check_all_used());
+  EXPECT_EQ(o.robot, "teo");
+  EXPECT_DOUBLE_EQ(o.max_velocity, 0.4);
+  EXPECT_EQ(o.wrench_sensor, "jr3");
+  EXPECT_EQ(o.dds.domain_id, 12);
+  ASSERT_EQ(o.parts.size(), 2u);
+  EXPECT_NEAR(o.parts[0].lower[0], -0.856083998103219, 1e-15);  // Soft Min of r_shoulder_pitch
+  EXPECT_NEAR(o.parts[0].upper[1], 0.85870199198121, 1e-15);    // Soft Max of r_elbow_pitch
+  EXPECT_EQ(o.parts[1].lower, std::vector<double>{-0.5});
+}
+
+TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
+  auto message = [](const std::string& toml) {
+    try {
+      TeoOptions::from_config(Config::parse(toml, "robot.toml"));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message("name = \"teo\"\n"), HasSubstr("parts"));
+  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\", \"b\"]\nlower = [0.0]\nupper = [1.0]\n"),
+              HasSubstr("expected 2 limits"));
+  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\n"), HasSubstr("limits_csv"));
+  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\nlower = [1.0]\nupper = [0.0]\n"),
+              HasSubstr("lower <= upper"));
+  EXPECT_THAT(message("[[parts]]\nname = \"right arm\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
+              HasSubstr("'right arm'"));
+  EXPECT_THAT(message("max_velocity = -1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
+              HasSubstr("max_velocity"));
+  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
+                      "[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
+              HasSubstr("'r_nose_yaw' has no row"));
+  const auto typo = Config::parse("max_velocty = 1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n",
+                                  "robot.toml");
+  TeoOptions::from_config(typo);
+  EXPECT_THROW(typo.check_all_used(), Error);
+}
+
+TEST(TeoPlugin, LoadsAndDrivesThroughThePluginLoader) {
+  test::FakeTeo robot(kPlugin, fake_parts());
+  const auto config = Config::parse(R"(
+max_velocity = 2.0
+tolerance = 0.005
+[dds]
+domain = 155
+[[parts]]
+name = "rightArm"
+joints = ["r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"]
+lower = [-0.85, -0.65, -0.86]
+upper = [0.92, 0.19, 0.85]
+)",
+                                    "teo.toml");
+  PluginLoader loader({CGDA_PLUGIN_DIR});
+  auto driver = loader.create<Robot>("teo", config);
+  ASSERT_NE(driver, nullptr);
+  EXPECT_NO_THROW(config.check_all_used());
+  driver->execute(std::vector<double>{0.1, -0.1, 0.2});
+  const auto sensed = driver->perceive();
+  EXPECT_NEAR(sensed.joint_positions[2], 0.2, 0.005);
+}
+
+}  // namespace
+}  // namespace cgda::teo
