@@ -7,6 +7,8 @@ namespace cgda::dds::test_domain {
 
 inline constexpr int kParticipantLocators = 100;
 inline constexpr int kParticipantTwoInstances = 101;
+inline constexpr int kParticipantSockets = 102;
+inline constexpr int kXmlProfile = 103;
 inline constexpr int kReliable = 110;
 inline constexpr int kBestEffort = 111;
 inline constexpr int kLateJoiner = 112;

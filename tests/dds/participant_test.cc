@@ -3,7 +3,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -208,6 +212,57 @@ TEST(Participant, AnnouncesOnlyLoopbackAndSharedMemoryLocators) {
     }
   }
   fdds::DomainParticipantFactory::get_instance()->delete_participant(observer);
+}
+
+// The UDP sockets this process has open: "address:port" of each local end.
+std::vector<std::string> own_udp_sockets() {
+  std::set<std::string> inodes;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const auto target = std::filesystem::read_symlink(fd.path(), ec).string();
+    if (!ec && target.rfind("socket:[", 0) == 0) inodes.insert(target.substr(8, target.size() - 9));
+  }
+  std::vector<std::string> out;
+  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout, inode;
+      fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >> timeout >> inode;
+      if (!inodes.count(inode)) continue;
+      const auto colon = local.find(':');
+      const std::string hex_ip = local.substr(0, colon);
+      const unsigned port = std::stoul(local.substr(colon + 1), nullptr, 16);
+      std::string ip;
+      if (hex_ip.size() == 8) {  // IPv4, little-endian hex
+        const unsigned long v = std::stoul(hex_ip, nullptr, 16);
+        ip = std::to_string(v & 0xff) + "." + std::to_string((v >> 8) & 0xff) + "." + std::to_string((v >> 16) & 0xff) +
+             "." + std::to_string(v >> 24);
+      } else {
+        ip = "ipv6:" + hex_ip;
+      }
+      out.push_back(ip + ":" + std::to_string(port));
+    }
+  }
+  return out;
+}
+
+TEST(Participant, OpensSocketsOnLoopbackOnly) {
+  ParticipantOptions options;
+  options.domain_id = test_domain::kParticipantSockets;
+  Participant participant(options);
+  const auto sockets = own_udp_sockets();
+  ASSERT_FALSE(sockets.empty()) << "the participant opened no UDP socket";
+  // 7400 + 250 d is where multicast discovery would listen (bound to any address).
+  const std::string multicast_port = ":" + std::to_string(7400 + 250 * test_domain::kParticipantSockets);
+  for (const auto& s : sockets) {
+    EXPECT_EQ(s.rfind("127.0.0.1:", 0), 0u) << "socket bound to " << s;
+    EXPECT_FALSE(s.size() >= multicast_port.size() &&
+                 s.compare(s.size() - multicast_port.size(), multicast_port.size(), multicast_port) == 0)
+        << "socket on the multicast discovery port: " << s;
+  }
 }
 
 TEST(Participant, CopiesShareOneParticipant) {
