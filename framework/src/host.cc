@@ -341,9 +341,10 @@ RunReport Host::run() {
     double mean_rit = 0;
     for (double r : report.rit_s) mean_rit += r;
     if (!report.rit_s.empty()) mean_rit /= static_cast<double>(report.rit_s.size());
-    std::string line = fmt::format("[{}] done: {} of {} goals, {} motor executions, {} evaluations, fitness {:.3g}",
-                                   strategy_name_, report.goals_reached, report.n_goals, report.steps.size(),
-                                   report.evaluations, report.fitness);
+    std::string line =
+        fmt::format("[{}] done: {} motor executions, {} intermediate goals ({} reached), {} evaluations, fitness {:.3g}",
+                    strategy_name_, report.steps.size(), report.n_goals, report.goals_reached, report.evaluations,
+                    report.fitness);
     if (report.discrepancy) line += fmt::format(", discrepancy {:.4g}", *report.discrepancy);
     if (report.painted_percent) line += fmt::format(", painted {:.1f} %", *report.painted_percent);
     line += fmt::format(", mean RIT {:.1f} ms, {:.2f} s", mean_rit * 1e3, report.wall_time_s);

@@ -166,7 +166,7 @@ TEST_F(HostTest, RunRecordsEveryMotorExecution) {
   EXPECT_THAT(text, HasSubstr("[teststrategy] goal 1/4  evals "));
   EXPECT_THAT(text, HasSubstr("[teststrategy] goal 4/4  evals "));
   EXPECT_THAT(text, HasSubstr("  reach "));
-  EXPECT_THAT(text, HasSubstr("[teststrategy] done: 4 of 4 goals"));
+  EXPECT_THAT(text, HasSubstr("[teststrategy] done: 4 motor executions, 4 intermediate goals (4 reached)"));
 }
 
 TEST_F(HostTest, SameSeedSameRun) {
