@@ -35,8 +35,8 @@ TEST(IndividualEvolution, ReachesEveryPoseGoalFromTheInitialState) {
 }
 
 TEST(IndividualEvolution, TerminationIsScaledByTheNumberOfGoals) {
-  EXPECT_EQ(make().termination(9).max_generations, 33);
-  EXPECT_EQ(make().termination(9).max_stagnation, 8);
+  EXPECT_EQ(make().termination(9).max_generations, 34);  // 300 / 9, rounded up
+  EXPECT_EQ(make().termination(9).max_stagnation, 9);  // 75 / 9, rounded up
   EXPECT_EQ(make("scale_by = 1").termination(9).max_generations, 300);
   EXPECT_EQ(make("tcf = 5").termination(13).max_stagnation, 1);  // at least one
   ToyWorld world({"x", "y"});

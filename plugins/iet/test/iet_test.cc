@@ -39,8 +39,8 @@ TEST(IncrementallyEvolvedTrajectories, FollowsAPathDependentTrajectory) {
 }
 
 TEST(IncrementallyEvolvedTrajectories, EvaluationsFollowTheScaledTermination) {
-  EXPECT_EQ(make().termination(9).max_generations, 33);  // paper §V: 300 / n
-  EXPECT_EQ(make().termination(9).max_stagnation, 8);    // 75 / n
+  EXPECT_EQ(make().termination(9).max_generations, 34);  // paper §V: 300 / n, rounded up
+  EXPECT_EQ(make().termination(9).max_stagnation, 9);    // 75 / n, rounded up
   EXPECT_EQ(make("scale_by = 3").termination(9).max_generations, 100);
   ToyWorld world({"x", "y"});
   world.set_goals_from_path({{20, 30}, {40, 50}, {60, 70}});
