@@ -35,13 +35,13 @@ class Subscriber : public detail::ReaderBase {
              Callback callback = {})
       : detail::ReaderBase(participant, spec(topic), qos), callback_(std::move(callback)) {
     start(&scratch_, [this](const void* scratch, detail::Clock::time_point arrival) {
-      Received<T> received{*static_cast<const T*>(scratch), arrival, 0};
-      {
-        std::lock_guard lock(mutex_);
-        received.index = ++count_;
-        latest_ = received;
-      }
+      // Deliveries come one at a time; one copy out of the scratch sample
+      // (a camera frame is ~1 MB), moved into latest_ after the callback.
+      Received<T> received{*static_cast<const T*>(scratch), arrival, count_ + 1};
       if (callback_) callback_(received);
+      std::lock_guard lock(mutex_);
+      count_ = received.index;
+      latest_ = std::move(received);
     });
   }
   ~Subscriber() { stop(); }
@@ -65,10 +65,10 @@ class Subscriber : public detail::ReaderBase {
   }
 
   Callback callback_;
-  T scratch_;  // only the listener thread touches it
+  T scratch_;                // only the delivering thread touches it
+  std::uint64_t count_ = 0;  // written by the delivering thread only (under mutex_)
   mutable std::mutex mutex_;
   std::optional<Received<T>> latest_;
-  std::uint64_t count_ = 0;
 };
 
 }  // namespace cgda::dds
