@@ -9,6 +9,9 @@ add_library(cgda_simbody_core STATIC
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# Debian's Simbody is built without NDEBUG, and some of its inline classes
+# change layout with it: compile against its headers the same way.
+target_compile_options(cgda_multibody PRIVATE -UNDEBUG)
 target_link_libraries(cgda_multibody PUBLIC Eigen3::Eigen PRIVATE cgda_warnings SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(cgda_simbody_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(cgda_simbody_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

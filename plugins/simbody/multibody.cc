@@ -112,11 +112,12 @@ Multibody::Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vecto
   }
   if (contact) {
     // The board's top: a half-space (occupies x > 0 of its frame, so that
-    // frame's x is turned down) on a slider along Ground's z, so the board
-    // can be raised or lowered.
+    // frame's x is turned to Ground's -z) on a slider along Ground's z, so
+    // the board can be raised or lowered. The board's body frame stays
+    // parallel to Ground (both slider frames carry the same rotation).
     SimTK::Body::Rigid board(SimTK::MassProperties(5.0, SimTK::Vec3(0), SimTK::Inertia(0.1)));
     board.addContactSurface(
-        SimTK::Transform(SimTK::Rotation(SimTK::Pi, SimTK::ZAxis)),
+        SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis)),
         SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(),
                               SimTK::ContactMaterial(contact->stiffness, contact->dissipation, contact->friction,
                                                      contact->friction, 0.0)));
@@ -128,6 +129,7 @@ Multibody::Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vecto
   }
   s.system.realizeTopology();
   s.default_state = s.system.getDefaultState();
+  s.system.realizeModel(s.default_state);  // allocates q and u
   if (contact)
     s.iron_surface = s.tracker.getContactSurfaceIndex(s.link_body[static_cast<std::size_t>(contact->tool_link)], 0);
 }

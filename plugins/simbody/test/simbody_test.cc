@@ -1,14 +1,503 @@
+// Tests of the simbody simulator plugin: the TEO model against an
+// independent forward kinematics of the reference URDF, the paint wall
+// (reach, path painting), the iron contact, bad input, and the plugin.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "cgda/action_model.h"
+#include "cgda/error.h"
+#include "cgda/plugin.h"
 #include "simbody_simulator.h"
 
 namespace cgda::sim {
 namespace {
-const std::filesystem::path kConfigs = std::filesystem::path(CGDA_SOURCE_DIR) / "configs";
 
-TEST(SimbodyPaint, Loads) {
-  SimbodySimulator sim(kConfigs / "teo/teo.urdf", kConfigs / "worlds/paint.toml");
-  EXPECT_EQ(sim.joint_names().size(), 8u);
+constexpr double kDeg = M_PI / 180.0;
+const std::filesystem::path kConfigs = std::filesystem::path(CGDA_SOURCE_DIR) / "configs";
+const std::filesystem::path kUrdf = kConfigs / "teo/teo.urdf";
+const std::filesystem::path kPaint = kConfigs / "worlds/paint.toml";
+const std::filesystem::path kIron = kConfigs / "worlds/iron.toml";
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
+
+// Writes `text` with `from` replaced by `to` into a temporary file.
+std::filesystem::path variant(const std::filesystem::path& original, const std::string& name, const std::string& from,
+                              const std::string& to) {
+  std::string text = read(original);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const auto dir = std::filesystem::temp_directory_path() / "cgda_simbody_test";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no cgda::Error thrown)";
+}
+
+// Independent forward kinematics: a 4x4 product over the reference TEO URDF
+// (../shared), parsed with urdfdom, from the root link to `link`.
+Eigen::Matrix4d reference_fk(const urdf::ModelInterface& model, const std::string& link,
+                             const std::map<std::string, double>& q) {
+  std::vector<urdf::JointConstSharedPtr> chain;
+  for (auto l = model.getLink(link); l->parent_joint; l = model.getLink(l->parent_joint->parent_link_name))
+    chain.insert(chain.begin(), l->parent_joint);
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  for (const auto& j : chain) {
+    const auto& o = j->parent_to_joint_origin_transform;
+    Eigen::Matrix4d origin = Eigen::Matrix4d::Identity();
+    origin.block<3, 3>(0, 0) =
+        Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z).toRotationMatrix();
+    origin.block<3, 1>(0, 3) = Eigen::Vector3d(o.position.x, o.position.y, o.position.z);
+    Eigen::Matrix4d motion = Eigen::Matrix4d::Identity();
+    if (j->type == urdf::Joint::REVOLUTE) {
+      const auto it = q.find(j->name);
+      const double angle = it == q.end() ? 0.0 : it->second;
+      motion.block<3, 3>(0, 0) =
+          Eigen::AngleAxisd(angle, Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z).normalized()).toRotationMatrix();
+    }
+    t = t * origin * motion;
+  }
+  return t;
+}
+
+TEST(TeoModel, ToolPositionsAgreeWithIndependentKinematicsOfTheReferenceUrdf) {
+  const auto reference = urdf::parseURDFFile(std::string(CGDA_SHARED_DIR) + "/models/teo/TEO.urdf");
+  ASSERT_TRUE(reference);
+  SimbodySimulator sim(kUrdf, kPaint, false);
+  const Eigen::Vector3d tool = sim.world().tool.offset.translation();
+  const auto limits = sim.joint_limits();
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> q(limits.size());
+    std::map<std::string, double> named;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      q[i] = std::uniform_real_distribution<double>(limits[i].first, limits[i].second)(rng);
+      named[sim.joint_names()[i]] = q[i];
+    }
+    sim.move(q);
+    const Eigen::Matrix4d t = reference_fk(*reference, sim.world().tool.link, named);
+    const Eigen::Vector3d expected = t.block<3, 3>(0, 0) * tool + t.block<3, 1>(0, 3);
+    EXPECT_LT((sim.tool_position() - expected).norm(), 1e-9) << "trial " << trial;
+    // The Simbody system built from the same model puts the tool at the same place.
+    EXPECT_LT((sim.simbody_tool_position() - expected).norm(), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(TeoModel, JointLimitsComeFromTheModelAndTargetsAreClamped) {
+  SimbodySimulator sim(kUrdf, kPaint, false);
+  const auto& names = sim.joint_names();
+  ASSERT_EQ(names.size(), 8u);
+  EXPECT_EQ(names[0], "waist_yaw");
+  EXPECT_EQ(names[2], "r_shoulder_pitch");
+  EXPECT_EQ(names[7], "r_wrist_pitch");
+  const auto limits = sim.joint_limits();
+  EXPECT_NEAR(limits[2].first, -0.785398163397, 1e-12);
+  EXPECT_NEAR(limits[2].second, 1.2217304764, 1e-12);
+  std::vector<double> q(8, 0.0);
+  q[2] = 3.0;
+  sim.move(q);
+  EXPECT_DOUBLE_EQ(sim.joint_positions()[2], limits[2].second);
+}
+
+// --- paint ---------------------------------------------------------------------
+
+// Joint vector (held joints at their initial values) for three right-arm angles.
+std::vector<double> arm(const SimbodySimulator& sim, double sp_deg, double sr_deg, double ep_deg) {
+  std::vector<double> q(sim.joint_names().size(), 0.0);
+  for (const auto& [joint, deg] : sim.world().initial_deg) q[sim.model().joint_index(joint, "test")] = deg * kDeg;
+  q[2] = sp_deg * kDeg;
+  q[3] = sr_deg * kDeg;
+  q[5] = ep_deg * kDeg;
+  return q;
+}
+
+TEST(SimbodyPaint, EveryCellIsReachableAndAnUnreachableWallIsAnError) {
+  // Construction checks reach (throws otherwise).
+  SimbodySimulator sim(kUrdf, kPaint);
+  EXPECT_EQ(sim.painted_cells().size(), 64);
+  const auto far = variant(kPaint, "far.toml", "centre_xyz = [0.59, -0.35, 0.27]", "centre_xyz = [1.5, -0.35, 0.27]");
+  const std::string e = error_of([&] { SimbodySimulator s(kUrdf, far); });
+  EXPECT_NE(e.find("64 of 64 cells the tool cannot reach"), std::string::npos) << e;
+  const auto high = variant(kPaint, "high.toml", "centre_xyz = [0.59, -0.35, 0.27]", "centre_xyz = [0.59, -0.35, 0.45]");
+  const std::string e2 = error_of([&] { SimbodySimulator s(kUrdf, high); });
+  EXPECT_NE(e2.find("cells the tool cannot reach"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("row 0"), std::string::npos) << e2;
+}
+
+// The straight joint path from -> to, densely sampled: the cells its tip
+// touches and the tip's wall-plane points inside the paint box.
+struct DensePath {
+  std::set<int> cells;
+  std::vector<Eigen::Vector2d> points;  // wall frame (y, z)
+};
+DensePath densely_sampled(const SimbodySimulator& sim, const std::vector<double>& from,
+                          const std::vector<double>& to) {
+  const WallGeometry& wall = *sim.world().wall;
+  SimbodySimulator probe(sim);
+  DensePath path;
+  const int n = 20000;
+  std::vector<double> q(from.size());
+  for (int k = 0; k <= n; ++k) {
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = from[i] + (to[i] - from[i]) * k / n;
+    probe.sync(SensorData{0, sim.joint_names(), q, {}, {}, {}});
+    const Eigen::Vector3d p = wall.pose.inverse() * probe.tool_position();
+    if (p.x() >= -wall.touch_m && p.x() <= wall.depth_m) {
+      path.points.emplace_back(p.y(), p.z());
+      const int c = wall.cell_at(p.y(), p.z());
+      if (c >= 0) path.cells.insert(c);
+    }
+  }
+  return path;
+}
+
+// How close the path comes to a cell (0 when it enters it) [m].
+double distance_to_cell(const WallGeometry& wall, int cell, const DensePath& path) {
+  const Eigen::Vector3d c = wall.pose.inverse() * wall.cell_centre(cell);
+  double best = 1e9;
+  for (const auto& p : path.points) {
+    const double dy = std::max(0.0, std::abs(p.x() - c.y()) - wall.cell_width_m / 2);
+    const double dz = std::max(0.0, std::abs(p.y() - c.z()) - wall.cell_height_m / 2);
+    best = std::min(best, std::hypot(dy, dz));
+  }
+  return best;
+}
+
+std::set<int> painted(const SimbodySimulator& sim) {
+  std::set<int> out;
+  for (int c = 0; c < sim.painted_cells().size(); ++c)
+    if (sim.painted_cells().painted(c)) out.insert(c);
+  return out;
+}
+
+// The painted cells are the cells the path crosses; the only cells allowed to
+// differ are those the true (curved) path merely grazes at a corner, within
+// `tolerance` of it, where the chord between sub-steps may pass either side.
+void expect_paints_path(const SimbodySimulator& sim, const DensePath& path, double tolerance) {
+  const std::set<int> got = painted(sim);
+  std::set<int> diff;
+  std::set_symmetric_difference(got.begin(), got.end(), path.cells.begin(), path.cells.end(),
+                                std::inserter(diff, diff.begin()));
+  for (int c : diff) {
+    EXPECT_LT(distance_to_cell(*sim.world().wall, c, path), tolerance)
+        << "cell " << c << (got.count(c) ? " painted but off the path" : " on the path but not painted");
+  }
+  EXPECT_LE(diff.size(), 2u);
+}
+
+TEST(SimbodyPaint, SweepsAcrossTheWallPaintEveryCellOnThePath) {
+  SimbodySimulator sim(kUrdf, kPaint);
+  // From a pose with the brush on the wall, sweep the shoulder roll across it,
+  // then the elbow, then all three: painted cells are those the path crosses.
+  struct Sweep {
+    double a[3], b[3];
+  };
+  const Sweep sweeps[] = {{{-30, -5, 60}, {-30, -65, 60}},
+                          {{-40, -20, 20}, {-40, -20, 95}},
+                          {{-10, -60, 40}, {-44, -10, 90}}};
+  std::size_t total = 0;
+  for (const auto& s : sweeps) {
+    const auto from = arm(sim, s.a[0], s.a[1], s.a[2]);
+    const auto to = arm(sim, s.b[0], s.b[1], s.b[2]);
+    sim.reset();
+    sim.sync(SensorData{0, sim.joint_names(), from, {}, {}, {}});
+    sim.move(to);
+    const DensePath path = densely_sampled(sim, from, to);
+    expect_paints_path(sim, path, 0.001);
+    total += path.cells.size();
+    std::vector<double> f(4);
+    sim.features(f);
+    EXPECT_DOUBLE_EQ(f[0], 100.0 * static_cast<double>(painted(sim).size()) / 64);
+  }
+  EXPECT_GT(total, 12u);  // the sweeps really cross the wall
+}
+
+TEST(SimbodyPaint, CoarseSubStepsSkipNoCell) {
+  // With 15-degree sub-steps (tip samples some 20 cm apart, three cells) the
+  // grid traversal still marks every cell between samples: only cells near
+  // the path, where the 15-degree chord leaves the arc, may differ.
+  const auto coarse = variant(kPaint, "coarse.toml", "max_step_deg = 2.0", "max_step_deg = 15.0");
+  SimbodySimulator rough(kUrdf, coarse);
+  const auto from = arm(rough, -30, -5, 60), to = arm(rough, -30, -65, 60);
+  rough.sync(SensorData{0, rough.joint_names(), from, {}, {}, {}});
+  rough.move(to);
+  const DensePath path = densely_sampled(rough, from, to);
+  EXPECT_GE(path.cells.size(), 5u);
+  expect_paints_path(rough, path, 0.03);
+}
+
+TEST(SimbodyPaint, ResetCloneSyncAndDeterminism) {
+  SimbodySimulator sim(kUrdf, kPaint);
+  const auto to = arm(sim, -30, -40, 70);
+  sim.move(to);
+  const auto cells = painted(sim);
+  auto copy = sim.clone();
+  sim.reset();
+  EXPECT_EQ(painted(sim).size(), 0u);
+  EXPECT_EQ(sim.joint_positions(), SimbodySimulator(kUrdf, kPaint).joint_positions());
+  auto* c = dynamic_cast<SimbodySimulator*>(copy.get());
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(painted(*c), cells);
+  sim.move(to);
+  EXPECT_EQ(painted(sim), cells);  // deterministic
+  // Sync takes painted cells from a world estimate and joints by name.
+  SensorData seen;
+  seen.joint_names = {"r_elbow_pitch", "not_in_model"};
+  seen.joint_positions = {0.5, 1.0};
+  seen.world["painted_cells"] = std::vector<double>(64, 0.0);
+  seen.world["painted_cells"][9] = 1;
+  sim.sync(seen);
+  EXPECT_EQ(painted(sim), std::set<int>{9});
+  EXPECT_DOUBLE_EQ(sim.joint_positions()[5], 0.5);
+  seen.world["painted_cells"].resize(10);
+  EXPECT_NE(error_of([&] { sim.sync(seen); }).find("expected 64"), std::string::npos);
+}
+
+TEST(SimbodyPaint, InterventionsPaintCellsAndPushJoints) {
+  SimbodySimulator sim(kUrdf, kPaint);
+  sim.intervene("paint_cells", Config::parse("cells = [0, 63, 7]", "test"));
+  EXPECT_EQ(painted(sim), (std::set<int>{0, 7, 63}));
+  sim.intervene("clean_cells", Config::parse("cells = [7]", "test"));
+  EXPECT_EQ(painted(sim), (std::set<int>{0, 63}));
+  const double before = sim.joint_positions()[5];
+  sim.intervene("push_joint", Config::parse("joint = \"r_elbow_pitch\"\ndelta_deg = 10", "test"));
+  EXPECT_NEAR(sim.joint_positions()[5], before + 10 * kDeg, 1e-12);
+  EXPECT_NE(error_of([&] { sim.intervene("paint_cells", Config::parse("cells = [64]", "test")); }).find("0..63"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { sim.intervene("wave", Config::parse("", "test")); }).find("unknown intervention 'wave'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { sim.intervene("move_board", Config::parse("dz = 0.01", "test")); }).find("board"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { sim.intervene("paint_cells", Config::parse("cells = [1]\ncolour = 2", "test")); })
+                .find("colour"),
+            std::string::npos);
+}
+
+TEST(SimbodyPaint, SenseRendersTheCameraImage) {
+  SimbodySimulator sim(kUrdf, kPaint);
+  const SensorData d = sim.sense();
+  ASSERT_TRUE(d.image.has_value());
+  EXPECT_EQ(d.image->width, 320);
+  EXPECT_EQ(d.image->height, 240);
+  EXPECT_EQ(d.image->rgb.size(), 320u * 240u * 3u);
+  EXPECT_FALSE(d.wrench.has_value());
+  EXPECT_EQ(d.joint_positions, sim.joint_positions());
+}
+
+// --- iron ----------------------------------------------------------------------
+
+TEST(SimbodyIron, PressingDeeperGivesMoreForce) {
+  SimbodySimulator sim(kUrdf, kIron);
+  EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "fz"}));
+  // Pressing posture near the demonstrated one; raise the board millimetre
+  // by millimetre into the iron.
+  sim.move(arm(sim, -15, -23, 26));
+  std::vector<double> f(4);
+  sim.features(f);
+  double previous = f[3];
+  EXPECT_LT(previous, 0.0);  // already touching: presses (negative Fz, as the JR3 read)
+  for (int mm = 1; mm <= 10; ++mm) {
+    sim.intervene("move_board", Config::parse("dz = 0.001", "test"));
+    sim.features(f);
+    EXPECT_LT(f[3], previous - 1.0) << mm << " mm higher";
+    previous = f[3];
+  }
+  // Lifted off the board: no force.
+  sim.move(arm(sim, -15, -23, 60));
+  sim.features(f);
+  EXPECT_EQ(f[3], 0.0);
+}
+
+TEST(SimbodyIron, ForceGrowsWithPenetrationLikeHertzContact) {
+  SimbodySimulator sim(kUrdf, kIron);
+  const auto q = arm(sim, -15, -23, 26);
+  sim.move(q);
+  // Find the board height where contact begins, then read 2 and 8 mm deeper.
+  double lo = -0.2, hi = 0.2;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = (lo + hi) / 2;
+    SimbodySimulator s(sim);
+    s.sync(SensorData{0, {}, {}, {}, {}, {{"board_offset_m", {mid}}}});
+    (s.wrench()[2] < 0 ? hi : lo) = mid;
+  }
+  auto force_at = [&](double depth) {
+    SimbodySimulator s(sim);
+    s.sync(SensorData{0, {}, {}, {}, {}, {{"board_offset_m", {lo + depth}}}});
+    return -s.wrench()[2];
+  };
+  const double f2 = force_at(0.002), f8 = force_at(0.008);
+  // Hertz: F ~ depth^1.5, so 4 times deeper is 8 times the force.
+  EXPECT_NEAR(f8 / f2, 8.0, 0.05 * 8.0);
+  // About the demonstrated 30 N within a few millimetres (5 mm here).
+  const double f5 = force_at(0.005);
+  EXPECT_GT(f5, 20.0);
+  EXPECT_LT(f5, 45.0);
+  std::printf("iron contact: F(2 mm) = %.1f N, F(5 mm) = %.1f N, F(8 mm) = %.1f N\n", f2, f5, f8);
+}
+
+double last_solution[3];
+
+// Best right-arm angles (inside the reach ranges) for a goal: grid, then
+// pattern search. Returns the joint vector.
+std::vector<double> solve(const SimbodySimulator& sim, const std::function<double(SimbodySimulator&)>& cost,
+                          const double* start = nullptr) {
+  SimbodySimulator s(sim);
+  const double lo[3] = {-45, -70, -10}, hi[3] = {15, 15, 100};
+  double best = 1e300, x[3] = {0, 0, 0};
+  auto eval = [&](const double* g) {
+    s.reset();
+    s.move(arm(sim, g[0], g[1], g[2]));
+    return cost(s);
+  };
+  if (start) {
+    std::copy(start, start + 3, x);
+    best = eval(x);
+  }
+  for (double a = lo[0]; a <= hi[0] && !start; a += 4)
+    for (double b = lo[1]; b <= hi[1]; b += 4)
+      for (double c = lo[2]; c <= hi[2]; c += 4) {
+        const double g[3] = {a, b, c};
+        const double v = eval(g);
+        if (v < best) best = v, x[0] = a, x[1] = b, x[2] = c;
+      }
+  for (double step = 2; step > 0.01; step /= 2) {
+    bool improved = true;
+    while (improved) {
+      improved = false;
+      for (int k = 0; k < 3; ++k)
+        for (double sgn : {-1.0, 1.0}) {
+          double g[3] = {x[0], x[1], x[2]};
+          g[k] = std::clamp(g[k] + sgn * step, lo[k], hi[k]);
+          const double v = eval(g);
+          if (v < best) best = v, x[0] = g[0], x[1] = g[1], x[2] = g[2], improved = true;
+        }
+    }
+  }
+  last_solution[0] = x[0], last_solution[1] = x[1], last_solution[2] = x[2];
+  return arm(sim, x[0], x[1], x[2]);
+}
+
+TEST(SimbodyIron, GeneralizedIronGoalsAreReachable) {
+  const ActionModel model = read_action_model(kConfigs / "models/iron.txt");
+  ASSERT_EQ(model.m(), 4);
+  SimbodySimulator sim(kUrdf, kIron);
+  std::vector<double> f(4);
+  for (int j = 0; j < model.n(); ++j) {
+    const Eigen::Vector3d goal = model.goals.block<1, 3>(j, 0).transpose();
+    const auto q = solve(sim, [&](SimbodySimulator& s) { return (s.tool_position() - goal).norm(); });
+    sim.reset();
+    sim.move(q);
+    EXPECT_LT((sim.tool_position() - goal).norm(), 0.003) << "goal " << j;
+  }
+  // The demonstrated press: about -30 N with the TCP at goal 5's position
+  // give or take a few millimetres (from the position solution, press).
+  const Eigen::Vector4d press = model.goals.row(5).transpose();
+  solve(sim, [&](SimbodySimulator& s) { return (s.tool_position() - press.head<3>()).norm(); });
+  const double start[3] = {last_solution[0], last_solution[1], last_solution[2]};
+  const auto q = solve(
+      sim,
+      [&](SimbodySimulator& s) {
+        s.features(f);
+        return std::hypot((s.tool_position() - press.head<3>()).norm() / 0.003, (f[3] - press[3]) / 1.0);
+      },
+      start);
+  sim.reset();
+  sim.move(q);
+  sim.features(f);
+  EXPECT_LT((sim.tool_position() - press.head<3>()).norm(), 0.005);
+  EXPECT_NEAR(f[3], press[3], 2.0);
+  std::printf("iron press: |ee - goal 5| = %.1f mm, fz = %.1f N (goal %.1f N)\n",
+              1000 * (sim.tool_position() - press.head<3>()).norm(), f[3], press[3]);
+}
+
+TEST(SimbodyIron, SenseReportsTheWrench) {
+  SimbodySimulator sim(kUrdf, kIron);
+  sim.move(arm(sim, -15, -23, 26));
+  const SensorData d = sim.sense();
+  ASSERT_TRUE(d.wrench.has_value());
+  EXPECT_FALSE(d.image.has_value());
+  std::vector<double> f(4);
+  sim.features(f);
+  EXPECT_EQ((*d.wrench)[2], f[3]);
+  EXPECT_NE(error_of([&] { sim.intervene("move_board", Config::parse("dx = 0.1", "test")); }).find("only 'dz'"),
+            std::string::npos);
+}
+
+// --- bad input -----------------------------------------------------------------
+
+TEST(SimbodyBadInput, EachIsAClearError) {
+  const auto dir = std::filesystem::temp_directory_path() / "cgda_simbody_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "broken.urdf") << "<robot name='x'><link name='a'/><joint name='j' type='revolute'>";
+  std::string e = error_of([&] { SimbodySimulator s(dir / "broken.urdf", kPaint); });
+  EXPECT_NE(e.find("broken.urdf: not a valid URDF"), std::string::npos) << e;
+
+  e = error_of([&] { SimbodySimulator s(dir / "missing.urdf", kPaint); });
+  EXPECT_NE(e.find("cannot read"), std::string::npos) << e;
+
+  const auto joint = variant(kPaint, "joint.toml", "r_shoulder_yaw = 30.0", "r_shoulder_yew = 30.0");
+  e = error_of([&] { SimbodySimulator s(kUrdf, joint); });
+  EXPECT_NE(e.find("joint 'r_shoulder_yew' is not a movable joint"), std::string::npos) << e;
+  EXPECT_NE(e.find("r_shoulder_yaw"), std::string::npos) << e;  // lists the joints
+
+  const auto link = variant(kPaint, "link.toml", "link = \"r_wrist_pitch_link\"", "link = \"r_hand\"");
+  e = error_of([&] { SimbodySimulator s(kUrdf, link); });
+  EXPECT_NE(e.find("link 'r_hand' is not in the robot model"), std::string::npos) << e;
+
+  const auto bound = variant(kPaint, "bound.toml", "upper_deg = [15.0, 15.0, 100.0]", "upper_deg = [100.0, 15.0, 100.0]");
+  e = error_of([&] { SimbodySimulator s(kUrdf, bound); });
+  EXPECT_NE(e.find("'r_shoulder_pitch' range [-45, 100] deg"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside the joint's limits"), std::string::npos) << e;
+
+  const auto unknown = variant(kPaint, "unknown.toml", "rows = 8", "rows = 8\ncolumns = 8");
+  e = error_of([&] { SimbodySimulator s(kUrdf, unknown); });
+  EXPECT_NE(e.find("columns"), std::string::npos) << e;
+
+  SimbodySimulator sim(kUrdf, kPaint);
+  std::vector<double> q = sim.joint_positions();
+  q[3] = std::nan("");
+  e = error_of([&] { sim.move(q); });
+  EXPECT_NE(e.find("joint 'r_shoulder_roll' is nan"), std::string::npos) << e;
+  e = error_of([&] { sim.move(std::vector<double>(3, 0.0)); });
+  EXPECT_NE(e.find("expected 8 joint targets"), std::string::npos) << e;
+}
+
+// --- the plugin ----------------------------------------------------------------
+
+TEST(SimbodyPlugin, LoadsThroughThePluginLoader) {
+  PluginLoader loader({CGDA_PLUGIN_DIR});
+  Config c = Config::parse("model = \"teo/teo.urdf\"\nworld = \"worlds/iron.toml\"\n",
+                           (kConfigs / "simulator.toml").string());
+  auto sim = loader.create<Simulator>("simbody", c);
+  ASSERT_TRUE(sim);
+  EXPECT_EQ(sim->joint_names().size(), 8u);
+  EXPECT_EQ(sim->feature_names().size(), 4u);
+  std::vector<double> f(4);
+  sim->features(f);
+  for (double v : f) EXPECT_TRUE(std::isfinite(v));
+  c.check_all_used();
+}
+
 }  // namespace
 }  // namespace cgda::sim

@@ -1,0 +1,70 @@
+#include "ee_position.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+#include "world.h"
+
+namespace cgda::features {
+namespace {
+
+Eigen::Vector3d vec3(const Config& c, const char* key) {
+  const std::vector<double> v = c.get_numbers(key);
+  if (v.size() != 3) c.fail(key, fmt::format("expected 3 numbers, found {}", v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+EndEffectorPosition::EndEffectorPosition(const Config& c) {
+  model_ = sim::RobotModel::load(c.get_path("model"));
+  sim::LinkFrame tool;
+  Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();
+  if (c.has("world")) {
+    const sim::WorldDescription world = sim::WorldDescription::load(c.get_path("world"));
+    tool = world.tool;
+    root_offset = world.root_offset;
+  } else if (!c.has("link")) {
+    c.fail("link", "missing: give `link` (and `xyz`) or a `world` whose tool frame to use");
+  }
+  if (c.has("link")) {
+    tool.link = c.get_string("link");
+    tool.offset = Eigen::Isometry3d::Identity();
+  }
+  if (c.has("xyz")) tool.offset.translation() = vec3(c, "xyz");
+  if (c.has("rpy_deg")) {
+    const Eigen::Vector3d rpy = vec3(c, "rpy_deg") * (M_PI / 180.0);
+    tool.offset.linear() = sim::rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
+  }
+  if (c.has("root_offset_xyz")) root_offset = vec3(c, "root_offset_xyz");
+  model_.link_index(tool.link, c.where(c.has("link") ? "link" : "world"));
+  chain_ = model_.chain(tool.link, tool.offset, Eigen::Isometry3d(Eigen::Translation3d(root_offset)));
+  for (const auto& s : chain_.steps())
+    if (s.index >= 0) chain_joints_.push_back(s.index);
+}
+
+void EndEffectorPosition::extract(const SensorData& sensors, std::span<double> out, WorldEstimate&) const {
+  require(out.size() == 3, fmt::format("ee_position: expected room for 3 values, found {}", out.size()));
+  require(sensors.joint_names.size() == sensors.joint_positions.size(),
+          fmt::format("ee_position: {} joint names but {} joint positions", sensors.joint_names.size(),
+                      sensors.joint_positions.size()));
+  std::vector<double> q(model_.joint_names().size(), 0.0);
+  for (int i : chain_joints_) {
+    const std::string& name = model_.joint_names()[static_cast<std::size_t>(i)];
+    const auto it = std::find(sensors.joint_names.begin(), sensors.joint_names.end(), name);
+    require(it != sensors.joint_names.end(),
+            fmt::format("ee_position: the sensor data has no position for joint '{}' of the chain to the tool", name));
+    const double v = sensors.joint_positions[static_cast<std::size_t>(it - sensors.joint_names.begin())];
+    require(std::isfinite(v), fmt::format("ee_position: joint '{}' perceived at {}, expected a finite angle", name, v));
+    q[static_cast<std::size_t>(i)] = v;
+  }
+  const Eigen::Vector3d p = chain_.position(q);
+  out[0] = p.x();
+  out[1] = p.y();
+  out[2] = p.z();
+}
+
+}  // namespace cgda::features

@@ -1,0 +1,35 @@
+// Feature "ee_position" -> {"ee_x", "ee_y", "ee_z"}: the end-effector
+// (tool frame) position [m] in the root frame of the demonstrations, from the
+// perceived joint positions through the URDF model (forward kinematics of
+// the same chain the simulator uses).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cgda/config.h"
+#include "cgda/feature.h"
+#include "robot_model.h"
+
+namespace cgda::features {
+
+class EndEffectorPosition final : public Feature {
+ public:
+  // Keys: `model` (URDF path, required); `world` (a world toml: its tool frame
+  // and root offset are used), and/or `link` + `xyz` (+ `rpy_deg`) +
+  // `root_offset_xyz`, which override the world's. Without a world, `link`
+  // is required.
+  explicit EndEffectorPosition(const Config& config);
+
+  std::vector<std::string> names() const override { return {"ee_x", "ee_y", "ee_z"}; }
+  // Joints are matched by name; a chain joint missing from the data is an error.
+  void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
+
+ private:
+  sim::RobotModel model_;
+  sim::KinematicChain chain_;
+  std::vector<int> chain_joints_;  // joint vector indices the chain uses
+};
+
+}  // namespace cgda::features

@@ -1,0 +1,93 @@
+#include "painted_area.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "cgda/error.h"
+
+namespace cgda::features {
+
+PaintedArea::PaintedArea(const Config& c) {
+  options_.rows = static_cast<int>(c.get_int("rows", 8, 1, 256));
+  options_.cols = static_cast<int>(c.get_int("cols", 8, 1, 256));
+  options_.brightness_threshold = c.get_number("brightness_threshold", 130, 1, 254);
+  options_.saturation_threshold = c.get_number("saturation_threshold", 60, 1, 254);
+  options_.min_wall_fraction = c.get_number("min_wall_fraction", 0.01, 1e-6, 1);
+}
+
+std::vector<double> PaintedArea::painted_cells(const Image& image) const {
+  require(image.width > 0 && image.height > 0 &&
+              image.rgb.size() == static_cast<std::size_t>(image.width) * image.height * 3,
+          fmt::format("painted_area: image of {} x {} pixels has {} bytes, expected width * height * 3", image.width,
+                      image.height, image.rgb.size()));
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  // Smooth the pixel noise away before any decision.
+  cv::Mat smooth;
+  cv::GaussianBlur(rgb, smooth, cv::Size(5, 5), 0);
+  std::vector<cv::Mat> ch;
+  cv::split(smooth, ch);
+  cv::Mat brightest;
+  cv::max(ch[0], ch[1], brightest);
+  cv::max(brightest, ch[2], brightest);
+  cv::Mat mask;
+  cv::threshold(brightest, mask, options_.brightness_threshold, 255, cv::THRESH_BINARY);
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  // Grid lines split the wall into cells: take the hull of every bright pixel.
+  std::vector<cv::Point> points;
+  cv::findNonZero(mask, points);
+  const double area_needed = options_.min_wall_fraction * image.width * image.height;
+  require(!points.empty() && static_cast<double>(points.size()) >= area_needed,
+          fmt::format("painted_area: no wall in the {} x {} image ({} bright pixels, expected at least {:.0f}; "
+                      "brightness_threshold = {})",
+                      image.width, image.height, points.size(), area_needed, options_.brightness_threshold));
+  std::vector<cv::Point> hull;
+  cv::convexHull(points, hull);
+  // Corners of the quadrilateral: extremes of x + y and x - y.
+  cv::Point2f tl = hull[0], tr = hull[0], br = hull[0], bl = hull[0];
+  for (const cv::Point& p : hull) {
+    if (p.x + p.y < tl.x + tl.y) tl = p;
+    if (p.x + p.y > br.x + br.y) br = p;
+    if (p.x - p.y > tr.x - tr.y) tr = p;
+    if (p.x - p.y < bl.x - bl.y) bl = p;
+  }
+  // Pixel centres vs. the outline: push each corner half a pixel outwards.
+  tr.x += 1;
+  br.x += 1;
+  br.y += 1;
+  bl.y += 1;
+  const int cell_px = 24;
+  const int cols = options_.cols, rows = options_.rows;
+  const cv::Point2f src[4] = {tl, tr, br, bl};
+  const cv::Point2f dst[4] = {{0, 0},
+                              {static_cast<float>(cols * cell_px), 0},
+                              {static_cast<float>(cols * cell_px), static_cast<float>(rows * cell_px)},
+                              {0, static_cast<float>(rows * cell_px)}};
+  const cv::Mat h = cv::getPerspectiveTransform(src, dst);
+  cv::Mat rectified;
+  cv::warpPerspective(smooth, rectified, h, cv::Size(cols * cell_px, rows * cell_px), cv::INTER_LINEAR);
+  std::vector<double> cells(static_cast<std::size_t>(rows * cols), 0.0);
+  const int margin = cell_px / 4;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const cv::Rect centre(c * cell_px + margin, r * cell_px + margin, cell_px - 2 * margin, cell_px - 2 * margin);
+      const cv::Scalar m = cv::mean(rectified(centre));
+      const double hi = std::max({m[0], m[1], m[2]}), lo = std::min({m[0], m[1], m[2]});
+      cells[static_cast<std::size_t>(r * cols + c)] = hi - lo > options_.saturation_threshold ? 1.0 : 0.0;
+    }
+  }
+  return cells;
+}
+
+void PaintedArea::extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const {
+  require(out.size() == 1, fmt::format("painted_area: expected room for 1 value, found {}", out.size()));
+  require(sensors.image.has_value(), "painted_area: the sensor data has no camera image (expected an RGB image of the wall)");
+  std::vector<double> cells = painted_cells(*sensors.image);
+  double painted = 0;
+  for (double v : cells) painted += v;
+  out[0] = 100.0 * painted / static_cast<double>(cells.size());
+  world["painted_cells"] = std::move(cells);
+}
+
+}  // namespace cgda::features
