@@ -24,8 +24,8 @@ set(CGDA_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/cgda/plugins)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Where the public demonstrations and the reference TEO model live (read, never copied).
-get_filename_component(CGDA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
-set(CGDA_SHARED_DIR "${CGDA_SHARED_DIR}" CACHE PATH "Folder holding datasets/, models/ and papers/")
+get_filename_component(_cgda_shared_default "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(CGDA_SHARED_DIR "${_cgda_shared_default}" CACHE PATH "Folder holding datasets/, models/ and papers/")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
