@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
   } catch (...) {
     return error(kConfigError, fmt::format("{}: unknown failure while loading", config_file));
   }
+  if (!quiet)
+    for (const auto& w : host->warnings()) std::cerr << "cgda-host: warning: " << w << "\n";
   if (check) {
     print_check(config_file, *host);
     return 0;

@@ -169,6 +169,11 @@ Host Host::from_config(Config config, const HostOptions& options) {
 
   host.genes_ = at_key(config, "genes", [&] { return GeneMap(config.section("genes"), host.simulator_->joint_names()); });
   if (host.genes_.size() < 1) config.fail("genes", "expected at least one joint driven by a gene, found none");
+  // The paper's gene bounds exceed some of TEO's joints: narrow them to the
+  // simulator's limits (a warning each), so no candidate is wasted on a
+  // clamped, flat region beyond the joint's reach.
+  for (auto& w : at_key(config, "genes", [&] { return host.genes_.clamp_to(host.simulator_->joint_limits()); }))
+    host.warnings_.push_back(fmt::format("{}: {}", config.where("genes"), w));
   // The robot may order (or name a subset of) the same joints differently.
   const auto& sim_joints = host.simulator_->joint_names();
   for (const auto& joint : host.robot_->joint_names()) {

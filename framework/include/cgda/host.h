@@ -71,6 +71,9 @@ class Host {
   std::uint64_t seed() const { return seed_; }
   const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
   const std::vector<std::filesystem::path>& plugin_paths() const { return plugin_paths_; }
+  // What the config asked for but was adjusted (e.g. gene bounds narrowed
+  // to the joint limits), one message each, naming the config position.
+  const std::vector<std::string>& warnings() const { return warnings_; }
   // What the action model was made from ("models/paint.txt" or "generalized
   // from N demonstrations").
   const std::string& model_origin() const { return model_origin_; }
@@ -99,6 +102,7 @@ class Host {
   std::ostream* progress_ = nullptr;
   std::vector<LoadedPlugin> loaded_;
   std::vector<std::filesystem::path> plugin_paths_;
+  std::vector<std::string> warnings_;
   std::vector<std::function<void(const StepRecord&)>> observers_;
 };
 
