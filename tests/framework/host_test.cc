@@ -275,6 +275,22 @@ TEST_F(HostTest, RobotJointsMustBeKnown) {
               AllOf(HasSubstr("joint 'elbow'"), HasSubstr("simulator joints: j1, j2, j3")));
 }
 
+TEST_F(HostTest, GeneBoundsNarrowToTheJointLimits) {
+  EXPECT_TRUE(Host::from_config(write_config()).warnings().empty());
+  HostOptions options;
+  options.overrides = {"simulator.limit_rad=0.5"};  // +-28.6 deg: narrower than both genes
+  Host h = Host::from_config(write_config(), options);
+  ASSERT_EQ(h.warnings().size(), 2u);
+  EXPECT_THAT(h.warnings()[0], AllOf(HasSubstr("toy.toml:"), HasSubstr("key 'genes'"), HasSubstr("joint 'j1'"),
+                                     HasSubstr("clamped")));
+  // Every executed joint stays inside the limits.
+  for (const auto& step : h.run().steps)
+    for (double q : step.move.joints_rad) EXPECT_LE(std::abs(q), 0.5 + 1e-12);
+  const Outcome o = host("--config " + write_config().string() + " --check --set simulator.limit_rad=0.5");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("cgda-host: warning: "));
+}
+
 // ---- the command line ------------------------------------------------------
 
 TEST_F(HostTest, CliHelp) {
