@@ -101,7 +101,25 @@ std::string describe(const toml::node& node) {
 
 std::string position(const std::string& source, const toml::source_region& region) {
   if (region.begin.line == 0) return source;
-  return fmt::format("{}:{}:{}", source, region.begin.line, region.begin.column);
+  // A node merged from an extended file names that file.
+  const std::string& file = region.path ? *region.path : source;
+  return fmt::format("{}:{}:{}", file, region.begin.line, region.begin.column);
+}
+
+// `extends`: the child's keys go over the base's. Tables merge key by key,
+// arrays of tables are appended (a variant adds interventions or features),
+// anything else is replaced.
+void merge_into(toml::table& base, toml::table& child) {
+  for (auto&& [key, node] : child) {
+    toml::node* existing = base.get(key);
+    if (existing && existing->is_table() && node.is_table()) {
+      merge_into(*existing->as_table(), *node.as_table());
+    } else if (existing && existing->is_array_of_tables() && node.is_array_of_tables()) {
+      for (auto&& element : *node.as_array()) existing->as_array()->push_back(std::move(element));
+    } else {
+      base.insert_or_assign(key, std::move(node));
+    }
+  }
 }
 
 // Levenshtein distance, for "did you mean".
@@ -202,6 +220,31 @@ Config Config::load(const std::filesystem::path& file) {
   text << in.rdbuf();
   Config c = parse(text.str(), name);
   c.state_->base_dir = std::filesystem::absolute(file, ec).parent_path();
+  // extends = "paint.toml": this file is a variant of another one in the
+  // same folder (so relative paths mean the same in both).
+  if (const toml::node* ext = c.state_->root.get("extends")) {
+    const std::string where = position(name, ext->source());
+    if (!ext->is_string()) throw Error(fmt::format("{}: key 'extends': expected a file name (a string)", where));
+    const std::filesystem::path base_name(ext->as_string()->get());
+    if (base_name.has_parent_path() || base_name.empty())
+      throw Error(fmt::format("{}: key 'extends': expected a file in the same folder, found '{}'", where,
+                              base_name.string()));
+    static thread_local int depth = 0;
+    if (depth >= 8) throw Error(fmt::format("{}: key 'extends': more than 8 levels (a cycle?)", where));
+    ++depth;
+    Config base = [&] {
+      try {
+        return load(file.parent_path() / base_name);
+      } catch (...) {
+        --depth;
+        throw;
+      }
+    }();
+    --depth;
+    c.state_->root.erase("extends");
+    merge_into(base.state_->root, c.state_->root);
+    c.state_->root = std::move(base.state_->root);
+  }
   return c;
 }
 

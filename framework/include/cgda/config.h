@@ -16,7 +16,10 @@ namespace cgda {
 class Config {
  public:
   // Parses a TOML file. Throws cgda::Error("FILE:LINE:COL: ...") on a syntax
-  // error or a missing/unreadable file.
+  // error or a missing/unreadable file. A top-level `extends = "base.toml"`
+  // (a file in the same folder) makes this file a variant of base.toml: its
+  // tables merge over the base's key by key, its arrays of tables are
+  // appended, other values replace the base's.
   static Config load(const std::filesystem::path& file);
   // Parses TOML text; `source` names it in messages (e.g. a file name).
   static Config parse(std::string_view toml, const std::string& source);
