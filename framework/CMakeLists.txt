@@ -36,3 +36,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()
+# cgda-host publishes every run on DDS (cgda/progress; --no-dds switches it off).
+if(TARGET cgda-host)
+  target_link_libraries(cgda-host PRIVATE cgda_dds)
+endif()

@@ -1,6 +1,8 @@
 // cgda-host: runs one CGDA job from a config file: loads the plugins it
 // names, reads (or generalizes) the action model, lets the strategy drive
 // mental and motor execution, prints progress and writes the run report.
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -12,6 +14,8 @@
 #include <fmt/format.h>
 
 #include "cgda/config.h"
+#include "cgda/dds/participant.h"
+#include "cgda/dds/progress_publisher.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
 #include "cgda/plugin.h"
@@ -58,6 +62,49 @@ void print_check(const std::string& config_file, const cgda::Host& host) {
   std::cout << fmt::format("  seed       {}\n", host.seed());
 }
 
+// The run on DDS (docs/topics.md), so that any run can be followed from
+// outside (cgda-echo cgda/progress): the action model at start, one progress
+// sample per motor execution, the summary at the end. The participant comes
+// from the config's optional [dds] table (read here, before the host checks
+// that every key was used), else the localhost-only defaults with the domain
+// of CGDA_DOMAIN.
+struct DdsProgress {
+  std::optional<cgda::dds::Participant> participant;
+  std::unique_ptr<cgda::dds::ProgressPublisher> publisher;
+  bool failed = false;  // a publishing error is reported once and never stops the run
+};
+
+cgda::dds::ParticipantOptions dds_options(const cgda::Config& config) {
+  cgda::dds::ParticipantOptions options;
+  if (auto table = config.optional_section("dds")) options = cgda::dds::ParticipantOptions::from_config(*table);
+  if (options.name == "cgda") options.name = "cgda_host";
+  return options;
+}
+
+Eigen::VectorXd model_scales(const cgda::Config& config, const cgda::Host& host) {
+  const auto action = config.section("action");
+  if (!action.has("scales")) return {};
+  const auto s = action.get_numbers("scales");
+  if (static_cast<int>(s.size()) != host.model().m()) return {};  // the host has already said what is wrong
+  return Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+}
+
+cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
+  cgda::dds::RunSummaryRecord out;
+  out.evaluations = report.evaluations;
+  out.fitness = report.fitness;
+  out.discrepancy = report.discrepancy.value_or(0.0);
+  out.goals_reached = report.goals_reached;
+  out.painted_percent = report.painted_percent;
+  std::vector<double> rit = report.rit_s;
+  if (!rit.empty()) {
+    std::sort(rit.begin(), rit.end());
+    const std::size_t k = rit.size() / 2;
+    out.median_rit_s = rit.size() % 2 ? rit[k] : 0.5 * (rit[k - 1] + rit[k]);
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,6 +135,10 @@ int main(int argc, char** argv) {
   auto* seed_option = app.add_option("--seed", seed, "Random seed (replaces run.seed)");
   app.add_option("--report", report_file, "Write the run report (JSON) to FILE, atomically");
   app.add_flag("--quiet", quiet, "No progress lines or summary (errors still go to stderr)");
+  bool no_dds = false;
+  app.add_flag("--no-dds", no_dds,
+               "Do not publish the run on DDS (by default: cgda/action_model, cgda/progress, cgda/summary\n"
+               "on the localhost-only participant; [dds] table of the config, domain from CGDA_DOMAIN)");
   app.footer(
       "Exit status: 0 ok; 1 the run failed (e.g. the robot); 2 the config or the command line is wrong.\n"
       "Plugins are searched in the config's [plugins] paths, then CGDA_PLUGIN_PATH (':'-separated),\n"
@@ -117,8 +168,19 @@ int main(int argc, char** argv) {
 
   // Everything up to a constructed host is the config's business (exit 2).
   std::optional<cgda::Host> host;
+  cgda::Config config;
+  cgda::dds::ParticipantOptions participant_options;
   try {
-    host.emplace(cgda::Host::from_config(config_file, options));
+    // The [dds] table is read here, on the config the host gets (the
+    // overrides applied first so that --set dds.domain=N counts), so that
+    // the host's check of unused keys accepts it.
+    config = cgda::Config::load(config_file);
+    for (const auto& assignment : overrides) {
+      const std::size_t eq = assignment.find('=');
+      if (eq != std::string::npos && eq != 0) config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
+    }
+    participant_options = dds_options(config);
+    host.emplace(cgda::Host::from_config(config, options));
   } catch (const cgda::Error& e) {
     return error(kConfigError, e.what());
   } catch (const std::exception& e) {
@@ -133,8 +195,34 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  DdsProgress dds;
+  if (!no_dds) {
+    try {
+      dds.participant.emplace(participant_options);
+      dds.publisher = std::make_unique<cgda::dds::ProgressPublisher>(
+          *dds.participant, host->action_name(), host->strategy_name(), host->model(), model_scales(config, *host));
+    } catch (const std::exception& e) {
+      return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
+    }
+    host->observers().push_back([&dds](const cgda::StepRecord& step) {
+      if (dds.failed) return;
+      try {
+        dds.publisher->publish_step(step);
+      } catch (const std::exception& e) {
+        dds.failed = true;
+        std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
+      }
+    });
+  }
+
   try {
     const cgda::RunReport report = host->run();
+    if (dds.publisher && !dds.failed) {
+      dds.publisher->publish_summary(summary_of(report));
+      // A follower (cgda-echo) gets the summary before this process goes.
+      if (!dds.publisher->flush(std::chrono::seconds(2)) && !quiet)
+        std::cerr << "cgda-host: warning: a DDS reader did not acknowledge the run summary within 2 s\n";
+    }
     if (!report_file.empty()) {
       cgda::write_report(report, report_file);
       if (!quiet) std::cout << "report: " << report_file << "\n";

@@ -1,5 +1,6 @@
 #include "cgda/dds/detail/endpoint.h"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -112,6 +113,11 @@ const Qos& WriterBase::qos() const { return impl_->qos; }
 int WriterBase::matched() const { return impl_->matching.count(); }
 bool WriterBase::wait_for_matched(int count, std::chrono::duration<double> timeout) const {
   return impl_->matching.wait_for(count, timeout);
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::duration<double> timeout) const {
+  const eprosima::fastrtps::Duration_t max_wait(std::max(0.0, timeout.count()));
+  return impl_->writer->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
 }
 
 bool WriterBase::write_erased(const void* sample) {

@@ -1,5 +1,6 @@
 #include "cgda/dds/progress_publisher.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cgda/dds/publisher.h"
@@ -122,6 +123,15 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.median_rit_s(summary.median_rit_s);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");
+}
+
+bool ProgressPublisher::flush(std::chrono::duration<double> timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto left = [&] { return std::max(std::chrono::duration<double>(0), std::chrono::duration<double>(deadline - std::chrono::steady_clock::now())); };
+  const bool model = impl_->model_writer.wait_for_acknowledgments(left());
+  const bool progress = impl_->progress_writer.wait_for_acknowledgments(left());
+  const bool summary = impl_->summary_writer.wait_for_acknowledgments(left());
+  return model && progress && summary;
 }
 
 int ProgressPublisher::steps() const { return impl_->steps; }

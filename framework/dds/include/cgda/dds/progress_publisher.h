@@ -5,6 +5,7 @@
 // docs/topics.md). Plain C++ in, so the host never sees a DDS type.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +41,10 @@ class ProgressPublisher {
   // Features must have model.m() finite values; fitness and RIT finite.
   void publish_step(const StepRecord& step);
   void publish_summary(const RunSummaryRecord& summary);
+  // Waits (at most `timeout`) until the readers matched now acknowledged
+  // every sample so far: call before the process exits, so that a tool that
+  // is following the run also gets the summary. False on timeout.
+  bool flush(std::chrono::duration<double> timeout);
 
   int steps() const;
   long evaluations() const;  // sum of the steps' evaluations so far

@@ -40,6 +40,10 @@ class WriterBase {
   int matched() const;
   // Waits until at least `count` readers match; false on timeout.
   bool wait_for_matched(int count, std::chrono::duration<double> timeout) const;
+  // Reliable writers: waits until every matched reader acknowledged every
+  // sample written so far (e.g. before a process that published its last
+  // sample exits); false on timeout. Best-effort writers return true.
+  bool wait_for_acknowledgments(std::chrono::duration<double> timeout) const;
 
  protected:
   WriterBase(const Participant& participant, const TopicSpec& spec, const Qos& qos);
