@@ -97,8 +97,10 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     perception = context.execute(move);
     check_perception(perception, model);
     achieved.push_back(perception.features);
-    ++result.goals_reached;
   }
+  // How far along the action the world got: the goal the last perception
+  // localizes at (eq. 5), counted from 1; n when the final goal is reached.
+  result.goals_reached = localize(perception.features, model.goals, context.scales, j_prev, window_) + 1;
 
   if (achieved.empty()) achieved.push_back(perception.features);
   Eigen::MatrixXd trajectory(static_cast<Eigen::Index>(achieved.size()), model.m());

@@ -82,7 +82,7 @@ struct Context {
 struct RunResult {
   long evaluations = 0;
   double fitness = 0;       // final fitness the strategy achieved
-  int goals_reached = 0;    // intermediate goals executed
+  int goals_reached = 0;    // goals reached, at most n: OET localizes the last perception, offline strategies count the goals executed
 };
 
 class Strategy {

@@ -1,0 +1,108 @@
+// configs/paint.toml end to end through the Host library: OET paints the
+// wall on the simulated TEO, the report holds what it must, a seed makes a
+// run repeatable, and a person painting part of the wall mid-run does not
+// spoil the result.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cgda/host.h"
+
+namespace cgda {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
+
+RunReport run(const std::string& config, std::uint64_t seed, std::vector<std::string> overrides = {}) {
+  HostOptions options;
+  options.seed = seed;
+  options.overrides = std::move(overrides);
+  return Host::from_config(kConfigs / config, options).run();
+}
+
+int painted_column(const RunReport& r) {
+  const auto it = std::find(r.feature_names.begin(), r.feature_names.end(), "painted_percent");
+  return it == r.feature_names.end() ? -1 : static_cast<int>(it - r.feature_names.begin());
+}
+
+class PaintSeeds : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(PaintSeeds, OetPaintsAtLeastNinetyPercent) {
+  const auto report = run("paint.toml", GetParam());
+  ASSERT_TRUE(report.painted_percent.has_value());
+  EXPECT_GE(*report.painted_percent, 90.0);  // the paper: 89.58 ± 3.6
+  EXPECT_EQ(report.strategy, "oet");
+  EXPECT_EQ(report.n_goals, 13);
+  EXPECT_LE(report.steps.size(), 30u);  // otc
+  // Each move is one short evolution: at most tc/otc = 10 generations of 10.
+  for (const auto& step : report.steps) EXPECT_LE(step.move.evaluations, 10 * (10 + 1));
+  EXPECT_EQ(report.steps.back().move.goal, 12);  // ended aiming at the final goal
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, PaintSeeds, ::testing::Values(1, 2, 3));
+
+TEST(Paint, TheSameSeedRepeatsTheRun) {
+  const auto a = run("paint.toml", 7), b = run("paint.toml", 7);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].move.joints_rad, b.steps[i].move.joints_rad);
+    EXPECT_EQ(a.steps[i].features, b.steps[i].features);
+  }
+  EXPECT_EQ(a.evaluations, b.evaluations);
+}
+
+TEST(Paint, TheReportHasEveryField) {
+  const auto report = run("paint.toml", 1);
+  const auto json = nlohmann::json::parse(to_json(report));
+  for (const char* key : {"action", "strategy", "evaluations", "discrepancy", "painted_percent", "rit_s", "n_goals",
+                          "goals_reached", "steps"})
+    EXPECT_TRUE(json.contains(key)) << key;
+  EXPECT_EQ(json["action"], "paint");
+  EXPECT_EQ(json["n_goals"], 13);
+  ASSERT_EQ(json["steps"].size(), report.steps.size());
+  ASSERT_EQ(json["rit_s"].size(), report.steps.size());
+  long evaluations = 0;
+  for (const auto& step : json["steps"]) {
+    for (const char* key : {"goal", "joints_rad", "features", "evaluations", "fitness", "rit_s"})
+      EXPECT_TRUE(step.contains(key)) << key;
+    EXPECT_EQ(step["features"].size(), 1u);
+    EXPECT_GE(step["rit_s"].get<double>(), 0.0);
+    evaluations += step["evaluations"].get<long>();
+  }
+  EXPECT_EQ(json["evaluations"].get<long>(), evaluations);
+  EXPECT_DOUBLE_EQ(json["painted_percent"].get<double>(), report.steps.back().features[0]);
+  EXPECT_LE(json["goals_reached"].get<int>(), 13);
+}
+
+TEST(Paint, AnInterventionMidRunIsPerceivedAndTheWallStillGetsPainted) {
+  const auto undisturbed = run("paint.toml", 1);
+  const auto disturbed = run("paint-intervention.toml", 1);
+  const int f = painted_column(disturbed);
+  ASSERT_GE(f, 0);
+  ASSERT_GT(disturbed.steps.size(), 4u);
+  // The person painted 16 cells (25 %) after move 4; the robot had painted
+  // some of them already. Move 4's perception shows it ...
+  EXPECT_GE(disturbed.steps[3].features[f] - undisturbed.steps[3].features[f], 12.5);
+  // ... and OET localizes further along the action (eq. 5): its next move
+  // aims at least two goals beyond the undisturbed run's.
+  EXPECT_GE(disturbed.steps[4].move.goal, undisturbed.steps[4].move.goal + 2);
+  EXPECT_GE(*disturbed.painted_percent, 90.0);
+  EXPECT_GE(*disturbed.painted_percent, *undisturbed.painted_percent - 5.0);
+}
+
+TEST(Paint, OfflineStrategiesRunTheSameConfig) {
+  for (const char* strategy : {"fte", "iet", "ie"}) {
+    const auto report = run("paint.toml", 1, {std::string("strategy.plugin=") + strategy});
+    EXPECT_EQ(report.strategy, strategy);
+    ASSERT_EQ(report.steps.size(), 13u) << strategy;  // one motor execution per goal, after planning
+    EXPECT_GT(report.steps.front().move.evaluations, 0) << strategy;
+    EXPECT_TRUE(report.discrepancy.has_value());
+  }
+}
+
+}  // namespace
+}  // namespace cgda
