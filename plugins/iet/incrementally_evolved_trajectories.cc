@@ -15,29 +15,13 @@ std::span<const double> as_span(const Eigen::VectorXd& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
 
-void check(const Context& c) {
-  require(c.model && c.genes && c.optimizer && c.mental && c.execute,
-          "iet: the context lacks one of model, genes, optimizer, mental, execute");
-  require(c.model->n() >= 1 && c.model->m() >= 1,
-          fmt::format("iet: the action model has {} goals of {} features; expected at least 1 x 1", c.model->n(),
-                      c.model->m()));
-  require(c.scales.size() == 0 || c.scales.size() == c.model->m(),
-          fmt::format("iet: {} feature scales for {} features", c.scales.size(), c.model->m()));
-  require(c.genes->size() >= 1, "iet: no genes (DoF = 0)");
-}
-
 }  // namespace
 
 IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config) {
-  termination_.max_generations = static_cast<int>(config.get_int("tc", 300, 0, 1000000));
-  termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 75, 1, 1000000));
-  termination_.target_fitness = config.get_number("target_fitness", 0.0);
-  if (config.has("scale_by")) scale_by_ = static_cast<int>(config.get_int("scale_by", 1, 1, 1000000));
-  reinitialise_ = config.get_bool("reinitialise", false);
-  // One [strategy] table serves every strategy (cgda-experiment switches only
-  // `plugin`): the other strategies' keys are checked but do not apply here.
-  config.get_int("otc", 30, 1, 1000000);
-  config.get_int("window", 1, 1, 1000000);
+  const auto settings = StrategySettings::read(config);
+  termination_ = settings.termination;
+  scale_by_ = settings.scale_by;
+  reinitialise_ = settings.reinitialise;
 }
 
 Termination IncrementallyEvolvedTrajectories::termination(int n) const {
@@ -46,7 +30,7 @@ Termination IncrementallyEvolvedTrajectories::termination(int n) const {
 }
 
 RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
-  check(context);
+  check_context(context, "iet");
   const ActionModel& model = *context.model;
   const GeneMap& genes = *context.genes;
   const int n = model.n();

@@ -16,17 +16,6 @@ std::span<const double> as_span(const Eigen::VectorXd& v) {
   return {v.data(), static_cast<std::size_t>(v.size())};
 }
 
-void check(const Context& c) {
-  require(c.model && c.genes && c.optimizer && c.mental && c.perceive && c.execute,
-          "oet: the context lacks one of model, genes, optimizer, mental, perceive, execute");
-  require(c.model->n() >= 1 && c.model->m() >= 1,
-          fmt::format("oet: the action model has {} goals of {} features; expected at least 1 x 1", c.model->n(),
-                      c.model->m()));
-  require(c.scales.size() == 0 || c.scales.size() == c.model->m(),
-          fmt::format("oet: {} feature scales for {} features", c.scales.size(), c.model->m()));
-  require(c.genes->size() >= 1, "oet: no genes (DoF = 0)");
-}
-
 void check_perception(const Perception& p, const ActionModel& model) {
   require(p.features.size() == model.m(),
           fmt::format("oet: perception has {} features, the action model {}", p.features.size(), model.m()));
@@ -35,17 +24,12 @@ void check_perception(const Perception& p, const ActionModel& model) {
 }  // namespace
 
 OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
-  otc_ = static_cast<int>(config.get_int("otc", 30));
-  if (otc_ < 1)
-    config.fail("otc", fmt::format("expected an integer >= 1 (the most motor executions), found {}", otc_));
-  termination_.max_generations = static_cast<int>(config.get_int("tc", 300, 0, 1000000));
-  termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 75, 1, 1000000));
-  termination_.target_fitness = config.get_number("target_fitness", 0.0);
-  reinitialise_ = config.get_bool("reinitialise", false);
-  if (config.has("window")) window_ = static_cast<int>(config.get_int("window", 1, 1, 1000000));
-  // One [strategy] table serves every strategy (cgda-experiment switches only
-  // `plugin`): IE's and IET's scale_by is checked but does not apply here.
-  config.get_int("scale_by", 1, 1, 1000000);
+  const auto settings = StrategySettings::read(config);
+  termination_ = settings.termination;
+  otc_ = settings.otc;
+  reinitialise_ = settings.reinitialise;
+  window_ = settings.window;
+  skip_futile_moves_ = settings.skip_futile_moves;
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
@@ -53,7 +37,8 @@ Termination OnlineEvolvedTrajectories::termination() const {
 }
 
 RunResult OnlineEvolvedTrajectories::run(Context& context) {
-  check(context);
+  check_context(context, "oet");
+  require(static_cast<bool>(context.perceive), "oet: the context lacks perception");
   const ActionModel& model = *context.model;
   const GeneMap& genes = *context.genes;
   const int n = model.n();
@@ -69,6 +54,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
   Perception perception = context.perceive();
   check_perception(perception, model);
   int j_prev = 0;
+  long evaluations_since_move = 0;
   for (int step = 0; step < otc_; ++step) {
     const int j = localize(perception.features, model.goals, context.scales, j_prev, window_);
     j_prev = j;
@@ -88,11 +74,20 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_step);
     candidate.reset();
     result.evaluations += evolved.evaluations;
+    evaluations_since_move += evolved.evaluations;
+    // Optional, not in the paper: a move the mental model predicts to end
+    // farther from X_{j+1} than staying put is not executed; the next
+    // iteration evolves the carried-over population further instead. It
+    // saves motor executions (and lowers the achieved trajectory's DTW) but
+    // on paint it also forgoes overshooting moves that reposition the arm,
+    // and paints less (measured: 86-94 % against 90-92 % without it).
+    if (skip_futile_moves_ && evolved.fitness > point_distance(perception.features, goal, context.scales)) continue;
 
     Move move;
     move.goal = j + 1;
     move.joints_rad = genes.to_joints(as_span(evolved.best));
-    move.evaluations = evolved.evaluations;
+    move.evaluations = evaluations_since_move;
+    evaluations_since_move = 0;
     move.fitness = evolved.fitness;
     perception = context.execute(move);
     check_perception(perception, model);

@@ -47,6 +47,7 @@ class OnlineEvolvedTrajectories final : public Strategy {
   Termination termination_;
   bool reinitialise_ = false;
   std::optional<int> window_;
+  bool skip_futile_moves_ = false;
 };
 
 }  // namespace cgda::oet

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -84,6 +85,25 @@ struct RunResult {
   double fitness = 0;       // final fitness the strategy achieved
   int goals_reached = 0;    // goals reached, at most n: OET localizes the last perception, offline strategies count the goals executed
 };
+
+// The [strategy] table's keys. Every reference strategy reads them all, so
+// that one table serves each of them (cgda-experiment and --set
+// strategy.plugin=... switch only `plugin`); each uses what applies to it.
+struct StrategySettings {
+  Termination termination;        // tc (300), tcf (75), target_fitness (0): paper §V
+  int otc = 30;                   // OET: most motor executions; divides tc and tcf
+  std::optional<int> scale_by;    // IE, IET: divides tc and tcf (default: n)
+  bool reinitialise = false;      // IE, IET, OET: a new population per goal or step
+  std::optional<int> window;      // OET: localization looks at most this far ahead (eq. 5)
+  bool skip_futile_moves = false;  // OET: skip a move the mental model predicts worse than staying (not in the paper)
+
+  static StrategySettings read(const Config& strategy_table);
+};
+
+// Throws cgda::Error, naming `who`, unless the context has a model, genes, an
+// optimizer, mental execution and motor execution, and scales that fit the
+// model.
+void check_context(const Context& context, const std::string& who);
 
 class Strategy {
  public:
