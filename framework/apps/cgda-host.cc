@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
   auto* seed_option = app.add_option("--seed", seed, "Random seed (replaces run.seed)");
   app.add_option("--report", report_file, "Write the run report (JSON) to FILE, atomically");
   app.add_flag("--quiet", quiet, "No progress lines or summary (errors still go to stderr)");
+  bool list_keys = false;
+  app.add_flag("--list-keys", list_keys,
+               "With --check: also print every config key the host and the plugins asked for, present or\n"
+               "not (file, key, type, default), tab-separated; the config reference is tested against it");
   bool no_dds = false;
   app.add_flag("--no-dds", no_dds,
                "Do not publish the run on DDS (by default: cgda/action_model, cgda/progress, cgda/summary\n"
@@ -160,6 +164,7 @@ int main(int argc, char** argv) {
     return error(kConfigError, e.what());
   }
   if (config_file.empty()) return error(kConfigError, "--config FILE is required (or use --list-plugins)");
+  if (list_keys && !check) return error(kConfigError, "--list-keys goes with --check");
 
   cgda::HostOptions options;
   options.overrides = overrides;
@@ -169,6 +174,12 @@ int main(int argc, char** argv) {
   // Everything up to a constructed host is the config's business (exit 2).
   std::optional<cgda::Host> host;
   cgda::Config config;
+  // --list-keys: what was asked, also when loading stopped at an error (so
+  // far as it got: a robot that is not there still had its keys read).
+  const auto print_keys = [] {
+    for (const auto& q : cgda::Config::queries())
+      std::cout << fmt::format("{}\t{}\t{}\t{}\n", q.source, q.key, q.type, q.default_value.value_or("(required)"));
+  };
   cgda::dds::ParticipantOptions participant_options;
   try {
     // The [dds] table is read here, on the config the host gets (the
@@ -182,8 +193,10 @@ int main(int argc, char** argv) {
     participant_options = dds_options(config);
     host.emplace(cgda::Host::from_config(config, options));
   } catch (const cgda::Error& e) {
+    if (list_keys) print_keys();
     return error(kConfigError, e.what());
   } catch (const std::exception& e) {
+    if (list_keys) print_keys();
     return error(kConfigError, fmt::format("{}: {}", config_file, e.what()));
   } catch (...) {
     return error(kConfigError, fmt::format("{}: unknown failure while loading", config_file));
@@ -192,6 +205,7 @@ int main(int argc, char** argv) {
     for (const auto& w : host->warnings()) std::cerr << "cgda-host: warning: " << w << "\n";
   if (check) {
     print_check(config_file, *host);
+    if (list_keys) print_keys();
     return 0;
   }
 

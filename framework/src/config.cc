@@ -275,6 +275,58 @@ struct Lookup {
   std::string leaf;
 };
 
+// What was asked of every Config in this process (Config::queries()): one
+// row per source and key, array indexes folded to "[]", the keys of a table
+// read as names (keys()) folded to "table.*". The first ask names the type;
+// a later one may only add the default.
+struct QueryLog {
+  std::mutex mutex;
+  std::vector<Config::KeyQuery> rows;
+  std::map<std::pair<std::string, std::string>, std::size_t> index;  // (source, key) -> row
+  std::set<std::pair<std::string, std::string>> name_tables;         // (source, table) read by keys()
+};
+
+QueryLog& query_log() {
+  static QueryLog log;
+  return log;
+}
+
+// "features[2].plugin" -> "features[].plugin".
+std::string fold_indexes(const std::string& path) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+void note_query(const Config::State& s, const std::string& prefix, std::string_view key, std::string type,
+                std::optional<std::string> def = std::nullopt) {
+  std::string full = fold_indexes(join(prefix, key));
+  QueryLog& log = query_log();
+  std::lock_guard lock(log.mutex);
+  const auto [parent, leaf] = split_last(full);
+  if (!parent.empty() && log.name_tables.count({s.source, parent})) full = parent + ".*";
+  auto [it, added] = log.index.try_emplace({s.source, full}, log.rows.size());
+  if (added) {
+    log.rows.push_back({s.source, full, std::move(type), std::move(def)});
+    return;
+  }
+  auto& row = log.rows[it->second];
+  if (!row.default_value && def) row.default_value = std::move(def);
+}
+
+void note_name_table(const Config::State& s, const std::string& prefix) {
+  QueryLog& log = query_log();
+  std::lock_guard lock(log.mutex);
+  log.name_tables.insert({s.source, fold_indexes(prefix)});
+}
+
+std::string quoted(const std::string& text) { return fmt::format("\"{}\"", text); }
+
 // Resolution of `key` (which may itself be dotted) below this view. Records
 // the key as known at its level; does not mark it used.
 Lookup resolve(Config::State& s, const std::string& prefix, std::string_view key) {
@@ -372,6 +424,7 @@ bool Config::has(std::string_view key) const {
 }
 
 std::vector<std::string> Config::keys() const {
+  note_name_table(*state_, prefix_);
   std::lock_guard lock(state_->mutex);
   const toml::table* t = find_table(state_->root, prefix_);
   std::vector<std::string> out;
@@ -396,6 +449,7 @@ auto with_node(Config::State& s, const std::string& prefix, std::string_view key
 }  // namespace
 
 std::optional<Config> Config::optional_section(std::string_view key) const {
+  note_query(*state_, prefix_, key, "table");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) -> std::optional<Config> {
     if (!n) return std::nullopt;
     if (!n->is_table()) fail(key, fmt::format("expected a table, found {}", describe(*n)));
@@ -410,6 +464,7 @@ Config Config::section(std::string_view key) const {
 }
 
 std::string Config::get_string(std::string_view key) const {
+  note_query(*state_, prefix_, key, "string");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected a string)");
     if (!n->is_string()) fail(key, fmt::format("expected a string, found {}", describe(*n)));
@@ -418,6 +473,7 @@ std::string Config::get_string(std::string_view key) const {
 }
 
 std::string Config::get_string(std::string_view key, const std::string& def) const {
+  note_query(*state_, prefix_, key, "string", quoted(def));
   if (!has(key)) return def;
   return get_string(key);
 }
@@ -433,6 +489,7 @@ std::optional<double> as_number(const toml::node& n) {
 }  // namespace
 
 double Config::get_number(std::string_view key) const {
+  note_query(*state_, prefix_, key, "number");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected a number)");
     auto v = as_number(*n);
@@ -443,11 +500,13 @@ double Config::get_number(std::string_view key) const {
 }
 
 double Config::get_number(std::string_view key, double def) const {
+  note_query(*state_, prefix_, key, "number", fmt::format("{}", def));
   if (!has(key)) return def;
   return get_number(key);
 }
 
 double Config::get_number(std::string_view key, double def, double lo, double hi) const {
+  note_query(*state_, prefix_, key, fmt::format("number in [{}, {}]", lo, hi), fmt::format("{}", def));
   const double v = get_number(key, def);
   if (!(v >= lo && v <= hi)) {
     if (has(key))
@@ -458,6 +517,7 @@ double Config::get_number(std::string_view key, double def, double lo, double hi
 }
 
 std::int64_t Config::get_int(std::string_view key) const {
+  note_query(*state_, prefix_, key, "integer");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected an integer)");
     if (!n->is_integer()) fail(key, fmt::format("expected an integer, found {}", describe(*n)));
@@ -466,11 +526,13 @@ std::int64_t Config::get_int(std::string_view key) const {
 }
 
 std::int64_t Config::get_int(std::string_view key, std::int64_t def) const {
+  note_query(*state_, prefix_, key, "integer", fmt::format("{}", def));
   if (!has(key)) return def;
   return get_int(key);
 }
 
 std::int64_t Config::get_int(std::string_view key, std::int64_t def, std::int64_t lo, std::int64_t hi) const {
+  note_query(*state_, prefix_, key, fmt::format("integer in [{}, {}]", lo, hi), fmt::format("{}", def));
   const std::int64_t v = get_int(key, def);
   if (v < lo || v > hi) {
     if (has(key)) fail(key, fmt::format("expected an integer in [{}, {}], found {}", lo, hi, v));
@@ -480,6 +542,7 @@ std::int64_t Config::get_int(std::string_view key, std::int64_t def, std::int64_
 }
 
 bool Config::get_bool(std::string_view key) const {
+  note_query(*state_, prefix_, key, "bool");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected true or false)");
     if (!n->is_boolean()) fail(key, fmt::format("expected true or false, found {}", describe(*n)));
@@ -488,11 +551,13 @@ bool Config::get_bool(std::string_view key) const {
 }
 
 bool Config::get_bool(std::string_view key, bool def) const {
+  note_query(*state_, prefix_, key, "bool", def ? "true" : "false");
   if (!has(key)) return def;
   return get_bool(key);
 }
 
 std::vector<double> Config::get_numbers(std::string_view key) const {
+  note_query(*state_, prefix_, key, "numbers");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected an array of numbers)");
     const toml::array* a = n->as_array();
@@ -512,6 +577,7 @@ std::vector<double> Config::get_numbers(std::string_view key) const {
 }
 
 std::vector<std::string> Config::get_strings(std::string_view key) const {
+  note_query(*state_, prefix_, key, "strings");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected an array of strings)");
     const toml::array* a = n->as_array();
@@ -527,6 +593,7 @@ std::vector<std::string> Config::get_strings(std::string_view key) const {
 }
 
 std::vector<Config> Config::get_tables(std::string_view key) const {
+  note_query(*state_, prefix_, key, "tables");
   return with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected an array of tables)");
     const toml::array* a = n->as_array();
@@ -544,6 +611,13 @@ std::vector<Config> Config::get_tables(std::string_view key) const {
 
 std::string Config::get_choice(std::string_view key, const std::string& def,
                                const std::vector<std::string>& choices) const {
+  {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+    // A default outside the choices makes the key required.
+    const bool has_default = std::find(choices.begin(), choices.end(), def) != choices.end();
+    note_query(*state_, prefix_, key, "one of " + list, has_default ? std::optional(quoted(def)) : std::nullopt);
+  }
   const std::string v = get_string(key, def);
   if (std::find(choices.begin(), choices.end(), v) != choices.end()) return v;
   std::string list;
@@ -554,6 +628,7 @@ std::string Config::get_choice(std::string_view key, const std::string& def,
 }
 
 std::filesystem::path Config::get_path(std::string_view key, bool must_exist) const {
+  note_query(*state_, prefix_, key, "path");
   const std::string text = with_node(*state_, prefix_, key, [&](const toml::node* n) {
     if (!n) fail(key, "missing required key (expected a path)");
     if (!n->is_string()) fail(key, fmt::format("expected a path (a string), found {}", describe(*n)));
@@ -668,6 +743,12 @@ void Config::check_all_used() const {
   // where() wants a key relative to this view.
   const std::string rel = prefix_.empty() ? bad->first : bad->first.substr(prefix_.size() + 1);
   throw Error(fmt::format("{}: {}", where(rel), bad->second));
+}
+
+std::vector<Config::KeyQuery> Config::queries() {
+  QueryLog& log = query_log();
+  std::lock_guard lock(log.mutex);
+  return log.rows;
 }
 
 }  // namespace cgda

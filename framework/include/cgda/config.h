@@ -70,6 +70,23 @@ class Config {
   const std::string& source() const;  // file name or source label
   std::string prefix() const;         // dotted path of this table ("" for root)
 
+  // One key somebody asked for, present or not: what the config reference
+  // (docs/config.md) must list, so that it is tested against the code
+  // (cgda-host --check --list-keys).
+  struct KeyQuery {
+    std::string source;  // the config's file name (or source label)
+    // Dotted, array indexes as "[]" ("features[].plugin"); a table whose keys
+    // are names (read through keys()) has one entry "table.*".
+    std::string key;
+    // "string", "number", "integer", "bool", "numbers", "strings", "path",
+    // "table", "tables", with a range ("integer in [1, 100]") or a choice
+    // ("one of independent, multivariate").
+    std::string type;
+    std::optional<std::string> default_value;  // TOML text; none when required
+  };
+  // Every key asked of any Config in this process, in the order first asked.
+  static std::vector<KeyQuery> queries();
+
   Config();  // an empty root table
   ~Config();
   Config(const Config&);
