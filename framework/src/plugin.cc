@@ -229,6 +229,20 @@ std::string join_paths(const std::vector<fs::path>& paths) {
   return out;
 }
 
+// Whether this libcgda is the one in the build tree (build/lib, beside
+// build/lib/cgda/plugins) rather than an installed copy.
+bool loaded_from_build_tree() {
+  const fs::path build_plugins(CGDA_BUILD_PLUGIN_DIR);
+  if (build_plugins.empty()) return false;
+  try {
+    const fs::path library = boost::dll::this_line_location().string();
+    std::error_code ec;
+    return fs::equivalent(library.parent_path(), build_plugins.parent_path().parent_path(), ec);
+  } catch (const std::exception&) {
+    return true;  // no location known: keep the build tree's folder
+  }
+}
+
 }  // namespace
 
 PluginLoader::PluginLoader(std::vector<fs::path> extra_paths) {
@@ -249,7 +263,9 @@ PluginLoader::PluginLoader(std::vector<fs::path> extra_paths) {
       rest.remove_prefix(colon + 1);
     }
   }
-  add(fs::path(CGDA_BUILD_PLUGIN_DIR), true);
+  // The build tree's plugin folder only for the build tree's libcgda: an
+  // installed copy must not pick up the plugins of the tree it was built in.
+  if (loaded_from_build_tree()) add(fs::path(CGDA_BUILD_PLUGIN_DIR), true);
   add(fs::path(CGDA_INSTALL_PLUGIN_DIR), true);
   // A relocated install: <prefix>/bin/cgda-host next to <prefix>/lib/cgda/plugins.
   try {
