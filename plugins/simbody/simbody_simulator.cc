@@ -266,6 +266,9 @@ void SimbodySimulator::realize_contact() const {
   if (simbody_->valid) return;
   shared_->multibody->realize(simbody_->state, q_, board_dz_);
   simbody_->wrench = shared_->multibody->hand_wrench_on_tool(simbody_->state);
+  // The sensor is not tared: it also reads what it carries out of contact.
+  if (const auto& iron = shared_->world.iron)
+    for (int k = 0; k < 3; ++k) simbody_->wrench[static_cast<std::size_t>(k)] += iron->sensor_force_offset[k];
   simbody_->valid = true;
 }
 

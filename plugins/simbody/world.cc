@@ -74,7 +74,15 @@ WorldDescription WorldDescription::load(const std::filesystem::path& file) {
     const Config iron = c.section("iron");
     s.sole_centre = vec3(iron, "sole_centre_xyz");
     s.sole_radius_m = iron.get_number("sole_radius_m", 0.03, 1e-3, 10);
-    s.sensor = link_frame(c.section("sensor"));
+    const Config sensor = c.section("sensor");
+    s.sensor = link_frame(sensor);
+    if (sensor.has("force_offset_n")) {
+      s.sensor_force_offset = vec3(sensor, "force_offset_n");
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(s.sensor_force_offset[k]) || std::abs(s.sensor_force_offset[k]) > 1000)
+          sensor.fail("force_offset_n", fmt::format("expected finite forces within +-1000 N, found {}",
+                                                    s.sensor_force_offset[k]));
+    }
     w.iron = s;
   }
   c.check_all_used();

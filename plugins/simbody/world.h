@@ -37,6 +37,10 @@ struct IronScene {
   double dissipation_s_per_m = 0.5;     // Hunt–Crossley dissipation
   double friction = 0.0;                // static = dynamic friction coefficient
   LinkFrame sensor;                     // the wrist force/torque sensor
+  // What the sensor reads with nothing touching the iron (root-frame axes,
+  // N): the weight of what hangs below it plus its bias, added to every
+  // reading so that the simulated JR3 reads as the demonstrations' one did.
+  Eigen::Vector3d sensor_force_offset = Eigen::Vector3d::Zero();
 };
 
 // Joint ranges every paint-wall cell must be reachable within (checked when

@@ -15,6 +15,7 @@
 #include "cgda/action_model.h"
 #include "cgda/error.h"
 #include "cgda/plugin.h"
+#include "cgda/recognition.h"
 #include "simbody_simulator.h"
 
 namespace cgda::sim {
@@ -323,28 +324,30 @@ TEST(SimbodyIron, PressingDeeperGivesMoreForce) {
     EXPECT_LT(f[3], previous - 1.0) << mm << " mm higher";
     previous = f[3];
   }
-  // Lifted off the board: no force.
+  // Lifted off the board: no contact force, the sensor reads its offset (the
+  // hand and the iron it carries, as the JR3 read out of contact).
   sim.move(arm(sim, -15, -23, 60));
   sim.features(f);
-  EXPECT_EQ(f[3], 0.0);
+  EXPECT_EQ(f[3], sim.world().iron->sensor_force_offset.z());
 }
 
 TEST(SimbodyIron, ForceGrowsWithPenetrationLikeHertzContact) {
   SimbodySimulator sim(kUrdf, kIron);
   const auto q = arm(sim, -15, -23, 26);
   sim.move(q);
+  const double offset = sim.world().iron->sensor_force_offset.z();
   // Find the board height where contact begins, then read 2 and 8 mm deeper.
   double lo = -0.2, hi = 0.2;
   for (int k = 0; k < 60; ++k) {
     const double mid = (lo + hi) / 2;
     SimbodySimulator s(sim);
     s.sync(SensorData{0, {}, {}, {}, {}, {{"board_offset_m", {mid}}}});
-    (s.wrench()[2] < 0 ? hi : lo) = mid;
+    (s.wrench()[2] < offset ? hi : lo) = mid;
   }
   auto force_at = [&](double depth) {
     SimbodySimulator s(sim);
     s.sync(SensorData{0, {}, {}, {}, {}, {{"board_offset_m", {lo + depth}}}});
-    return -s.wrench()[2];
+    return offset - s.wrench()[2];  // the contact force alone
   };
   const double f2 = force_at(0.002), f8 = force_at(0.008);
   // Hertz: F ~ depth^1.5, so 4 times deeper is 8 times the force.
@@ -429,6 +432,35 @@ TEST(SimbodyIron, GeneralizedIronGoalsAreReachable) {
   EXPECT_NEAR(f[3], press[3], 2.0);
   std::printf("iron press: |ee - goal 5| = %.1f mm, fz = %.1f N (goal %.1f N)\n",
               1000 * (sim.tool_position() - press.head<3>()).norm(), f[3], press[3]);
+}
+
+TEST(SimbodyIron, StartsWhereTheDemonstrationsStartedAndReadsTheirSensorOffset) {
+  // The world's initial posture is the demonstrated start X_0: the iron held
+  // above the board, the JR3 reading what it carries (not tared), so that
+  // OET's first perception localizes at goal 0 (eq. 5).
+  const ActionModel model = read_action_model(kConfigs / "models/iron.txt");
+  SimbodySimulator sim(kUrdf, kIron);
+  std::vector<double> f(4);
+  sim.features(f);
+  const Eigen::Vector4d start(f[0], f[1], f[2], f[3]);
+  EXPECT_LT((start.head<3>() - model.goals.block<1, 3>(0, 0).transpose()).norm(), 0.001);
+  EXPECT_NEAR(f[3], model.goals(0, 3), 0.1);
+  EXPECT_EQ(sim.simbody_tool_position().z() > sim.world().iron->board_top_z_m, true);
+  const Eigen::VectorXd scales = Eigen::Vector4d(1, 1, 1, 300);
+  EXPECT_EQ(localize(Eigen::VectorXd(start), model.goals, scales, 0, std::nullopt), 0);
+  // Out of contact the reading is the offset whatever the posture; without
+  // the key the sensor is tared.
+  sim.move(arm(sim, -20, -29, 32));
+  sim.features(f);
+  EXPECT_EQ(f[3], 5.8);
+  EXPECT_EQ(sim.sense().wrench.value()[0], 0.0);
+  const auto tared = variant(kIron, "tared.toml", "force_offset_n = [0.0, 0.0, 5.8]", "");
+  SimbodySimulator bare(kUrdf, tared);
+  bare.features(f);
+  EXPECT_EQ(f[3], 0.0);
+  const auto bad = variant(kIron, "offset.toml", "force_offset_n = [0.0, 0.0, 5.8]", "force_offset_n = [5.8]");
+  const std::string e = error_of([&] { SimbodySimulator s(kUrdf, bad); });
+  EXPECT_NE(e.find("key 'sensor.force_offset_n': expected 3 numbers, found 1"), std::string::npos) << e;
 }
 
 TEST(SimbodyIron, SenseReportsTheWrench) {
