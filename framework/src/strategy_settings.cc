@@ -16,6 +16,7 @@ StrategySettings StrategySettings::read(const Config& config) {
   s.reinitialise = config.get_bool("reinitialise", false);
   if (config.has("window")) s.window = static_cast<int>(config.get_int("window", 1, 1, 1000000));
   s.skip_futile_moves = config.get_bool("skip_futile_moves", false);
+  s.reinitialise_on_retry = config.get_bool("reinitialise_on_retry", false);
   return s;
 }
 

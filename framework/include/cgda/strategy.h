@@ -96,6 +96,7 @@ struct StrategySettings {
   bool reinitialise = false;      // IE, IET, OET: a new population per goal or step
   std::optional<int> window;      // OET: localization looks at most this far ahead (eq. 5)
   bool skip_futile_moves = false;  // OET: skip a move the mental model predicts worse than staying (not in the paper)
+  bool reinitialise_on_retry = false;  // OET: a new population when localization repeats its goal (not in the paper)
 
   static StrategySettings read(const Config& strategy_table);
 };
