@@ -30,6 +30,7 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
   reinitialise_ = settings.reinitialise;
   window_ = settings.window;
   skip_futile_moves_ = settings.skip_futile_moves;
+  reinitialise_on_retry_ = settings.reinitialise_on_retry;
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
@@ -57,6 +58,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
   long evaluations_since_move = 0;
   for (int step = 0; step < otc_; ++step) {
     const int j = localize(perception.features, model.goals, context.scales, j_prev, window_);
+    const bool retry = step > 0 && j == j_prev;
     j_prev = j;
     if (j == n - 1) break;  // the final goal X_{n-1} is reached
 
@@ -64,7 +66,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     if (step == 0)
       context.optimizer->start(genes.bounds(), context.seed);
     else
-      context.optimizer->retarget(reinitialise_);
+      context.optimizer->retarget(reinitialise_ || (reinitialise_on_retry_ && retry));
     const Eigen::VectorXd goal = model.goal(j + 1);
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
       candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(synced->simulator().clone()),

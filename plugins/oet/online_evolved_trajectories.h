@@ -11,6 +11,12 @@
 //   5. motor execution of U_{j+1}.
 // At most `otc` steps (motor executions). The population is initialised at
 // the first step and carried over (Optimizer::retarget) unless reinitialise.
+// A retry is a step whose localization returns the goal the previous step
+// returned (its move did not accomplish X_{j+1}); with reinitialise_on_retry
+// the population is drawn anew for it: the carried-over one has converged on
+// the move that just failed, and in a deterministic world it finds that same
+// move again, so OET would repeat it until otc (measured on iron).
+
 // Because it perceives before every move, OET adapts when the world changes
 // between moves: a goal done by someone else is skipped by localization, a
 // pushed arm or a moved board is synced into the mental simulator.
@@ -18,7 +24,7 @@
 // Config keys ([strategy] table): otc (30, >= 1), tc (300), tcf (75): per
 // step tc / otc and tcf / otc generations (integer division, at least 1;
 // paper §V), target_fitness (0), reinitialise (false), window (optional,
-// >= 1).
+// >= 1), skip_futile_moves (false), reinitialise_on_retry (false).
 // Accepted and checked, without effect here, so that one [strategy] table
 // serves all four strategies: scale_by.
 //
@@ -48,6 +54,7 @@ class OnlineEvolvedTrajectories final : public Strategy {
   bool reinitialise_ = false;
   std::optional<int> window_;
   bool skip_futile_moves_ = false;
+  bool reinitialise_on_retry_ = false;
 };
 
 }  // namespace cgda::oet

@@ -145,6 +145,60 @@ TEST(OnlineEvolvedTrajectories, ReinitialiseDrawsANewPopulationEachStep) {
   EXPECT_EQ(world.moves.size(), 2u);
 }
 
+// SST that records the reinitialise flag of every retarget().
+class RecordingOptimizer final : public Optimizer {
+ public:
+  void start(const Bounds& bounds, std::uint64_t seed) override { inner_.start(bounds, seed); }
+  void retarget(bool reinitialise) override {
+    retargets.push_back(reinitialise);
+    inner_.retarget(reinitialise);
+  }
+  const std::vector<Eigen::VectorXd>& ask() override { return inner_.ask(); }
+  void tell(std::span<const double> fitness) override { inner_.tell(fitness); }
+  int generation() const override { return inner_.generation(); }
+  int stagnation() const override { return inner_.stagnation(); }
+  double best_fitness() const override { return inner_.best_fitness(); }
+  const Eigen::VectorXd& best() const override { return inner_.best(); }
+  std::vector<bool> retargets;
+
+ private:
+  sst::SteadyStateTournament inner_{sst::Parameters{}};
+};
+
+TEST(OnlineEvolvedTrajectories, ARetryDrawsANewPopulationOnlyWhenAsked) {
+  // X_1 is X_0 again: a perception is never nearer X_1 than X_0 (ties go to
+  // the lower index, eq. 5), so with window 1 every move is a retry of goal 1.
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{10, 10}, {10, 10}, {40, 50}});
+  RecordingOptimizer optimizer;
+  auto context = world.context(optimizer);
+  make("otc = 4\nwindow = 1\nreinitialise_on_retry = true").run(context);
+  EXPECT_EQ(goals_of(world), (std::vector<int>{1, 1, 1, 1}));
+  EXPECT_EQ(optimizer.retargets, (std::vector<bool>{true, true, true}));
+  // Off (the default, the paper's loop): the population is carried over.
+  ToyWorld paper({"x", "y"});
+  paper.set_goals_from_path({{10, 10}, {10, 10}, {40, 50}});
+  RecordingOptimizer carried;
+  auto paper_context = paper.context(carried);
+  make("otc = 4\nwindow = 1").run(paper_context);
+  EXPECT_EQ(carried.retargets, (std::vector<bool>{false, false, false}));
+}
+
+TEST(OnlineEvolvedTrajectories, OnlyRetriesDrawANewPopulation) {
+  // A reachable path: a move that accomplishes its goal moves on with the
+  // carried-over population; one that does not is retried with a new one.
+  for (std::uint64_t seed : {1, 2, 3}) {
+    ToyWorld world({"x", "y"});
+    world.set_goals_from_path({{0, 10}, {10, 20}, {20, 30}, {30, 40}, {40, 50}, {50, 60}});
+    RecordingOptimizer optimizer;
+    auto context = world.context(optimizer, seed);
+    make("window = 1\nreinitialise_on_retry = true").run(context);
+    ASSERT_EQ(optimizer.retargets.size() + 1, world.moves.size());
+    for (std::size_t k = 1; k < world.moves.size(); ++k)
+      EXPECT_EQ(optimizer.retargets[k - 1], world.moves[k].goal == world.moves[k - 1].goal) << "move " << k;
+  }
+}
+
 TEST(OnlineEvolvedTrajectories, RejectsBadConfigAndContext) {
   for (const auto* toml : {"otc = 0", "otc = -2", "window = 0", "tcf = 0", "reinitialise = \"yes\""}) {
     try {
@@ -188,7 +242,7 @@ namespace {
 TEST(OnlineEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
   // cgda-experiment runs every strategy on one config, switching only plugin.
   auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
-                              "window = 3\n", "strategy.toml");
+                              "window = 3\nskip_futile_moves = false\nreinitialise_on_retry = true\n", "strategy.toml");
   config.get_string("plugin");  // read by the host
   OnlineEvolvedTrajectories strategy(config);
   EXPECT_NO_THROW(config.check_all_used());
