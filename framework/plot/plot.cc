@@ -39,7 +39,7 @@ std::string tick_label(double v, double step) {
 }
 
 void draw_chart(cv::Mat& img, const Chart& chart, int top, int width, int height) {
-  const int left = 80, right = 180, head = 34, foot = 50;
+  const int left = 80, right = 180, head = 52, foot = 50;
   const cv::Rect area(left, top + head, width - left - right, height - head - foot);
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   const cv::Scalar black(0, 0, 0), grey(225, 225, 225);
@@ -60,7 +60,7 @@ void draw_chart(cv::Mat& img, const Chart& chart, int top, int width, int height
   const auto py = [&](double y) { return area.y + area.height - (y - ry.lo) / (ry.hi - ry.lo) * area.height; };
   const auto pt = [&](double x, double y) { return cv::Point(cvRound(px(x)), cvRound(py(y))); };
 
-  cv::putText(img, chart.title, {left, top + 24}, font, 0.6, black, 1, cv::LINE_AA);
+  cv::putText(img, chart.title, {left, top + 22}, font, 0.6, black, 1, cv::LINE_AA);
   for (const auto& [r, vertical] : {std::pair{rx, true}, std::pair{ry, false}}) {
     const double step = tick_step(r, vertical ? 8 : 5);
     for (double v = std::ceil(r.lo / step) * step; v <= r.hi; v += step) {
