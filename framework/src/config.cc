@@ -618,7 +618,8 @@ std::string Config::get_choice(std::string_view key, const std::string& def,
     const bool has_default = std::find(choices.begin(), choices.end(), def) != choices.end();
     note_query(*state_, prefix_, key, "one of " + list, has_default ? std::optional(quoted(def)) : std::nullopt);
   }
-  const std::string v = get_string(key, def);
+  // Not get_string(key, def): that would record `def` as the default.
+  const std::string v = has(key) ? get_string(key) : def;
   if (std::find(choices.begin(), choices.end(), v) != choices.end()) return v;
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "'" : ", '") + c + "'";
