@@ -1,0 +1,340 @@
+// The references in docs/ cannot drift from the code:
+// - docs/config.md lists exactly the keys cgda-host and the reference plugins
+//   ask for (cgda-host --check --list-keys over configs that together load
+//   every reference plugin and reach every optional key), with their types
+//   and defaults;
+// - docs/cli.md names every option of every tool's --help.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
+const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
+// DDS domain of the teo robot's (failing) connection attempt; tests/dds owns 100..149.
+constexpr int kTeoDomain = 190;
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << file;
+}
+
+// A TOML basic string.
+std::string quote_toml(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return out + "\"";
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args, const fs::path& tmp) {
+  std::string cmd;
+  for (const auto& a : args) cmd += quote(a) + " ";
+  const fs::path out = tmp / "stdout.txt", err = tmp / "stderr.txt";
+  cmd += ">" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(text);
+  while (std::getline(in, cur, sep)) out.push_back(cur);
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+// `text` -> text; nullopt when the cell does not start with a code span.
+std::optional<std::string> leading_code(const std::string& cell) {
+  if (cell.empty() || cell[0] != '`') return std::nullopt;
+  const auto end = cell.find('`', 1);
+  if (end == std::string::npos) return std::nullopt;
+  return cell.substr(1, end - 1);
+}
+
+// A run config's text without some of its tables ([NAME], [NAME.x], [[NAME]]).
+std::string without_tables(const std::string& toml, const std::set<std::string>& names) {
+  std::string out;
+  bool skip = false;
+  for (const auto& line : split(toml, '\n')) {
+    if (!line.empty() && line[0] == '[') {
+      std::string name = line.substr(line.find_first_not_of('['));
+      name = name.substr(0, name.find_first_of("].")), skip = names.count(name) > 0;
+    }
+    if (!skip) out += line + "\n";
+  }
+  return out;
+}
+
+// One key as the code asks for it (from --list-keys) or as the doc lists it.
+struct Key {
+  std::string space;  // "run" (a run config) or "world" (a simbody world file)
+  std::string key, type;
+  std::optional<std::string> default_value;
+  bool operator<(const Key& o) const {
+    return std::tie(space, key, type, default_value) < std::tie(o.space, o.key, o.type, o.default_value);
+  }
+};
+
+std::string show(const Key& k) {
+  return (k.space == "world" ? "world file: " : "") + k.key + "  (" + k.type + ", default " +
+         k.default_value.value_or("none") + ")";
+}
+
+// The run configs: the shipped ones, plus variants written here that reach
+// the optional keys (interventions of every kind, the [dds] and [plugins]
+// tables, the other optimizer, demonstrations instead of a model, the teo
+// robot). Each entry: the arguments after cgda-host, and whether the check
+// may fail (the teo robot reads all its keys, then finds no robot).
+struct Check {
+  std::vector<std::string> args;
+  bool may_fail = false;
+};
+
+std::vector<Check> write_configs(const fs::path& configs) {
+  const std::string paint = slurp(configs / "paint.toml");
+  write(configs / "worlds" / "paint-keys.toml", "extends = \"paint.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n");
+  write(configs / "worlds" / "iron-keys.toml",
+        "extends = \"iron.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n[sensor]\nrpy_deg = [0.0, 0.0, 0.0]\n");
+  const std::string dds_keys =
+      "domain = 0\nname = \"cgda\"\ninterfaces = []\npeers = []\nmax_initial_peers_range = 32\n"
+      "shm_segment_bytes = 8388608\nannouncement_period_s = 0.5\nprofile = \"\"\n";
+  write(configs / "paint-keys.toml",
+        "extends = \"paint.toml\"\n"
+        "[plugins]\npaths = []\n"
+        "[dds]\n" + dds_keys +
+        "[simulator]\nworld = \"worlds/paint-keys.toml\"\ncheck_reach = true\n"
+        "[robot]\nplugin_paths = []\n"
+        "[robot.simulator]\nworld = \"worlds/paint-keys.toml\"\n"
+        "[optimizer]\ncrossovers = [\"sbx\", \"blx_alpha\"]\n"
+        "[strategy]\nscale_by = 13\nwindow = 2\n"
+        "[[robot.interventions]]\nafter_step = 4\nwhat = \"paint_cells\"\ncells = [0]\n"
+        "[[robot.interventions]]\nat_time_s = 1000.0\nwhat = \"clean_cells\"\ncells = [0]\n"
+        "[[robot.interventions]]\nafter_step = 1000\nwhat = \"push_joint\"\njoint = \"r_elbow_pitch\"\n"
+        "delta_deg = 1.0\n");
+  write(configs / "iron-keys.toml",
+        "extends = \"iron.toml\"\n"
+        "[simulator]\nworld = \"worlds/iron-keys.toml\"\n"
+        "[robot.simulator]\nworld = \"worlds/iron-keys.toml\"\n"
+        "[[robot.interventions]]\nafter_step = 1000\nwhat = \"move_board\"\ndz = 0.0\n");
+  write(configs / "paint-de.toml", without_tables(paint, {"optimizer"}) +
+                                       "[optimizer]\nplugin = \"de\"\npopulation = 20\ndifferential_weight = 0.5\n"
+                                       "crossover_probability = 0.9\n");
+  write(configs / "paint-sources.toml",
+        without_tables(paint, {"action"}) + "[action]\nname = \"paint\"\nsources = [\"paint/paintSquaresOnScreen/*.csv:2\"]\n"
+                                            "t_min_s = 10\ndata_dir = " + quote_toml(CGDA_SHARED_DIR "/datasets/icra2018") +
+            "\nscales = [1.0]\ndtw = \"independent\"\n");
+  write(configs / "paint-teo-keys.toml",
+        without_tables(paint, {"robot"}) +
+            "[robot]\nplugin = \"teo\"\nname = \"teo\"\nmax_velocity = 1.0\ncommand_period_s = 0.02\ntolerance = 0.005\n"
+            "settle_timeout_s = 5\nstale_after_s = 0.5\nstartup_timeout_s = 0.001\ncamera = \"camera\"\nwrench = \"\"\n"
+            "limits_csv = " + quote_toml(CGDA_SHARED_DIR "/models/teo/joint_limits.csv") + "\n"
+            "[robot.dds]\n" + std::string(dds_keys).replace(0, 10, "domain = " + std::to_string(kTeoDomain) + "\n") +
+            "[[robot.parts]]\nname = \"rightArm\"\n"
+            "joints = [\"r_shoulder_pitch\", \"r_shoulder_roll\", \"r_shoulder_yaw\", \"r_elbow_pitch\"]\n"
+            "lower = [-0.78, -1.22, -0.17, -0.17]\nupper = [1.22, 0.26, 1.30, 1.74]\n"
+            "[[robot.parts]]\nname = \"rightWrist\"\njoints = [\"r_wrist_yaw\", \"r_wrist_pitch\"]\n");
+
+  const std::string p = (configs / "paint.toml").string();
+  std::vector<Check> checks = {
+      {{"--config", (configs / "paint-keys.toml").string()}},
+      {{"--config", (configs / "iron-keys.toml").string(), "--set", "features[0].world=worlds/iron-keys.toml", "--set",
+        "features[0].link=r_wrist_pitch_link", "--set", "features[0].xyz=[0.0, 0.0, -0.12]", "--set",
+        "features[0].rpy_deg=[0.0, 0.0, 0.0]", "--set", "features[0].root_offset_xyz=[0.0, 0.0, 0.0]"}},
+      {{"--config", p, "--set", "strategy.plugin=fte"}},
+      {{"--config", p, "--set", "strategy.plugin=ie"}},
+      {{"--config", p, "--set", "strategy.plugin=iet"}},
+      {{"--config", (configs / "paint-de.toml").string()}},
+      {{"--config", (configs / "paint-sources.toml").string()}},
+      {{"--config", (configs / "paint-teo-keys.toml").string()}, true},
+  };
+  return checks;
+}
+
+// The keys in the tables of docs/config.md: rows "| `key` | `type` | default
+// | meaning |"; a "## World files" section holds the world file's keys.
+std::vector<Key> documented_keys(const std::string& doc, std::vector<std::string>* errors) {
+  std::vector<Key> out;
+  std::string space = "run";
+  int line_no = 0;
+  for (const auto& line : split(doc, '\n')) {
+    ++line_no;
+    if (line.rfind("## ", 0) == 0) space = line.find("World file") != std::string::npos ? "world" : "run";
+    if (line.rfind("| `", 0) != 0) continue;
+    auto cells = split(line.substr(1), '|');
+    for (auto& c : cells) c = trim(c);
+    const auto key = leading_code(cells.size() > 0 ? cells[0] : "");
+    const auto type = leading_code(cells.size() > 1 ? cells[1] : "");
+    if (cells.size() < 4 || !key || !type) {
+      errors->push_back("docs/config.md:" + std::to_string(line_no) +
+                        ": expected | `key` | `type` | default | meaning |, found: " + line);
+      continue;
+    }
+    out.push_back({space, *key, *type, leading_code(cells[2])});
+  }
+  return out;
+}
+
+TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_config_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  fs::copy(kRepo / "configs", tmp / "configs", fs::copy_options::recursive);
+  const auto checks = write_configs(tmp / "configs");
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+
+  // What the code asks for, over every check.
+  std::set<Key> asked;
+  for (const auto& c : checks) {
+    std::vector<std::string> args = {(kBin / "cgda-host").string()};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    args.push_back("--check");
+    args.push_back("--list-keys");
+    args.push_back("--quiet");
+    const Result r = run(args, tmp);
+    if (c.may_fail) {
+      // The teo robot read its keys and then waited for a robot.
+      EXPECT_NE(r.err.find("startup_timeout_s"), std::string::npos) << r.err;
+    } else {
+      ASSERT_EQ(r.status, 0) << c.args[1] << ":\n" << r.err;
+    }
+    int rows = 0;
+    for (const auto& line : split(r.out, '\n')) {
+      const auto cells = split(line, '\t');
+      if (cells.size() != 4) continue;
+      ++rows;
+      if (cells[2] == "table") continue;  // tables are headings in the doc
+      const fs::path source(cells[0]);
+      const std::string space = source.parent_path().filename() == "worlds" ? "world" : "run";
+      asked.insert({space, cells[1], cells[2],
+                    cells[3] == "(required)" ? std::nullopt : std::optional<std::string>(cells[3])});
+    }
+    EXPECT_GT(rows, 10) << c.args[1] << ": --list-keys printed almost nothing:\n" << r.out;
+  }
+  fs::remove_all(tmp);
+
+  std::vector<std::string> errors;
+  const auto documented = documented_keys(slurp(kRepo / "docs" / "config.md"), &errors);
+  // A documented default is compared with the code's; free text (no code
+  // span: "required", "the config's folder") stands for a computed one.
+  auto same = [](const Key& code, const Key& doc) {
+    return code.space == doc.space && code.key == doc.key && code.type == doc.type &&
+           (!doc.default_value || doc.default_value == code.default_value) &&
+           (code.default_value || !doc.default_value);
+  };
+  for (const auto& code : asked) {
+    bool found = false;
+    for (const auto& doc : documented) found = found || same(code, doc);
+    if (!found) {
+      std::string hint;
+      for (const auto& doc : documented)
+        if (doc.space == code.space && doc.key == code.key) hint += "\n    the doc has: " + show(doc);
+      errors.push_back("asked by the code, missing from docs/config.md: " + show(code) + hint);
+    }
+  }
+  for (const auto& doc : documented) {
+    bool found = false;
+    for (const auto& code : asked) found = found || same(code, doc);
+    if (!found) errors.push_back("in docs/config.md, never asked by the code: " + show(doc));
+  }
+  std::string all;
+  for (const auto& e : errors) all += e + "\n";
+  EXPECT_TRUE(errors.empty()) << errors.size() << " differences between docs/config.md and the code:\n" << all;
+}
+
+// Every tool: framework/apps/*.cc, framework/dds/apps/*.cc, framework/dds/bench/*.cc.
+std::vector<std::string> tools() {
+  std::vector<std::string> out;
+  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench"}) {
+    if (!fs::is_directory(kRepo / dir)) continue;
+    for (const auto& e : fs::directory_iterator(kRepo / dir))
+      if (e.path().extension() == ".cc") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(CliReference, NamesEveryOptionOfEveryTool) {
+  const std::string doc = slurp(kRepo / "docs" / "cli.md");
+  const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_cli_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const auto all = tools();
+  ASSERT_GE(all.size(), 5u);
+  for (const auto& tool : all) {
+    SCOPED_TRACE(tool);
+    // The tool's section: from "## `tool`" to the next "## ".
+    const std::string heading = "## `" + tool + "`";
+    const auto begin = doc.find(heading + "\n");
+    if (begin == std::string::npos) {
+      ADD_FAILURE() << "docs/cli.md has no section '" << heading << "'";
+      continue;
+    }
+    const auto end = doc.find("\n## ", begin + heading.size());
+    const std::string section = doc.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    const fs::path exe = kBin / tool;
+    if (!fs::exists(exe)) {
+      if (tool == "cgda-dds-bench" && !CGDA_BENCHMARKS_BUILT) continue;  // built with the benchmarks only
+      ADD_FAILURE() << exe << " was not built";
+      continue;
+    }
+    const Result r = run({exe.string(), "--help"}, tmp);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::regex option(R"((^|[\s,\[])(--[a-z][a-z0-9-]*))");
+    std::set<std::string> options;
+    for (std::sregex_iterator it(r.out.begin(), r.out.end(), option), stop; it != stop; ++it)
+      options.insert((*it)[2].str());
+    EXPECT_GE(options.size(), 1u) << r.out;
+    for (const auto& o : options)
+      EXPECT_NE(section.find(o), std::string::npos) << "docs/cli.md's section on " << tool << " lacks " << o;
+  }
+  fs::remove_all(tmp);
+}
+
+}  // namespace
