@@ -29,6 +29,9 @@ function(cgda_add_plugin name kind)
   endif()
   target_link_options(${_target} PRIVATE -Wl,--no-undefined)
   if(DEFINED CGDA_INSTALL_PLUGIN_DIR)
+    # Installed in <prefix>/lib/cgda/plugins: the libraries it links
+    # (libcgda, libcgda_dds, ...) are two folders up, in <prefix>/lib.
+    set_target_properties(${_target} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
     install(TARGETS ${_target} LIBRARY DESTINATION ${CGDA_INSTALL_PLUGIN_DIR})
   endif()
 endfunction()

@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# The out-of-tree plugin test: install cgda into a temporary prefix, build
+# docs/plugin-template against the installed package only, run its test, and
+# run the installed cgda-host with a config that uses the new plugin.
 # usage: out_of_tree.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -6,32 +9,104 @@ source=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
+# The installed host publishes its run on DDS: a domain of its own (tests/dds owns 100..149).
+export CGDA_DOMAIN=191
+unset CGDA_PLUGIN_PATH
+
+fail() { echo "out-of-tree: $*" >&2; exit 1; }
 
 echo "== install into $prefix"
-cmake --install "$build" --prefix "$prefix" >/dev/null
+cmake --install "$build" --prefix "$prefix" >"$work/install.log"
+for f in include/cgda/plugin.h include/cgda/dds/participant.h include/cgda/msg/joint_state.h \
+         lib/cmake/cgda/cgdaConfig.cmake lib/cmake/cgda/CgdaPlugin.cmake share/cgda/idl/joint_state.idl \
+         share/cgda/configs/paint.toml bin/cgda-host bin/cgda-generalize bin/cgda-echo; do
+  [ -e "$prefix/$f" ] || fail "the install lacks $f"
+done
+ls "$prefix"/lib/libcgda.so* >/dev/null || fail "the install lacks libcgda"
+for p in simbody painted_area ee_position wrench_axis sst de fte ie iet oet simulated teo; do
+  [ -e "$prefix/lib/cgda/plugins/libcgda_plugin_$p.so" ] || fail "the install lacks the reference plugin $p"
+done
+[ -z "$(ls "$prefix"/lib/cgda/plugins | grep -E 'test|badabi|norecord|toy' || true)" ] ||
+  fail "test plugins were installed: $(ls "$prefix"/lib/cgda/plugins)"
+
+echo "== every installed library and app finds what it links, in the prefix or the system"
+for f in "$prefix"/lib/cgda/plugins/*.so "$prefix"/bin/*; do
+  missing=$(ldd "$f" | grep 'not found' || true)
+  [ -z "$missing" ] || fail "$f: $missing"
+  # cgda's own libraries must come from the prefix, never from the build tree.
+  ldd "$f" | grep -E 'libcgda[a-z_]*\.so' | grep -v "$prefix" && fail "$f links cgda outside the prefix"
+done
+
+echo "== the installed host finds the installed plugins (and no others)"
+"$prefix/bin/cgda-host" --list-plugins >"$work/installed.txt"
+grep -E '^optimizer +sst ' "$work/installed.txt" >/dev/null || fail "the installed host lists no sst: $(cat "$work/installed.txt")"
+if grep -v "$prefix/lib/cgda/plugins/" "$work/installed.txt"; then fail "plugins listed from outside the prefix"; fi
 
 echo "== build the plugin template against the installed package"
 cp -r "$source/docs/plugin-template" "$work/plugin"
-cmake -S "$work/plugin" -B "$work/plugin/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
-cmake --build "$work/plugin/build" -j2 >/dev/null
-plugin_dir=$(dirname "$(find "$work/plugin/build" -name 'libcgda_plugin_random_search.so' | head -1)")
-[ -n "$plugin_dir" ] || { echo "the template built no plugin library"; exit 1; }
+cmake -S "$work/plugin" -B "$work/plugin/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >"$work/configure.log" ||
+  { cat "$work/configure.log"; fail "the template does not configure"; }
+cmake --build "$work/plugin/build" -j2 >"$work/build.log" || { cat "$work/build.log"; fail "the template does not build"; }
+plugin_dir=$work/plugin/build
+[ -e "$plugin_dir/libcgda_plugin_random_search.so" ] || fail "the template built no libcgda_plugin_random_search.so"
 
 echo "== the template's own test"
-"$work/plugin/build/random_search_test"
+"$plugin_dir/random_search_test"
+
+echo "== a plugin that misses a symbol fails at link time"
+mkdir -p "$work/broken"
+cat >"$work/broken/CMakeLists.txt" <<'EOF'
+cmake_minimum_required(VERSION 3.25)
+project(broken LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(cgda REQUIRED)
+cgda_add_plugin(broken feature broken.cc)
+EOF
+cat >"$work/broken/broken.cc" <<'EOF'
+#include <cgda/feature.h>
+#include <cgda/plugin.h>
+double nowhere_defined();  // declared, defined by nobody
+namespace {
+class Broken final : public cgda::Feature {
+ public:
+  explicit Broken(const cgda::Config&) {}
+  std::vector<std::string> names() const override { return {"broken"}; }
+  void extract(const cgda::SensorData&, std::span<double> out, cgda::WorldEstimate&) const override {
+    out[0] = nowhere_defined();
+  }
+};
+}  // namespace
+CGDA_PLUGIN(Feature, Broken, "broken", "0.0.1")
+EOF
+cmake -S "$work/broken" -B "$work/broken/build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+if cmake --build "$work/broken/build" >"$work/broken.log" 2>&1; then fail "a plugin with an undefined symbol linked"; fi
+grep -q 'nowhere_defined' "$work/broken.log" || { cat "$work/broken.log"; fail "the link failed for another reason"; }
+
+echo "== a wrong plugin kind is refused at configure time"
+sed -i 's/cgda_add_plugin(broken feature/cgda_add_plugin(broken featur/' "$work/broken/CMakeLists.txt"
+if cmake -S "$work/broken" -B "$work/broken/build2" -DCMAKE_PREFIX_PATH="$prefix" >"$work/kind.log" 2>&1; then
+  fail "cgda_add_plugin accepted the kind 'featur'"
+fi
+grep -q "kind 'featur' is not one of" "$work/kind.log" || { cat "$work/kind.log"; fail "no message about the kind"; }
 
 echo "== the installed host lists it"
 CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --list-plugins | tee "$work/list.txt"
-grep -E 'optimizer +random_search' "$work/list.txt" >/dev/null
+grep -E '^optimizer +random_search ' "$work/list.txt" >/dev/null || fail "random_search not listed"
 
 echo "== the installed host runs paint with it"
 configs=$prefix/share/cgda/configs
 # paint.toml with its [optimizer] table replaced by one for the new plugin
-# (written beside it, so that its relative paths still resolve).
-awk '/^\[optimizer\]/{skip=1; next} /^\[/{skip=0} !skip' "$configs/paint.toml" >"$configs/paint-random.toml"
-printf '\n[optimizer]\nplugin = "random_search"\nsamples = 10\n' >>"$configs/paint-random.toml"
-CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --config "$configs/paint-random.toml" \
+# (written beside it, so that its relative paths still resolve), as
+# docs/quickstart.md does.
+awk '/^\[optimizer\]/{skip=1; next} /^\[/{skip=0} !skip' "$configs/paint.toml" >"$configs/my-paint.toml"
+printf '\n[optimizer]\nplugin = "random_search"\nsamples = 10\n' >>"$configs/my-paint.toml"
+CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --config "$configs/my-paint.toml" --check | tee "$work/check.txt"
+grep -E "optimizer +random_search +1\.0\.0 +$plugin_dir/libcgda_plugin_random_search\.so" "$work/check.txt" >/dev/null ||
+  fail "--check did not load random_search from the template's build"
+grep -E "strategy +oet .*$prefix/lib/cgda/plugins/libcgda_plugin_oet\.so" "$work/check.txt" >/dev/null ||
+  fail "--check did not load oet from the prefix"
+CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --config "$configs/my-paint.toml" \
   --report "$work/report.json" --quiet
-grep -q '"strategy"' "$work/report.json"
-grep -q '"steps"' "$work/report.json"
+grep -q '"strategy": *"oet"' "$work/report.json" || fail "the report names no strategy: $(head -c 400 "$work/report.json")"
+grep -q '"steps"' "$work/report.json" || fail "the report has no steps"
 echo "out-of-tree plugin: ok"

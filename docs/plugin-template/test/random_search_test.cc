@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cgda/config.h>
+#include <cgda/error.h>
 #include <cgda/evolution.h>
 #include <cgda/optimizer.h>
 #include <cgda/plugin.h>
