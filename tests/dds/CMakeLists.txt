@@ -13,3 +13,17 @@ foreach(_src IN LISTS _dds_tests)
     CGDA_ECHO="$<TARGET_FILE:cgda-echo>")
   add_dependencies(${_name} cgda_dds_peer cgda-echo)
 endforeach()
+
+# The end-to-end DDS run (world_test.cc): cgda-world, cgda-host with the teo
+# driver, cgda-echo, cgda-record and cgda-generalize, with the real configs
+# and the plugins they load.
+if(TARGET world_test)
+  target_compile_definitions(world_test PRIVATE
+    CGDA_WORLD="$<TARGET_FILE:cgda-world>"
+    CGDA_HOST="$<TARGET_FILE:cgda-host>"
+    CGDA_RECORD="$<TARGET_FILE:cgda-record>"
+    CGDA_GENERALIZE="$<TARGET_FILE:cgda-generalize>")
+  add_dependencies(world_test cgda-world cgda-host cgda-record cgda-generalize
+    cgda_plugin_simbody cgda_plugin_teo cgda_plugin_simulated cgda_plugin_painted_area
+    cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
+endif()

@@ -1,6 +1,6 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 100..149 (docs/topics.md).
+// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -26,5 +26,9 @@ inline constexpr int kEchoLatched = 132;
 inline constexpr int kEchoNobody = 133;
 inline constexpr int kProgress = 140;
 inline constexpr int kProgressChecks = 141;
+// world_test.cc: cgda-world, cgda-host over DDS, cgda-record.
+inline constexpr int kWorldPaint = 170;
+inline constexpr int kWorldIntervention = 171;
+inline constexpr int kWorldRecord = 172;
 
 }  // namespace cgda::dds::test_domain
