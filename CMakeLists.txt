@@ -79,4 +79,14 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake C
 install(FILES ${PROJECT_BINARY_DIR}/cgdaConfig.cmake ${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake
   framework/cmake/CgdaPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cgda/idl FILES_MATCHING PATTERN "*.idl")
+# cgda::dds (and the generated types, cgda::idl) for plugins that talk DDS
+# themselves, as the teo robot does; find_package(cgda) offers them when
+# Fast DDS is found.
+if(TARGET cgda_dds AND TARGET cgda_idl)
+  target_include_directories(cgda_idl SYSTEM INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(cgda_dds PROPERTIES EXPORT_NAME dds)
+  set_target_properties(cgda_idl PROPERTIES EXPORT_NAME idl)
+  install(TARGETS cgda_dds cgda_idl EXPORT cgdaDdsTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT cgdaDdsTargets NAMESPACE cgda:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
+endif()
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cgda/configs)

@@ -89,6 +89,33 @@ if cmake -S "$work/broken" -B "$work/broken/build2" -DCMAKE_PREFIX_PATH="$prefix
 fi
 grep -q "kind 'featur' is not one of" "$work/kind.log" || { cat "$work/kind.log"; fail "no message about the kind"; }
 
+echo "== cgda::dds: a DDS user built against the installed package"
+mkdir -p "$work/dds_user"
+cat >"$work/dds_user/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(dds_user LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(cgda REQUIRED)
+if(NOT TARGET cgda::dds)
+  message(FATAL_ERROR "find_package(cgda) gave no cgda::dds")
+endif()
+add_executable(dds_user dds_user.cc)
+target_link_libraries(dds_user PRIVATE cgda::dds)
+CMAKE
+cat >"$work/dds_user/dds_user.cc" <<'CXX'
+#include <iostream>
+#include <cgda/dds/participant.h>
+#include <cgda/msg/joint_state.h>
+int main() {
+  cgda::msg::JointState state;
+  state.names().push_back("r_elbow_pitch");
+  std::cout << cgda::dds::resolve_domain_id(7) << " " << state.names().size() << "\n";
+}
+CXX
+cmake -S "$work/dds_user" -B "$work/dds_user/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >"$work/dds_user.log" 2>&1 &&
+  cmake --build "$work/dds_user/build" >>"$work/dds_user.log" 2>&1 || { cat "$work/dds_user.log"; fail "the DDS user does not build"; }
+[ "$("$work/dds_user/build/dds_user")" = "7 1" ] || fail "the DDS user printed $("$work/dds_user/build/dds_user")"
+
 echo "== the installed host lists it"
 CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --list-plugins | tee "$work/list.txt"
 grep -E '^optimizer +random_search ' "$work/list.txt" >/dev/null || fail "random_search not listed"
