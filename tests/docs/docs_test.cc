@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 
 const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
 const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
-// DDS domain of the teo robot's (failing) connection attempt; tests/dds owns 100..149.
-constexpr int kTeoDomain = 190;
+// DDS domain of the teo robot's (failing) connection attempt; tests/dds owns 100..149 and 170..199.
+constexpr int kTeoDomain = 160;
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -9,8 +9,8 @@ source=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
-# The installed host publishes its run on DDS: a domain of its own (tests/dds owns 100..149).
-export CGDA_DOMAIN=191
+# The installed host publishes its run on DDS: a domain of its own (docs/topics.md).
+export CGDA_DOMAIN=161
 unset CGDA_PLUGIN_PATH
 
 fail() { echo "out-of-tree: $*" >&2; exit 1; }
