@@ -136,6 +136,7 @@ std::string show(const Key& k) {
 struct Check {
   std::vector<std::string> args;
   bool may_fail = false;
+  std::string loads;  // the plugin a failing check reaches (it prints no list of what it loaded)
 };
 
 std::vector<Check> write_configs(const fs::path& configs) {
@@ -184,16 +185,16 @@ std::vector<Check> write_configs(const fs::path& configs) {
 
   const std::string p = (configs / "paint.toml").string();
   std::vector<Check> checks = {
-      {{"--config", (configs / "paint-keys.toml").string()}},
+      {{"--config", (configs / "paint-keys.toml").string()}, false, ""},
       {{"--config", (configs / "iron-keys.toml").string(), "--set", "features[0].world=worlds/iron-keys.toml", "--set",
         "features[0].link=r_wrist_pitch_link", "--set", "features[0].xyz=[0.0, 0.0, -0.12]", "--set",
-        "features[0].rpy_deg=[0.0, 0.0, 0.0]", "--set", "features[0].root_offset_xyz=[0.0, 0.0, 0.0]"}},
-      {{"--config", p, "--set", "strategy.plugin=fte"}},
-      {{"--config", p, "--set", "strategy.plugin=ie"}},
-      {{"--config", p, "--set", "strategy.plugin=iet"}},
-      {{"--config", (configs / "paint-de.toml").string()}},
-      {{"--config", (configs / "paint-sources.toml").string()}},
-      {{"--config", (configs / "paint-teo-keys.toml").string()}, true},
+        "features[0].rpy_deg=[0.0, 0.0, 0.0]", "--set", "features[0].root_offset_xyz=[0.0, 0.0, 0.0]"}, false, ""},
+      {{"--config", p, "--set", "strategy.plugin=fte"}, false, ""},
+      {{"--config", p, "--set", "strategy.plugin=ie"}, false, ""},
+      {{"--config", p, "--set", "strategy.plugin=iet"}, false, ""},
+      {{"--config", (configs / "paint-de.toml").string()}, false, ""},
+      {{"--config", (configs / "paint-sources.toml").string()}, false, ""},
+      {{"--config", (configs / "paint-teo-keys.toml").string()}, true, "teo"},
   };
   return checks;
 }
@@ -230,8 +231,9 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   const auto checks = write_configs(tmp / "configs");
   ASSERT_FALSE(::testing::Test::HasFatalFailure());
 
-  // What the code asks for, over every check.
+  // What the code asks for, over every check, and which plugins were loaded.
   std::set<Key> asked;
+  std::set<std::string> loaded;
   for (const auto& c : checks) {
     std::vector<std::string> args = {(kBin / "cgda-host").string()};
     args.insert(args.end(), c.args.begin(), c.args.end());
@@ -244,6 +246,13 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
       EXPECT_NE(r.err.find("startup_timeout_s"), std::string::npos) << r.err;
     } else {
       ASSERT_EQ(r.status, 0) << c.args[1] << ":\n" << r.err;
+    }
+    if (!c.loads.empty()) loaded.insert(c.loads);
+    const std::set<std::string> kinds = {"feature", "simulator", "robot", "optimizer", "strategy"};
+    for (const auto& line : split(r.out, '\n')) {
+      std::istringstream words(line);
+      std::string kind, name;
+      if (line.rfind("  ", 0) == 0 && words >> kind >> name && kinds.count(kind)) loaded.insert(name);
     }
     int rows = 0;
     for (const auto& line : split(r.out, '\n')) {
@@ -258,9 +267,24 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
     }
     EXPECT_GT(rows, 10) << c.args[1] << ": --list-keys printed almost nothing:\n" << r.out;
   }
+  // Every reference plugin must be loaded by some check, or its keys would
+  // escape this test.
+  const Result list = run({(kBin / "cgda-host").string(), "--list-plugins"}, tmp);
+  ASSERT_EQ(list.status, 0) << list.err;
   fs::remove_all(tmp);
-
   std::vector<std::string> errors;
+  int plugins = 0;
+  for (const auto& line : split(list.out, '\n')) {
+    std::istringstream words(line);
+    std::string kind, name;
+    if (!(words >> kind >> name)) continue;
+    ++plugins;
+    if (!loaded.count(name))
+      errors.push_back("the reference plugin '" + name + "' (" + kind +
+                       ") is loaded by none of the checks in tests/docs/docs_test.cc: add one, and its keys to "
+                       "docs/config.md");
+  }
+  EXPECT_GE(plugins, 12) << list.out;
   const auto documented = documented_keys(slurp(kRepo / "docs" / "config.md"), &errors);
   // A documented default is compared with the code's; free text (no code
   // span: "required", "the config's folder") stands for a computed one.
