@@ -39,7 +39,7 @@ std::string tick_label(double v, double step) {
 }
 
 void draw_chart(cv::Mat& img, const Chart& chart, int top, int width, int height) {
-  const int left = 80, right = 180, head = 52, foot = 50;
+  const int left = 80, right = 240, head = 52, foot = 50;
   const cv::Rect area(left, top + head, width - left - right, height - head - foot);
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   const cv::Scalar black(0, 0, 0), grey(225, 225, 225);
