@@ -1,3 +1,4 @@
+#include "text.h"
 #include "cgda/plugin.h"
 
 #include <algorithm>
@@ -183,20 +184,6 @@ Scan scan(const std::vector<fs::path>& paths) {
   return out;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
 
 template <class T>
 void* call_factory(const Library& lib, const Config& config) {
@@ -330,7 +317,7 @@ std::shared_ptr<void> PluginLoader::create_any(PluginKind kind, const std::strin
     for (const auto& e : s.found) {
       if (e.plugin.info.kind != kind) continue;
       list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.plugin.name, e.plugin.library.string());
-      const std::size_t d = edit_distance(name, e.plugin.name);
+      const std::size_t d = internal::edit_distance(name, e.plugin.name);
       if (d < best_d) {
         best_d = d;
         best = e.plugin.name;

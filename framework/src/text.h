@@ -25,4 +25,7 @@ ParseResult parse_double(std::string_view token, double* value);
 // Shortest text that reads back as the same double, bit for bit.
 std::string format_double(double value);
 
+// Levenshtein distance, for "did you mean" in config and plugin errors.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
 }  // namespace cgda::internal
