@@ -31,19 +31,11 @@
 #include <vector>
 
 #include "cgda/config.h"
+#include "cgda/intervention.h"
 #include "cgda/robot.h"
 #include "cgda/simulator.h"
 
 namespace cgda::simulated {
-
-struct Intervention {
-  std::optional<int> after_step;
-  std::optional<double> at_time_s;
-  std::string what;
-  Config params;  // the intervention's table
-  std::string where;  // e.g. "paint.toml:40:1: robot.interventions[0]"
-  bool done = false;
-};
 
 class SimulatedRobot final : public Robot {
  public:

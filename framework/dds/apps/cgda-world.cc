@@ -35,6 +35,7 @@
 #include <fmt/format.h>
 
 #include "cgda/config.h"
+#include "cgda/intervention.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/publisher.h"
 #include "cgda/dds/stamp.h"
@@ -49,6 +50,8 @@ namespace {
 
 namespace msg = cgda::msg;
 namespace dds = cgda::dds;
+using cgda::Intervention;
+using cgda::read_interventions;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
@@ -74,15 +77,6 @@ struct Part {
   std::vector<int> index;  // of each joint in the simulator's joint vector
   std::string state_topic;
   std::string command_topic;
-};
-
-struct Intervention {
-  std::optional<int> after_step;
-  std::optional<double> at_time_s;
-  std::string what;
-  cgda::Config params;
-  std::string where;
-  bool done = false;
 };
 
 // The [robot] table: what the world looks like from DDS.
@@ -153,28 +147,6 @@ WorldOptions read_options(const cgda::Config& robot, const cgda::Simulator& worl
     o.parts.push_back(std::move(part));
   }
   return o;
-}
-
-// Exactly the simulated robot's [[interventions]] (plugins/simulated).
-std::vector<Intervention> read_interventions(const cgda::Config& config) {
-  std::vector<Intervention> out;
-  if (!config.has("interventions")) return out;
-  for (const auto& t : config.get_tables("interventions")) {
-    Intervention iv;
-    iv.where = t.where();
-    iv.what = t.get_string("what");
-    if (iv.what.empty()) t.fail("what", "expected the name of an intervention, found an empty string");
-    const bool by_step = t.has("after_step"), by_time = t.has("at_time_s");
-    if (by_step == by_time)
-      t.fail(by_step ? "at_time_s" : "",
-             by_step ? "expected either after_step or at_time_s, found both"
-                     : "expected after_step = k (after the k-th motor execution) or at_time_s = t, found neither");
-    if (by_step) iv.after_step = static_cast<int>(t.get_int("after_step", 1, 1, 1000000));
-    if (by_time) iv.at_time_s = t.get_number("at_time_s", 0.0, 0.0, 1e9);
-    iv.params = t;
-    out.push_back(std::move(iv));
-  }
-  return out;
 }
 
 // ---------------------------------------------------------------- commands
