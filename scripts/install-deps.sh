@@ -9,6 +9,7 @@ packages=(
   libboost-dev libboost-filesystem-dev libtomlplusplus-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
+  cyclonedds-tools cyclonedds-dev
 )
 missing=()
 for p in "${packages[@]}"; do

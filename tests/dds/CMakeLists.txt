@@ -27,3 +27,12 @@ if(TARGET world_test)
     cgda_plugin_simbody cgda_plugin_teo cgda_plugin_simulated cgda_plugin_painted_area
     cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
 endif()
+
+# Standard IDL: Cyclone DDS's idlc (scripts/install-deps.sh installs it).
+find_program(CGDA_IDLC idlc)
+if(CGDA_IDLC)
+  add_test(NAME idl.compiles_with_another_vendors_idlc
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/idl_other_vendor.sh ${PROJECT_SOURCE_DIR}/idl)
+else()
+  message(WARNING "idlc (cyclonedds-tools) not found: the IDL portability test is not registered")
+endif()
