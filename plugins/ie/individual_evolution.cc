@@ -8,14 +8,6 @@
 #include "cgda/recognition.h"
 
 namespace cgda::ie {
-namespace {
-
-std::span<const double> as_span(const Eigen::VectorXd& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
-
-}  // namespace
-
 IndividualEvolution::IndividualEvolution(const Config& config) {
   const auto settings = StrategySettings::read(config);
   termination_ = settings.termination;
@@ -48,7 +40,7 @@ RunResult IndividualEvolution::run(Context& context) {
     // Mental execution from the initial state, mental recognition against X_j.
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
       mental->simulator().reset();
-      return point_distance(mental->move(genes, as_span(u)), goal, context.scales);
+      return point_distance(mental->move(genes, u), goal, context.scales);
     };
     const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_goal);
     evaluations += evolved.evaluations;
@@ -60,7 +52,7 @@ RunResult IndividualEvolution::run(Context& context) {
   for (int j = 0; j < n; ++j) {
     Move move;
     move.goal = j;
-    move.joints_rad = genes.to_joints(as_span(plan[static_cast<std::size_t>(j)]));
+    move.joints_rad = genes.to_joints(plan[static_cast<std::size_t>(j)]);
     move.evaluations = j == 0 ? evaluations : 0;
     move.fitness = plan_fitness[static_cast<std::size_t>(j)];
     const Perception p = context.execute(move);

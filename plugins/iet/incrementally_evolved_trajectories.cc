@@ -9,14 +9,6 @@
 #include "cgda/recognition.h"
 
 namespace cgda::iet {
-namespace {
-
-std::span<const double> as_span(const Eigen::VectorXd& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
-
-}  // namespace
-
 IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config) {
   const auto settings = StrategySettings::read(config);
   termination_ = settings.termination;
@@ -52,12 +44,12 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
       candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
                                                     model.feature_names);
-      return point_distance(candidate->move(genes, as_span(u)), goal, context.scales);
+      return point_distance(candidate->move(genes, u), goal, context.scales);
     };
     const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_goal);
     candidate.reset();
     evaluations += evolved.evaluations;
-    prefix->move(genes, as_span(evolved.best));
+    prefix->move(genes, evolved.best);
     plan.push_back(evolved.best);
     plan_fitness.push_back(evolved.fitness);
   }
@@ -66,7 +58,7 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   for (int j = 0; j < n; ++j) {
     Move move;
     move.goal = j;
-    move.joints_rad = genes.to_joints(as_span(plan[static_cast<std::size_t>(j)]));
+    move.joints_rad = genes.to_joints(plan[static_cast<std::size_t>(j)]);
     move.evaluations = j == 0 ? evaluations : 0;
     move.fitness = plan_fitness[static_cast<std::size_t>(j)];
     const Perception p = context.execute(move);

@@ -12,10 +12,6 @@
 namespace cgda::oet {
 namespace {
 
-std::span<const double> as_span(const Eigen::VectorXd& v) {
-  return {v.data(), static_cast<std::size_t>(v.size())};
-}
-
 void check_perception(const Perception& p, const ActionModel& model) {
   require(p.features.size() == model.m(),
           fmt::format("oet: perception has {} features, the action model {}", p.features.size(), model.m()));
@@ -71,7 +67,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
       candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(synced->simulator().clone()),
                                                     model.feature_names);
-      return point_distance(candidate->move(genes, as_span(u)), goal, context.scales);
+      return point_distance(candidate->move(genes, u), goal, context.scales);
     };
     const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_step);
     candidate.reset();
@@ -87,7 +83,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
 
     Move move;
     move.goal = j + 1;
-    move.joints_rad = genes.to_joints(as_span(evolved.best));
+    move.joints_rad = genes.to_joints(evolved.best);
     move.evaluations = evaluations_since_move;
     evaluations_since_move = 0;
     move.fitness = evolved.fitness;

@@ -43,6 +43,10 @@ class GeneMap {
   // Full joint vector [rad] for one DoF-sized slice of genes [deg].
   void to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const;
   std::vector<double> to_joints(std::span<const double> genes_deg) const;
+  // The same for genes as an optimizer holds them.
+  std::vector<double> to_joints(const Eigen::VectorXd& genes_deg) const {
+    return to_joints(std::span<const double>(genes_deg.data(), static_cast<std::size_t>(genes_deg.size())));
+  }
   const std::vector<double>& hold() const { return hold_rad_; }  // joints when no gene drives them
 
  private:

@@ -33,6 +33,9 @@ class MentalExecution {
   Simulator& simulator() { return *simulator_; }
   // Moves to the joints of `genes_deg` (through `map`) and returns the features.
   const Eigen::VectorXd& move(const GeneMap& map, std::span<const double> genes_deg);
+  const Eigen::VectorXd& move(const GeneMap& map, const Eigen::VectorXd& genes_deg) {
+    return move(map, std::span<const double>(genes_deg.data(), static_cast<std::size_t>(genes_deg.size())));
+  }
   const Eigen::VectorXd& features();  // current state, action model order
 
  private:
