@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +27,13 @@ namespace {
 
 struct Stat {
   std::vector<double> values;
+  int missing = 0;  // runs without this value (no motor execution: no discrepancy)
+  void add(std::optional<double> v) {
+    if (v && std::isfinite(*v))
+      values.push_back(*v);
+    else
+      ++missing;
+  }
   double mean() const { return std::accumulate(values.begin(), values.end(), 0.0) / values.size(); }
   double sd() const {  // sample standard deviation, as the paper's "± sd"
     if (values.size() < 2) return 0;
@@ -148,18 +156,27 @@ int main(int argc, char** argv) {
           if (step.move.evaluations > 0) gaps.push_back(step.rit_s);
         stats["evaluations"].values.push_back(static_cast<double>(report.evaluations));
         stats["fitness"].values.push_back(report.fitness);
-        stats["discrepancy"].values.push_back(report.discrepancy.value_or(NAN));
+        stats["discrepancy"].add(report.discrepancy);
         stats["rit_s"].values.push_back(run_rit(report));
         stats["rit_median_s"].values.push_back(median(gaps));
         stats["goals_reached"].values.push_back(report.goals_reached);
-        if (paint) stats["painted_percent"].values.push_back(report.painted_percent.value_or(NAN));
+        if (paint) stats["painted_percent"].add(report.painted_percent);
       }
       md << "| " << strategy << " |";
       csv << strategy;
       for (const auto& c : columns) {
         const auto& s = stats[c];
         const int digits = c.starts_with("rit") ? 4 : 2;
-        md << fmt::format(" {:.{}f} ± {:.{}f} |", s.mean(), digits, s.sd(), digits);
+        // A run without the value (no motor execution, so nothing perceived
+        // to compare) is left out and said, never averaged in as NaN.
+        if (s.values.empty()) {
+          md << " n/a |";
+          csv << ",,";
+          continue;
+        }
+        md << fmt::format(" {:.{}f} ± {:.{}f}", s.mean(), digits, s.sd(), digits);
+        if (s.missing > 0) md << fmt::format(" ({} of {} runs)", s.values.size(), s.values.size() + s.missing);
+        md << " |";
         csv << fmt::format(",{:.9g},{:.9g}", s.mean(), s.sd());
       }
       md << "\n";

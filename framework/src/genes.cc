@@ -127,4 +127,20 @@ std::vector<double> GeneMap::to_joints(std::span<const double> genes_deg) const 
   return joints;
 }
 
+Eigen::VectorXd GeneMap::from_joints(const std::vector<std::string>& names,
+                                     std::span<const double> joints_rad) const {
+  require(joints_rad.size() == names.size(),
+          fmt::format("gene map: {} joint names for {} joint positions", names.size(), joints_rad.size()));
+  Eigen::VectorXd genes(static_cast<Eigen::Index>(genes_.size()));
+  for (std::size_t i = 0; i < genes_.size(); ++i) {
+    const auto it = std::find(names.begin(), names.end(), genes_[i].joint);
+    require(it != names.end(), fmt::format("gene map: no position for joint '{}' (gene {})", genes_[i].joint, i));
+    const double joint = joints_rad[static_cast<std::size_t>(it - names.begin())];
+    require(std::isfinite(joint), fmt::format("gene map: the position of joint '{}' is not finite", genes_[i].joint));
+    const double gene = (joint / kDegToRad - genes_[i].offset_deg) / genes_[i].sign;
+    genes[static_cast<Eigen::Index>(i)] = std::clamp(gene, genes_[i].lower_deg, genes_[i].upper_deg);
+  }
+  return genes;
+}
+
 }  // namespace cgda

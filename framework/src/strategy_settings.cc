@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "cgda/error.h"
@@ -17,6 +19,11 @@ StrategySettings StrategySettings::read(const Config& config) {
   if (config.has("window")) s.window = static_cast<int>(config.get_int("window", 1, 1, 1000000));
   s.skip_futile_moves = config.get_bool("skip_futile_moves", false);
   s.reinitialise_on_retry = config.get_bool("reinitialise_on_retry", false);
+  if (config.has("max_move_deg")) {
+    s.max_move_deg = config.get_number("max_move_deg", 10.0);
+    if (!(*s.max_move_deg > 0) || !std::isfinite(*s.max_move_deg))
+      config.fail("max_move_deg", fmt::format("expected a finite number of degrees > 0, found {}", *s.max_move_deg));
+  }
   return s;
 }
 

@@ -17,6 +17,15 @@ void check_perception(const Perception& p, const ActionModel& model) {
           fmt::format("oet: perception has {} features, the action model {}", p.features.size(), model.m()));
 }
 
+// The gene bounds narrowed to +-max_move_deg around the perceived pose.
+Bounds move_bounds(const GeneMap& genes, const SensorData& sensors, double max_move_deg) {
+  const Eigen::VectorXd pose = genes.from_joints(sensors.joint_names, sensors.joint_positions);
+  Bounds box = genes.bounds();
+  box.lower = box.lower.cwiseMax((pose.array() - max_move_deg).matrix());
+  box.upper = box.upper.cwiseMin((pose.array() + max_move_deg).matrix());
+  return box;
+}
+
 }  // namespace
 
 OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
@@ -27,6 +36,7 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
   window_ = settings.window;
   skip_futile_moves_ = settings.skip_futile_moves;
   reinitialise_on_retry_ = settings.reinitialise_on_retry;
+  max_move_deg_ = settings.max_move_deg;
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
@@ -59,7 +69,12 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     if (j == n - 1) break;  // the final goal X_{n-1} is reached
 
     synced->simulator().sync(perception.sensors);
-    if (step == 0)
+    if (max_move_deg_)
+      // A population of its own, inside the reach of this move: the one
+      // carried over lies outside the new box.
+      context.optimizer->start(move_bounds(genes, perception.sensors, *max_move_deg_),
+                               context.seed + static_cast<std::uint64_t>(step));
+    else if (step == 0)
       context.optimizer->start(genes.bounds(), context.seed);
     else
       context.optimizer->retarget(reinitialise_ || (reinitialise_on_retry_ && retry));
@@ -73,13 +88,12 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     candidate.reset();
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;
-    // Optional, not in the paper: a move the mental model predicts to end
-    // farther from X_{j+1} than staying put is not executed; the next
-    // iteration evolves the carried-over population further instead. It
-    // saves motor executions (and lowers the achieved trajectory's DTW) but
-    // on paint it also forgoes overshooting moves that reposition the arm,
-    // and paints less (measured: 86-94 % against 90-92 % without it).
-    if (skip_futile_moves_ && evolved.fitness > point_distance(perception.features, goal, context.scales)) continue;
+    // Optional, not in the paper: a move the mental model predicts to end no
+    // nearer X_{j+1} than staying put (on paint: one that paints no new
+    // cell) is not executed; the next step searches again from the same
+    // perception. Every executed move adds a row to the achieved trajectory,
+    // so a futile one only adds to its DTW discrepancy.
+    if (skip_futile_moves_ && evolved.fitness >= point_distance(perception.features, goal, context.scales)) continue;
 
     Move move;
     move.goal = j + 1;

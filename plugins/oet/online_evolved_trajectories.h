@@ -17,6 +17,11 @@
 // the move that just failed, and in a deterministic world it finds that same
 // move again, so OET would repeat it until otc (measured on iron).
 
+// With max_move_deg, each step searches only genes within +-max_move_deg of
+// the perceived pose (a population drawn anew inside that box every step):
+// on iron, whose goals lie centimetres apart, the step's 10 generations then
+// land on the goal instead of searching the whole joint range.
+//
 // Because it perceives before every move, OET adapts when the world changes
 // between moves: a goal done by someone else is skipped by localization, a
 // pushed arm or a moved board is synced into the mental simulator.
@@ -24,7 +29,8 @@
 // Config keys ([strategy] table): otc (30, >= 1), tc (300), tcf (75): per
 // step tc / otc and tcf / otc generations (integer division, at least 1;
 // paper §V), target_fitness (0), reinitialise (false), window (optional,
-// >= 1), skip_futile_moves (false), reinitialise_on_retry (false).
+// >= 1), skip_futile_moves (false), reinitialise_on_retry (false),
+// max_move_deg (optional, > 0).
 // Accepted and checked, without effect here, so that one [strategy] table
 // serves all four strategies: scale_by.
 //
@@ -54,6 +60,7 @@ class OnlineEvolvedTrajectories final : public Strategy {
   bool reinitialise_ = false;
   std::optional<int> window_;
   bool skip_futile_moves_ = false;
+  std::optional<double> max_move_deg_;
   bool reinitialise_on_retry_ = false;
 };
 

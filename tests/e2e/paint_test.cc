@@ -38,9 +38,14 @@ TEST_P(PaintSeeds, OetPaintsAtLeastNinetyPercent) {
   EXPECT_EQ(report.strategy, "oet");
   EXPECT_EQ(report.n_goals, 13);
   EXPECT_LE(report.steps.size(), 30u);  // otc
-  // Each move is one short evolution: at most tc/otc = 10 generations of 10.
-  for (const auto& step : report.steps) EXPECT_LE(step.move.evaluations, 10 * (10 + 1));
-  EXPECT_EQ(report.steps.back().move.goal, 12);  // ended aiming at the final goal
+  // Each step is one short evolution, at most tc/otc = 10 generations of 10;
+  // a step whose move is futile (skip_futile_moves) moves nothing, and its
+  // evaluations are counted with the next move's. At most otc steps.
+  long evaluations = 0;
+  for (const auto& step : report.steps) evaluations += step.move.evaluations;
+  EXPECT_EQ(evaluations, report.evaluations);
+  EXPECT_LE(report.evaluations, 30 * 10 * (10 + 1));
+  EXPECT_EQ(report.goals_reached, 13);  // ended at the final goal
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PaintSeeds, ::testing::Values(1, 2, 3));

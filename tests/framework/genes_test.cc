@@ -34,6 +34,36 @@ TEST(GeneMap, MapsGenesToJointsWithSignOffsetAndHeldValues) {
   EXPECT_DOUBLE_EQ(joints[3], 45 * kDeg);          // d held
 }
 
+TEST(GeneMap, FromJointsInvertsToJointsInAnyJointOrder) {
+  const auto map = three_genes();
+  const std::vector<double> genes = {30, 20, 40};
+  const auto joints = map.to_joints(genes);
+  const Eigen::VectorXd back = map.from_joints(kJoints, joints);
+  ASSERT_EQ(back.size(), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], genes[static_cast<std::size_t>(i)], 1e-12);
+  // Perceived joints in another order, with one the map does not know.
+  const std::vector<std::string> names = {"x", "d", "c", "b", "a"};
+  const std::vector<double> shuffled = {9.0, joints[3], joints[2], joints[1], joints[0]};
+  EXPECT_EQ(map.from_joints(names, shuffled), back);
+}
+
+TEST(GeneMap, FromJointsClampsToTheBoundsAndRejectsMissingOrNaN) {
+  const auto map = three_genes();
+  // b = gene - 5 with the gene in [0, 50]: b at -20 deg is gene -15, clamped to 0.
+  auto joints = map.to_joints(std::vector<double>{30, 20, 40});
+  joints[1] = -20 * kDeg;
+  EXPECT_EQ(map.from_joints(kJoints, joints)[2], 0.0);
+  try {
+    map.from_joints({"a", "b", "d", "e"}, joints);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'c'"));
+  }
+  joints[0] = std::nan("");
+  EXPECT_THROW(map.from_joints(kJoints, joints), Error);
+  EXPECT_THROW(map.from_joints({"a", "b"}, joints), Error);  // names and positions differ in size
+}
+
 TEST(GeneMap, BoundsAreThePerGeneDegrees) {
   const auto b = three_genes().bounds();
   EXPECT_EQ(b.lower[0], -15);

@@ -19,12 +19,13 @@ TEST(StrategySettings, DefaultsAreThePapers) {
   EXPECT_FALSE(s.window.has_value());
   EXPECT_FALSE(s.reinitialise);
   EXPECT_FALSE(s.skip_futile_moves);
+  EXPECT_FALSE(s.max_move_deg.has_value());
 }
 
 TEST(StrategySettings, ReadsEveryKeySoAnyStrategyAcceptsTheTable) {
   const auto config = Config::parse(
       "tc = 100\ntcf = 20\ntarget_fitness = 0.5\notc = 10\nscale_by = 4\nreinitialise = true\nwindow = 2\n"
-      "skip_futile_moves = true\n",
+      "skip_futile_moves = true\nmax_move_deg = 12.5\n",
       "strategy.toml");
   const auto s = StrategySettings::read(config);
   EXPECT_NO_THROW(config.check_all_used());
@@ -35,10 +36,12 @@ TEST(StrategySettings, ReadsEveryKeySoAnyStrategyAcceptsTheTable) {
   EXPECT_EQ(s.window, 2);
   EXPECT_TRUE(s.reinitialise);
   EXPECT_TRUE(s.skip_futile_moves);
+  EXPECT_EQ(s.max_move_deg, 12.5);
 }
 
 TEST(StrategySettings, BadValuesNameTheKey) {
-  for (const char* bad : {"otc = 0", "tc = -1", "tcf = 0", "window = 0", "scale_by = 0", "reinitialise = 3"}) {
+  for (const char* bad : {"otc = 0", "tc = -1", "tcf = 0", "window = 0", "scale_by = 0", "reinitialise = 3",
+                          "max_move_deg = 0", "max_move_deg = -3", "max_move_deg = nan", "max_move_deg = inf"}) {
     try {
       StrategySettings::read(Config::parse(bad, "strategy.toml"));
       FAIL() << bad;

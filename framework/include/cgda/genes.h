@@ -47,6 +47,10 @@ class GeneMap {
   std::vector<double> to_joints(const Eigen::VectorXd& genes_deg) const {
     return to_joints(std::span<const double>(genes_deg.data(), static_cast<std::size_t>(genes_deg.size())));
   }
+  // The inverse: the genes [deg] of a perceived pose (joint names and [rad],
+  // any order, a superset allowed), each clamped to its bounds (a perceived
+  // pose may sit a hair outside them). A gene's joint missing is an error.
+  Eigen::VectorXd from_joints(const std::vector<std::string>& names, std::span<const double> joints_rad) const;
   const std::vector<double>& hold() const { return hold_rad_; }  // joints when no gene drives them
 
  private:

@@ -92,6 +92,51 @@ TEST(OnlineEvolvedTrajectories, PaintsTheWallStepByStep) {
   EXPECT_GE(world.moves.size(), 3u);  // 40, 60, 80, 100: a goal a step when all goes well
 }
 
+// On paint a move can be futile: one that paints no new cell leaves the
+// world where it was. With skip_futile_moves none is executed; without it,
+// some are (the test would be empty otherwise).
+int futile_moves(const std::string& toml, std::uint64_t seed) {
+  auto world = paint_world();
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, seed);
+  make(toml).run(context);
+  EXPECT_FALSE(world.moves.empty());
+  int futile = 0;
+  for (std::size_t k = 1; k < world.perceived.size(); ++k)
+    if (world.perceived[k][0] <= world.perceived[k - 1][0]) ++futile;
+  return futile;
+}
+
+TEST(OnlineEvolvedTrajectories, SkipFutileMovesExecutesOnlyMovesThatPaint) {
+  int without = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    without += futile_moves("tcf = 30", seed);
+    EXPECT_EQ(futile_moves("tcf = 30\nskip_futile_moves = true", seed), 0) << "seed " << seed;
+  }
+  EXPECT_GT(without, 0);
+}
+
+TEST(OnlineEvolvedTrajectories, MaxMoveDegKeepsEachMoveNearThePerceivedPose) {
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{10, 15}, {20, 25}, {30, 30}, {35, 40}, {45, 50}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, 4);
+  make("max_move_deg = 8\ntarget_fitness = 0.01").run(context);
+  ASSERT_FALSE(world.moves.empty());
+  const auto& names = world.genes.joint_names();
+  // The toy arm starts with q0 = q1 = 0 and ends each move at its target.
+  Eigen::VectorXd pose = Eigen::VectorXd::Zero(2);
+  for (const auto& m : world.moves) {
+    const Eigen::VectorXd target = world.genes.from_joints(names, m.joints_rad);
+    EXPECT_LE((target - pose).cwiseAbs().maxCoeff(), 8 + 1e-9) << "move to goal " << m.goal;
+    pose = target;
+  }
+  // Steps of at most 8 deg still get there (the goals lie 5-10 deg apart):
+  // the last perception localizes at the final goal (eq. 5).
+  EXPECT_EQ(localize(world.perceived.back(), world.model.goals), 4);
+  EXPECT_LT(world.moves.size(), 30u);
+}
+
 TEST(OnlineEvolvedTrajectories, AdaptsWhenSomeoneElsePaintsPartOfTheWall) {
   auto world = paint_world();
   // After the first motor execution a person paints cells 0..7 (80 %).
