@@ -17,6 +17,16 @@ void check_perception(const Perception& p, const ActionModel& model) {
           fmt::format("oet: perception has {} features, the action model {}", p.features.size(), model.m()));
 }
 
+// A seed per step that no other run's steps share: run seed s step k must
+// not replay run s+1's step k-1 (plain s + k would), so one splitmix64
+// round mixes them.
+std::uint64_t step_seed(std::uint64_t seed, int step) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(step + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 // The gene bounds narrowed to +-max_move_deg around the perceived pose.
 Bounds move_bounds(const GeneMap& genes, const SensorData& sensors, double max_move_deg) {
   const Eigen::VectorXd pose = genes.from_joints(sensors.joint_names, sensors.joint_positions);
@@ -73,7 +83,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       // A population of its own, inside the reach of this move: the one
       // carried over lies outside the new box.
       context.optimizer->start(move_bounds(genes, perception.sensors, *max_move_deg_),
-                               context.seed + static_cast<std::uint64_t>(step));
+                               step_seed(context.seed, step));
     else if (step == 0)
       context.optimizer->start(genes.bounds(), context.seed);
     else
