@@ -1,3 +1,6 @@
+#include <set>
+#include <span>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -135,6 +138,44 @@ TEST(OnlineEvolvedTrajectories, MaxMoveDegKeepsEachMoveNearThePerceivedPose) {
   // the last perception localizes at the final goal (eq. 5).
   EXPECT_EQ(localize(world.perceived.back(), world.model.goals), 4);
   EXPECT_LT(world.moves.size(), 30u);
+}
+
+// Each step draws a new population with max_move_deg; its seed must not be
+// another run's: seed + step would make run s+1 replay run s one step
+// shifted, and the runs of an experiment would not be independent.
+class SeedRecorder final : public Optimizer {
+ public:
+  void start(const Bounds& bounds, std::uint64_t seed) override {
+    seeds.push_back(seed);
+    sst_.start(bounds, seed);
+  }
+  void retarget(bool reinitialise) override { sst_.retarget(reinitialise); }
+  const std::vector<Eigen::VectorXd>& ask() override { return sst_.ask(); }
+  void tell(std::span<const double> fitness) override { sst_.tell(fitness); }
+  int generation() const override { return sst_.generation(); }
+  int stagnation() const override { return sst_.stagnation(); }
+  double best_fitness() const override { return sst_.best_fitness(); }
+  const Eigen::VectorXd& best() const override { return sst_.best(); }
+  std::vector<std::uint64_t> seeds;
+
+ private:
+  sst::SteadyStateTournament sst_{sst::Parameters{}};
+};
+
+TEST(OnlineEvolvedTrajectories, StepSeedsDoNotRepeatAcrossRunSeeds) {
+  std::set<std::uint64_t> seen;
+  std::size_t steps = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    ToyWorld world({"x", "y"});
+    world.set_goals_from_path({{10, 15}, {20, 25}, {30, 30}, {35, 40}, {45, 50}});
+    SeedRecorder optimizer;
+    auto context = world.context(optimizer, seed);
+    make("max_move_deg = 8\notc = 6\ntarget_fitness = -1").run(context);
+    ASSERT_EQ(optimizer.seeds.size(), 6u);  // a new population every step
+    seen.insert(optimizer.seeds.begin(), optimizer.seeds.end());
+    steps += optimizer.seeds.size();
+  }
+  EXPECT_EQ(seen.size(), steps);
 }
 
 TEST(OnlineEvolvedTrajectories, AdaptsWhenSomeoneElsePaintsPartOfTheWall) {
