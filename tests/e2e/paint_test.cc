@@ -99,6 +99,24 @@ TEST(Paint, AnInterventionMidRunIsPerceivedAndTheWallStillGetsPainted) {
   EXPECT_GE(*disturbed.painted_percent, *undisturbed.painted_percent - 5.0);
 }
 
+// The robot's wall and camera stand 1 cm and 1-2 deg away from where the
+// mind has them (paint-misplaced.toml): an offline plan paints other cells
+// than it predicted, OET sees the wall after each move and replans.
+TEST(Paint, OnAMisplacedWallOetStillPaintsAndOfflinePlansFallShort) {
+  const auto oet = run("paint-misplaced.toml", 1);
+  const auto iet = run("paint-misplaced.toml", 1, {"strategy.plugin=iet"});
+  const auto fte = run("paint-misplaced.toml", 1, {"strategy.plugin=fte"});
+  ASSERT_TRUE(oet.painted_percent && iet.painted_percent && fte.painted_percent);
+  EXPECT_GE(*oet.painted_percent, 85.0);
+  EXPECT_GT(*oet.painted_percent, *iet.painted_percent + 10.0);
+  EXPECT_GT(*oet.painted_percent, *fte.painted_percent + 10.0);
+  // IET's plan reached its goals in the mind (fitness per goal); executed on
+  // the real wall, the perceived trajectory is far from it.
+  ASSERT_TRUE(oet.discrepancy && iet.discrepancy && fte.discrepancy);
+  EXPECT_LT(*oet.discrepancy, *iet.discrepancy);
+  EXPECT_LT(*oet.discrepancy, *fte.discrepancy);
+}
+
 TEST(Paint, OfflineStrategiesRunTheSameConfig) {
   for (const char* strategy : {"fte", "iet", "ie"}) {
     const auto report = run("paint.toml", 1, {std::string("strategy.plugin=") + strategy});
