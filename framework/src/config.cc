@@ -107,13 +107,23 @@ std::string position(const std::string& source, const toml::source_region& regio
   return fmt::format("{}:{}:{}", file, region.begin.line, region.begin.column);
 }
 
-// `extends`: the child's keys go over the base's. Tables merge key by key,
+// A table that names another plugin than the base's: its keys are that
+// plugin's, and the base's would be unknown keys to it.
+bool switches_plugin(const toml::table& base, const toml::table& child) {
+  const auto* a = base.get_as<std::string>("plugin");
+  const auto* b = child.get_as<std::string>("plugin");
+  return a && b && a->get() != b->get();
+}
+
+// `extends`: the child's keys go over the base's. Tables merge key by key
+// (unless the child's names another plugin: then it replaces the base's),
 // arrays of tables are appended (a variant adds interventions or features),
 // anything else is replaced.
 void merge_into(toml::table& base, toml::table& child) {
   for (auto&& [key, node] : child) {
     toml::node* existing = base.get(key);
-    if (existing && existing->is_table() && node.is_table()) {
+    if (existing && existing->is_table() && node.is_table() &&
+        !switches_plugin(*existing->as_table(), *node.as_table())) {
       merge_into(*existing->as_table(), *node.as_table());
     } else if (existing && existing->is_array_of_tables() && node.is_array_of_tables()) {
       for (auto&& element : *node.as_array()) existing->as_array()->push_back(std::move(element));

@@ -30,5 +30,6 @@ inline constexpr int kProgressChecks = 141;
 inline constexpr int kWorldPaint = 170;
 inline constexpr int kWorldIntervention = 171;
 inline constexpr int kWorldRecord = 172;
+inline constexpr int kWorldIron = 173;
 
 }  // namespace cgda::dds::test_domain

@@ -178,6 +178,36 @@ TEST(CgdaWorld, PaintOverDdsPaintsAsMuchAsTheEmbeddedDefaultAndIsFollowedWithEch
   EXPECT_EQ(json::parse(model[0]).at("n").get<int>(), 13);  // the paper's n for paint
 }
 
+// Iron over DDS: the JR3 wrench and the arm's joints come from cgda-world,
+// the strategy is iron.toml's (iron-teo.toml extends it). It presses and
+// ends at the final goal like the embedded run.
+TEST(CgdaWorld, IronOverDdsPressesAndReachesTheFinalGoal) {
+  const fs::path dir = scratch("iron");
+  const std::string script =
+      kHost + " --config " + (kConfigs / "iron.toml").string() + " --no-dds --quiet --report embedded.json || exit 11\n" +
+      kWorld + " --config " + (kConfigs / "iron-world.toml").string() +
+      " --set robot.max_velocity=4 --set robot.progress_period_s=0 > world.log 2>&1 & w=$!\n" + kHost +
+      " --config " + (kConfigs / "iron-teo.toml").string() +
+      " --set robot.max_velocity=2 --no-dds --report teo.json > host.log 2>&1; h=$?\n"
+      "kill -TERM $w; wait $w\necho \"host exit $h\"\n";
+  const auto result = run_script(dir, test_domain::kWorldIron, script, 50);
+  const std::string host_log = read(dir / "host.log"), world_log = read(dir / "world.log");
+  ASSERT_THAT(result.output, HasSubstr("host exit 0")) << result.output << host_log << world_log;
+  const json teo = json::parse(read(dir / "teo.json"));
+  const json embedded = json::parse(read(dir / "embedded.json"));
+  double fz_min = 1e9;
+  for (const auto& s : teo.at("steps")) fz_min = std::min(fz_min, s.at("features")[3].get<double>());
+  std::cout << "iron over DDS: " << teo.at("steps").size() << " motor executions, lowest Fz " << fz_min
+            << " N, discrepancy " << teo.at("discrepancy") << " (embedded " << embedded.at("discrepancy") << ")\n";
+  EXPECT_EQ(teo.at("goals_reached"), 9) << host_log;
+  EXPECT_LE(fz_min, -15.0) << host_log;  // in contact, pressing (the goal: -30 N)
+  // The embedded run and this one agree until the first contact (the world
+  // moves in ticks, the simulated robot in sub-steps; contact is path-
+  // dependent): the first three moves are the same.
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(teo.at("steps")[i].at("joints_rad"), embedded.at("steps")[i].at("joints_rad")) << "move " << i;
+}
+
 // A person paints the whole wall once the second move is over: the host
 // perceives it (through the camera image over DDS) and OET, localizing at
 // the final goal, stops early.

@@ -44,6 +44,23 @@ TEST_F(Extends, MergesTablesAppendsArraysOfTablesReplacesValues) {
   EXPECT_NO_THROW(c.check_all_used());
 }
 
+TEST_F(Extends, ATableNamingAnotherPluginReplacesTheBasesWhole) {
+  write("base.toml",
+        "[robot]\nplugin = \"simulated\"\n[robot.simulator]\nplugin = \"simbody\"\n"
+        "[optimizer]\nplugin = \"sst\"\npopulation = 10\n");
+  const auto c = Config::load(write("variant.toml",
+                                    "extends = \"base.toml\"\n[robot]\nplugin = \"teo\"\nname = \"teo\"\n"
+                                    "[optimizer]\nplugin = \"sst\"\npopulation = 20\n"));
+  const auto robot = c.section("robot");
+  EXPECT_EQ(robot.get_string("plugin"), "teo");
+  EXPECT_EQ(robot.get_string("name"), "teo");
+  EXPECT_FALSE(robot.has("simulator"));  // the simulated robot's key is gone
+  // The same plugin merges key by key as any table.
+  EXPECT_EQ(c.section("optimizer").get_string("plugin"), "sst");
+  EXPECT_EQ(c.section("optimizer").get_int("population"), 20);
+  EXPECT_NO_THROW(c.check_all_used());
+}
+
 TEST_F(Extends, AnUnknownKeyFromTheBaseNamesTheBaseFile) {
   write("base.toml", "[a]\nx = 1\ntypo = 2\n");
   const auto c = Config::load(write("variant.toml", "extends = \"base.toml\"\n[a]\nx = 5\n"));
