@@ -25,7 +25,8 @@ Termination Termination::divided_by(int parts) const {
   return {share(max_generations), share(max_stagnation), target_fitness};
 }
 
-EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination) {
+EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination,
+                         const std::function<bool(double)>& settled) {
   require(termination.max_generations >= 0,
           fmt::format("termination: max_generations must be >= 0, found {}", termination.max_generations));
   require(termination.max_stagnation >= 1,
@@ -39,7 +40,8 @@ EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Ter
     if (evaluated_initial) {
       if (optimizer.best_fitness() <= termination.target_fitness) break;
       if (optimizer.generation() >= termination.max_generations) break;
-      if (optimizer.stagnation() >= termination.max_stagnation) break;
+      if (optimizer.stagnation() >= termination.max_stagnation && (!settled || settled(optimizer.best_fitness())))
+        break;
     }
     const auto& candidates = optimizer.ask();
     require(!candidates.empty(), "optimizer: ask() returned no candidate");

@@ -19,6 +19,7 @@ StrategySettings StrategySettings::read(const Config& config) {
   if (config.has("window")) s.window = static_cast<int>(config.get_int("window", 1, 1, 1000000));
   s.skip_futile_moves = config.get_bool("skip_futile_moves", false);
   s.reinitialise_on_retry = config.get_bool("reinitialise_on_retry", false);
+  s.persist_to_goal = config.get_bool("persist_to_goal", false);
   if (config.has("max_move_deg")) {
     s.max_move_deg = config.get_number("max_move_deg", 10.0);
     if (!(*s.max_move_deg > 0) || !std::isfinite(*s.max_move_deg))

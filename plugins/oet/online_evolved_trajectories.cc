@@ -47,6 +47,7 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
   skip_futile_moves_ = settings.skip_futile_moves;
   reinitialise_on_retry_ = settings.reinitialise_on_retry;
   max_move_deg_ = settings.max_move_deg;
+  persist_to_goal_ = settings.persist_to_goal;
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
@@ -94,7 +95,14 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
                                                     model.feature_names);
       return point_distance(candidate->move(genes, u), goal, context.scales);
     };
-    const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_step);
+    // persist_to_goal: a best move nearer X_{j+1} than half the way from X_j
+    // is nearer X_{j+1} than X_j (triangle inequality), so localization
+    // will say it reached its goal; until then tcf does not end the step.
+    const double half_way = 0.5 * point_distance(model.goal(j), goal, context.scales);
+    const auto reaches = [half_way](double best) { return best < half_way; };
+    const EvolutionResult evolved =
+        persist_to_goal_ ? minimize(*context.optimizer, fitness, per_step, reaches)
+                         : minimize(*context.optimizer, fitness, per_step);
     candidate.reset();
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;

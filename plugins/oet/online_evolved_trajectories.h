@@ -17,6 +17,11 @@
 // the move that just failed, and in a deterministic world it finds that same
 // move again, so OET would repeat it until otc (measured on iron).
 
+// With persist_to_goal, tcf stagnation ends a step only once its best move
+// would reach X_{j+1}; a step that has not found one runs its tc / otc
+// generations, instead of executing a move that falls short (a retry, and
+// one more row of the achieved trajectory).
+//
 // With max_move_deg, each step searches only genes within +-max_move_deg of
 // the perceived pose (a population drawn anew inside that box every step):
 // on iron, whose goals lie centimetres apart, the step's 10 generations then
@@ -30,7 +35,7 @@
 // step tc / otc and tcf / otc generations (integer division, at least 1;
 // paper §V), target_fitness (0), reinitialise (false), window (optional,
 // >= 1), skip_futile_moves (false), reinitialise_on_retry (false),
-// max_move_deg (optional, > 0).
+// max_move_deg (optional, > 0), persist_to_goal (false).
 // Accepted and checked, without effect here, so that one [strategy] table
 // serves all four strategies: scale_by.
 //
@@ -61,6 +66,7 @@ class OnlineEvolvedTrajectories final : public Strategy {
   std::optional<int> window_;
   bool skip_futile_moves_ = false;
   std::optional<double> max_move_deg_;
+  bool persist_to_goal_ = false;
   bool reinitialise_on_retry_ = false;
 };
 

@@ -94,6 +94,25 @@ TEST(Minimize, StopsOnStagnation) {
   EXPECT_EQ(r.fitness, 5.0);
 }
 
+TEST(Minimize, StagnationEndsARunOnlyOnceSettled) {
+  const auto flat = [](const Eigen::VectorXd&) { return 5.0; };
+  const Termination t{.max_generations = 12, .max_stagnation = 3, .target_fitness = 0};
+  {
+    RandomSearch opt(10);
+    opt.start(box(2, 0, 1), 3);
+    // Not settled at 5: stagnation does not count, tc does.
+    const auto r = minimize(opt, flat, t, [](double best) { return best < 4.0; });
+    EXPECT_EQ(r.generations, 12);
+    EXPECT_EQ(r.evaluations, 10 * 13);
+  }
+  {
+    RandomSearch opt(10);
+    opt.start(box(2, 0, 1), 3);
+    const auto r = minimize(opt, flat, t, [](double best) { return best < 6.0; });
+    EXPECT_EQ(r.generations, 3);  // settled: tcf as usual
+  }
+}
+
 TEST(Minimize, StopsWhenTheTargetIsReached) {
   RandomSearch opt(4);
   opt.start(box(1, 0, 1), 3);

@@ -20,12 +20,13 @@ TEST(StrategySettings, DefaultsAreThePapers) {
   EXPECT_FALSE(s.reinitialise);
   EXPECT_FALSE(s.skip_futile_moves);
   EXPECT_FALSE(s.max_move_deg.has_value());
+  EXPECT_FALSE(s.persist_to_goal);
 }
 
 TEST(StrategySettings, ReadsEveryKeySoAnyStrategyAcceptsTheTable) {
   const auto config = Config::parse(
       "tc = 100\ntcf = 20\ntarget_fitness = 0.5\notc = 10\nscale_by = 4\nreinitialise = true\nwindow = 2\n"
-      "skip_futile_moves = true\nmax_move_deg = 12.5\n",
+      "skip_futile_moves = true\nmax_move_deg = 12.5\npersist_to_goal = true\n",
       "strategy.toml");
   const auto s = StrategySettings::read(config);
   EXPECT_NO_THROW(config.check_all_used());
@@ -37,6 +38,7 @@ TEST(StrategySettings, ReadsEveryKeySoAnyStrategyAcceptsTheTable) {
   EXPECT_TRUE(s.reinitialise);
   EXPECT_TRUE(s.skip_futile_moves);
   EXPECT_EQ(s.max_move_deg, 12.5);
+  EXPECT_TRUE(s.persist_to_goal);
 }
 
 TEST(StrategySettings, BadValuesNameTheKey) {

@@ -35,6 +35,11 @@ using Fitness = std::function<double(const Eigen::VectorXd& genes)>;
 // Runs ask/tell until a termination condition holds. The optimizer must be
 // started (and retargeted, if the fitness changed). A non-finite fitness is a
 // cgda::Error naming the candidate.
-EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination);
+// `settled`, when given, decides whether stagnation may end the run: tcf
+// counts only while settled(best fitness) holds (OET's persist_to_goal:
+// a step does not give up on a move that would not reach its goal);
+// tc and the target still apply.
+EvolutionResult minimize(Optimizer& optimizer, const Fitness& fitness, const Termination& termination,
+                         const std::function<bool(double)>& settled = {});
 
 }  // namespace cgda

@@ -100,6 +100,7 @@ struct StrategySettings {
   std::optional<int> window;      // OET: localization looks at most this far ahead (eq. 5)
   bool skip_futile_moves = false;  // OET: skip a move the mental model predicts no nearer the goal than staying (not in the paper)
   bool reinitialise_on_retry = false;  // OET: a new population when localization repeats its goal (not in the paper)
+  bool persist_to_goal = false;   // OET: tcf ends a step only once its best move would reach X_{j+1} (not in the paper)
   std::optional<double> max_move_deg;  // OET: each step searches genes within this of the perceived pose (not in the paper)
 
   static StrategySettings read(const Config& strategy_table);

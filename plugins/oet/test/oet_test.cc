@@ -119,6 +119,30 @@ TEST(OnlineEvolvedTrajectories, SkipFutileMovesExecutesOnlyMovesThatPaint) {
   EXPECT_GT(without, 0);
 }
 
+// persist_to_goal: tcf ends a step only once its best move would reach its
+// goal (nearer X_{j+1} than half the way from X_j: 10 points on this wall);
+// otherwise the step runs to tc/otc = 10 generations (110 evaluations).
+// Counts the steps that gave up early on a move that would not get there.
+int early_misses(const std::string& toml, std::uint64_t seed) {
+  auto world = paint_world();
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer, seed);
+  make(toml).run(context);
+  int misses = 0;
+  for (const auto& m : world.moves)
+    if (m.evaluations < 110 && m.fitness >= 10.0) ++misses;
+  return misses;
+}
+
+TEST(OnlineEvolvedTrajectories, PersistToGoalKeepsSearchingAMoveThatFallsShort) {
+  int without = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    without += early_misses("tcf = 3\notc = 30\nwindow = 1", seed);
+    EXPECT_EQ(early_misses("tcf = 3\notc = 30\nwindow = 1\npersist_to_goal = true", seed), 0) << "seed " << seed;
+  }
+  EXPECT_GT(without, 0);
+}
+
 TEST(OnlineEvolvedTrajectories, MaxMoveDegKeepsEachMoveNearThePerceivedPose) {
   ToyWorld world({"x", "y"});
   world.set_goals_from_path({{10, 15}, {20, 25}, {30, 30}, {35, 40}, {45, 50}});
