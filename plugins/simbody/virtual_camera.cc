@@ -12,6 +12,15 @@ namespace cgda::sim {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr std::size_t kNoiseTable = 1 << 16;  // a power of two: indexed by masking
+
+// xorshift64*: a few instructions per draw, plenty for pixel noise.
+std::uint64_t next(std::uint64_t& s) {
+  s ^= s >> 12;
+  s ^= s << 25;
+  s ^= s >> 27;
+  return s * 0x2545F4914F6CDD1DULL;
+}
 
 Eigen::Vector3d vec3(const Config& c, const char* key) {
   const std::vector<double> v = c.get_numbers(key);
@@ -52,6 +61,11 @@ VirtualCamera::VirtualCamera(int width, int height, double fov_deg, const Eigen:
   r.col(2) = z;
   camera_to_root_.linear() = r * rpy_to_matrix(err_deg.x() * kDeg, err_deg.y() * kDeg, err_deg.z() * kDeg);
   camera_to_root_.translation() = position;
+  if (noise_sigma_ > 0) {
+    std::normal_distribution<double> noise(0.0, noise_sigma_);
+    noise_table_.resize(kNoiseTable);
+    for (auto& v : noise_table_) v = static_cast<int>(std::lround(noise(rng_)));
+  }
 }
 
 bool VirtualCamera::project(const Eigen::Vector3d& p, Eigen::Vector2d& pixel) const {
@@ -72,7 +86,7 @@ Image VirtualCamera::render(const WallGeometry& wall, const PaintedCells& cells)
   const Eigen::Matrix3d r = to_wall.linear();
   const double half_w = wall.width_m() / 2, half_h = wall.height_m() / 2;
   const double line = colours.grid_line_fraction;
-  std::normal_distribution<double> noise(0.0, noise_sigma_ > 0 ? noise_sigma_ : 1.0);
+  std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
       const Eigen::Vector3d d = r * Eigen::Vector3d((col + 0.5 - cx_) / fx_, (row + 0.5 - cy_) / fx_, 1.0);
@@ -93,10 +107,14 @@ Image VirtualCamera::render(const WallGeometry& wall, const PaintedCells& cells)
         }
       }
       std::uint8_t* px = &img.rgb[(static_cast<std::size_t>(row) * width_ + col) * 3];
+      if (noise_table_.empty()) {
+        std::copy(colour, colour + 3, px);
+        continue;
+      }
+      const std::uint64_t bits = next(state);  // 16 bits for each channel
       for (int k = 0; k < 3; ++k) {
-        double value = colour[k];
-        if (noise_sigma_ > 0) value += noise(rng_);
-        px[k] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        const int offset = noise_table_[(bits >> (16 * k)) & (kNoiseTable - 1)];
+        px[k] = static_cast<std::uint8_t>(std::clamp(colour[k] + offset, 0, 255));
       }
     }
   }

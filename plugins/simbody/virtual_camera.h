@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -57,6 +58,11 @@ class VirtualCamera {
   double noise_sigma_ = 0;
   std::uint64_t seed_ = 1;
   mutable std::mt19937_64 rng_{1};
+  // Pixel noise: N(0, sigma) drawn once into a table (rounded to whole
+  // levels), indexed per channel by a cheap generator reseeded from rng_
+  // every frame. A fresh normal sample per channel (230,400 a 320x240
+  // frame) cost more than the rest of the render.
+  std::vector<int> noise_table_;
 };
 
 }  // namespace cgda::sim
