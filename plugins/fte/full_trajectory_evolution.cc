@@ -1,14 +1,9 @@
 #include "full_trajectory_evolution.h"
 
-#include <fmt/format.h>
-
-#include "cgda/error.h"
+#include "cgda/plan.h"
 #include "cgda/recognition.h"
 
 namespace cgda::fte {
-namespace {
-
-}  // namespace
 
 FullTrajectoryEvolution::FullTrajectoryEvolution(const Config& config) {
   termination_ = StrategySettings::read(config).termination;
@@ -41,25 +36,16 @@ RunResult FullTrajectoryEvolution::run(Context& context) {
   };
   const EvolutionResult evolved = minimize(*context.optimizer, fitness, termination_);
 
-  // Motor execution of the planned U.
-  Eigen::MatrixXd achieved(n, model.m());
+  // Motor execution of the planned U: the one evolved vector cut into the
+  // genes of its n goals, each move reported with the whole trajectory's
+  // fitness (FTE has no fitness per goal).
+  Plan plan;
+  plan.evaluations = evolved.evaluations;
   for (int j = 0; j < n; ++j) {
-    Move move;
-    move.goal = j;
-    move.joints_rad =
-        genes.to_joints(std::span<const double>(evolved.best.data() + j * dof, static_cast<std::size_t>(dof)));
-    move.evaluations = j == 0 ? evolved.evaluations : 0;
-    move.fitness = evolved.fitness;
-    const Perception p = context.execute(move);
-    require(p.features.size() == model.m(),
-            fmt::format("fte: perception has {} features, the action model {}", p.features.size(), model.m()));
-    achieved.row(j) = p.features.transpose();
+    plan.genes.push_back(evolved.best.segment(j * dof, dof));
+    plan.fitness.push_back(evolved.fitness);
   }
-  RunResult result;
-  result.evaluations = evolved.evaluations;
-  result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
-  result.goals_reached = n;
-  return result;
+  return execute_plan(context, plan, "fte");
 }
 
 }  // namespace cgda::fte

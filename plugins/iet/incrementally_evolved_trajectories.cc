@@ -1,11 +1,8 @@
 #include "incrementally_evolved_trajectories.h"
 
-#include <algorithm>
 #include <memory>
 
-#include <fmt/format.h>
-
-#include "cgda/error.h"
+#include "cgda/plan.h"
 #include "cgda/recognition.h"
 
 namespace cgda::iet {
@@ -25,52 +22,25 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   check_context(context, "iet");
   const ActionModel& model = *context.model;
   const GeneMap& genes = *context.genes;
-  const int n = model.n();
-  const Termination per_goal = termination(n);
 
   // `prefix` has executed the chosen U_0 .. U_{j-1}; it outlives every clone
   // made from it (and so keeps the simulator's library loaded).
   auto prefix = context.mental();
   std::unique_ptr<MentalExecution> candidate;
-  std::vector<Eigen::VectorXd> plan;
-  std::vector<double> plan_fitness;
-  long evaluations = 0;
-  for (int j = 0; j < n; ++j) {
-    if (j == 0)
-      context.optimizer->start(genes.bounds(), context.seed);
-    else
-      context.optimizer->retarget(reinitialise_);
-    const Eigen::VectorXd goal = model.goal(j);
-    const Fitness fitness = [&](const Eigen::VectorXd& u) {
-      candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
-                                                    model.feature_names);
-      return point_distance(candidate->move(genes, u), goal, context.scales);
-    };
-    const EvolutionResult evolved = minimize(*context.optimizer, fitness, per_goal);
-    candidate.reset();
-    evaluations += evolved.evaluations;
-    prefix->move(genes, evolved.best);
-    plan.push_back(evolved.best);
-    plan_fitness.push_back(evolved.fitness);
-  }
-
-  Eigen::MatrixXd achieved(n, model.m());
-  for (int j = 0; j < n; ++j) {
-    Move move;
-    move.goal = j;
-    move.joints_rad = genes.to_joints(plan[static_cast<std::size_t>(j)]);
-    move.evaluations = j == 0 ? evaluations : 0;
-    move.fitness = plan_fitness[static_cast<std::size_t>(j)];
-    const Perception p = context.execute(move);
-    require(p.features.size() == model.m(),
-            fmt::format("iet: perception has {} features, the action model {}", p.features.size(), model.m()));
-    achieved.row(j) = p.features.transpose();
-  }
-  RunResult result;
-  result.evaluations = evaluations;
-  result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
-  result.goals_reached = n;
-  return result;
+  const Plan plan = evolve_goal_by_goal(
+      context, termination(model.n()), reinitialise_,
+      [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
+        candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
+                                                      model.feature_names);
+        return point_distance(candidate->move(genes, u), goal, context.scales);
+      },
+      [&](const Eigen::VectorXd& chosen) {
+        // The last candidate's clone is not needed once U_j is chosen; the
+        // prefix moves on so that goal j+1's candidates start after U_j.
+        candidate.reset();
+        prefix->move(genes, chosen);
+      });
+  return execute_plan(context, plan, "iet");
 }
 
 }  // namespace cgda::iet

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "cgda/error.h"
+#include "cgda/plan.h"
 #include "cgda/plugin.h"
 #include "individual_evolution.h"
 #include "steady_state_tournament.h"
@@ -57,6 +58,24 @@ TEST(IndividualEvolution, RejectsBadConfig) {
   EXPECT_THROW(make("reinitialise = 3"), Error);
   Context empty;
   EXPECT_THROW(make().run(empty), Error);
+}
+
+TEST(IndividualEvolution, ExecutePlanRejectsAPlanThatDoesNotFitTheGoals) {
+  // cgda/plan.h, shared by the offline strategies: one U_j per goal, or nothing moves.
+  ToyWorld world({"x", "y"});
+  world.set_goals_from_path({{20, 30}, {10, 10}});
+  sst::SteadyStateTournament optimizer{sst::Parameters{}};
+  auto context = world.context(optimizer);
+  Plan plan;
+  plan.genes = {Eigen::VectorXd::Zero(2)};
+  plan.fitness = {0.0};
+  try {
+    execute_plan(context, plan, "ie");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ie: a plan of 1 moves"));
+  }
+  EXPECT_TRUE(world.moves.empty());
 }
 
 TEST(IndividualEvolution, LoadsAsPlugin) {

@@ -1,0 +1,50 @@
+// Offline plans (SPEC §4): FTE, IE and IET choose all of U = [U_0 .. U_{n-1}]
+// by mental execution first, then hand it to motor execution goal by goal.
+// The pieces they share live here, so that the strategies differ only in
+// how they plan: IE and IET evolve one goal at a time (Alg. 2 and 3) and
+// differ only in the mental state a candidate starts from; FTE evolves the
+// whole trajectory at once. All three execute a plan the same way.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cgda/evolution.h"
+#include "cgda/strategy.h"
+
+namespace cgda {
+
+// U: the genes chosen for each intermediate goal X_j, before any motor
+// execution.
+struct Plan {
+  std::vector<Eigen::VectorXd> genes;  // U_j [deg], one per goal, in goal order
+  std::vector<double> fitness;         // the fitness U_j was chosen with (reported with its move)
+  long evaluations = 0;                // spent on planning all of U
+};
+
+// The fitness of candidate genes `u` for the intermediate goal X_j (`goal`):
+// mental execution, then mental recognition against X_j.
+using GoalFitness = std::function<double(const Eigen::VectorXd& goal, const Eigen::VectorXd& u)>;
+
+// IE and IET: evolves U_j for j = 0 .. n-1 in turn with the context's
+// optimizer under `per_goal`: started for X_0 (context.seed), retarget()ed
+// for every next goal, with a new population if `reinitialise`, else the
+// last one carried over (the paper's Alg. 2 and 3). `chosen(U_j)`, when
+// given, runs once U_j is chosen, before goal j+1 is evolved: where IET
+// moves its mental prefix on, so that the next goal's candidates start
+// after U_0 .. U_j.
+Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
+                         const std::function<void(const Eigen::VectorXd& genes)>& chosen = {});
+
+// Motor execution of `plan`: one move per goal in order, the planning's
+// evaluations all reported with the first move (an offline plan spends them
+// before any), each followed by perception. Returns the run: evaluations =
+// plan.evaluations, fitness = DTW discrepancy of the perceived features
+// against X, goals_reached = n. A perception without the action model's
+// feature count is a cgda::Error naming `who` (the strategy).
+RunResult execute_plan(Context& context, const Plan& plan, const std::string& who);
+
+}  // namespace cgda

@@ -1,0 +1,58 @@
+#include "cgda/plan.h"
+
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+#include "cgda/recognition.h"
+
+namespace cgda {
+
+Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
+                         const std::function<void(const Eigen::VectorXd& genes)>& chosen) {
+  const ActionModel& model = *context.model;
+  Plan plan;
+  for (int j = 0; j < model.n(); ++j) {
+    // One optimizer for the whole plan: each goal is a new fitness for the
+    // population the previous goal left (unless reinitialise).
+    if (j == 0)
+      context.optimizer->start(context.genes->bounds(), context.seed);
+    else
+      context.optimizer->retarget(reinitialise);
+    const Eigen::VectorXd goal = model.goal(j);
+    const Fitness goal_fitness = [&](const Eigen::VectorXd& u) { return fitness(goal, u); };
+    const EvolutionResult evolved = minimize(*context.optimizer, goal_fitness, per_goal);
+    plan.evaluations += evolved.evaluations;
+    plan.genes.push_back(evolved.best);
+    plan.fitness.push_back(evolved.fitness);
+    if (chosen) chosen(evolved.best);
+  }
+  return plan;
+}
+
+RunResult execute_plan(Context& context, const Plan& plan, const std::string& who) {
+  const ActionModel& model = *context.model;
+  const int n = model.n();
+  require(static_cast<int>(plan.genes.size()) == n && static_cast<int>(plan.fitness.size()) == n,
+          fmt::format("{}: a plan of {} moves ({} fitness values) for {} goals", who, plan.genes.size(),
+                      plan.fitness.size(), n));
+  Eigen::MatrixXd achieved(n, model.m());
+  for (int j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    Move move;
+    move.goal = j;
+    move.joints_rad = context.genes->to_joints(plan.genes[k]);
+    move.evaluations = j == 0 ? plan.evaluations : 0;
+    move.fitness = plan.fitness[k];
+    const Perception p = context.execute(move);
+    require(p.features.size() == model.m(),
+            fmt::format("{}: perception has {} features, the action model {}", who, p.features.size(), model.m()));
+    achieved.row(j) = p.features.transpose();
+  }
+  RunResult result;
+  result.evaluations = plan.evaluations;
+  result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
+  result.goals_reached = n;
+  return result;
+}
+
+}  // namespace cgda
