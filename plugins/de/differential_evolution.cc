@@ -13,7 +13,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-DifferentialEvolution::DifferentialEvolution(const Config& config) : best_fitness_(kInf) {
+DifferentialEvolution::DifferentialEvolution(const Config& config) {
   const auto population = config.get_int("population", 20);
   if (population < 4)
     config.fail("population",
@@ -59,10 +59,7 @@ void DifferentialEvolution::retarget(bool reinitialise) {
   fitness_.assign(population_.size(), kInf);
   evaluate_all_ = true;
   pending_ = false;
-  generation_ = 0;
-  stagnation_ = 0;
-  best_fitness_ = kInf;
-  best_ = population_.front();
+  reset_generations(population_.front());
 }
 
 const std::vector<Eigen::VectorXd>& DifferentialEvolution::ask() {
@@ -127,18 +124,7 @@ void DifferentialEvolution::tell(std::span<const double> fitness) {
       }
     ++generation_;
   }
-  end_generation();
-}
-
-void DifferentialEvolution::end_generation() {
-  const auto it = std::min_element(fitness_.begin(), fitness_.end());
-  if (*it < best_fitness_) {
-    best_fitness_ = *it;
-    best_ = population_[static_cast<std::size_t>(it - fitness_.begin())];
-    stagnation_ = 0;
-  } else {
-    ++stagnation_;
-  }
+  end_generation(population_, fitness_);
 }
 
 }  // namespace cgda::de

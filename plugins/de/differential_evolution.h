@@ -24,11 +24,11 @@
 #include <Eigen/Dense>
 
 #include "cgda/config.h"
-#include "cgda/optimizer.h"
+#include "cgda/hall_of_fame.h"
 
 namespace cgda::de {
 
-class DifferentialEvolution final : public Optimizer {
+class DifferentialEvolution final : public HallOfFameOptimizer {
  public:
   explicit DifferentialEvolution(const Config& config);
 
@@ -36,10 +36,6 @@ class DifferentialEvolution final : public Optimizer {
   void retarget(bool reinitialise = false) override;
   const std::vector<Eigen::VectorXd>& ask() override;
   void tell(std::span<const double> fitness) override;
-  int generation() const override { return generation_; }
-  int stagnation() const override { return stagnation_; }
-  double best_fitness() const override { return best_fitness_; }
-  const Eigen::VectorXd& best() const override { return best_; }
 
   int population_size() const { return population_size_; }
   const std::vector<Eigen::VectorXd>& population() const { return population_; }
@@ -47,7 +43,6 @@ class DifferentialEvolution final : public Optimizer {
  private:
   void initialise();
   void make_trials();
-  void end_generation();
 
   int population_size_ = 20;
   double weight_ = 0.5;
@@ -60,10 +55,6 @@ class DifferentialEvolution final : public Optimizer {
   std::vector<Eigen::VectorXd> candidates_;
   bool evaluate_all_ = true;
   bool pending_ = false;
-  int generation_ = 0;
-  int stagnation_ = 0;
-  double best_fitness_;
-  Eigen::VectorXd best_;
 };
 
 }  // namespace cgda::de

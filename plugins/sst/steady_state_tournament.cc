@@ -70,11 +70,9 @@ Parameters read(const Config& config) {
 
 }  // namespace
 
-SteadyStateTournament::SteadyStateTournament(const Config& config)
-    : parameters_(read(config)), best_fitness_(kInf) {}
+SteadyStateTournament::SteadyStateTournament(const Config& config) : parameters_(read(config)) {}
 
-SteadyStateTournament::SteadyStateTournament(Parameters parameters)
-    : parameters_(std::move(parameters)), best_fitness_(kInf) {
+SteadyStateTournament::SteadyStateTournament(Parameters parameters) : parameters_(std::move(parameters)) {
   validate(parameters_, [](std::string_view key, const std::string& what) {
     throw Error(fmt::format("sst: '{}': {}", key, what));
   });
@@ -112,10 +110,7 @@ void SteadyStateTournament::retarget(bool reinitialise) {
   evaluate_all_ = true;
   pending_ = false;
   children_ = 0;
-  generation_ = 0;
-  stagnation_ = 0;
-  best_fitness_ = kInf;
-  best_ = population_.front();
+  reset_generations(population_.front());
 }
 
 const std::vector<Eigen::VectorXd>& SteadyStateTournament::ask() {
@@ -175,7 +170,7 @@ void SteadyStateTournament::tell(std::span<const double> fitness) {
     // generation 0 and seeds the hall of fame.
     std::copy(fitness.begin(), fitness.end(), fitness_.begin());
     evaluate_all_ = false;
-    end_generation();
+    end_generation(population_, fitness_);
     return;
   }
   population_[static_cast<std::size_t>(replace_)] = std::move(candidates_.front());
@@ -184,18 +179,7 @@ void SteadyStateTournament::tell(std::span<const double> fitness) {
   if (++children_ == parameters_.population) {
     children_ = 0;
     ++generation_;
-    end_generation();
-  }
-}
-
-void SteadyStateTournament::end_generation() {
-  const auto it = std::min_element(fitness_.begin(), fitness_.end());
-  if (*it < best_fitness_) {
-    best_fitness_ = *it;
-    best_ = population_[static_cast<std::size_t>(it - fitness_.begin())];
-    stagnation_ = 0;
-  } else {
-    ++stagnation_;
+    end_generation(population_, fitness_);
   }
 }
 

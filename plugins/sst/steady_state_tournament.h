@@ -26,7 +26,7 @@
 #include <Eigen/Dense>
 
 #include "cgda/config.h"
-#include "cgda/optimizer.h"
+#include "cgda/hall_of_fame.h"
 #include "crossover.h"
 
 namespace cgda::sst {
@@ -39,7 +39,7 @@ struct Parameters {
   CrossoverParameters crossover;
 };
 
-class SteadyStateTournament final : public Optimizer {
+class SteadyStateTournament final : public HallOfFameOptimizer {
  public:
   explicit SteadyStateTournament(const Config& config);  // validates every key
   explicit SteadyStateTournament(Parameters parameters);  // validates too
@@ -48,10 +48,6 @@ class SteadyStateTournament final : public Optimizer {
   void retarget(bool reinitialise = false) override;
   const std::vector<Eigen::VectorXd>& ask() override;
   void tell(std::span<const double> fitness) override;
-  int generation() const override { return generation_; }
-  int stagnation() const override { return stagnation_; }
-  double best_fitness() const override { return best_fitness_; }
-  const Eigen::VectorXd& best() const override { return best_; }
 
   const Parameters& parameters() const { return parameters_; }
   // The current population and its fitness (infinite until evaluated).
@@ -61,7 +57,6 @@ class SteadyStateTournament final : public Optimizer {
  private:
   void initialise();
   void make_child();
-  void end_generation();
 
   Parameters parameters_;
   Bounds bounds_;
@@ -74,10 +69,6 @@ class SteadyStateTournament final : public Optimizer {
   int replace_ = -1;           // population slot the pending child replaces
   std::vector<Eigen::VectorXd> candidates_;
   int children_ = 0;           // children in the current generation
-  int generation_ = 0;
-  int stagnation_ = 0;
-  double best_fitness_;
-  Eigen::VectorXd best_;
 };
 
 }  // namespace cgda::sst
