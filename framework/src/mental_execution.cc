@@ -34,6 +34,11 @@ const Eigen::VectorXd& MentalExecution::move(const GeneMap& map, std::span<const
   return features();
 }
 
+void MentalExecution::restart_from(MentalExecution& origin) {
+  if (!simulator_->copy_state_from(origin.simulator()))
+    simulator_ = std::shared_ptr<Simulator>(origin.simulator().clone());
+}
+
 const Eigen::VectorXd& MentalExecution::features() {
   simulator_->features(raw_);
   for (std::size_t i = 0; i < index_.size(); ++i) {

@@ -62,8 +62,9 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
   const int n = model.n();
   const Termination per_step = termination();
 
-  // `synced` holds the perceived world; candidates run on clones of it and
-  // are destroyed before it.
+  // `synced` holds the perceived world; every candidate starts from a copy
+  // of its state in `candidate` (made once, a clone, then restarted from
+  // `synced`), destroyed before it.
   auto synced = context.mental();
   std::unique_ptr<MentalExecution> candidate;
   std::vector<Eigen::VectorXd> achieved;
@@ -91,8 +92,11 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       context.optimizer->retarget(reinitialise_ || (reinitialise_on_retry_ && retry));
     const Eigen::VectorXd goal = model.goal(j + 1);
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
-      candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(synced->simulator().clone()),
-                                                    model.feature_names);
+      if (candidate)
+        candidate->restart_from(*synced);
+      else
+        candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(synced->simulator().clone()),
+                                                      model.feature_names);
       return point_distance(candidate->move(genes, u), goal, context.scales);
     };
     // persist_to_goal: a best move nearer X_{j+1} than half the way from X_j
@@ -103,7 +107,6 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     const EvolutionResult evolved =
         persist_to_goal_ ? minimize(*context.optimizer, fitness, per_step, reaches)
                          : minimize(*context.optimizer, fitness, per_step);
-    candidate.reset();
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;
     // Optional, not in the paper: a move the mental model predicts to end no

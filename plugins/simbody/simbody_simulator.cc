@@ -128,6 +128,19 @@ std::vector<std::pair<double, double>> SimbodySimulator::joint_limits() const { 
 std::vector<std::string> SimbodySimulator::feature_names() const { return shared_->feature_names; }
 std::unique_ptr<Simulator> SimbodySimulator::clone() const { return std::make_unique<SimbodySimulator>(*this); }
 
+bool SimbodySimulator::copy_state_from(const Simulator& other) {
+  const auto* o = dynamic_cast<const SimbodySimulator*>(&other);
+  if (o == nullptr || o->shared_ != shared_) return false;  // another model or world
+  if (o == this) return true;
+  q_ = o->q_;
+  cells_ = o->cells_;
+  board_dz_ = o->board_dz_;
+  // The Simbody state is realized again from q_ and board_dz_ when asked
+  // (as after sync()): copying a SimTK::State would allocate.
+  simbody_->valid = false;
+  return true;
+}
+
 void SimbodySimulator::check_reach() const {
   const WorldDescription& w = shared_->world;
   const ReachCheck& r = *w.reach;

@@ -49,6 +49,7 @@ class SimbodySimulator final : public Simulator {
   SensorData sense() const override;
   void intervene(const std::string& what, const Config& params) override;
   std::unique_ptr<Simulator> clone() const override;
+  bool copy_state_from(const Simulator& other) override;  // another SimbodySimulator of the same model and world
 
   // Beyond the interface, for tests and tools.
   const RobotModel& model() const;

@@ -46,6 +46,15 @@ class Simulator {
   virtual void intervene(const std::string& what, const Config& params) = 0;
 
   virtual std::unique_ptr<Simulator> clone() const = 0;
+  // Makes this simulator's state (joints, world) equal to `other`'s, reusing
+  // this one's memory: what a strategy does before every candidate, where a
+  // clone() would allocate a whole simulator. `other` is of the same family
+  // (this one, or `other`, is a clone of the other's original). Returns false
+  // when it cannot (the default): the caller clones instead.
+  virtual bool copy_state_from(const Simulator& other) {
+    (void)other;
+    return false;
+  }
 };
 
 }  // namespace cgda

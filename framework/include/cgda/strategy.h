@@ -37,6 +37,9 @@ class MentalExecution {
     return move(map, std::span<const double>(genes_deg.data(), static_cast<std::size_t>(genes_deg.size())));
   }
   const Eigen::VectorXd& features();  // current state, action model order
+  // Back to `origin`'s state for the next candidate: Simulator::copy_state_from
+  // when the simulator can, a clone otherwise.
+  void restart_from(MentalExecution& origin);
 
  private:
   std::shared_ptr<Simulator> simulator_;

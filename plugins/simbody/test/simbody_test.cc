@@ -275,6 +275,40 @@ TEST(SimbodyPaint, ResetCloneSyncAndDeterminism) {
   EXPECT_NE(error_of([&] { sim.sync(seen); }).find("expected 64"), std::string::npos);
 }
 
+// copy_state_from: what a strategy does before each candidate instead of a
+// clone. The copy must behave as a clone would, bit for bit, for paint and
+// iron (contact force included), and refuse a simulator of another world.
+TEST(SimbodyCopyState, BehavesAsACloneAndRefusesAnotherWorld) {
+  for (const auto& world : {kPaint, kIron}) {
+    SimbodySimulator origin(kUrdf, world);
+    origin.move(arm(origin, -15, -23, 26));
+    origin.intervene("push_joint", Config::parse("joint = \"r_elbow_pitch\"\ndelta_deg = 5", "test"));
+    const auto clone = origin.clone();
+    auto reused = origin.clone();
+    reused->move(arm(origin, 10, -60, 90));  // somewhere else entirely
+    ASSERT_TRUE(reused->copy_state_from(origin));
+    const int n = static_cast<int>(origin.feature_names().size());
+    std::vector<double> a(static_cast<std::size_t>(n)), b(static_cast<std::size_t>(n));
+    clone->features(a);
+    reused->features(b);
+    EXPECT_EQ(a, b) << world;
+    EXPECT_EQ(clone->joint_positions(), reused->joint_positions()) << world;
+    // The same next move from both: the same world afterwards.
+    clone->move(arm(origin, -20, -30, 40));
+    reused->move(arm(origin, -20, -30, 40));
+    clone->features(a);
+    reused->features(b);
+    EXPECT_EQ(a, b) << world;
+    if (world == kPaint) {
+      EXPECT_EQ(painted(*dynamic_cast<SimbodySimulator*>(clone.get())),
+                painted(*dynamic_cast<SimbodySimulator*>(reused.get())));
+    }
+  }
+  SimbodySimulator paint(kUrdf, kPaint), iron(kUrdf, kIron);
+  EXPECT_FALSE(paint.copy_state_from(iron));
+  EXPECT_FALSE(paint.copy_state_from(SimbodySimulator(kUrdf, kPaint)));  // loaded apart: not one family
+}
+
 TEST(SimbodyPaint, InterventionsPaintCellsAndPushJoints) {
   SimbodySimulator sim(kUrdf, kPaint);
   sim.intervene("paint_cells", Config::parse("cells = [0, 63, 7]", "test"));
