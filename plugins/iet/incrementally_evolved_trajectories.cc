@@ -23,21 +23,24 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   const ActionModel& model = *context.model;
   const GeneMap& genes = *context.genes;
 
-  // `prefix` has executed the chosen U_0 .. U_{j-1}; it outlives every clone
-  // made from it (and so keeps the simulator's library loaded).
+  // `prefix` has executed the chosen U_0 .. U_{j-1}; every candidate starts
+  // from a copy of its state in `candidate` (a clone made once, then
+  // restarted from `prefix`), which it outlives (and so keeps the
+  // simulator's library loaded).
   auto prefix = context.mental();
   std::unique_ptr<MentalExecution> candidate;
   const Plan plan = evolve_goal_by_goal(
       context, termination(model.n()), reinitialise_,
       [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-        candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
-                                                      model.feature_names);
+        if (candidate)
+          candidate->restart_from(*prefix);
+        else
+          candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
+                                                        model.feature_names);
         return point_distance(candidate->move(genes, u), goal, context.scales);
       },
       [&](const Eigen::VectorXd& chosen) {
-        // The last candidate's clone is not needed once U_j is chosen; the
-        // prefix moves on so that goal j+1's candidates start after U_j.
-        candidate.reset();
+        // The prefix moves on so that goal j+1's candidates start after U_j.
         prefix->move(genes, chosen);
       });
   return execute_plan(context, plan, "iet");
