@@ -81,6 +81,20 @@ void BM_CandidateAfterSync(benchmark::State& state) {
 }
 BENCHMARK(BM_CandidateAfterSync)->Unit(benchmark::kMicrosecond);
 
+// What OET and IET do: one candidate simulator, restarted from the synced
+// one before every candidate (Simulator::copy_state_from, exact by design).
+void BM_CandidateAfterCopyState(benchmark::State& state) {
+  auto& s = setup();
+  cgda::MentalExecution origin(std::shared_ptr<cgda::Simulator>(s.simulator->clone()), s.features);
+  cgda::MentalExecution m(std::shared_ptr<cgda::Simulator>(s.simulator->clone()), s.features);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    m.restart_from(origin);
+    benchmark::DoNotOptimize(m.move(s.genes, s.candidates[k++ % s.candidates.size()]));
+  }
+}
+BENCHMARK(BM_CandidateAfterCopyState)->Unit(benchmark::kMicrosecond);
+
 // The clone alone: the price of not replaying the prefix.
 void BM_Clone(benchmark::State& state) {
   auto& s = setup();
