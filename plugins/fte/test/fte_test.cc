@@ -5,6 +5,7 @@
 #include "cgda/plugin.h"
 #include "full_trajectory_evolution.h"
 #include "steady_state_tournament.h"
+#include "strategy_checks.h"
 #include "toy_world.h"
 
 namespace cgda::fte {
@@ -88,32 +89,14 @@ TEST(FullTrajectoryEvolution, RejectsBadConfigAndContext) {
 }
 
 TEST(FullTrajectoryEvolution, LoadsAsPlugin) {
-  const PluginLoader loader({CGDA_PLUGIN_DIR});
-  const auto strategy = loader.create<Strategy>("fte", Config::parse("tc = 2", "strategy.toml"));
   ToyWorld world({"x", "y"});
   world.set_goals_from_path({{20, 30}});
   auto optimizer = sst_default();
-  auto context = world.context(optimizer);
-  EXPECT_EQ(strategy->run(context).evaluations, 30);
+  EXPECT_EQ(toy::run_as_plugin("fte", "tc = 2", world, optimizer).evaluations, 30);
 }
 
-}  // namespace
-}  // namespace cgda::fte
-
-namespace cgda::fte {
-namespace {
-
 TEST(FullTrajectoryEvolution, SharesOneStrategyTableWithTheOtherStrategies) {
-  // cgda-experiment runs every strategy on one config, switching only plugin.
-  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
-                              "window = 3\n", "strategy.toml");
-  config.get_string("plugin");  // read by the host
-  FullTrajectoryEvolution strategy(config);
-  EXPECT_NO_THROW(config.check_all_used());
-  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
-  FullTrajectoryEvolution other(misspelt);
-  EXPECT_THROW(misspelt.check_all_used(), Error);
-  EXPECT_THROW(FullTrajectoryEvolution(Config::parse("otc = 0\n", "strategy.toml")), Error);
+  toy::expect_shares_one_strategy_table<FullTrajectoryEvolution>();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "cgda/plugin.h"
 #include "individual_evolution.h"
 #include "steady_state_tournament.h"
+#include "strategy_checks.h"
 #include "toy_world.h"
 
 namespace cgda::ie {
@@ -79,32 +80,14 @@ TEST(IndividualEvolution, ExecutePlanRejectsAPlanThatDoesNotFitTheGoals) {
 }
 
 TEST(IndividualEvolution, LoadsAsPlugin) {
-  const PluginLoader loader({CGDA_PLUGIN_DIR});
-  const auto strategy = loader.create<Strategy>("ie", Config::parse("tc = 2\nscale_by = 1", "strategy.toml"));
   ToyWorld world({"x", "y"});
   world.set_goals_from_path({{20, 30}, {10, 10}});
   sst::SteadyStateTournament optimizer{sst::Parameters{}};
-  auto context = world.context(optimizer);
-  EXPECT_LE(strategy->run(context).evaluations, 2 * 30);
+  EXPECT_LE(toy::run_as_plugin("ie", "tc = 2\nscale_by = 1", world, optimizer).evaluations, 2 * 30);
 }
 
-}  // namespace
-}  // namespace cgda::ie
-
-namespace cgda::ie {
-namespace {
-
 TEST(IndividualEvolution, SharesOneStrategyTableWithTheOtherStrategies) {
-  // cgda-experiment runs every strategy on one config, switching only plugin.
-  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
-                              "window = 3\n", "strategy.toml");
-  config.get_string("plugin");  // read by the host
-  IndividualEvolution strategy(config);
-  EXPECT_NO_THROW(config.check_all_used());
-  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
-  IndividualEvolution other(misspelt);
-  EXPECT_THROW(misspelt.check_all_used(), Error);
-  EXPECT_THROW(IndividualEvolution(Config::parse("otc = 0\n", "strategy.toml")), Error);
+  toy::expect_shares_one_strategy_table<IndividualEvolution>();
 }
 
 }  // namespace

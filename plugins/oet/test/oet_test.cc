@@ -9,6 +9,7 @@
 #include "cgda/recognition.h"
 #include "online_evolved_trajectories.h"
 #include "steady_state_tournament.h"
+#include "strategy_checks.h"
 #include "toy_world.h"
 
 namespace cgda::oet {
@@ -333,33 +334,16 @@ TEST(OnlineEvolvedTrajectories, RejectsBadConfigAndContext) {
 }
 
 TEST(OnlineEvolvedTrajectories, LoadsAsPlugin) {
-  const PluginLoader loader({CGDA_PLUGIN_DIR});
-  const auto strategy = loader.create<Strategy>("oet", Config::parse("otc = 2\nwindow = 1", "strategy.toml"));
   ToyWorld world({"x", "y"});
   world.set_goals_from_path({{20, 30}, {40, 50}, {60, 70}});
   sst::SteadyStateTournament optimizer{sst::Parameters{}};
-  auto context = world.context(optimizer);
-  strategy->run(context);
+  toy::run_as_plugin("oet", "otc = 2\nwindow = 1", world, optimizer);
   EXPECT_LE(world.moves.size(), 2u);
 }
 
-}  // namespace
-}  // namespace cgda::oet
-
-namespace cgda::oet {
-namespace {
-
 TEST(OnlineEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
-  // cgda-experiment runs every strategy on one config, switching only plugin.
-  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
-                              "window = 3\nskip_futile_moves = false\nreinitialise_on_retry = true\n", "strategy.toml");
-  config.get_string("plugin");  // read by the host
-  OnlineEvolvedTrajectories strategy(config);
-  EXPECT_NO_THROW(config.check_all_used());
-  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
-  OnlineEvolvedTrajectories other(misspelt);
-  EXPECT_THROW(misspelt.check_all_used(), Error);
-  EXPECT_THROW(OnlineEvolvedTrajectories(Config::parse("otc = 0\n", "strategy.toml")), Error);
+  toy::expect_shares_one_strategy_table<OnlineEvolvedTrajectories>(
+      "skip_futile_moves = false\nreinitialise_on_retry = true\n");
 }
 
 }  // namespace
