@@ -247,6 +247,7 @@ struct TeoDriver::Impl {
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
   unsigned long long next_id = 1;
+  bool connected = false;  // the robot side answered (connect())
 };
 
 TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
@@ -281,8 +282,15 @@ TeoDriver::TeoDriver(TeoOptions options) {
         std::make_unique<dds::Subscriber<msg::Image>>(impl_->participant, impl_->image_topic, dds::Qos::sensor());
   }
 
-  // The robot side must be there: a first sample of every stream and a
-  // reader of every command topic, within startup_timeout_s.
+}
+
+// The robot side must be there: a first sample of every stream and a reader
+// of every command topic, within startup_timeout_s. Waited for at the first
+// motor execution or perception, not when the driver is made, so that
+// `cgda-host --check` checks a config with no robot running.
+void TeoDriver::connect() {
+  if (impl_->connected) return;
+  auto& o = impl_->options;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(o.startup_timeout_s));
   auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
   const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the robot side running, on DDS domain {}?)",
@@ -301,6 +309,7 @@ TeoDriver::TeoDriver(TeoOptions options) {
     require(impl_->image->wait_for_newer(0, remaining()).has_value(),
             fmt::format("teo: no image on '{}'{}", impl_->image_topic, hint));
   }
+  impl_->connected = true;
 }
 
 TeoDriver::~TeoDriver() = default;
@@ -309,6 +318,7 @@ const std::vector<std::string>& TeoDriver::joint_names() const { return impl_->j
 const TeoOptions& TeoDriver::options() const { return impl_->options; }
 
 void TeoDriver::execute(std::span<const double> target_span) {
+  connect();
   auto& d = *impl_;
   const auto& o = d.options;
   require(target_span.size() == d.joint_names.size(),
@@ -379,6 +389,7 @@ void TeoDriver::execute(std::span<const double> target_span) {
 }
 
 SensorData TeoDriver::perceive() {
+  connect();
   auto& d = *impl_;
   SensorData out;
   out.joint_names = d.joint_names;

@@ -64,6 +64,7 @@ class TeoDriver : public Robot {
   const TeoOptions& options() const;
 
  private:
+  void connect();  // waits for the robot side once, at first use
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

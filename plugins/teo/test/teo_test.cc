@@ -159,8 +159,12 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
 TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
   auto o = options(kNoRobot);
   o.startup_timeout_s = 0.3;
+  // Made without a robot (cgda-host --check needs no robot side) ...
+  TeoDriver driver(o);
+  EXPECT_EQ(driver.joint_names().size(), 4u);
+  // ... the first use waits for it and says which stream is missing.
   try {
-    TeoDriver driver(o);
+    driver.perceive();
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("no joint state on 'teo/rightArm/state'"));
