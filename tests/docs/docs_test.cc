@@ -131,12 +131,10 @@ std::string show(const Key& k) {
 // The run configs: the shipped ones, plus variants written here that reach
 // the optional keys (interventions of every kind, the [dds] and [plugins]
 // tables, the other optimizer, demonstrations instead of a model, the teo
-// robot). Each entry: the arguments after cgda-host, and whether the check
-// may fail (the teo robot reads all its keys, then finds no robot).
+// robot: it waits for a robot only at first use, so --check passes without
+// one). Each entry: the arguments after cgda-host.
 struct Check {
   std::vector<std::string> args;
-  bool may_fail = false;
-  std::string loads;  // the plugin a failing check reaches (it prints no list of what it loaded)
 };
 
 std::vector<Check> write_configs(const fs::path& configs) {
@@ -185,16 +183,16 @@ std::vector<Check> write_configs(const fs::path& configs) {
 
   const std::string p = (configs / "paint.toml").string();
   std::vector<Check> checks = {
-      {{"--config", (configs / "paint-keys.toml").string()}, false, ""},
+      {{"--config", (configs / "paint-keys.toml").string()}},
       {{"--config", (configs / "iron-keys.toml").string(), "--set", "features[0].world=worlds/iron-keys.toml", "--set",
         "features[0].link=r_wrist_pitch_link", "--set", "features[0].xyz=[0.0, 0.0, -0.12]", "--set",
-        "features[0].rpy_deg=[0.0, 0.0, 0.0]", "--set", "features[0].root_offset_xyz=[0.0, 0.0, 0.0]"}, false, ""},
-      {{"--config", p, "--set", "strategy.plugin=fte"}, false, ""},
-      {{"--config", p, "--set", "strategy.plugin=ie"}, false, ""},
-      {{"--config", p, "--set", "strategy.plugin=iet"}, false, ""},
-      {{"--config", (configs / "paint-de.toml").string()}, false, ""},
-      {{"--config", (configs / "paint-sources.toml").string()}, false, ""},
-      {{"--config", (configs / "paint-teo-keys.toml").string()}, true, "teo"},
+        "features[0].rpy_deg=[0.0, 0.0, 0.0]", "--set", "features[0].root_offset_xyz=[0.0, 0.0, 0.0]"}},
+      {{"--config", p, "--set", "strategy.plugin=fte"}},
+      {{"--config", p, "--set", "strategy.plugin=ie"}},
+      {{"--config", p, "--set", "strategy.plugin=iet"}},
+      {{"--config", (configs / "paint-de.toml").string()}},
+      {{"--config", (configs / "paint-sources.toml").string()}},
+      {{"--config", (configs / "paint-teo-keys.toml").string()}},
   };
   return checks;
 }
@@ -241,13 +239,7 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
     args.push_back("--list-keys");
     args.push_back("--quiet");
     const Result r = run(args, tmp);
-    if (c.may_fail) {
-      // The teo robot read its keys and then waited for a robot.
-      EXPECT_NE(r.err.find("startup_timeout_s"), std::string::npos) << r.err;
-    } else {
-      ASSERT_EQ(r.status, 0) << c.args[1] << ":\n" << r.err;
-    }
-    if (!c.loads.empty()) loaded.insert(c.loads);
+    ASSERT_EQ(r.status, 0) << c.args[1] << ":\n" << r.err;
     const std::set<std::string> kinds = {"feature", "simulator", "robot", "optimizer", "strategy"};
     for (const auto& line : split(r.out, '\n')) {
       std::istringstream words(line);
