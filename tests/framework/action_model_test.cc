@@ -1,8 +1,6 @@
 // Demonstrations, generalization (SPEC §2) and the model file format.
 #include "cgda/action_model.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "cgda/error.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
@@ -26,48 +25,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using test::error_of;
+using test::TempDir;
 
 const fs::path kData = fs::path(CGDA_SOURCE_DIR) / "tests" / "data" / "demos";
 const fs::path kIcra = fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018";
-
-// The message of the cgda::Error that f throws (fails the test if none).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a cgda::Error";
-  return {};
-}
-
-// A fresh folder per test for files made on the fly.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::path(::testing::TempDir()) /
-            ("cgda_model_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = path_ / name;
-    fs::create_directories(file.parent_path());
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // Changes the working directory for one scope.
 class ScopedCwd {

@@ -1,12 +1,12 @@
 // `extends`: a config file as a variant of another one.
 #include <filesystem>
-#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cgda/config.h"
 #include "cgda/error.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
@@ -16,16 +16,8 @@ using ::testing::HasSubstr;
 
 class Extends : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cgda_extends_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
+  fs::path write(const std::string& name, const std::string& text) { return dir_.write(name, text); }
+  test::TempDir dir_;
 };
 
 TEST_F(Extends, MergesTablesAppendsArraysOfTablesReplacesValues) {

@@ -2,13 +2,13 @@
 #include "cgda/config.h"
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "cgda/error.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
@@ -16,18 +16,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-// The message of the cgda::Error `f` throws (fails the test if none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a cgda::Error";
-  return {};
-}
+using test::error_of;
 
 constexpr const char* kText = R"(# a run
 [action]
@@ -172,33 +161,22 @@ TEST(ConfigTest, SyntaxErrorNamesTheLine) {
 
 class ConfigFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cgda_config_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_ / "models");
-    std::ofstream(dir_ / "models" / "paint.txt") << "1\n";
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path write(const std::string& text) {
-    const auto file = dir_ / "run.toml";
-    std::ofstream(file) << text;
-    return file;
-  }
-  std::filesystem::path dir_;
+  void SetUp() override { dir_.write("models/paint.txt", "1\n"); }
+  std::filesystem::path write(const std::string& text) { return dir_.write("run.toml", text); }
+  test::TempDir dir_;
 };
 
 TEST_F(ConfigFileTest, MissingFileIsAnError) {
-  const auto file = dir_ / "nope.toml";
+  const auto file = dir_.path() / "nope.toml";
   EXPECT_THAT(error_of([&] { Config::load(file); }), AllOf(HasSubstr(file.string()), HasSubstr("no such file")));
 }
 
 TEST_F(ConfigFileTest, PathsResolveAgainstTheConfigFolder) {
   Config c = Config::load(write("model = \"models/paint.txt\"\nmissing = \"models/none.txt\"\n"));
-  EXPECT_EQ(c.get_path("model"), (dir_ / "models" / "paint.txt").lexically_normal());
+  EXPECT_EQ(c.get_path("model"), (dir_.path() / "models" / "paint.txt").lexically_normal());
   EXPECT_THAT(error_of([&] { c.get_path("missing"); }),
               AllOf(HasSubstr("run.toml:2:1: key 'missing': file not found"), HasSubstr("none.txt")));
-  EXPECT_EQ(c.get_path("missing", false), (dir_ / "models" / "none.txt").lexically_normal());
+  EXPECT_EQ(c.get_path("missing", false), (dir_.path() / "models" / "none.txt").lexically_normal());
 }
 
 TEST_F(ConfigFileTest, SyntaxErrorInFileNamesFileAndLine) {

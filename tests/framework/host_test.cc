@@ -4,7 +4,6 @@
 #include "cgda/host.h"
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "cgda/error.h"
 #include "cgda/host_report.h"
 #include "cgda/recognition.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
@@ -28,47 +28,23 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using test::error_of;
+using test::read_file;
 
 const fs::path kTestPlugins = fs::path(CGDA_BINARY_DIR) / "lib/cgda/test-plugins";
 const fs::path kHostExe = fs::path(CGDA_BINARY_DIR) / "bin/cgda-host";
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a cgda::Error";
-  return {};
-}
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A folder with a toy config (and its model) using the test plugins.
 class HostTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt_name(info->test_suite_name(), info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "model.txt") << "# features: reach\n0.2\n0.4\n0.6\n0.8\n";
-    std::ofstream(dir_ / "model2.txt") << "# features: reach first\n0.2 0.1\n0.4 0.2\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string fmt_name(const std::string& a, const std::string& b) {
-    return "cgda_host_test_" + std::to_string(::getpid()) + "_" + a + "_" + b;
+    dir_.write("model.txt", "# features: reach\n0.2\n0.4\n0.6\n0.8\n");
+    dir_.write("model2.txt", "# features: reach first\n0.2 0.1\n0.4 0.2\n");
   }
 
   // The toy run; `extra` is appended (more tables or keys).
   fs::path write_config(const std::string& extra = {}, const std::string& robot_extra = {}) {
-    const fs::path file = dir_ / "toy.toml";
+    const fs::path file = dir_.path() / "toy.toml";
     std::ofstream(file) << "[plugins]\npaths = [\"" << kTestPlugins.string() << "\"]\n\n"
                         << "[action]\nname = \"reach\"\nmodel = \"model.txt\"\nscales = [0.1]\n\n"
                         << "[[features]]\nplugin = \"testfeature\"\n\n"
@@ -92,19 +68,19 @@ class HostTest : public ::testing::Test {
     std::string err;
   };
   Outcome host(const std::string& args, const std::string& env = "CGDA_PLUGIN_PATH=") {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
+    const fs::path out = dir_.path() / "stdout.txt";
+    const fs::path err = dir_.path() / "stderr.txt";
     const std::string cmd =
         env + " " + kHostExe.string() + " " + args + " >" + out.string() + " 2>" + err.string();
     const int raw = std::system(cmd.c_str());
     Outcome o;
     o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    o.out = read(out);
-    o.err = read(err);
+    o.out = read_file(out);
+    o.err = read_file(err);
     return o;
   }
 
-  fs::path dir_;
+  test::TempDir dir_;
 };
 
 TEST_F(HostTest, BuildsTheRunFromTheConfig) {
@@ -184,9 +160,9 @@ TEST_F(HostTest, SameSeedSameRun) {
 
 TEST_F(HostTest, ReportIsJsonWithTheRun) {
   const RunReport r = Host::from_config(write_config()).run();
-  const fs::path file = dir_ / "report.json";
+  const fs::path file = dir_.path() / "report.json";
   write_report(r, file);
-  const std::string json = read(file);
+  const std::string json = read_file(file);
   EXPECT_THAT(json, AllOf(HasSubstr("\"action\": \"reach\""), HasSubstr("\"strategy\": \"teststrategy\""),
                           HasSubstr("\"seed\": 7"), HasSubstr("\"n_goals\": 4"), HasSubstr("\"goals_reached\": 4"),
                           HasSubstr("\"painted_percent\": null"), HasSubstr("\"rit_s\": ["),
@@ -195,9 +171,10 @@ TEST_F(HostTest, ReportIsJsonWithTheRun) {
   EXPECT_THAT(json, Not(HasSubstr("nan")));
   // No temporary file is left behind.
   int files = 0;
-  for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename().string().starts_with("report") ? 1 : 0;
+  for (const auto& e : fs::directory_iterator(dir_.path()))
+    files += e.path().filename().string().starts_with("report") ? 1 : 0;
   EXPECT_EQ(files, 1);
-  EXPECT_THAT(error_of([&] { write_report(r, dir_ / "no/such/folder/r.json"); }),
+  EXPECT_THAT(error_of([&] { write_report(r, dir_.path() / "no/such/folder/r.json"); }),
               HasSubstr("cannot write the run report"));
 }
 
@@ -207,7 +184,7 @@ TEST_F(HostTest, UnknownKeyInAPluginTable) {
   EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
               AllOf(HasSubstr("--set optimizer.populaton"), HasSubstr("unknown key"),
                     HasSubstr("did you mean 'population'?")));
-  const std::string plain = read(write_config());
+  const std::string plain = read_file(write_config());
   const auto line = std::count(plain.begin(), plain.end(), '\n') + 1;
   EXPECT_THAT(error_of([&] { Host::from_config(write_config("[extra]\nkey = 1\n")); }),
               HasSubstr("toy.toml:" + std::to_string(line) + ":1: key 'extra': unknown key"));
@@ -250,21 +227,21 @@ TEST_F(HostTest, ModelOrSourcesNotBoth) {
 TEST_F(HostTest, GeneralizesDemonstrationsAtStartUp) {
   // The iron demonstrations' force axis (field 4 of the jr3 files) as the
   // single column: only the shape matters here.
-  const std::string text = read(write_config());
+  const std::string text = read_file(write_config());
   std::string config = text;
   const std::string model_line = "model = \"model.txt\"\nscales = [0.1]\n";
   config.replace(config.find(model_line), model_line.size(),
                  "sources = [\"iron/jr3/*.csv:4\"]\nt_min_s = 3.0\ndata_dir = \"" +
                      (fs::path(CGDA_SHARED_DIR) / "datasets/icra2018").string() + "\"\n");
-  std::ofstream(dir_ / "toy.toml") << config;
-  Host h = Host::from_config(dir_ / "toy.toml");
+  dir_.write("toy.toml", config);
+  Host h = Host::from_config(dir_.path() / "toy.toml");
   EXPECT_GE(h.model().n(), 2);
   EXPECT_EQ(h.model().m(), 1);
   EXPECT_THAT(h.model_origin(), HasSubstr("generalized from"));
   // A glob matching nothing names the key.
   config.replace(config.find("iron/jr3/*.csv:4"), 16, "iron/none/*.csv:4");
-  std::ofstream(dir_ / "toy.toml") << config;
-  EXPECT_THAT(error_of([&] { Host::from_config(dir_ / "toy.toml"); }),
+  dir_.write("toy.toml", config);
+  EXPECT_THAT(error_of([&] { Host::from_config(dir_.path() / "toy.toml"); }),
               AllOf(HasSubstr("key 'action.sources'"), HasSubstr("iron/none")));
 }
 
@@ -313,12 +290,12 @@ TEST_F(HostTest, CliConfigErrorsExitTwo) {
   Outcome o = host("--check");
   EXPECT_THAT(o.err, HasSubstr("cgda-host: error: --config FILE is required"));
 
-  o = host("--config " + (dir_ / "missing.toml").string());
+  o = host("--config " + (dir_.path() / "missing.toml").string());
   EXPECT_EQ(o.status, 2);
   EXPECT_THAT(o.err, AllOf(HasSubstr("cgda-host: error: "), HasSubstr("missing.toml: cannot read config file")));
 
-  std::ofstream(dir_ / "broken.toml") << "[run]\nseed = = 1\n";
-  o = host("--config " + (dir_ / "broken.toml").string() + " --check");
+  dir_.write("broken.toml", "[run]\nseed = = 1\n");
+  o = host("--config " + (dir_.path() / "broken.toml").string() + " --check");
   EXPECT_EQ(o.status, 2);
   EXPECT_THAT(o.err, HasSubstr("broken.toml:2:"));
 
@@ -336,11 +313,11 @@ TEST_F(HostTest, CliConfigErrorsExitTwo) {
 }
 
 TEST_F(HostTest, CliRunWritesReport) {
-  const fs::path report = dir_ / "run.json";
+  const fs::path report = dir_.path() / "run.json";
   const Outcome o = host("--config " + write_config().string() + " --seed 11 --report " + report.string());
   EXPECT_EQ(o.status, 0) << o.err;
   EXPECT_THAT(o.out, AllOf(HasSubstr("[teststrategy] goal 1/4"), HasSubstr("[teststrategy] done:")));
-  EXPECT_THAT(read(report), AllOf(HasSubstr("\"seed\": 11"), HasSubstr("\"steps\": [")));
+  EXPECT_THAT(read_file(report), AllOf(HasSubstr("\"seed\": 11"), HasSubstr("\"steps\": [")));
   const Outcome quiet = host("--config " + write_config().string() + " --quiet");
   EXPECT_EQ(quiet.status, 0);
   EXPECT_EQ(quiet.out, "");

@@ -15,12 +15,14 @@
 #include "cgda/error.h"
 #include "cgda/feature.h"
 #include "cgda/simulator.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using test::error_of;
 
 const std::filesystem::path kTestPlugins = std::filesystem::path(CGDA_BINARY_DIR) / "lib/cgda/test-plugins";
 
@@ -32,17 +34,6 @@ bool is_loaded(const std::filesystem::path& library) {
   if (!handle) return false;
   dlclose(handle);
   return true;
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a cgda::Error";
-  return {};
 }
 
 Config empty_config() { return Config::parse("", "test"); }

@@ -12,23 +12,14 @@
 #include <gtest/gtest.h>
 
 #include "cgda/error.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a cgda::Error";
-  return {};
-}
+using test::error_of;
 
 Eigen::MatrixXd column(std::initializer_list<double> values) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(values.size()), 1);

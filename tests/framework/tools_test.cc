@@ -1,13 +1,10 @@
 // cgda-generalize and cgda-recognize run as processes, as a user runs them.
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +13,7 @@
 
 #include "cgda/action_model.h"
 #include "cgda/recognition.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
@@ -24,19 +22,13 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
+using test::read_file;
 
 const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
 const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
 const fs::path kIcra = fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018";
 const fs::path kDemos = kRepo / "tests" / "data" / "demos";
 const fs::path kRecognition = kRepo / "tests" / "data" / "recognition";
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
@@ -51,19 +43,6 @@ class Tools : public ::testing::Test {
     std::string out, err;
   };
 
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "cgda_tools_";
-    name.append(info->name()).append("_").append(std::to_string(::getpid()));
-    tmp_ = fs::path(::testing::TempDir()) / name;
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(tmp_, ec);
-  }
-
   // Runs bin/tool with args in folder cwd; no shell expansion of the args.
   Result run(const std::string& tool, const std::vector<std::string>& args, const fs::path& cwd) {
     const fs::path exe = kBin / tool;
@@ -71,24 +50,19 @@ class Tools : public ::testing::Test {
     std::string cmd = "cd ";
     cmd.append(shell_quote(cwd.string())).append(" && ").append(shell_quote(exe.string()));
     for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
-    const fs::path out = tmp_ / "stdout", err = tmp_ / "stderr";
+    const fs::path out = tmp_.path() / "stdout", err = tmp_.path() / "stderr";
     cmd.append(" >").append(shell_quote(out.string())).append(" 2>").append(shell_quote(err.string()));
     const int raw = std::system(cmd.c_str());
     Result r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
+    r.out = read_file(out);
+    r.err = read_file(err);
     return r;
   }
 
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path file = tmp_ / name;
-    fs::create_directories(file.parent_path());
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
+  fs::path write(const std::string& name, const std::string& text) { return tmp_.write(name, text); }
 
-  fs::path tmp_;
+  test::TempDir tmp_;
 };
 
 double parse_output(const std::string& out) {
@@ -102,7 +76,7 @@ double parse_output(const std::string& out) {
 // ---------------------------------------------------------------- cgda-generalize
 
 TEST_F(Tools, GeneralizeHelp) {
-  const Result r = run("cgda-generalize", {"--help"}, tmp_);
+  const Result r = run("cgda-generalize", {"--help"}, tmp_.path());
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.out, AllOf(HasSubstr("--tmin"), HasSubstr("--out"), HasSubstr("--names"), HasSubstr("GLOB:FIELDS"),
                            HasSubstr("D_time is the mean"), HasSubstr("rounded up to whole seconds")));
@@ -113,7 +87,7 @@ TEST_F(Tools, RegeneratesTheCommittedPaintModel) {
                        {"--tmin", "10", "--names", "painted_percent", "paint/paintSquaresOnScreen/*.csv:2"}, kIcra);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "n=13 D_time=131.75 demonstrations=4\n");
-  EXPECT_EQ(r.out, slurp(kRepo / "configs" / "models" / "paint.txt"));
+  EXPECT_EQ(r.out, read_file(kRepo / "configs" / "models" / "paint.txt"));
   const ActionModel model = read_action_model(kRepo / "configs" / "models" / "paint.txt");
   EXPECT_EQ(model.n(), 13);
   EXPECT_EQ(model.m(), 1);
@@ -127,7 +101,7 @@ TEST_F(Tools, RegeneratesTheCommittedIronModel) {
                        kIcra);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "n=9 D_time=27.25 demonstrations=4\n");
-  EXPECT_EQ(r.out, slurp(kRepo / "configs" / "models" / "iron.txt"));
+  EXPECT_EQ(r.out, read_file(kRepo / "configs" / "models" / "iron.txt"));
   const ActionModel model = read_action_model(kRepo / "configs" / "models" / "iron.txt");
   EXPECT_EQ(model.n(), 9);
   EXPECT_EQ(model.m(), 4);
@@ -135,7 +109,7 @@ TEST_F(Tools, RegeneratesTheCommittedIronModel) {
 }
 
 TEST_F(Tools, OutWritesTheSameBytesAsStdout) {
-  const fs::path out = tmp_ / "paint.txt";
+  const fs::path out = tmp_.path() / "paint.txt";
   const Result r = run("cgda-generalize",
                        {"--tmin", "10", "--out", out.string(), "--names", "painted_percent",
                         "paint/paintSquaresOnScreen/*.csv:2"},
@@ -143,7 +117,7 @@ TEST_F(Tools, OutWritesTheSameBytesAsStdout) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "n=13 D_time=131.75 demonstrations=4\n");
-  EXPECT_EQ(slurp(out), slurp(kRepo / "configs" / "models" / "paint.txt"));
+  EXPECT_EQ(read_file(out), read_file(kRepo / "configs" / "models" / "paint.txt"));
 }
 
 TEST_F(Tools, GeneralizesTheHandMadeDataset) {
@@ -180,20 +154,22 @@ TEST_F(Tools, GeneralizeErrors) {
   expect_error({"--tmin", "100", "a/*.txt:2"}, kDemos, "demonstrations shorter than T_min");
   expect_error({"--tmin", "1", "--names", "x,y", "a/*.txt:2"}, kDemos, "--names: 2 names given for 1 feature");
   expect_error({"--tmin", "1", "--names", "x,,z", "a/*.txt:2"}, kDemos, "name 2 is empty");
-  expect_error({"--tmin", "1", "--out", (tmp_ / "no" / "m.txt").string(), "a/*.txt:2"}, kDemos,
+  expect_error({"--tmin", "1", "--out", (tmp_.path() / "no" / "m.txt").string(), "a/*.txt:2"}, kDemos,
                "cannot create a temporary file");
-  EXPECT_FALSE(fs::exists(tmp_ / "no"));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "no"));
   write("bad/1.csv", "0 0 1\n0 1 2\n0 2 3\n");
   write("bad/2.csv", "0 0 1\n0 1 x\n");
-  expect_error({"--tmin", "1", "bad/*.csv:2"}, tmp_, "bad/2.csv:2: field 2: expected a number, found 'x'");
+  expect_error({"--tmin", "1", "bad/*.csv:2"}, tmp_.path(),
+               "bad/2.csv:2: field 2: expected a number, found 'x'");
   write("short/1.csv", "0 0 1\n0 1\n");
-  expect_error({"--tmin", "1", "short/*.csv:2"}, tmp_, "short/1.csv:2: expected at least 3 fields, found 2");
+  expect_error({"--tmin", "1", "short/*.csv:2"}, tmp_.path(),
+               "short/1.csv:2: expected at least 3 fields, found 2");
 }
 
 // ---------------------------------------------------------------- cgda-recognize
 
 TEST_F(Tools, RecognizeHelp) {
-  const Result r = run("cgda-recognize", {"--help"}, tmp_);
+  const Result r = run("cgda-recognize", {"--help"}, tmp_.path());
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.out, AllOf(HasSubstr("--model"), HasSubstr("--observed"), HasSubstr("--mode"), HasSubstr("--scales")));
 }
@@ -227,17 +203,18 @@ TEST_F(Tools, RecognizePrintsTheLibrarysValueExactly) {
     observed.goals.row(2 * j) = model.goals.row(j);
     observed.goals.row(2 * j + 1) = model.goals.row(j) + Eigen::RowVector4d(0.01, -0.02, 0.003, 1.5);
   }
-  const fs::path observed_file = tmp_ / "observed.txt";
+  const fs::path observed_file = tmp_.path() / "observed.txt";
   write_action_model(observed, observed_file);
   const Eigen::Vector4d scales(1, 1, 1, 300);
   const Result r = run("cgda-recognize",
                        {"--model", model_file.string(), "--observed", observed_file.string(), "--scales", "1,1,1,300"},
-                       tmp_);
+                       tmp_.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(parse_output(r.out), discrepancy(observed.goals, model.goals, scales));
   EXPECT_GT(parse_output(r.out), 0.0);
 
-  const Result same = run("cgda-recognize", {"--model", model_file.string(), "--observed", model_file.string()}, tmp_);
+  const Result same =
+      run("cgda-recognize", {"--model", model_file.string(), "--observed", model_file.string()}, tmp_.path());
   ASSERT_EQ(same.status, 0) << same.err;
   EXPECT_EQ(same.out, "0\n");
 }
