@@ -7,6 +7,10 @@
 
 namespace cgda {
 
+Termination per_goal_termination(const StrategySettings& settings, int n) {
+  return settings.termination.divided_by(settings.scale_by.value_or(n));
+}
+
 Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
                          const std::function<void(const Eigen::VectorXd& genes)>& chosen) {
   const ActionModel& model = *context.model;

@@ -4,17 +4,9 @@
 #include "cgda/recognition.h"
 
 namespace cgda::ie {
-IndividualEvolution::IndividualEvolution(const Config& config) {
-  const auto settings = StrategySettings::read(config);
-  termination_ = settings.termination;
-  scale_by_ = settings.scale_by;
-  reinitialise_ = settings.reinitialise;
-}
+IndividualEvolution::IndividualEvolution(const Config& config) : settings_(StrategySettings::read(config)) {}
 
-Termination IndividualEvolution::termination(int n) const {
-  const int by = scale_by_.value_or(n);
-  return termination_.divided_by(by);
-}
+Termination IndividualEvolution::termination(int n) const { return per_goal_termination(settings_, n); }
 
 RunResult IndividualEvolution::run(Context& context) {
   check_context(context, "ie");
@@ -23,7 +15,7 @@ RunResult IndividualEvolution::run(Context& context) {
   // Every candidate: mental execution from the initial state, mental
   // recognition against X_j.
   auto mental = context.mental();
-  const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), reinitialise_,
+  const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), settings_.reinitialise,
                                         [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
                                           mental->simulator().reset();
                                           return point_distance(mental->move(genes, u), goal, context.scales);

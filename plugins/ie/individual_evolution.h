@@ -17,8 +17,6 @@
 // X; goals_reached = n.
 #pragma once
 
-#include <optional>
-
 #include "cgda/config.h"
 #include "cgda/evolution.h"
 #include "cgda/strategy.h"
@@ -33,9 +31,7 @@ class IndividualEvolution final : public Strategy {
   Termination termination(int n) const;
 
  private:
-  Termination termination_;
-  std::optional<int> scale_by_;
-  bool reinitialise_ = false;
+  StrategySettings settings_;  // IE uses tc, tcf, target_fitness, scale_by, reinitialise
 };
 
 }  // namespace cgda::ie

@@ -6,17 +6,10 @@
 #include "cgda/recognition.h"
 
 namespace cgda::iet {
-IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config) {
-  const auto settings = StrategySettings::read(config);
-  termination_ = settings.termination;
-  scale_by_ = settings.scale_by;
-  reinitialise_ = settings.reinitialise;
-}
+IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config)
+    : settings_(StrategySettings::read(config)) {}
 
-Termination IncrementallyEvolvedTrajectories::termination(int n) const {
-  const int by = scale_by_.value_or(n);
-  return termination_.divided_by(by);
-}
+Termination IncrementallyEvolvedTrajectories::termination(int n) const { return per_goal_termination(settings_, n); }
 
 RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   check_context(context, "iet");
@@ -30,7 +23,7 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   auto prefix = context.mental();
   std::unique_ptr<MentalExecution> candidate;
   const Plan plan = evolve_goal_by_goal(
-      context, termination(model.n()), reinitialise_,
+      context, termination(model.n()), settings_.reinitialise,
       [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
         if (candidate)
           candidate->restart_from(*prefix);

@@ -18,8 +18,6 @@
 // perceived after each motor execution against X; goals_reached = n.
 #pragma once
 
-#include <optional>
-
 #include "cgda/config.h"
 #include "cgda/evolution.h"
 #include "cgda/strategy.h"
@@ -33,9 +31,7 @@ class IncrementallyEvolvedTrajectories final : public Strategy {
   Termination termination(int n) const;  // per goal, for n goals
 
  private:
-  Termination termination_;
-  std::optional<int> scale_by_;
-  bool reinitialise_ = false;
+  StrategySettings settings_;  // IET uses tc, tcf, target_fitness, scale_by, reinitialise
 };
 
 }  // namespace cgda::iet

@@ -29,6 +29,11 @@ struct Plan {
 // mental execution, then mental recognition against X_j.
 using GoalFitness = std::function<double(const Eigen::VectorXd& goal, const Eigen::VectorXd& u)>;
 
+// IE and IET's termination for each goal of an action of n goals: tc and
+// tcf divided by scale_by, n when not given (paper §V), as
+// Termination::divided_by() does.
+Termination per_goal_termination(const StrategySettings& settings, int n);
+
 // IE and IET: evolves U_j for j = 0 .. n-1 in turn with the context's
 // optimizer under `per_goal`: started for X_0 (context.seed), retarget()ed
 // for every next goal, with a new population if `reinitialise`, else the
