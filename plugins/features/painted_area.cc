@@ -34,14 +34,20 @@ std::vector<double> PaintedArea::painted_cells(const Image& image) const {
   cv::Mat mask;
   cv::threshold(brightest, mask, options_.brightness_threshold, 255, cv::THRESH_BINARY);
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  // Grid lines split the wall into cells: take the hull of every bright pixel.
-  std::vector<cv::Point> points;
-  cv::findNonZero(mask, points);
+  // Grid lines split the wall into cells: take the hull of every bright
+  // pixel. The outlines of the bright regions have the same hull as all
+  // their pixels, at a fraction of the points (a hull of every pixel was
+  // most of a perception's time).
+  const int bright = cv::countNonZero(mask);
   const double area_needed = options_.min_wall_fraction * image.width * image.height;
-  require(!points.empty() && static_cast<double>(points.size()) >= area_needed,
+  require(bright > 0 && static_cast<double>(bright) >= area_needed,
           fmt::format("painted_area: no wall in the {} x {} image ({} bright pixels, expected at least {:.0f}; "
                       "brightness_threshold = {})",
-                      image.width, image.height, points.size(), area_needed, options_.brightness_threshold));
+                      image.width, image.height, bright, area_needed, options_.brightness_threshold));
+  std::vector<std::vector<cv::Point>> outlines;
+  cv::findContours(mask, outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Point> points;
+  for (const auto& outline : outlines) points.insert(points.end(), outline.begin(), outline.end());
   std::vector<cv::Point> hull;
   cv::convexHull(points, hull);
   // Corners of the quadrilateral: extremes of x + y and x - y.
