@@ -87,9 +87,13 @@ Image VirtualCamera::render(const WallGeometry& wall, const PaintedCells& cells)
   const double half_w = wall.width_m() / 2, half_h = wall.height_m() / 2;
   const double line = colours.grid_line_fraction;
   std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
+  // d is affine in (col, row): one row's part once, then one column's term
+  // a pixel.
+  const Eigen::Vector3d r0 = r.col(0), r1 = r.col(1), r2 = r.col(2);
   for (int row = 0; row < height_; ++row) {
+    const Eigen::Vector3d row_part = ((row + 0.5 - cy_) / fx_) * r1 + r2;
     for (int col = 0; col < width_; ++col) {
-      const Eigen::Vector3d d = r * Eigen::Vector3d((col + 0.5 - cx_) / fx_, (row + 0.5 - cy_) / fx_, 1.0);
+      const Eigen::Vector3d d = ((col + 0.5 - cx_) / fx_) * r0 + row_part;
       const std::uint8_t* colour = colours.background;
       if (std::abs(d.x()) > 1e-12) {
         const double t = -o.x() / d.x();  // hit the plane x = 0
