@@ -3,6 +3,7 @@
 // codes and messages.
 #include "cgda/host.h"
 
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -343,11 +344,12 @@ TEST_F(HostTest, CliListPlugins) {
 
 class RealConfigTest : public HostTest, public ::testing::WithParamInterface<const char*> {};
 
-// --check on configs/paint.toml and configs/iron.toml with the real plugins.
-// Skipped (naming what is missing) only while a plugin library is not built.
+// --check on every shipped run config that needs no robot side, with the
+// real plugins. Skipped (naming what is missing) only while a plugin library
+// is not built.
 TEST_P(RealConfigTest, CheckPasses) {
   const fs::path file = fs::path(CGDA_SOURCE_DIR) / "configs" / GetParam();
-  std::vector<std::string> needed = {"simbody", "simulated", "sst", "oet", "painted_area"};
+  std::vector<std::string> needed = {"simbody", "simulated", "sst", "de", "oet", "painted_area"};
   if (std::string(GetParam()) == "iron.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position", "wrench_axis"};
   std::string missing;
   for (const auto& name : needed)
@@ -358,8 +360,14 @@ TEST_P(RealConfigTest, CheckPasses) {
   EXPECT_THAT(o.out, HasSubstr(file.string() + ": ok"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest, ::testing::Values("paint.toml", "iron.toml"),
-                         [](const auto& param_info) { return fs::path(param_info.param).stem().string(); });
+INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest,
+                         ::testing::Values("paint.toml", "iron.toml", "paint-intervention.toml", "paint-misplaced.toml",
+                                           "paint-de.toml"),
+                         [](const auto& param_info) {
+                           std::string name = fs::path(param_info.param).stem().string();
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace cgda
