@@ -89,6 +89,13 @@ if cmake -S "$work/broken" -B "$work/broken/build2" -DCMAKE_PREFIX_PATH="$prefix
 fi
 grep -q "kind 'featur' is not one of" "$work/kind.log" || { cat "$work/kind.log"; fail "no message about the kind"; }
 
+echo "== a kind that differs from the source's CGDA_PLUGIN line is refused at configure time"
+sed -i 's/cgda_add_plugin(broken featur/cgda_add_plugin(broken optimizer/' "$work/broken/CMakeLists.txt"
+if cmake -S "$work/broken" -B "$work/broken/build3" -DCMAKE_PREFIX_PATH="$prefix" >"$work/kind2.log" 2>&1; then
+  fail "cgda_add_plugin(broken optimizer) accepted a source declaring a Feature"
+fi
+grep -q 'declares CGDA_PLUGIN(Feature' "$work/kind2.log" && grep -q 'must match' "$work/kind2.log" || { cat "$work/kind2.log"; fail "no message about the mismatch"; }
+
 echo "== cgda::dds: a DDS user built against the installed package"
 mkdir -p "$work/dds_user"
 cat >"$work/dds_user/CMakeLists.txt" <<'CMAKE'
