@@ -6,19 +6,10 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "config_vectors.h"
 #include "world.h"
 
 namespace cgda::features {
-namespace {
-
-Eigen::Vector3d vec3(const Config& c, const char* key) {
-  const std::vector<double> v = c.get_numbers(key);
-  if (v.size() != 3) c.fail(key, fmt::format("expected 3 numbers, found {}", v.size()));
-  return {v[0], v[1], v[2]};
-}
-
-}  // namespace
-
 EndEffectorPosition::EndEffectorPosition(const Config& c) {
   model_ = sim::RobotModel::load(c.get_path("model"));
   sim::LinkFrame tool;
@@ -34,12 +25,12 @@ EndEffectorPosition::EndEffectorPosition(const Config& c) {
     tool.link = c.get_string("link");
     tool.offset = Eigen::Isometry3d::Identity();
   }
-  if (c.has("xyz")) tool.offset.translation() = vec3(c, "xyz");
+  if (c.has("xyz")) tool.offset.translation() = sim::read_vec3(c, "xyz");
   if (c.has("rpy_deg")) {
-    const Eigen::Vector3d rpy = vec3(c, "rpy_deg") * (M_PI / 180.0);
+    const Eigen::Vector3d rpy = sim::read_vec3(c, "rpy_deg") * (M_PI / 180.0);
     tool.offset.linear() = sim::rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
   }
-  if (c.has("root_offset_xyz")) root_offset = vec3(c, "root_offset_xyz");
+  if (c.has("root_offset_xyz")) root_offset = sim::read_vec3(c, "root_offset_xyz");
   model_.link_index(tool.link, c.where(c.has("link") ? "link" : "world"));
   chain_ = model_.chain(tool.link, tool.offset, Eigen::Isometry3d(Eigen::Translation3d(root_offset)));
   for (const auto& s : chain_.steps())

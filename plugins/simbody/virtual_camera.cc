@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "config_vectors.h"
 #include "robot_model.h"
 
 namespace cgda::sim {
@@ -22,22 +23,16 @@ std::uint64_t next(std::uint64_t& s) {
   return s * 0x2545F4914F6CDD1DULL;
 }
 
-Eigen::Vector3d vec3(const Config& c, const char* key) {
-  const std::vector<double> v = c.get_numbers(key);
-  if (v.size() != 3) c.fail(key, fmt::format("expected 3 numbers [x, y, z], found {}", v.size()));
-  return {v[0], v[1], v[2]};
-}
-
 }  // namespace
 
 VirtualCamera VirtualCamera::from_config(const Config& c) {
   const int w = static_cast<int>(c.get_int("width", 320, 16, 8192));
   const int h = static_cast<int>(c.get_int("height", 240, 16, 8192));
   const double fov = c.get_number("fov_deg", 60, 1, 170);
-  const Eigen::Vector3d pos = vec3(c, "position_xyz");
-  const Eigen::Vector3d at = vec3(c, "look_at_xyz");
+  const Eigen::Vector3d pos = read_vec3(c, "position_xyz");
+  const Eigen::Vector3d at = read_vec3(c, "look_at_xyz");
   if ((at - pos).norm() < 1e-6) c.fail("look_at_xyz", "expected a point away from position_xyz, found the same point");
-  const Eigen::Vector3d err = c.has("mounting_error_rpy_deg") ? vec3(c, "mounting_error_rpy_deg") : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d err = c.has("mounting_error_rpy_deg") ? read_vec3(c, "mounting_error_rpy_deg") : Eigen::Vector3d::Zero();
   const double sigma = c.get_number("noise_sigma", 0, 0, 255);
   const auto seed = static_cast<std::uint64_t>(c.get_int("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   return VirtualCamera(w, h, fov, pos, at, err, sigma, seed);

@@ -7,18 +7,13 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "config_vectors.h"
 #include "robot_model.h"
 
 namespace cgda::sim {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-Eigen::Vector3d vec3(const Config& c, const char* key) {
-  const std::vector<double> v = c.get_numbers(key);
-  if (v.size() != 3) c.fail(key, fmt::format("expected 3 numbers [x, y, z], found {}", v.size()));
-  return {v[0], v[1], v[2]};
-}
 
 }  // namespace
 
@@ -30,9 +25,9 @@ WallGeometry WallGeometry::from_config(const Config& c) {
   w.cell_height_m = c.get_number("cell_height_m", 0.065, 1e-3, 10);
   w.touch_m = c.get_number("touch_m", 0.005, 0, 1);
   w.depth_m = c.get_number("depth_m", 0.05, 0, 1);
-  w.pose.translation() = vec3(c, "centre_xyz");
+  w.pose.translation() = read_vec3(c, "centre_xyz");
   if (c.has("rpy_deg")) {
-    const Eigen::Vector3d rpy = vec3(c, "rpy_deg") * kDeg;
+    const Eigen::Vector3d rpy = read_vec3(c, "rpy_deg") * kDeg;
     w.pose.linear() = rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
   }
   return w;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "config_vectors.h"
 #include "robot_model.h"
 
 namespace cgda::sim {
@@ -12,18 +13,12 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Eigen::Vector3d vec3(const Config& c, const char* key) {
-  const std::vector<double> v = c.get_numbers(key);
-  if (v.size() != 3) c.fail(key, fmt::format("expected 3 numbers, found {}", v.size()));
-  return {v[0], v[1], v[2]};
-}
-
 LinkFrame link_frame(const Config& c) {
   LinkFrame f;
   f.link = c.get_string("link");
-  f.offset.translation() = c.has("xyz") ? vec3(c, "xyz") : Eigen::Vector3d::Zero();
+  f.offset.translation() = c.has("xyz") ? read_vec3(c, "xyz") : Eigen::Vector3d::Zero();
   if (c.has("rpy_deg")) {
-    const Eigen::Vector3d rpy = vec3(c, "rpy_deg") * kDeg;
+    const Eigen::Vector3d rpy = read_vec3(c, "rpy_deg") * kDeg;
     f.offset.linear() = rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
   }
   return f;
@@ -39,7 +34,7 @@ WorldDescription WorldDescription::load(const std::filesystem::path& file) {
   w.kind = kind == "paint" ? WorldKind::paint : WorldKind::iron;
 
   const Config robot = c.section("robot");
-  if (robot.has("root_offset_xyz")) w.root_offset = vec3(robot, "root_offset_xyz");
+  if (robot.has("root_offset_xyz")) w.root_offset = read_vec3(robot, "root_offset_xyz");
   if (auto init = robot.optional_section("initial_deg")) {
     for (const std::string& joint : init->keys()) w.initial_deg[joint] = init->get_number(joint, 0, -360, 360);
   }
@@ -72,12 +67,12 @@ WorldDescription WorldDescription::load(const std::filesystem::path& file) {
     s.dissipation_s_per_m = board.get_number("dissipation_s_per_m", 0.5, 0, 100);
     s.friction = board.get_number("friction", 0.0, 0, 10);
     const Config iron = c.section("iron");
-    s.sole_centre = vec3(iron, "sole_centre_xyz");
+    s.sole_centre = read_vec3(iron, "sole_centre_xyz");
     s.sole_radius_m = iron.get_number("sole_radius_m", 0.03, 1e-3, 10);
     const Config sensor = c.section("sensor");
     s.sensor = link_frame(sensor);
     if (sensor.has("force_offset_n")) {
-      s.sensor_force_offset = vec3(sensor, "force_offset_n");
+      s.sensor_force_offset = read_vec3(sensor, "force_offset_n");
       for (int k = 0; k < 3; ++k)
         if (!std::isfinite(s.sensor_force_offset[k]) || std::abs(s.sensor_force_offset[k]) > 1000)
           sensor.fail("force_offset_n", fmt::format("expected finite forces within +-1000 N, found {}",
