@@ -34,9 +34,14 @@ const Eigen::VectorXd& MentalExecution::move(const GeneMap& map, std::span<const
   return features();
 }
 
-void MentalExecution::restart_from(MentalExecution& origin) {
-  if (!simulator_->copy_state_from(origin.simulator()))
-    simulator_ = std::shared_ptr<Simulator>(origin.simulator().clone());
+MentalExecution& MentalExecution::restart(std::unique_ptr<MentalExecution>& slot, MentalExecution& origin) {
+  if (!slot) {
+    slot = std::make_unique<MentalExecution>(origin);  // the feature map and buffers
+    slot->simulator_ = std::shared_ptr<Simulator>(origin.simulator_->clone());
+  } else if (!slot->simulator_->copy_state_from(*origin.simulator_)) {
+    slot->simulator_ = std::shared_ptr<Simulator>(origin.simulator_->clone());
+  }
+  return *slot;
 }
 
 const Eigen::VectorXd& MentalExecution::features() {

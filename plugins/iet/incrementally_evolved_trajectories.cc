@@ -25,12 +25,7 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   const Plan plan = evolve_goal_by_goal(
       context, termination(model.n()), settings_.reinitialise,
       [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-        if (candidate)
-          candidate->restart_from(*prefix);
-        else
-          candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(prefix->simulator().clone()),
-                                                        model.feature_names);
-        return point_distance(candidate->move(genes, u), goal, context.scales);
+        return point_distance(MentalExecution::restart(candidate, *prefix).move(genes, u), goal, context.scales);
       },
       [&](const Eigen::VectorXd& chosen) {
         // The prefix moves on so that goal j+1's candidates start after U_j.

@@ -92,12 +92,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       context.optimizer->retarget(reinitialise_ || (reinitialise_on_retry_ && retry));
     const Eigen::VectorXd goal = model.goal(j + 1);
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
-      if (candidate)
-        candidate->restart_from(*synced);
-      else
-        candidate = std::make_unique<MentalExecution>(std::shared_ptr<Simulator>(synced->simulator().clone()),
-                                                      model.feature_names);
-      return point_distance(candidate->move(genes, u), goal, context.scales);
+      return point_distance(MentalExecution::restart(candidate, *synced).move(genes, u), goal, context.scales);
     };
     // persist_to_goal: a best move nearer X_{j+1} than half the way from X_j
     // is nearer X_{j+1} than X_j (triangle inequality), so localization

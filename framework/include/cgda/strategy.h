@@ -37,9 +37,11 @@ class MentalExecution {
     return move(map, std::span<const double>(genes_deg.data(), static_cast<std::size_t>(genes_deg.size())));
   }
   const Eigen::VectorXd& features();  // current state, action model order
-  // Back to `origin`'s state for the next candidate: Simulator::copy_state_from
-  // when the simulator can, a clone otherwise.
-  void restart_from(MentalExecution& origin);
+  // The mental execution the next candidate runs on: `slot` put back to
+  // `origin`'s state (Simulator::copy_state_from when the simulator can, a
+  // clone otherwise), or made as a copy of `origin` with a cloned simulator
+  // when empty. `origin` outlives `slot` (it keeps the simulator's library).
+  static MentalExecution& restart(std::unique_ptr<MentalExecution>& slot, MentalExecution& origin);
 
  private:
   std::shared_ptr<Simulator> simulator_;

@@ -86,11 +86,11 @@ BENCHMARK(BM_CandidateAfterSync)->Unit(benchmark::kMicrosecond);
 void BM_CandidateAfterCopyState(benchmark::State& state) {
   auto& s = setup();
   cgda::MentalExecution origin(std::shared_ptr<cgda::Simulator>(s.simulator->clone()), s.features);
-  cgda::MentalExecution m(std::shared_ptr<cgda::Simulator>(s.simulator->clone()), s.features);
+  std::unique_ptr<cgda::MentalExecution> m;
   std::size_t k = 0;
   for (auto _ : state) {
-    m.restart_from(origin);
-    benchmark::DoNotOptimize(m.move(s.genes, s.candidates[k++ % s.candidates.size()]));
+    auto& candidate = cgda::MentalExecution::restart(m, origin);
+    benchmark::DoNotOptimize(candidate.move(s.genes, s.candidates[k++ % s.candidates.size()]));
   }
 }
 BENCHMARK(BM_CandidateAfterCopyState)->Unit(benchmark::kMicrosecond);
