@@ -41,7 +41,7 @@ VirtualCamera VirtualCamera::from_config(const Config& c) {
 VirtualCamera::VirtualCamera(int width, int height, double fov_deg, const Eigen::Vector3d& position,
                              const Eigen::Vector3d& look_at, const Eigen::Vector3d& err_deg, double noise_sigma,
                              std::uint64_t seed)
-    : width_(width), height_(height), noise_sigma_(noise_sigma), seed_(seed), rng_(seed) {
+    : width_(width), height_(height), rng_(seed) {
   fx_ = (width / 2.0) / std::tan(fov_deg * kDeg / 2);
   cx_ = width / 2.0;
   cy_ = height / 2.0;
@@ -56,8 +56,8 @@ VirtualCamera::VirtualCamera(int width, int height, double fov_deg, const Eigen:
   r.col(2) = z;
   camera_to_root_.linear() = r * rpy_to_matrix(err_deg.x() * kDeg, err_deg.y() * kDeg, err_deg.z() * kDeg);
   camera_to_root_.translation() = position;
-  if (noise_sigma_ > 0) {
-    std::normal_distribution<double> noise(0.0, noise_sigma_);
+  if (noise_sigma > 0) {
+    std::normal_distribution<double> noise(0.0, noise_sigma);
     noise_table_.resize(kNoiseTable);
     for (auto& v : noise_table_) v = static_cast<int>(std::lround(noise(rng_)));
   }

@@ -55,13 +55,11 @@ class VirtualCamera {
   int width_ = 0, height_ = 0;
   double fx_ = 1, cx_ = 0, cy_ = 0;
   Eigen::Isometry3d camera_to_root_ = Eigen::Isometry3d::Identity();
-  double noise_sigma_ = 0;
-  std::uint64_t seed_ = 1;
   mutable std::mt19937_64 rng_{1};
   // Pixel noise: N(0, sigma) drawn once into a table (rounded to whole
   // levels), indexed per channel by a cheap generator reseeded from rng_
-  // every frame. A fresh normal sample per channel (230,400 a 320x240
-  // frame) cost more than the rest of the render.
+  // every frame; empty without noise. A fresh normal sample per channel
+  // (230,400 a 320x240 frame) cost more than the rest of the render.
   std::vector<int> noise_table_;
 };
 
