@@ -6,10 +6,11 @@
 //      scaled; `window` optionally limits the search to j_prev + window);
 //      j == n-1 means the final goal is reached: stop;
 //   3. sync the mental simulator to P_t (joints and world estimates);
-//   4. evolve U_{j+1}: every candidate runs on a clone of the synced state,
-//      fitness = point distance(O_{j+1}, X_{j+1});
+//   4. evolve U_{j+1}: every candidate runs on a copy of the synced state
+//      (MentalExecution::restart), fitness = point distance(O_{j+1}, X_{j+1});
 //   5. motor execution of U_{j+1}.
-// At most `otc` steps (motor executions). The population is initialised at
+// At most `otc` steps, each a motor execution unless skip_futile_moves skips
+// it. The population is initialised at
 // the first step and carried over (Optimizer::retarget) unless reinitialise.
 // A retry is a step whose localization returns the goal the previous step
 // returned (its move did not accomplish X_{j+1}); with reinitialise_on_retry
@@ -17,6 +18,9 @@
 // the move that just failed, and in a deterministic world it finds that same
 // move again, so OET would repeat it until otc (measured on iron).
 
+// With skip_futile_moves, a move the mind predicts to end no nearer X_{j+1}
+// than staying put is not executed: the next step searches again.
+//
 // With persist_to_goal, tcf stagnation ends a step only once its best move
 // would reach X_{j+1}; a step that has not found one runs its tc / otc
 // generations, instead of executing a move that falls short (a retry, and
@@ -32,8 +36,8 @@
 // pushed arm or a moved board is synced into the mental simulator.
 //
 // Config keys ([strategy] table): otc (30, >= 1), tc (300), tcf (75): per
-// step tc / otc and tcf / otc generations (integer division, at least 1;
-// paper §V), target_fitness (0), reinitialise (false), window (optional,
+// step tc / otc and tcf / otc generations (rounded up, at least 1; paper
+// §V, SPEC §4), target_fitness (0), reinitialise (false), window (optional,
 // >= 1), skip_futile_moves (false), reinitialise_on_retry (false),
 // max_move_deg (optional, > 0), persist_to_goal (false).
 // Accepted and checked, without effect here, so that one [strategy] table
@@ -41,7 +45,8 @@
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features perceived
 // after each motor execution against X (just P_0 when no move was needed);
-// goals_reached = motor executions done.
+// goals_reached = the goal the last perception localizes at, counted from 1
+// (n: the final goal was reached).
 #pragma once
 
 #include <optional>
