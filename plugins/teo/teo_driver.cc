@@ -171,15 +171,24 @@ struct PartLink {
 struct TeoDriver::Impl {
   explicit Impl(TeoOptions o) : options(std::move(o)), participant(options.dds) {}
 
-  // The latest state of a part, checked for presence and freshness.
-  dds::Received<msg::JointState> fresh_state(const PartLink& link) const {
-    auto latest = link.states->latest();
-    require(latest.has_value(), fmt::format("teo: no joint state received on '{}'", link.state_topic));
+  // The latest sample of a stream, checked for presence and freshness:
+  // `what` names a sample ("joint state"), `stream` and `sample` word the
+  // message ("camera", "frame").
+  template <typename T>
+  dds::Received<T> fresh(const dds::Subscriber<T>& subscriber, const std::string& topic, const char* what,
+                         const char* stream, const char* sample) const {
+    auto latest = subscriber.latest();
+    require(latest.has_value(), fmt::format("teo: no {} received on '{}'", what, topic));
     const double age = latest->age().count();
     require(age <= options.stale_after_s,
-            fmt::format("teo: the joint state stream '{}' went quiet: last sample {:.3f} s ago (stale_after_s = {})",
-                        link.state_topic, age, options.stale_after_s));
+            fmt::format("teo: the {} stream '{}' went quiet: last {} {:.3f} s ago (stale_after_s = {})", stream,
+                        topic, sample, age, options.stale_after_s));
     return *latest;
+  }
+
+  // The latest state of a part, checked for presence and freshness.
+  dds::Received<msg::JointState> fresh_state(const PartLink& link) const {
+    return fresh(*link.states, link.state_topic, "joint state", "joint state", "sample");
   }
 
   // The part's joint positions from one of its states, matched by name.
@@ -395,24 +404,16 @@ SensorData TeoDriver::perceive() {
   out.joint_names = d.joint_names;
   out.joint_positions = d.current_positions(&out.time_s);
   if (d.wrench) {
-    auto w = d.wrench->latest();
-    require(w.has_value(), fmt::format("teo: no wrench received on '{}'", d.wrench_topic));
-    require(w->age().count() <= d.options.stale_after_s,
-            fmt::format("teo: the wrench stream '{}' went quiet: last sample {:.3f} s ago (stale_after_s = {})",
-                        d.wrench_topic, w->age().count(), d.options.stale_after_s));
-    const auto& v = w->data;
+    const auto w = d.fresh(*d.wrench, d.wrench_topic, "wrench", "wrench", "sample");
+    const auto& v = w.data;
     out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
     for (double x : *out.wrench) {
       require(std::isfinite(x), fmt::format("teo: '{}': a wrench value is not finite", d.wrench_topic));
     }
   }
   if (d.image) {
-    auto frame = d.image->latest();
-    require(frame.has_value(), fmt::format("teo: no image received on '{}'", d.image_topic));
-    require(frame->age().count() <= d.options.stale_after_s,
-            fmt::format("teo: the camera stream '{}' went quiet: last frame {:.3f} s ago (stale_after_s = {})",
-                        d.image_topic, frame->age().count(), d.options.stale_after_s));
-    const auto& f = frame->data;
+    const auto frame = d.fresh(*d.image, d.image_topic, "image", "camera", "frame");
+    const auto& f = frame.data;
     require(f.encoding() == "rgb8",
             fmt::format("teo: '{}': expected encoding 'rgb8', found '{}'", d.image_topic, f.encoding()));
     const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
