@@ -2,6 +2,7 @@
 # keys cgda-host and the reference plugins ask for, docs/cli.md against every
 # tool's --help.
 cgda_add_test(docs_test SOURCES docs_test.cc)
+target_include_directories(docs_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/framework)  # test_files.h
 target_compile_definitions(docs_test PRIVATE CGDA_BENCHMARKS_BUILT=$<BOOL:${CGDA_BUILD_BENCHMARKS}>)
 # It runs the tools and loads every reference plugin: build them first.
 file(GLOB _tool_sources ${PROJECT_SOURCE_DIR}/framework/apps/*.cc ${PROJECT_SOURCE_DIR}/framework/dds/apps/*.cc

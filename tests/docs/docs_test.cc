@@ -4,7 +4,6 @@
 //   every reference plugin and reach every optional key), with their types
 //   and defaults;
 // - docs/cli.md names every option of every tool's --help.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +22,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -31,13 +32,6 @@ const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
 const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
 // DDS domain of the teo robot's (failing) connection attempt; tests/dds owns 100..149 and 170..199.
 constexpr int kTeoDomain = 160;
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void write(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
@@ -52,28 +46,12 @@ std::string quote_toml(const std::string& s) {
   return out + "\"";
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using Result = cgda::test::CommandResult;
 
 Result run(const std::vector<std::string>& args, const fs::path& tmp) {
   std::string cmd;
-  for (const auto& a : args) cmd += quote(a) + " ";
-  const fs::path out = tmp / "stdout.txt", err = tmp / "stderr.txt";
-  cmd += ">" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  for (const auto& a : args) cmd += cgda::test::shell_quote(a) + " ";
+  return cgda::test::run_command(cmd, tmp);
 }
 
 std::vector<std::string> split(const std::string& text, char sep) {
@@ -138,7 +116,7 @@ struct Check {
 };
 
 std::vector<Check> write_configs(const fs::path& configs) {
-  const std::string paint = slurp(configs / "paint.toml");
+  const std::string paint = cgda::test::read_file(configs / "paint.toml");
   write(configs / "worlds" / "paint-keys.toml", "extends = \"paint.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n");
   write(configs / "worlds" / "iron-keys.toml",
         "extends = \"iron.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n[sensor]\nrpy_deg = [0.0, 0.0, 0.0]\n");
@@ -277,7 +255,7 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
                        "docs/config.md");
   }
   EXPECT_GE(plugins, 12) << list.out;
-  const auto documented = documented_keys(slurp(kRepo / "docs" / "config.md"), &errors);
+  const auto documented = documented_keys(cgda::test::read_file(kRepo / "docs" / "config.md"), &errors);
   // A documented default is compared with the code's; free text (no code
   // span: "required", "the config's folder") stands for a computed one.
   auto same = [](const Key& code, const Key& doc) {
@@ -318,7 +296,7 @@ std::vector<std::string> tools() {
 }
 
 TEST(CliReference, NamesEveryOptionOfEveryTool) {
-  const std::string doc = slurp(kRepo / "docs" / "cli.md");
+  const std::string doc = cgda::test::read_file(kRepo / "docs" / "cli.md");
   const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_cli_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   const auto all = tools();

@@ -4,7 +4,6 @@
 #include "cgda/host.h"
 
 #include <algorithm>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -63,22 +62,9 @@ class HostTest : public ::testing::Test {
   }
 
   // Runs cgda-host; returns the exit status, stdout and stderr.
-  struct Outcome {
-    int status = -1;
-    std::string out;
-    std::string err;
-  };
+  using Outcome = test::CommandResult;
   Outcome host(const std::string& args, const std::string& env = "CGDA_PLUGIN_PATH=") {
-    const fs::path out = dir_.path() / "stdout.txt";
-    const fs::path err = dir_.path() / "stderr.txt";
-    const std::string cmd =
-        env + " " + kHostExe.string() + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int raw = std::system(cmd.c_str());
-    Outcome o;
-    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    o.out = read_file(out);
-    o.err = read_file(err);
-    return o;
+    return test::run_command(env + " " + kHostExe.string() + " " + args, dir_.path());
   }
 
   test::TempDir dir_;

@@ -1,10 +1,14 @@
-// What the framework suites share for files and errors: a fresh folder per
-// test for files written on the fly, reading a file whole, and the message
-// of a cgda::Error. One copy, so that every suite cleans up, names its
+// What the framework suites (and docs_test) share for files, errors and
+// tools: a fresh folder per test for files written on the fly, reading a
+// file whole, the message of a cgda::Error, and running a tool with its
+// output captured. One copy, so that every suite cleans up, names its
 // folders and reports a missing error the same way.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <filesystem>
@@ -37,6 +41,33 @@ inline std::string read_file(const std::filesystem::path& file) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// `s` as one shell word (single-quoted).
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// What a command printed and how it ended (-1: it did not exit).
+struct CommandResult {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs `command` through the shell with stdout and stderr captured in files
+// of `dir` and stdin from /dev/null.
+inline CommandResult run_command(const std::string& command, const std::filesystem::path& dir) {
+  const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd =
+      command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  CommandResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
 }
 
 // A fresh, empty folder for the running test, removed with this object. Its

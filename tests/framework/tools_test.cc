@@ -1,5 +1,4 @@
 // cgda-generalize and cgda-recognize run as processes, as a user runs them.
-#include <sys/wait.h>
 
 #include <charconv>
 #include <cmath>
@@ -30,34 +29,17 @@ const fs::path kIcra = fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018";
 const fs::path kDemos = kRepo / "tests" / "data" / "demos";
 const fs::path kRecognition = kRepo / "tests" / "data" / "recognition";
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 class Tools : public ::testing::Test {
  protected:
-  struct Result {
-    int status = -1;
-    std::string out, err;
-  };
+  using Result = test::CommandResult;
 
   // Runs bin/tool with args in folder cwd; no shell expansion of the args.
   Result run(const std::string& tool, const std::vector<std::string>& args, const fs::path& cwd) {
     const fs::path exe = kBin / tool;
     EXPECT_TRUE(fs::exists(exe)) << exe << " is not built (build the target " << tool << ")";
-    std::string cmd = "cd ";
-    cmd.append(shell_quote(cwd.string())).append(" && ").append(shell_quote(exe.string()));
-    for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
-    const fs::path out = tmp_.path() / "stdout", err = tmp_.path() / "stderr";
-    cmd.append(" >").append(shell_quote(out.string())).append(" 2>").append(shell_quote(err.string()));
-    const int raw = std::system(cmd.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = read_file(out);
-    r.err = read_file(err);
-    return r;
+    std::string cmd = "cd " + test::shell_quote(cwd.string()) + " && " + test::shell_quote(exe.string());
+    for (const std::string& a : args) cmd += " " + test::shell_quote(a);
+    return test::run_command(cmd, tmp_.path());
   }
 
   fs::path write(const std::string& name, const std::string& text) { return tmp_.write(name, text); }
