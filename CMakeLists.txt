@@ -35,6 +35,8 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# The kinematics of the SDK (cgda/kinematics.h) read URDF files.
+find_package(urdfdom REQUIRED)
 
 # Warnings for the project's own code (never for generated DDS code).
 add_library(cgda_warnings INTERFACE)

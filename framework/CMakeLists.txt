@@ -8,7 +8,9 @@ target_include_directories(cgda PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cgda
   PUBLIC Eigen3::Eigen Boost::headers Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
-  PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt)
+  PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt ${urdfdom_LIBRARIES})
+# urdfdom stays private: cgda/kinematics.h only forward-declares its types.
+target_include_directories(cgda SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(cgda PRIVATE
   CGDA_BUILD_PLUGIN_DIR="${CGDA_BUILD_PLUGIN_DIR}"
   CGDA_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${CGDA_INSTALL_PLUGIN_DIR}")

@@ -4,7 +4,7 @@
 # placed where the loader looks. KIND is checked against the plugin kinds;
 # the ABI record itself is emitted by CGDA_PLUGIN in the source.
 function(cgda_add_plugin name kind)
-  set(_kinds feature simulator optimizer strategy robot)
+  set(_kinds feature simulator optimizer strategy robot object)
   if(NOT kind IN_LIST _kinds)
     message(FATAL_ERROR "cgda_add_plugin(${name}): kind '${kind}' is not one of ${_kinds}")
   endif()
@@ -21,6 +21,9 @@ function(cgda_add_plugin name kind)
     string(REGEX MATCH "CGDA_PLUGIN\\([ \t\r\n]*([A-Za-z]+)[ \t\r\n]*,[^,]*,[ \t\r\n]*\"([^\"]*)\"" _line "${_text}")
     if(_line)
       string(TOLOWER "${CMAKE_MATCH_1}" _declared_kind)
+      if(_declared_kind STREQUAL "worldobject")
+        set(_declared_kind object)  # CGDA_PLUGIN(WorldObject, ...) is kind 'object'
+      endif()
       set(_declared_name "${CMAKE_MATCH_2}")
       if(NOT _declared_kind STREQUAL kind OR NOT _declared_name STREQUAL name)
         message(FATAL_ERROR "cgda_add_plugin(${name} ${kind}): ${_path} declares CGDA_PLUGIN(${CMAKE_MATCH_1}, ..., "

@@ -20,6 +20,7 @@
 #include "cgda/robot.h"
 #include "cgda/simulator.h"
 #include "cgda/strategy.h"
+#include "cgda/world_object.h"
 
 #ifndef CGDA_BUILD_PLUGIN_DIR
 #define CGDA_BUILD_PLUGIN_DIR ""
@@ -37,6 +38,7 @@ const char* to_string(PluginKind kind) {
     case PluginKind::optimizer: return "optimizer";
     case PluginKind::strategy: return "strategy";
     case PluginKind::robot: return "robot";
+    case PluginKind::world_object: return "object";
   }
   return "unknown";
 }
@@ -125,7 +127,7 @@ std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
     return std::nullopt;
   }
   const int kind = static_cast<int>(info.kind);
-  if (kind < static_cast<int>(PluginKind::feature) || kind > static_cast<int>(PluginKind::robot)) {
+  if (kind < static_cast<int>(PluginKind::feature) || kind > static_cast<int>(PluginKind::world_object)) {
     *reason = fmt::format("unknown plugin kind {}", kind);
     return std::nullopt;
   }
@@ -205,6 +207,7 @@ std::pair<void* (*)(const Library&, const Config&), void (*)(void*)> kind_ops(Pl
     case PluginKind::optimizer: return {&call_factory<Optimizer>, &destroy_as<Optimizer>};
     case PluginKind::strategy: return {&call_factory<Strategy>, &destroy_as<Strategy>};
     case PluginKind::robot: return {&call_factory<Robot>, &destroy_as<Robot>};
+    case PluginKind::world_object: return {&call_factory<WorldObject>, &destroy_as<WorldObject>};
   }
   throw Error(fmt::format("unknown plugin kind {}", static_cast<int>(kind)));
 }

@@ -11,7 +11,7 @@
 
 namespace cgda::features {
 EndEffectorPosition::EndEffectorPosition(const Config& c) {
-  model_ = sim::RobotModel::load(c.get_path("model"));
+  model_ = RobotModel::load(c.get_path("model"));
   sim::LinkFrame tool;
   Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();
   if (c.has("world")) {
@@ -28,7 +28,7 @@ EndEffectorPosition::EndEffectorPosition(const Config& c) {
   if (c.has("xyz")) tool.offset.translation() = sim::read_vec3(c, "xyz");
   if (c.has("rpy_deg")) {
     const Eigen::Vector3d rpy = sim::read_vec3(c, "rpy_deg") * (M_PI / 180.0);
-    tool.offset.linear() = sim::rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
+    tool.offset.linear() = rpy_to_matrix(rpy.x(), rpy.y(), rpy.z());
   }
   if (c.has("root_offset_xyz")) root_offset = sim::read_vec3(c, "root_offset_xyz");
   model_.link_index(tool.link, c.where(c.has("link") ? "link" : "world"));

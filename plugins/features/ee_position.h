@@ -10,7 +10,7 @@
 
 #include "cgda/config.h"
 #include "cgda/feature.h"
-#include "robot_model.h"
+#include "cgda/kinematics.h"
 
 namespace cgda::features {
 
@@ -27,8 +27,8 @@ class EndEffectorPosition final : public Feature {
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
  private:
-  sim::RobotModel model_;
-  sim::KinematicChain chain_;
+  RobotModel model_;
+  KinematicChain chain_;
   std::vector<int> chain_joints_;  // joint vector indices the chain uses
 };
 

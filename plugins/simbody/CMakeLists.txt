@@ -2,10 +2,9 @@
 # and iron worlds, the virtual camera. The core is a static library shared
 # with the feature plugins (URDF chain, wall, camera) and the tests.
 find_package(Simbody REQUIRED)
-find_package(urdfdom REQUIRED)
 
 add_library(cgda_simbody_core STATIC
-  robot_model.cc wall.cc virtual_camera.cc world.cc simbody_simulator.cc)
+  wall.cc virtual_camera.cc world.cc simbody_simulator.cc)
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -14,10 +13,9 @@ set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_P
 target_compile_options(cgda_multibody PRIVATE -UNDEBUG)
 target_link_libraries(cgda_multibody PUBLIC Eigen3::Eigen PRIVATE cgda_warnings SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(cgda_simbody_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(cgda_simbody_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(cgda_simbody_core
   PUBLIC cgda Eigen3::Eigen
-  PRIVATE cgda_warnings fmt::fmt cgda_multibody ${urdfdom_LIBRARIES})
+  PRIVATE cgda_warnings fmt::fmt cgda_multibody)
 set_target_properties(cgda_simbody_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 cgda_add_plugin(simbody simulator plugin.cc)

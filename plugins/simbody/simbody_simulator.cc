@@ -313,13 +313,31 @@ void SimbodySimulator::features(std::span<double> out) const {
   }
 }
 
-SensorData SimbodySimulator::sense() const {
-  SensorData d;
-  d.joint_names = shared_->model.joint_names();
-  d.joint_positions = q_;
-  if (shared_->world.iron) d.wrench = wrench();
-  if (shared_->world.camera) d.image = shared_->world.camera->render(*shared_->world.wall, cells_);
-  return d;
+void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const {
+  if (d.joint_names != shared_->model.joint_names()) d.joint_names = shared_->model.joint_names();
+  d.joint_positions.assign(q_.begin(), q_.end());
+  if (request.wrench && shared_->world.iron)
+    d.wrench = wrench();
+  else
+    d.wrench.reset();
+  if (request.image && shared_->world.camera)
+    d.image = shared_->world.camera->render(*shared_->world.wall, cells_);
+  else
+    d.image.reset();
+  d.world.clear();
+  if (request.world) {
+    if (shared_->world.wall) {
+      auto& cells = d.world["painted_cells"];
+      cells.resize(static_cast<std::size_t>(cells_.size()));
+      for (int c = 0; c < cells_.size(); ++c) cells[static_cast<std::size_t>(c)] = cells_.painted(c) ? 1.0 : 0.0;
+    }
+    if (shared_->world.iron) d.world["board_offset_m"] = {board_dz_};
+  }
+}
+
+SensorRequest SimbodySimulator::provides() const {
+  return {shared_->world.iron.has_value(), shared_->world.camera.has_value(),
+          shared_->world.wall.has_value() || shared_->world.iron.has_value()};
 }
 
 void SimbodySimulator::intervene(const std::string& what, const Config& params) {

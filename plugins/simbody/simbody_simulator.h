@@ -22,7 +22,7 @@
 
 #include "cgda/config.h"
 #include "cgda/simulator.h"
-#include "robot_model.h"
+#include "cgda/kinematics.h"
 #include "wall.h"
 #include "world.h"
 
@@ -46,7 +46,8 @@ class SimbodySimulator final : public Simulator {
   std::vector<double> joint_positions() const override { return q_; }
   std::vector<std::string> feature_names() const override;
   void features(std::span<double> out) const override;
-  SensorData sense() const override;
+  void sense(const SensorRequest& request, SensorData& out) const override;
+  SensorRequest provides() const override;
   void intervene(const std::string& what, const Config& params) override;
   std::unique_ptr<Simulator> clone() const override;
   bool copy_state_from(const Simulator& other) override;  // another SimbodySimulator of the same model and world

@@ -8,7 +8,7 @@
 
 #include "cgda/error.h"
 #include "config_vectors.h"
-#include "robot_model.h"
+#include "cgda/kinematics.h"
 
 namespace cgda::sim {
 namespace {

@@ -83,7 +83,7 @@ void SimulatedRobot::execute(std::span<const double> target) {
 
 SensorData SimulatedRobot::perceive() {
   apply_due_by_time();
-  return world_->sense();
+  return world_->sense_sensors();
 }
 
 }  // namespace cgda::simulated

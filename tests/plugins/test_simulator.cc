@@ -42,12 +42,11 @@ class TestSimulator final : public Simulator {
   void features(std::span<double> out) const override {
     for (std::size_t i = 0; i < toy_feature_names().size(); ++i) out[i] = toy_feature(toy_feature_names()[i], position_);
   }
-  SensorData sense() const override {
-    SensorData s;
+  void sense(const SensorRequest&, SensorData& s) const override {
     s.joint_names = joints_;
     s.joint_positions = position_;
-    return s;
   }
+  SensorRequest provides() const override { return {}; }
   void intervene(const std::string& what, const Config&) override {
     throw Error(fmt::format("testsimulator: no intervention named '{}'", what));
   }

@@ -99,14 +99,16 @@ void ToySimulator::features(std::span<double> out) const {
   out[2] = 100.0 * painted / cells_;
 }
 
-SensorData ToySimulator::sense() const {
-  SensorData s;
+// The toy has no camera: what it senses of its wall is the wall itself, as
+// world estimates, whatever the request (a simulated robot on a toy world
+// perceives them so).
+void ToySimulator::sense(const SensorRequest&, SensorData& s) const {
   s.time_s = time_s_;
   s.joint_names = joint_names_;
   s.joint_positions = joints_;
+  s.world.clear();
   s.world["painted_cells"] = painted_;
   s.world["wall_offset_deg"] = {offset_deg_};
-  return s;
 }
 
 void ToySimulator::intervene(const std::string& what, const Config& params) {

@@ -12,7 +12,7 @@
 // Interventions: "paint_cells" {cells = [indices]}, "push_joint"
 // {joint = "q0", delta_deg}, "move_board" {offset_deg} (shifts the wall and
 // its paint along q0).
-// sense() reports the world as "painted_cells" (0/1 per cell) and
+// sense() always reports the world as "painted_cells" (0/1 per cell) and
 // "wall_offset_deg", which sync() reads back.
 #pragma once
 
@@ -39,7 +39,8 @@ class ToySimulator final : public Simulator {
   std::vector<double> joint_positions() const override { return joints_; }
   std::vector<std::string> feature_names() const override { return {"x", "y", "painted"}; }
   void features(std::span<double> out) const override;
-  SensorData sense() const override;
+  void sense(const SensorRequest& request, SensorData& out) const override;
+  SensorRequest provides() const override { return {false, false, true}; }
   void intervene(const std::string& what, const Config& params) override;
   std::unique_ptr<Simulator> clone() const override { return std::make_unique<ToySimulator>(*this); }
 

@@ -56,7 +56,7 @@ Eigen::VectorXd ToyWorld::features_of(const ToySimulator& sim) const {
 
 Perception ToyWorld::perceive() {
   ++perceptions;
-  return {real.sense(), features_of(real)};
+  return {real.sense_sensors(), features_of(real)};
 }
 
 Context ToyWorld::context(Optimizer& optimizer, std::uint64_t seed) {

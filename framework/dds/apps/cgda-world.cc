@@ -281,7 +281,7 @@ class World {
         limits_(sim_->joint_limits()),
         inboxes_(o_.parts.size()) {
     // What this world senses decides which streams exist.
-    const cgda::SensorData probe = sim_->sense();
+    const cgda::SensorData probe = sim_->sense_sensors();
     if (probe.image && !o_.camera.empty()) {
       image_topic_ = dds::topics::image(o_.robot, o_.camera);
       image_writer_ = std::make_unique<dds::Publisher<msg::Image>>(participant_, image_topic_, dds::Qos::sensor());
@@ -430,7 +430,7 @@ class World {
       const bool image_due = image_writer_ && (Seconds(now - last_image) >= image_period || (moved && at_goal) ||
                                                intervened);
       if (image_due || wrench_writer_) {
-        cgda::SensorData sensed = sim_->sense();
+        cgda::SensorData sensed = sim_->sense_sensors();
         const auto stamp = dds::now_stamp();
         if (image_due && sensed.image) {
           image_.stamp(stamp);

@@ -20,7 +20,7 @@ namespace cgda {
 // Bumped whenever an interface in framework/include/cgda changes shape.
 inline constexpr int kPluginAbiVersion = 1;
 
-enum class PluginKind : int { feature = 1, simulator = 2, optimizer = 3, strategy = 4, robot = 5 };
+enum class PluginKind : int { feature = 1, simulator = 2, optimizer = 3, strategy = 4, robot = 5, world_object = 6 };
 const char* to_string(PluginKind kind);
 
 // Plain data: read from the library before any C++ object crosses.
@@ -37,6 +37,7 @@ class Simulator;
 class Optimizer;
 class Strategy;
 class Robot;
+class WorldObject;
 
 template <class T> struct KindOf;
 template <> struct KindOf<Feature> { static constexpr PluginKind value = PluginKind::feature; };
@@ -44,6 +45,27 @@ template <> struct KindOf<Simulator> { static constexpr PluginKind value = Plugi
 template <> struct KindOf<Optimizer> { static constexpr PluginKind value = PluginKind::optimizer; };
 template <> struct KindOf<Strategy> { static constexpr PluginKind value = PluginKind::strategy; };
 template <> struct KindOf<Robot> { static constexpr PluginKind value = PluginKind::robot; };
+template <> struct KindOf<WorldObject> { static constexpr PluginKind value = PluginKind::world_object; };
+
+// One config key a plugin reads, as the plugin declares it (PluginDescription):
+// the host checks configs against these, `cgda-host --describe` prints them
+// and docs/config.md is tested against them.
+struct KeySpec {
+  std::string name;           // under the plugin's table; nested tables dotted ("wall.rows")
+  std::string type;           // string, number, integer, bool, numbers, strings, path, table, tables
+  std::string default_value;  // TOML text; empty when required or when there is no default
+  std::string unit;           // "m", "deg", "N", "s", ... or empty
+  std::string doc;            // one line
+  bool required = false;
+};
+
+// What a plugin says of itself, in code: every plugin class has
+//   static cgda::PluginDescription describe();
+struct PluginDescription {
+  std::string summary;              // one line: what the plugin does
+  std::vector<KeySpec> keys;        // every key its table may hold
+  std::vector<std::string> gives;   // feature plugins: the feature names (or how they are formed)
+};
 
 // A factory takes the plugin's own config table (keys it does not read are
 // reported as unknown by the host) and returns a new object.

@@ -32,13 +32,27 @@ class Simulator {
   virtual void move(std::span<const double> target) = 0;
   virtual std::vector<double> joint_positions() const = 0;
 
-  // Features straight from the state (the fast path of mental execution).
+  // Features straight from the state (the fast path of mental execution;
+  // may be empty: every feature plugin can serve the mind through sense()).
   virtual std::vector<std::string> feature_names() const = 0;
   virtual void features(std::span<double> out) const = 0;  // feature_names().size()
 
-  // What the robot's sensors would read in this state (joints, wrench,
-  // camera image), for a simulated robot and for testing feature plugins.
-  virtual SensorData sense() const = 0;
+  // What the robot's sensors would read in this state, into `out` (reusing
+  // its memory): the joints always, and what `request` asks of the rest:
+  // the wrench, the camera image, world estimates of this state (e.g.
+  // "painted_cells"). What the world lacks (no camera in it) stays empty;
+  // provides() says what it has. Feature plugins compute their values in
+  // the mind from this (Feature::needs()); a simulated robot perceives with
+  // it (never with world estimates: those are what perception infers).
+  virtual void sense(const SensorRequest& request, SensorData& out) const = 0;
+  // What sense() can fill in this world.
+  virtual SensorRequest provides() const = 0;
+  // Every sensor but the world estimates: what a simulated robot perceives.
+  SensorData sense_sensors() const {
+    SensorData d;
+    sense(SensorRequest{true, true, false}, d);
+    return d;
+  }
 
   // Scripted change of the world by someone else (a person painting cells,
   // moving the board, pushing a joint). `what` names the intervention and

@@ -49,7 +49,7 @@ void expect_camera_path_agrees(sim::SimbodySimulator& sim, std::uint32_t seed) {
     sim.intervene("paint_cells", Config::parse("cells = [" + cells + "]", "test"));
     std::vector<double> state(4);
     sim.features(state);
-    const SensorData seen = sim.sense();
+    const SensorData seen = sim.sense_sensors();
     double percent = -1;
     WorldEstimate world;
     feature.extract(seen, std::span<double>(&percent, 1), world);
@@ -105,7 +105,7 @@ TEST(PaintedArea, AfterRealBrushStrokes) {
   EXPECT_GT(state[0], 5.0);
   double percent = 0;
   WorldEstimate world;
-  PaintedArea(PaintedAreaOptions{}).extract(sim.sense(), std::span<double>(&percent, 1), world);
+  PaintedArea(PaintedAreaOptions{}).extract(sim.sense_sensors(), std::span<double>(&percent, 1), world);
   EXPECT_DOUBLE_EQ(percent, state[0]);
   // The estimate syncs a fresh mental simulator to the same wall.
   sim::SimbodySimulator mind(kUrdf, kPaint);
@@ -148,7 +148,7 @@ TEST(EndEffectorPosition, AgreesWithTheSimulatorsFastPath) {
       sim.features(state);
       double ee[3];
       WorldEstimate w;
-      feature.extract(sim.sense(), ee, w);
+      feature.extract(sim.sense_sensors(), ee, w);
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(ee[k], state[static_cast<std::size_t>(ix + k)], 1e-12);
     }
   }
@@ -190,7 +190,7 @@ TEST(WrenchAxis, PicksOneComponent) {
   EXPECT_EQ(fz.names(), std::vector<std::string>{"fz"});
   double v = 0;
   WorldEstimate w;
-  fz.extract(sim.sense(), std::span<double>(&v, 1), w);
+  fz.extract(sim.sense_sensors(), std::span<double>(&v, 1), w);
   EXPECT_EQ(v, state[3]);
   EXPECT_LT(v, 0.0);
   const WrenchAxis tx(config("axis = \"tx\""));
@@ -213,7 +213,7 @@ TEST(FeaturePlugins, LoadThroughThePluginLoader) {
   sim.intervene("paint_cells", Config::parse("cells = [1, 2, 3, 20, 40]", "test"));
   double percent = 0;
   WorldEstimate w;
-  area->extract(sim.sense(), std::span<double>(&percent, 1), w);
+  area->extract(sim.sense_sensors(), std::span<double>(&percent, 1), w);
   EXPECT_DOUBLE_EQ(percent, 5 * 100.0 / 64);
 }
 

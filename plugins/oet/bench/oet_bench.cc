@@ -71,7 +71,7 @@ BENCHMARK(BM_CandidateAfterReset)->Unit(benchmark::kMicrosecond);
 void BM_CandidateAfterSync(benchmark::State& state) {
   auto& s = setup();
   cgda::MentalExecution m(std::shared_ptr<cgda::Simulator>(s.simulator->clone()), s.features);
-  cgda::SensorData perceived = s.simulator->sense();
+  cgda::SensorData perceived = s.simulator->sense_sensors();
   perceived.image.reset();
   std::size_t k = 0;
   for (auto _ : state) {

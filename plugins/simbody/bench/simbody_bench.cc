@@ -45,7 +45,7 @@ void evaluations(benchmark::State& state, const char* world) {
 void sync_evaluations(benchmark::State& state, const char* world) {
   cgda::sim::SimbodySimulator sim(kConfigs / "teo/teo.urdf", kConfigs / "worlds" / world);
   const auto goals = targets(sim, 1024);
-  cgda::SensorData seen = sim.sense();
+  cgda::SensorData seen = sim.sense_sensors();
   seen.image.reset();
   if (sim.world().wall) seen.world["painted_cells"] = std::vector<double>(64, 0.0);
   std::vector<double> f(sim.feature_names().size());
@@ -62,7 +62,7 @@ void sync_evaluations(benchmark::State& state, const char* world) {
 
 void render(benchmark::State& state) {
   cgda::sim::SimbodySimulator sim(kConfigs / "teo/teo.urdf", kConfigs / "worlds/paint.toml");
-  for (auto _ : state) benchmark::DoNotOptimize(sim.sense().image->rgb.data());
+  for (auto _ : state) benchmark::DoNotOptimize(sim.sense_sensors().image->rgb.data());
 }
 
 BENCHMARK_CAPTURE(evaluations, paint, "paint.toml");

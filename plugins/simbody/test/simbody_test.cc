@@ -331,7 +331,7 @@ TEST(SimbodyPaint, InterventionsPaintCellsAndPushJoints) {
 
 TEST(SimbodyPaint, SenseRendersTheCameraImage) {
   SimbodySimulator sim(kUrdf, kPaint);
-  const SensorData d = sim.sense();
+  const SensorData d = sim.sense_sensors();
   ASSERT_TRUE(d.image.has_value());
   EXPECT_EQ(d.image->width, 320);
   EXPECT_EQ(d.image->height, 240);
@@ -487,7 +487,7 @@ TEST(SimbodyIron, StartsWhereTheDemonstrationsStartedAndReadsTheirSensorOffset) 
   sim.move(arm(sim, -20, -29, 32));
   sim.features(f);
   EXPECT_EQ(f[3], 5.8);
-  EXPECT_EQ(sim.sense().wrench.value()[0], 0.0);
+  EXPECT_EQ(sim.sense_sensors().wrench.value()[0], 0.0);
   const auto tared = variant(kIron, "tared.toml", "force_offset_n = [0.0, 0.0, 5.8]", "");
   SimbodySimulator bare(kUrdf, tared);
   bare.features(f);
@@ -500,7 +500,7 @@ TEST(SimbodyIron, StartsWhereTheDemonstrationsStartedAndReadsTheirSensorOffset) 
 TEST(SimbodyIron, SenseReportsTheWrench) {
   SimbodySimulator sim(kUrdf, kIron);
   sim.move(arm(sim, -15, -23, 26));
-  const SensorData d = sim.sense();
+  const SensorData d = sim.sense_sensors();
   ASSERT_TRUE(d.wrench.has_value());
   EXPECT_FALSE(d.image.has_value());
   std::vector<double> f(4);

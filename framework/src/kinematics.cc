@@ -1,4 +1,4 @@
-#include "robot_model.h"
+#include "cgda/kinematics.h"
 
 #include <fstream>
 #include <functional>
@@ -10,7 +10,7 @@
 
 #include "cgda/error.h"
 
-namespace cgda::sim {
+namespace cgda {
 namespace {
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -213,4 +213,4 @@ Eigen::Vector3d KinematicChain::Sweep::position(double s) const {
   return before_ * p;
 }
 
-}  // namespace cgda::sim
+}  // namespace cgda

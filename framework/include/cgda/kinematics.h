@@ -1,8 +1,10 @@
-// The robot's kinematic model, read from a URDF with urdfdom: the movable
-// joints (name, limits) and the serial chain from the root link to any link,
-// as fixed joint-origin transforms and joint axes. The chain is what the
-// mental simulator's hot path and the ee_position feature evaluate; the
-// Simbody system is built from the same RobotModel, so both see one model.
+// Kinematics of the configured robot, part of the SDK (libcgda): the URDF
+// read with urdfdom, its movable joints (name, limits) and the serial chain
+// from the root link to any link as fixed joint-origin transforms and joint
+// axes; forward kinematics of link poses and of a tool point. The simbody
+// simulator's hot path and the feature plugins (ee_position, and any
+// out-of-tree one) evaluate the same chain, so the mind and perception see
+// one model.
 #pragma once
 
 #include <filesystem>
@@ -18,7 +20,7 @@ namespace urdf {
 class ModelInterface;
 }
 
-namespace cgda::sim {
+namespace cgda {
 
 // One joint of the URDF as the simulator uses it.
 struct ModelJoint {
@@ -123,4 +125,4 @@ class RobotModel {
 // Rotation from roll-pitch-yaw (URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)).
 Eigen::Matrix3d rpy_to_matrix(double roll, double pitch, double yaw);
 
-}  // namespace cgda::sim
+}  // namespace cgda
