@@ -59,6 +59,19 @@ void print_check(const std::string& config_file, const cgda::Host& host) {
   for (const auto& p : host.loaded())
     std::cout << fmt::format("  {:<10} {:<16} {:<8} {}  [{}]\n", cgda::to_string(p.kind), p.name, p.version,
                              p.library.string(), p.table);
+  // Which path serves each feature in the mind (docs/plugins.md).
+  for (const auto& f : host.feature_paths()) {
+    std::string columns;
+    for (const auto& n : f.names) columns += (columns.empty() ? "" : ", ") + n;
+    std::string reads = "joints";
+    if (f.needs.wrench) reads += ", wrench";
+    if (f.needs.image) reads += ", camera image";
+    if (f.needs.world) reads += ", world estimates";
+    std::cout << fmt::format("  mind       {:<16} {}  [{}]\n", columns,
+                             f.mind_by_simulator ? "from the simulator's state (fast path)"
+                                                 : fmt::format("by feature plugin '{}' from the sensed {}", f.plugin, reads),
+                             f.table);
+  }
   std::cout << fmt::format("  seed       {}\n", host.seed());
 }
 

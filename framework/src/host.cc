@@ -185,10 +185,64 @@ Host Host::from_config(Config config, const HostOptions& options) {
     host.robot_index_.push_back(static_cast<int>(it - sim_joints.begin()));
   }
 
-  // The mental fast path must report every model feature from its state.
+  // How each feature plugin serves the mind: the simulator's state by name
+  // (the fast path) or the plugin's own extract() on what the simulator
+  // senses. And the ports: what each feature reads must be there, in the
+  // robot's perception and, on the feature path, in the mental simulator.
+  const auto sim_names = host.simulator_->feature_names();
+  const SensorRequest robot_gives = host.robot_->provides();
+  const SensorRequest mind_gives = host.simulator_->provides();
+  int first = 0;
+  for (std::size_t i = 0; i < feature_tables.size(); ++i) {
+    const Config& table = feature_tables[i];
+    const auto& feature = host.features_[i];
+    FeaturePath path;
+    path.table = table.prefix();
+    path.plugin = table.get_string("plugin");
+    path.names = feature->names();
+    path.needs = feature->needs();
+    const std::string mind = table.get_choice("mind", "auto", {"auto", "simulator", "plugin"});
+    const bool offered = std::all_of(path.names.begin(), path.names.end(), [&](const std::string& n) {
+      return std::find(sim_names.begin(), sim_names.end(), n) != sim_names.end();
+    });
+    if (mind == "simulator" && !offered)
+      table.fail("mind", fmt::format("simulator '{}' does not report ({}) from its state (it reports: {}); "
+                                     "use mind = \"plugin\" or \"auto\"",
+                                     sim_table.get_string("plugin"), join(path.names),
+                                     sim_names.empty() ? "none" : join(sim_names)));
+    path.mind_by_simulator = mind == "simulator" || (mind == "auto" && offered);
+    const auto lacking = [](const SensorRequest& gives, const SensorRequest& needs) {
+      std::vector<std::string> out;
+      if (needs.wrench && !gives.wrench) out.push_back("a wrench");
+      if (needs.image && !gives.image) out.push_back("a camera image");
+      if (needs.world && !gives.world) out.push_back("world estimates");
+      return join(out, " and ");
+    };
+    SensorRequest perceived = path.needs;
+    perceived.world = false;  // perception infers them; only the mind can be asked for them
+    if (!robot_gives.covers(perceived))
+      table.fail("plugin", fmt::format("feature plugin '{}' reads {}, which robot '{}' does not give",
+                                       path.plugin, lacking(robot_gives, perceived),
+                                       robot_table.get_string("plugin")));
+    if (!path.mind_by_simulator) {
+      if (!mind_gives.covers(path.needs))
+        table.fail("plugin", fmt::format("feature plugin '{}' serves the mind from {}, which simulator '{}' "
+                                         "does not sense in its world{}",
+                                         path.plugin, lacking(mind_gives, path.needs), sim_table.get_string("plugin"),
+                                         offered ? "" : " (nor does it report the feature from its state)"));
+      host.mind_features_.push_back({feature, first, static_cast<int>(path.names.size())});
+    }
+    first += static_cast<int>(path.names.size());
+    host.feature_paths_.push_back(std::move(path));
+  }
+  // A mental execution must compute every model feature: once here, on a
+  // clone in the initial state, so that a feature that fails in the mind
+  // fails before the run.
   at_key(sim_table, "plugin", [&] {
     auto probe = adopt<Simulator>(host.simulator_, host.simulator_->clone());
-    MentalExecution check(probe, host.model_.feature_names);
+    probe->reset();
+    MentalExecution check(probe, host.model_.feature_names, host.mind_features_);
+    if (!host.mind_features_.empty()) check.features();
     return 0;
   });
 
@@ -289,7 +343,7 @@ RunReport Host::run() {
       copy = adopt<Simulator>(simulator_, simulator_->clone());
     }
     copy->reset();
-    return std::make_unique<MentalExecution>(std::move(copy), model_.feature_names);
+    return std::make_unique<MentalExecution>(std::move(copy), model_.feature_names, mind_features_);
   };
   context.perceive = [this] { return perceive(); };
   std::vector<double> robot_target(robot_index_.size());

@@ -35,6 +35,7 @@ class PaintedArea final : public Feature {
   explicit PaintedArea(PaintedAreaOptions options) : options_(options) {}
 
   std::vector<std::string> names() const override { return {"painted_percent"}; }
+  SensorRequest needs() const override { return {.wrench = false, .image = true, .world = false}; }
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
   // The cells (0/1, row-major) seen in an image; throws when no wall is found.

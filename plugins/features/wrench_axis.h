@@ -18,6 +18,7 @@ class WrenchAxis final : public Feature {
   explicit WrenchAxis(const Config& config);
 
   std::vector<std::string> names() const override { return {name_}; }
+  SensorRequest needs() const override { return {.wrench = true, .image = false, .world = false}; }
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
  private:

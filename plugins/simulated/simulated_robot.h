@@ -46,6 +46,12 @@ class SimulatedRobot final : public Robot {
   const std::vector<std::string>& joint_names() const override { return world_->joint_names(); }
   void execute(std::span<const double> target) override;
   SensorData perceive() override;
+  // The world's sensors (its world estimates are the mind's, not perception's).
+  SensorRequest provides() const override {
+    SensorRequest r = world_->provides();
+    r.world = false;
+    return r;
+  }
 
   int motor_executions() const { return steps_; }
   const Simulator& world() const { return *world_; }

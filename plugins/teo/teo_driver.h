@@ -60,6 +60,10 @@ class TeoDriver : public Robot {
   const std::vector<std::string>& joint_names() const override;
   void execute(std::span<const double> target) override;
   SensorData perceive() override;
+  // The streams the config names: a wrench with `wrench`, an image with `camera`.
+  SensorRequest provides() const override {
+    return {!options().wrench_sensor.empty(), !options().camera.empty(), false};
+  }
 
   const TeoOptions& options() const;
 

@@ -47,6 +47,18 @@ struct LoadedPlugin {
   std::string table;  // its config table, e.g. "features[1]"
 };
 
+// How one feature plugin's columns are computed in the mind: from the
+// simulator's state by name (the fast path) or by the plugin itself on what
+// the mental simulator senses (`mind` in its [[features]] table: "auto",
+// the default, takes the fast path when the simulator reports every name).
+struct FeaturePath {
+  std::string table;               // "features[1]"
+  std::string plugin;              // the feature plugin
+  std::vector<std::string> names;  // its columns
+  SensorRequest needs;             // what its extract() reads besides the joints
+  bool mind_by_simulator = true;
+};
+
 // [plugins] paths of a config (relative ones against the config's folder):
 // searched before CGDA_PLUGIN_PATH and the built-in folders.
 std::vector<std::filesystem::path> plugin_search_paths(const Config& config);
@@ -70,6 +82,8 @@ class Host {
   const std::string& strategy_name() const { return strategy_name_; }
   std::uint64_t seed() const { return seed_; }
   const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
+  // One per [[features]] table, in order: which path serves the mind.
+  const std::vector<FeaturePath>& feature_paths() const { return feature_paths_; }
   const std::vector<std::filesystem::path>& plugin_paths() const { return plugin_paths_; }
   // What the config asked for but was adjusted (e.g. gene bounds narrowed
   // to the joint limits), one message each, naming the config position.
@@ -91,6 +105,8 @@ class Host {
   DtwMode dtw_mode_ = DtwMode::independent;
   std::vector<std::shared_ptr<Feature>> features_;
   std::vector<int> feature_width_;  // names().size() of each feature plugin
+  std::vector<MentalFeature> mind_features_;  // the feature plugins that serve the mind themselves
+  std::vector<FeaturePath> feature_paths_;
   std::shared_ptr<Simulator> simulator_;
   std::shared_ptr<Robot> robot_;
   std::shared_ptr<Optimizer> optimizer_;

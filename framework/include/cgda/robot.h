@@ -20,6 +20,11 @@ class Robot {
   virtual void execute(std::span<const double> target) = 0;
   // Sensor perception: the latest joint positions, wrench and image.
   virtual SensorData perceive() = 0;
+  // What perceive() gives besides the joints (never world estimates: those
+  // are what feature plugins infer). The host checks every feature's
+  // needs() against it when it assembles a run. The default claims every
+  // sensor, for a robot that cannot tell before it runs.
+  virtual SensorRequest provides() const { return {true, true, false}; }
 };
 
 }  // namespace cgda

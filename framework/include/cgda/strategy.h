@@ -16,6 +16,7 @@
 
 #include "cgda/action_model.h"
 #include "cgda/evolution.h"
+#include "cgda/feature.h"
 #include "cgda/genes.h"
 #include "cgda/optimizer.h"
 #include "cgda/plugin.h"
@@ -25,11 +26,27 @@
 
 namespace cgda {
 
-// A mental simulator plus the map from its feature names to the action
-// model's feature order. Cheap to use in a hot loop: no allocation per call.
+// A feature plugin that serves mental execution itself: its extract() runs on
+// what the mental simulator senses in its state (Simulator::sense() with the
+// plugin's needs()), for the action model's columns [first, first + count).
+struct MentalFeature {
+  std::shared_ptr<const Feature> feature;
+  int first = 0;
+  int count = 0;
+};
+
+// A mental simulator plus how each of the action model's features is
+// computed from it: a column no MentalFeature covers is read from the
+// simulator's state by name (the fast path, Simulator::features()), the
+// others by their feature plugin from the sensed state (the same code as in
+// sensor perception). Cheap to use in a hot loop: the fast path allocates
+// nothing per call, the feature path reuses its sensed data.
 class MentalExecution {
  public:
-  MentalExecution(std::shared_ptr<Simulator> simulator, const std::vector<std::string>& model_features);
+  // Throws cgda::Error when a column is left to the fast path and the
+  // simulator does not report it, or a plugin column is out of range.
+  MentalExecution(std::shared_ptr<Simulator> simulator, const std::vector<std::string>& model_features,
+                  std::vector<MentalFeature> plugin_features = {});
   Simulator& simulator() { return *simulator_; }
   // Moves to the joints of `genes_deg` (through `map`) and returns the features.
   const Eigen::VectorXd& move(const GeneMap& map, std::span<const double> genes_deg);
@@ -45,8 +62,14 @@ class MentalExecution {
 
  private:
   std::shared_ptr<Simulator> simulator_;
-  std::vector<int> index_;  // model feature i = simulator feature index_[i]
+  std::vector<std::string> names_;  // model columns, for messages
+  std::vector<int> index_;          // model feature i = simulator feature index_[i], -1: a plugin's column
+  bool any_fast_ = false;
   std::vector<double> raw_;
+  std::vector<MentalFeature> plugins_;
+  SensorRequest request_;           // what the plugins need sensed
+  SensorData sensed_;
+  WorldEstimate scratch_world_;     // the plugins' estimates (unused in the mind)
   std::vector<double> joints_;
   Eigen::VectorXd features_;
 };
