@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The out-of-tree plugin test: install cgda into a temporary prefix, build
-# docs/plugin-template against the installed package only, run its test, and
-# run the installed cgda-host with a config that uses the new plugin.
+# the templates of docs/plugin-template (random_search, an optimizer;
+# ee_distance, a feature) against the installed package only, run their
+# tests, and run the installed cgda-host with configs that use them.
 # usage: out_of_tree.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -17,7 +18,7 @@ fail() { echo "out-of-tree: $*" >&2; exit 1; }
 
 echo "== install into $prefix"
 cmake --install "$build" --prefix "$prefix" >"$work/install.log"
-for f in include/cgda/plugin.h include/cgda/dds/participant.h include/cgda/msg/joint_state.h \
+for f in include/cgda/plugin.h include/cgda/kinematics.h include/cgda/world_object.h include/cgda/dds/participant.h include/cgda/msg/joint_state.h \
          lib/cmake/cgda/cgdaConfig.cmake lib/cmake/cgda/CgdaPlugin.cmake share/cgda/idl/joint_state.idl \
          share/cgda/configs/paint.toml bin/cgda-host bin/cgda-generalize bin/cgda-echo; do
   [ -e "$prefix/$f" ] || fail "the install lacks $f"
@@ -43,7 +44,7 @@ grep -E '^optimizer +sst ' "$work/installed.txt" >/dev/null || fail "the install
 if grep -v "$prefix/lib/cgda/plugins/" "$work/installed.txt"; then fail "plugins listed from outside the prefix"; fi
 
 echo "== build the plugin template against the installed package"
-cp -r "$source/docs/plugin-template" "$work/plugin"
+cp -r "$source/docs/plugin-template/random_search" "$work/plugin"
 cmake -S "$work/plugin" -B "$work/plugin/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >"$work/configure.log" ||
   { cat "$work/configure.log"; fail "the template does not configure"; }
 cmake --build "$work/plugin/build" -j2 >"$work/build.log" || { cat "$work/build.log"; fail "the template does not build"; }
@@ -143,4 +144,28 @@ CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --config "$configs/my-paint
   --report "$work/report.json" --quiet
 grep -q '"strategy": *"oet"' "$work/report.json" || fail "the report names no strategy: $(head -c 400 "$work/report.json")"
 grep -q '"steps"' "$work/report.json" || fail "the report has no steps"
+echo "== the feature template (ee_distance): built against the installed package, with its test"
+cp -r "$source/docs/plugin-template/ee_distance" "$work/ee_distance"
+cmake -S "$work/ee_distance" -B "$work/ee_distance/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" \
+  >"$work/ee_configure.log" 2>&1 || { cat "$work/ee_configure.log"; fail "ee_distance does not configure"; }
+cmake --build "$work/ee_distance/build" -j2 >"$work/ee_build.log" 2>&1 || { cat "$work/ee_build.log"; fail "ee_distance does not build"; }
+ee_dir=$work/ee_distance/build
+[ -e "$ee_dir/libcgda_plugin_ee_distance.so" ] || fail "the template built no libcgda_plugin_ee_distance.so"
+"$ee_dir/ee_distance_test"
+
+echo "== the installed host runs OET with it: the plugin serves the mind, every goal reached"
+ee_config=$source/docs/plugin-template/ee_distance/ee-distance.toml
+CGDA_PLUGIN_PATH=$ee_dir "$prefix/bin/cgda-host" --config "$ee_config" --check | tee "$work/ee_check.txt"
+grep -E "feature +ee_distance +1\.0\.0 +$ee_dir/libcgda_plugin_ee_distance\.so" "$work/ee_check.txt" >/dev/null ||
+  fail "--check did not load ee_distance from the template's build"
+grep -E "mind +ee_distance +by feature plugin 'ee_distance'" "$work/ee_check.txt" >/dev/null ||
+  fail "--check does not say that ee_distance serves the mind itself"
+CGDA_PLUGIN_PATH=$ee_dir "$prefix/bin/cgda-host" --config "$ee_config" --report "$work/ee.json" --quiet
+python3 - "$work/ee.json" <<'PY' || fail "the ee_distance run did not reach every goal"
+import json, sys
+r = json.load(open(sys.argv[1]))
+print(f"ee-distance: {r['goals_reached']} of {r['n_goals']} goals, {len(r['steps'])} moves, "
+      f"distance {r['steps'][0]['features'][0]:.4f} -> {r['steps'][-1]['features'][0]:.4f} m")
+sys.exit(0 if r["goals_reached"] == r["n_goals"] and r["steps"][-1]["features"][0] < r["steps"][0]["features"][0] else 1)
+PY
 echo "out-of-tree plugin: ok"
