@@ -337,6 +337,7 @@ TEST_P(RealConfigTest, CheckPasses) {
   const fs::path file = fs::path(CGDA_SOURCE_DIR) / "configs" / GetParam();
   std::vector<std::string> needed = {"simbody", "simulated", "sst", "de", "oet", "painted_area"};
   if (std::string(GetParam()) == "iron.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position", "wrench_axis"};
+  if (std::string(GetParam()) == "reach.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position"};
   std::string missing;
   for (const auto& name : needed)
     if (!fs::exists(fs::path(CGDA_PLUGIN_DIR) / ("libcgda_plugin_" + name + ".so"))) missing += " " + name;
@@ -348,7 +349,7 @@ TEST_P(RealConfigTest, CheckPasses) {
 
 INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest,
                          ::testing::Values("paint.toml", "iron.toml", "paint-intervention.toml", "paint-misplaced.toml",
-                                           "paint-de.toml"),
+                                           "paint-de.toml", "reach.toml"),
                          [](const auto& param_info) {
                            std::string name = fs::path(param_info.param).stem().string();
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -76,6 +76,14 @@ TEST_F(Tools, RegeneratesTheCommittedPaintModel) {
   EXPECT_EQ(model.feature_names, std::vector<std::string>{"painted_percent"});
 }
 
+TEST_F(Tools, RegeneratesTheCommittedReachModel) {
+  const Result r = run("cgda-generalize", {"--tmin", "2", "--names", "ee_x,ee_y,ee_z", "iron/teo/rightArm/*.csv:2,3,4"},
+                       kIcra);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "n=13 D_time=27.25 demonstrations=4\n");
+  EXPECT_EQ(r.out, read_file(kRepo / "configs" / "models" / "reach.txt"));
+}
+
 TEST_F(Tools, RegeneratesTheCommittedIronModel) {
   const Result r = run("cgda-generalize",
                        {"--tmin", "3", "--names", "ee_x,ee_y,ee_z,fz", "iron/teo/rightArm/*.csv:2,3,4",
