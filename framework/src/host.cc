@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "cgda/checked_optimizer.h"
 #include "cgda/error.h"
 
 namespace cgda {
@@ -246,7 +247,10 @@ Host Host::from_config(Config config, const HostOptions& options) {
     return 0;
   });
 
-  host.optimizer_ = make_plugin<Optimizer>(loader, config.section("optimizer"), host.loaded_);
+  // Every optimizer plugin behind the one check of its ask/tell contract.
+  host.optimizer_ = std::make_shared<CheckedOptimizer>(
+      make_plugin<Optimizer>(loader, config.section("optimizer"), host.loaded_),
+      fmt::format("optimizer '{}'", config.section("optimizer").get_string("plugin")));
   const Config strategy_table = config.section("strategy");
   host.strategy_name_ = strategy_table.get_string("plugin");
   host.strategy_ = make_plugin<Strategy>(loader, strategy_table, host.loaded_);
