@@ -7,7 +7,7 @@
 
 #include "cgda/error.h"
 #include "config_vectors.h"
-#include "world.h"
+#include "world_robot.h"
 
 namespace cgda::features {
 EndEffectorPosition::EndEffectorPosition(const Config& c) {
@@ -15,7 +15,9 @@ EndEffectorPosition::EndEffectorPosition(const Config& c) {
   sim::LinkFrame tool;
   Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();
   if (c.has("world")) {
-    const sim::WorldDescription world = sim::WorldDescription::load(c.get_path("world"));
+    // Only the world's [robot] and [tool] tables: the simulator that loads
+    // the same file checks the rest (its objects are none of ours).
+    const sim::WorldRobot world = sim::WorldRobot::load(c.get_path("world"));
     tool = world.tool;
     root_offset = world.root_offset;
   } else if (!c.has("link")) {

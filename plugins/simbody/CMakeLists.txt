@@ -1,10 +1,20 @@
-# Simulator plugin "simbody": TEO's mental model (URDF -> Simbody), the paint
-# and iron worlds, the virtual camera. The core is a static library shared
-# with the feature plugins (URDF chain, wall, camera) and the tests.
+# Simulator plugin "simbody": TEO's mental model (URDF -> Simbody), a world
+# of objects whose types are object plugins (plugins/objects), the virtual
+# camera and the wrist force/torque sensor.
 find_package(Simbody REQUIRED)
 
-add_library(cgda_simbody_core STATIC
-  wall.cc virtual_camera.cc world.cc simbody_simulator.cc)
+# The 3-vector reader every world and object table uses (header only).
+add_library(cgda_config_vectors INTERFACE)
+target_include_directories(cgda_config_vectors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The robot's part of a world file ([robot] root offset, [tool] frame):
+# what the feature plugins read of a world, without its objects.
+add_library(cgda_world_robot STATIC world_robot.cc)
+target_include_directories(cgda_world_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cgda_world_robot PUBLIC cgda cgda_config_vectors Eigen3::Eigen PRIVATE cgda_warnings fmt::fmt)
+set_target_properties(cgda_world_robot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc)
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -14,16 +24,20 @@ target_compile_options(cgda_multibody PRIVATE -UNDEBUG)
 target_link_libraries(cgda_multibody PUBLIC Eigen3::Eigen PRIVATE cgda_warnings SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(cgda_simbody_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cgda_simbody_core
-  PUBLIC cgda Eigen3::Eigen
+  PUBLIC cgda cgda_world_robot Eigen3::Eigen
   PRIVATE cgda_warnings fmt::fmt cgda_multibody)
 set_target_properties(cgda_simbody_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 cgda_add_plugin(simbody simulator plugin.cc)
 target_link_libraries(cgda_plugin_simbody PRIVATE cgda_simbody_core)
+# The shipped worlds are made of the reference object types.
+add_dependencies(cgda_plugin_simbody
+  cgda_plugin_paintable_surface cgda_plugin_compliant_surface cgda_plugin_rigid_box cgda_plugin_contact_sphere)
 
 if(CGDA_BUILD_TESTS)
   cgda_add_test(simbody_test SOURCES test/simbody_test.cc LIBS cgda_simbody_core ${urdfdom_LIBRARIES})
   target_include_directories(simbody_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+  target_compile_definitions(simbody_test PRIVATE CGDA_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/cgda/test-plugins")
   add_dependencies(simbody_test cgda_plugin_simbody)
 endif()
 
@@ -32,4 +46,5 @@ if(CGDA_BUILD_BENCHMARKS)
   add_executable(simbody_bench bench/simbody_bench.cc)
   target_link_libraries(simbody_bench PRIVATE cgda_simbody_core cgda_warnings benchmark::benchmark)
   target_compile_definitions(simbody_bench PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(simbody_bench cgda_plugin_simbody)
 endif()

@@ -1,5 +1,7 @@
 #include "multibody.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Simbody.h>
@@ -36,6 +38,33 @@ SimTK::Body::Rigid rigid_body(const MultibodyLink& link) {
   return SimTK::Body::Rigid(SimTK::MassProperties(m, com, i_com.shiftFromMassCenter(com, m)));
 }
 
+// Simbody's half-space is the solid x > 0 of its frame: turning x to -z
+// makes it the solid below the xy plane.
+const SimTK::Rotation kHalfSpaceDown(SimTK::Pi / 2, SimTK::YAxis);
+
+void add_surface(SimTK::Body::Rigid& body, const MultibodySurface& m) {
+  const SimTK::ContactMaterial material(m.stiffness, m.dissipation, m.friction, m.friction, 0.0);
+  switch (m.shape) {
+    case MultibodySurface::Shape::half_space:
+      body.addContactSurface(transform(m.pose) * SimTK::Transform(kHalfSpaceDown),
+                             SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
+      break;
+    case MultibodySurface::Shape::sphere:
+      body.addContactSurface(transform(m.pose),
+                             SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(m.radius), material));
+      break;
+    case MultibodySurface::Shape::box: {
+      // Edges of about 1 cm: a 3 cm sphere pressing a few millimetres deep
+      // then covers several faces (elastic-foundation contact acts per face).
+      const int resolution = std::clamp(static_cast<int>(std::ceil(m.half_extents.maxCoeff() / 0.01)), 1, 100);
+      const SimTK::PolygonalMesh mesh = SimTK::PolygonalMesh::createBrickMesh(vec3(m.half_extents), resolution);
+      body.addContactSurface(transform(m.pose),
+                             SimTK::ContactSurface(SimTK::ContactGeometry::TriangleMesh(mesh), material, 0.01));
+      break;
+    }
+  }
+}
+
 }  // namespace
 
 struct Multibody::Impl {
@@ -46,9 +75,11 @@ struct Multibody::Impl {
   SimTK::CompliantContactSubsystem contact{system, tracker};
   std::vector<SimTK::MobilizedBodyIndex> link_body;
   std::vector<SimTK::MobilizedBodyIndex> joint_body;
-  SimTK::MobilizedBodyIndex board_body;
-  SimTK::ContactSurfaceIndex iron_surface;
-  std::optional<ContactSetup> setup;
+  std::vector<SimTK::MobilizedBodyIndex> world_body;
+  std::vector<int> sensed_surfaces;  // tracker indexes of the shapes the sensor reads
+  int sensor_link = -1;
+  Eigen::Isometry3d sensor_offset = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Matrix3d> world_rotation;  // of each world body's pose
   SimTK::State default_state;
 };
 
@@ -65,10 +96,11 @@ Multibody::State& Multibody::State::operator=(const State& other) {
 }
 
 Multibody::Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vector3d& root_offset,
-                     const std::optional<ContactSetup>& contact)
+                     const MultibodyContact& contact)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.setup = contact;
+  s.sensor_link = contact.sensor_link;
+  s.sensor_offset = contact.sensor_offset;
   // Gravity, for a complete model; the arm is position controlled, so only
   // contact forces are ever read from this system.
   SimTK::Force::Gravity(s.forces, s.matter, -SimTK::ZAxis, 9.81);
@@ -76,15 +108,21 @@ Multibody::Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vecto
   for (const auto& l : links) joints += l.movable ? 1 : 0;
   s.link_body.assign(links.size(), SimTK::MobilizedBodyIndex());
   s.joint_body.assign(static_cast<std::size_t>(joints), SimTK::MobilizedBodyIndex());
+  // The links the sensor carries (itself included): parents come first.
+  std::vector<bool> sensed(links.size(), false);
+  for (std::size_t li = 0; li < links.size(); ++li)
+    sensed[li] = static_cast<int>(li) == contact.sensor_link ||
+                 (links[li].parent >= 0 && sensed[static_cast<std::size_t>(links[li].parent)]);
+  std::vector<std::pair<int, int>> sensed_on_link;  // (link, surface number on it)
   for (std::size_t li = 0; li < links.size(); ++li) {
     const MultibodyLink& link = links[li];
     SimTK::Body::Rigid body = rigid_body(link);
-    if (contact && static_cast<int>(li) == contact->tool_link) {
-      body.addContactSurface(
-          SimTK::Transform(vec3(contact->sole_centre)),
-          SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(contact->sole_radius),
-                                SimTK::ContactMaterial(contact->stiffness, contact->dissipation, contact->friction,
-                                                       contact->friction, 0.0)));
+    int on_this = 0;
+    for (const auto& [l, surface] : contact.on_links) {
+      if (l != static_cast<int>(li)) continue;
+      add_surface(body, surface);
+      if (sensed[li]) sensed_on_link.emplace_back(l, on_this);
+      ++on_this;
     }
     if (link.parent < 0) {
       // Ground is the demonstrations' root frame; the root link is welded to
@@ -110,28 +148,26 @@ Multibody::Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vecto
       s.link_body[li] = weld.getMobilizedBodyIndex();
     }
   }
-  if (contact) {
-    // The board's top: a half-space (occupies x > 0 of its frame, so that
-    // frame's x is turned to Ground's -z) on a slider along Ground's z, so
-    // the board can be raised or lowered. The board's body frame stays
-    // parallel to Ground (both slider frames carry the same rotation).
-    SimTK::Body::Rigid board(SimTK::MassProperties(5.0, SimTK::Vec3(0), SimTK::Inertia(0.1)));
-    board.addContactSurface(
-        SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis)),
-        SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(),
-                              SimTK::ContactMaterial(contact->stiffness, contact->dissipation, contact->friction,
-                                                     contact->friction, 0.0)));
+  for (const MultibodyContact::Body& b : contact.bodies) {
+    // A world body on a Translation mobilizer, so that an intervention can
+    // move it. Both mobilizer frames are turned x-up (x along Ground's z):
+    // the iron board's top was built so, on a slider along Ground's z, and
+    // its contact force stays the same to the last bit.
+    SimTK::Body::Rigid body(SimTK::MassProperties(5.0, SimTK::Vec3(0), SimTK::Inertia(0.1)));
+    for (const MultibodySurface& surface : b.surfaces) add_surface(body, surface);
     const SimTK::Rotation x_up(-SimTK::Pi / 2, SimTK::YAxis);
-    SimTK::MobilizedBody::Slider slider(s.matter.Ground(),
-                                        SimTK::Transform(x_up, SimTK::Vec3(0, 0, contact->board_top_z)), board,
-                                        SimTK::Transform(x_up));
-    s.board_body = slider.getMobilizedBodyIndex();
+    SimTK::MobilizedBody::Translation slide(s.matter.Ground(), transform(b.pose) * SimTK::Transform(x_up), body,
+                                            SimTK::Transform(x_up));
+    s.world_body.push_back(slide.getMobilizedBodyIndex());
   }
   s.system.realizeTopology();
   s.default_state = s.system.getDefaultState();
   s.system.realizeModel(s.default_state);  // allocates q and u
-  if (contact)
-    s.iron_surface = s.tracker.getContactSurfaceIndex(s.link_body[static_cast<std::size_t>(contact->tool_link)], 0);
+  for (const auto& [link, k] : sensed_on_link)
+    s.sensed_surfaces.push_back(
+        static_cast<int>(s.tracker.getContactSurfaceIndex(s.link_body[static_cast<std::size_t>(link)], k)));
+  s.world_rotation.clear();
+  for (const MultibodyContact::Body& b : contact.bodies) s.world_rotation.push_back(b.pose.linear());
 }
 
 Multibody::~Multibody() = default;
@@ -142,11 +178,21 @@ Multibody::State Multibody::default_state() const {
   return st;
 }
 
-void Multibody::realize(State& st, const std::vector<double>& q, double board_offset) const {
+void Multibody::realize(State& st, const std::vector<double>& q,
+                        const std::vector<Eigen::Vector3d>& displacements) const {
   const Impl& s = *impl_;
   SimTK::State& state = st.impl_->state;
   for (std::size_t i = 0; i < q.size(); ++i) s.matter.getMobilizedBody(s.joint_body[i]).setOneQ(state, 0, q[i]);
-  if (s.setup) s.matter.getMobilizedBody(s.board_body).setOneQ(state, 0, board_offset);
+  for (std::size_t b = 0; b < s.world_body.size(); ++b) {
+    // The displacement in the x-up mobilizer frame: its axes are the body
+    // pose's z, y and -x, written out exactly (no rounding for the common
+    // upright body).
+    const Eigen::Vector3d d = s.world_rotation[b].transpose() * displacements[b];
+    const SimTK::MobilizedBody& body = s.matter.getMobilizedBody(s.world_body[b]);
+    body.setOneQ(state, 0, d.z());
+    body.setOneQ(state, 1, d.y());
+    body.setOneQ(state, 2, -d.x());
+  }
   state.updU() = 0;
   s.system.realize(state, SimTK::Stage::Velocity);
 }
@@ -156,28 +202,34 @@ Eigen::Isometry3d Multibody::link_pose(const State& st, int link) const {
                       .getBodyTransform(st.impl_->state));
 }
 
-std::array<double, 6> Multibody::hand_wrench_on_tool(const State& st) const {
+std::array<double, 6> Multibody::sensor_wrench(const State& st) const {
   std::array<double, 6> w{};
   const Impl& s = *impl_;
-  if (!s.setup) return w;
+  if (s.sensor_link < 0) return w;
   const SimTK::State& state = st.impl_->state;
   const SimTK::ContactSnapshot& snapshot = s.tracker.getActiveContacts(state);
-  const Eigen::Vector3d sensor = (link_pose(st, s.setup->sensor_link) * s.setup->sensor_offset).translation();
+  const Eigen::Vector3d sensor = (link_pose(st, s.sensor_link) * s.sensor_offset).translation();
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
-  const int iron = static_cast<int>(s.iron_surface);
+  auto is_sensed = [&](SimTK::ContactSurfaceIndex i) {
+    return std::find(s.sensed_surfaces.begin(), s.sensed_surfaces.end(), static_cast<int>(i)) !=
+           s.sensed_surfaces.end();
+  };
   for (int k = 0; k < s.contact.getNumContactForces(state); ++k) {
     const SimTK::ContactForce& f = s.contact.getContactForce(state, k);
     const SimTK::Contact& c = snapshot.getContactById(f.getContactId());
-    double sign = 0;  // the force on the iron's surface
-    if (static_cast<int>(c.getSurface2()) == iron) sign = 1;
-    if (static_cast<int>(c.getSurface1()) == iron) sign = -1;
-    const Eigen::Vector3d on_iron = sign * vec3(f.getForceOnSurface2()[1]);
-    force += on_iron;
-    moment += sign * vec3(f.getForceOnSurface2()[0]) + (vec3(f.getContactPoint()) - sensor).cross(on_iron);
+    // The force on the sensed shape (a contact between two sensed shapes
+    // is internal to what the sensor carries: it cancels).
+    double sign = 0;
+    if (is_sensed(c.getSurface2())) sign += 1;
+    if (is_sensed(c.getSurface1())) sign -= 1;
+    if (sign == 0) continue;
+    const Eigen::Vector3d on_tool = sign * vec3(f.getForceOnSurface2()[1]);
+    force += on_tool;
+    moment += sign * vec3(f.getForceOnSurface2()[0]) + (vec3(f.getContactPoint()) - sensor).cross(on_tool);
   }
-  // In static equilibrium (tool weight tared) the hand holds the iron against
-  // the contact: it applies minus the contact wrench, and that is what the
-  // wrist sensor reads.
+  // In static equilibrium (tool weight tared) the hand holds what it
+  // carries against the contacts: it applies minus the contact wrench, and
+  // that is what the wrist sensor reads.
   for (int k = 0; k < 3; ++k) {
     w[static_cast<std::size_t>(k)] = -force[k];
     w[static_cast<std::size_t>(k + 3)] = -moment[k];

@@ -1,5 +1,6 @@
-// The Simbody multibody system of the robot and, for the iron world, the
-// board and the iron's compliant contact. Simbody 3.7's headers do not
+// The Simbody multibody system of the robot and the contact shapes of the
+// world's objects (a board, a box, an iron's sole), which meet through
+// Simbody's compliant contact. Simbody 3.7's headers do not
 // compile as C++20 (ambiguous reversed operator== on its index types), so
 // this file and multibody.cc are C++17 and expose only plain types: the
 // rest of the plugin never includes Simbody.
@@ -7,8 +8,8 @@
 
 #include <array>
 #include <memory>
-#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -29,12 +30,31 @@ struct MultibodyLink {
   int joint_index = -1;
 };
 
-struct ContactSetup {
-  int tool_link = -1;               // link carrying the iron
-  Eigen::Vector3d sole_centre = Eigen::Vector3d::Zero();
-  double sole_radius = 0.03;
+// A contact shape in its body's frame (a link's, or a world body's). A
+// half-space is the solid below the frame's xy plane (+z outward); a box
+// becomes a triangle mesh of edges about 1 cm, since Simbody meets spheres
+// with meshes, not with bricks.
+struct MultibodySurface {
+  enum class Shape { half_space, box, sphere };
+  Shape shape = Shape::half_space;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+  double radius = 0;
   double stiffness = 1e6, dissipation = 0.5, friction = 0;
-  double board_top_z = 0;           // in the root frame of the demonstrations (Ground)
+};
+
+struct MultibodyContact {
+  // Shapes fixed to a robot link: (link index, shape in the link frame).
+  std::vector<std::pair<int, MultibodySurface>> on_links;
+  // Bodies fixed to the world, each moved as a whole by a translation along
+  // Ground's axes (realize()'s displacements, in this order).
+  struct Body {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // in Ground
+    std::vector<MultibodySurface> surfaces;
+  };
+  std::vector<Body> bodies;
+  // The wrist force/torque sensor (-1: none): it reads what touches the
+  // shapes on its link and on the links it carries.
   int sensor_link = -1;
   Eigen::Isometry3d sensor_offset = Eigen::Isometry3d::Identity();
 };
@@ -43,7 +63,7 @@ class Multibody {
  public:
   // Links parents first; root_offset places the root link in Ground.
   Multibody(const std::vector<MultibodyLink>& links, const Eigen::Vector3d& root_offset,
-            const std::optional<ContactSetup>& contact);
+            const MultibodyContact& contact);
   ~Multibody();
   Multibody(const Multibody&) = delete;
   Multibody& operator=(const Multibody&) = delete;
@@ -63,14 +83,17 @@ class Multibody {
   };
   State default_state() const;
 
-  // Sets joint angles (joint vector order) and the board's offset, zero speeds,
-  // and realizes the state through Velocity (contact forces available).
-  void realize(State& state, const std::vector<double>& q, double board_offset) const;
+  // Sets joint angles (joint vector order) and the world bodies'
+  // displacements, zero speeds, and realizes the state through Velocity
+  // (contact forces available).
+  void realize(State& state, const std::vector<double>& q, const std::vector<Eigen::Vector3d>& displacements) const;
   // Of a realized state: pose of a link's frame in Ground.
   Eigen::Isometry3d link_pose(const State& state, int link) const;
-  // Of a realized state: the wrench the hand applies to the iron (force, then
-  // moment about the sensor origin; Ground axes) = minus the contact wrench.
-  std::array<double, 6> hand_wrench_on_tool(const State& state) const;
+  // Of a realized state: the wrench the hand applies to what it carries
+  // against the contacts (force, then moment about the sensor origin;
+  // Ground axes) = minus the contact wrench on the sensed shapes. Zero
+  // without a sensor.
+  std::array<double, 6> sensor_wrench(const State& state) const;
 
  private:
   struct Impl;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 
 #include <fmt/format.h>
 
 #include "cgda/error.h"
 #include "multibody.h"
+#include "virtual_camera.h"
 
 namespace cgda::sim {
 namespace {
@@ -45,8 +48,20 @@ std::vector<MultibodyLink> multibody_links(const RobotModel& model) {
 
 }  // namespace
 
+// One object of the world as the simulator holds it.
+struct ObjectSlot {
+  const WorldObjectEntry* entry = nullptr;
+  std::size_t offset = 0, size = 0;           // its part of the state vector
+  std::size_t feature_offset = 0, features = 0;
+  bool on_link = false;
+  Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();  // fixed to the world
+  KinematicChain chain;                                               // fixed to a link: root -> object
+  int contact_body = -1;                                              // its world body in the multibody, if any
+  std::vector<std::string> interventions;
+};
+
 // Everything immutable after construction, shared by clones (each clone has
-// its own joint vector, painted cells and Simbody state).
+// its own joint vector, object states and Simbody state).
 struct SimbodySimulator::Shared {
   RobotModel model;
   WorldDescription world;
@@ -54,7 +69,13 @@ struct SimbodySimulator::Shared {
   int tool_link = -1;
   std::vector<double> initial;
   std::vector<std::pair<double, double>> limits;
+  std::vector<ObjectSlot> objects;
+  std::vector<std::size_t> followers;  // objects that follow the tool
+  std::vector<double> initial_state;
   std::vector<std::string> feature_names;
+  std::size_t wrench_offset = 0;       // of fx in the features, when there is a sensor
+  bool gives_estimates = false;
+  std::size_t contact_bodies = 0;
   std::unique_ptr<Multibody> multibody;
 };
 
@@ -62,7 +83,39 @@ struct SimbodySimulator::SimbodyState {
   Multibody::State state;
   bool valid = false;
   Wrench wrench{};
+  std::vector<Eigen::Vector3d> displacements;  // of each world body, reused
 };
+
+namespace {
+
+MultibodySurface multibody_surface(const ContactSurface& c, const Eigen::Isometry3d& frame) {
+  MultibodySurface m;
+  switch (c.shape) {
+    case ContactSurface::Shape::half_space: m.shape = MultibodySurface::Shape::half_space; break;
+    case ContactSurface::Shape::box: m.shape = MultibodySurface::Shape::box; break;
+    case ContactSurface::Shape::sphere: m.shape = MultibodySurface::Shape::sphere; break;
+  }
+  m.pose = frame * c.pose;
+  m.half_extents = c.half_extents_m;
+  m.radius = c.radius_m;
+  m.stiffness = c.stiffness_pa;
+  m.dissipation = c.dissipation_s_per_m;
+  m.friction = c.friction;
+  return m;
+}
+
+}  // namespace
+
+PluginDescription SimbodySimulator::describe() {
+  return {"TEO's mental model: the URDF robot in Simbody and a world file of objects (object plugins), a camera "
+          "and a wrist force/torque sensor",
+          {{"model", "path", "", "", "the robot's URDF", true},
+           {"world", "path", "", "", "the world file (configs/worlds/README.md)", true},
+           {"check_reach", "bool", "true", "", "check at load that the tool reaches every part of the objects that "
+                                               "follow it within the world's [reach] ranges",
+            false}},
+          {"ee_x, ee_y, ee_z; each object's features (painted_percent); fx, fy, fz, tx, ty, tz with a wrist sensor"}};
+}
 
 SimbodySimulator::SimbodySimulator(const Config& config)
     : SimbodySimulator(config.get_path("model"), config.get_path("world"), config.get_bool("check_reach", true)) {}
@@ -76,9 +129,10 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
   const RobotModel& model = shared->model;
   const WorldDescription& world = shared->world;
   const std::string where = world.file.string();
-  model.link_index(world.tool.link, where + ": key 'tool.link'");
-  shared->tool_chain =
-      model.chain(world.tool.link, world.tool.offset, Eigen::Isometry3d(Eigen::Translation3d(world.root_offset)));
+  const LinkFrame& tool = world.robot.tool;
+  const Eigen::Isometry3d base(Eigen::Translation3d(world.robot.root_offset));
+  shared->tool_link = model.link_index(tool.link, where + ": key 'tool.link'");
+  shared->tool_chain = model.chain(tool.link, tool.offset, base);
   shared->limits = model.joint_limits();
   shared->initial.assign(model.joint_names().size(), 0.0);
   for (const auto& [joint, deg] : world.initial_deg) {
@@ -90,25 +144,74 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
                         where, joint, lo / kDeg, hi / kDeg, deg));
     shared->initial[static_cast<std::size_t>(i)] = deg * kDeg;
   }
-  if (world.iron) {
-    model.link_index(world.iron->sensor.link, where + ": key 'sensor.link'");
-    shared->feature_names = {"ee_x", "ee_y", "ee_z", "fz"};
-  } else {
-    shared->feature_names = {"painted_percent", "ee_x", "ee_y", "ee_z"};
+
+  // The parts: the tool's position, the objects, the sensor.
+  shared->feature_names = {"ee_x", "ee_y", "ee_z"};
+  std::map<std::string, std::string> feature_owner;
+  MultibodyContact contact;
+  for (const WorldObjectEntry& e : world.objects) {
+    ObjectSlot slot;
+    slot.entry = &e;
+    const WorldObject& o = *e.object;
+    const std::vector<double> init = o.initial_state();
+    slot.offset = shared->initial_state.size();
+    slot.size = init.size();
+    shared->initial_state.insert(shared->initial_state.end(), init.begin(), init.end());
+    slot.on_link = !e.link.empty();
+    if (slot.on_link) {
+      const int link = model.link_index(e.link, e.where + ".link");
+      slot.chain = model.chain(e.link, e.pose, base);
+      if (o.follows_tool())
+        throw Error(fmt::format("{}: an object of type '{}' follows the tool, so it cannot be fixed to a link (it "
+                                "would move with the arm): give it `xyz` in the root frame instead of `link`",
+                                e.where, e.type));
+      for (const ContactSurface& c : o.contact_surfaces()) contact.on_links.emplace_back(link, multibody_surface(c, e.pose));
+    } else {
+      slot.root_to_object = e.pose.inverse();
+      const auto surfaces = o.contact_surfaces();
+      if (!surfaces.empty()) {
+        MultibodyContact::Body body;
+        body.pose = e.pose;
+        for (const ContactSurface& c : surfaces) body.surfaces.push_back(multibody_surface(c, Eigen::Isometry3d::Identity()));
+        slot.contact_body = static_cast<int>(contact.bodies.size());
+        contact.bodies.push_back(std::move(body));
+      }
+      if (o.follows_tool()) shared->followers.push_back(shared->objects.size());
+    }
+    slot.feature_offset = shared->feature_names.size();
+    for (const std::string& f : o.feature_names()) {
+      const auto [it, fresh] = feature_owner.emplace(f, e.name);
+      if (!fresh || f.rfind("ee_", 0) == 0)
+        throw Error(fmt::format("{}: object '{}' gives feature '{}', which {} gives already: feature names must be "
+                                "unique in a world",
+                                e.where, e.name, f, fresh ? "the tool" : "object '" + it->second + "'"));
+      shared->feature_names.push_back(f);
+    }
+    slot.features = shared->feature_names.size() - slot.feature_offset;
+    slot.interventions = o.interventions();
+    WorldEstimate estimates;
+    o.estimate(init, estimates);
+    shared->gives_estimates = shared->gives_estimates || !estimates.empty();
+    shared->objects.push_back(std::move(slot));
   }
-  shared->tool_link = model.link_index(world.tool.link, where + ": key 'tool.link'");
-  std::optional<ContactSetup> contact;
-  if (world.iron) {
-    const IronScene& i = *world.iron;
-    contact = ContactSetup{shared->tool_link, i.sole_centre, i.sole_radius_m, i.stiffness_pa,
-                           i.dissipation_s_per_m, i.friction, i.board_top_z_m,
-                           model.link_index(i.sensor.link, where + ": key 'sensor.link'"), i.sensor.offset};
+  if (world.sensor) {
+    contact.sensor_link = model.link_index(world.sensor->frame.link, where + ": key 'sensor.link'");
+    contact.sensor_offset = world.sensor->frame.offset;
+    shared->wrench_offset = shared->feature_names.size();
+    for (const char* axis : {"fx", "fy", "fz", "tx", "ty", "tz"}) {
+      if (feature_owner.count(axis))
+        throw Error(fmt::format("{}: object '{}' gives feature '{}', which the wrist sensor gives already", where,
+                                feature_owner[axis], axis));
+      shared->feature_names.emplace_back(axis);
+    }
   }
-  shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.root_offset, contact);
+  shared->contact_bodies = contact.bodies.size();
+  shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.robot.root_offset, contact);
   shared_ = shared;
   q_ = shared_->initial;
-  if (world.wall) cells_ = PaintedCells(world.wall->cells());
+  state_ = shared_->initial_state;
   simbody_->state = shared_->multibody->default_state();
+  simbody_->displacements.assign(shared_->contact_bodies, Eigen::Vector3d::Zero());
   if (check && world.reach) check_reach();
 }
 
@@ -117,8 +220,7 @@ SimbodySimulator::~SimbodySimulator() = default;
 SimbodySimulator::SimbodySimulator(const SimbodySimulator& other)
     : shared_(other.shared_),
       q_(other.q_),
-      cells_(other.cells_),
-      board_dz_(other.board_dz_),
+      state_(other.state_),
       simbody_(std::make_unique<SimbodyState>(*other.simbody_)) {}
 
 const RobotModel& SimbodySimulator::model() const { return shared_->model; }
@@ -128,15 +230,33 @@ std::vector<std::pair<double, double>> SimbodySimulator::joint_limits() const { 
 std::vector<std::string> SimbodySimulator::feature_names() const { return shared_->feature_names; }
 std::unique_ptr<Simulator> SimbodySimulator::clone() const { return std::make_unique<SimbodySimulator>(*this); }
 
+std::span<double> SimbodySimulator::state_of(std::size_t k) {
+  const ObjectSlot& o = shared_->objects[k];
+  return std::span<double>(state_).subspan(o.offset, o.size);
+}
+std::span<const double> SimbodySimulator::state_of(std::size_t k) const {
+  const ObjectSlot& o = shared_->objects[k];
+  return std::span<const double>(state_).subspan(o.offset, o.size);
+}
+
+std::span<const double> SimbodySimulator::object_state(const std::string& name) const {
+  std::string names;
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+    if (shared_->objects[k].entry->name == name) return state_of(k);
+    names += (names.empty() ? "" : ", ") + shared_->objects[k].entry->name;
+  }
+  throw Error(fmt::format("world {} has no object named '{}'; its objects: {}", shared_->world.file.string(), name,
+                          names.empty() ? "none" : names));
+}
+
 bool SimbodySimulator::copy_state_from(const Simulator& other) {
   const auto* o = dynamic_cast<const SimbodySimulator*>(&other);
   if (o == nullptr || o->shared_ != shared_) return false;  // another model or world
   if (o == this) return true;
   q_ = o->q_;
-  cells_ = o->cells_;
-  board_dz_ = o->board_dz_;
-  // The Simbody state is realized again from q_ and board_dz_ when asked
-  // (as after sync()): copying a SimTK::State would allocate.
+  std::copy(o->state_.begin(), o->state_.end(), state_.begin());  // same size: no allocation
+  // The Simbody state is realized again from q_ and the object states when
+  // asked (as after sync()): copying a SimTK::State would allocate.
   simbody_->valid = false;
   return true;
 }
@@ -145,6 +265,9 @@ void SimbodySimulator::check_reach() const {
   const WorldDescription& w = shared_->world;
   const ReachCheck& r = *w.reach;
   const std::string where = w.file.string();
+  require(!shared_->followers.empty(),
+          where + ": table 'reach': no object of the world follows the tool, so there is nothing to reach; drop the "
+                  "table or add an object that follows the tool (e.g. a paintable_surface)");
   std::vector<int> idx;
   for (std::size_t k = 0; k < r.joints.size(); ++k) {
     const int i = shared_->model.joint_index(r.joints[k], where + ": key 'reach.joints'");
@@ -158,8 +281,9 @@ void SimbodySimulator::check_reach() const {
   }
   require(!idx.empty(), where + ": key 'reach.joints': expected at least one joint, found none");
   // Sweep the last joint across its range at every grid point of the others,
-  // painting as a move would: a cell that no sweep touches cannot be painted.
-  PaintedCells reached(w.wall->cells());
+  // letting the objects follow the tool as a move would: what no sweep
+  // touches cannot be reached.
+  std::vector<double> swept = shared_->initial_state;
   const int n = static_cast<int>(idx.size());
   std::vector<int> steps(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
@@ -176,7 +300,11 @@ void SimbodySimulator::check_reach() const {
     Eigen::Vector3d prev = sweep.position(0);
     for (int s = 1; s <= sweep_steps; ++s) {
       const Eigen::Vector3d p = sweep.position(static_cast<double>(s) / sweep_steps);
-      paint_segment(*w.wall, prev, p, reached);
+      for (std::size_t f : shared_->followers) {
+        const ObjectSlot& o = shared_->objects[f];
+        o.entry->object->tool_moved(o.root_to_object * prev, o.root_to_object * p,
+                                    std::span<double>(swept).subspan(o.offset, o.size));
+      }
       prev = p;
     }
     int k = 0;
@@ -186,27 +314,19 @@ void SimbodySimulator::check_reach() const {
     }
     if (k == n - 1) break;
   }
-  if (reached.count() == reached.size()) return;
-  std::string missing;
-  int shown = 0;
-  for (int c = 0; c < reached.size(); ++c) {
-    if (reached.painted(c)) continue;
-    if (shown++ < 8) {
-      const Eigen::Vector3d p = w.wall->cell_centre(c);
-      missing += fmt::format("{}(row {}, col {}, centre [{:.3f}, {:.3f}, {:.3f}])", missing.empty() ? "" : ", ",
-                             c / w.wall->cols, c % w.wall->cols, p.x(), p.y(), p.z());
-    }
+  for (std::size_t f : shared_->followers) {
+    const ObjectSlot& o = shared_->objects[f];
+    const std::string missing = o.entry->object->unreached(std::span<const double>(swept).subspan(o.offset, o.size));
+    if (missing.empty()) continue;
+    throw Error(fmt::format("{}: object '{}' ({}): {}, with joints {} inside the 'reach' ranges. Move the object (its "
+                            "key 'xyz', {}) or the tool.",
+                            where, o.entry->name, o.entry->type, missing, joined(r.joints), o.entry->where));
   }
-  throw Error(fmt::format("{}: the wall has {} of {} cells the tool cannot reach with joints {} inside the 'reach' "
-                          "ranges: {}{}. Move the wall (key 'wall.centre_xyz') or the tool.",
-                          where, reached.size() - reached.count(), reached.size(), joined(r.joints), missing,
-                          shown > 8 ? ", ..." : ""));
 }
 
 void SimbodySimulator::reset() {
   q_ = shared_->initial;
-  cells_.clear();
-  board_dz_ = 0;
+  std::copy(shared_->initial_state.begin(), shared_->initial_state.end(), state_.begin());
   simbody_->valid = false;
 }
 
@@ -224,19 +344,9 @@ void SimbodySimulator::sync(const SensorData& perceived) {
     const auto i = static_cast<std::size_t>(it - names.begin());
     q_[i] = std::clamp(v, shared_->limits[i].first, shared_->limits[i].second);
   }
-  if (const auto it = perceived.world.find("painted_cells"); it != perceived.world.end() && shared_->world.wall) {
-    require(static_cast<int>(it->second.size()) == cells_.size(),
-            fmt::format("simbody sync: world estimate 'painted_cells' has {} values, expected {} (one per wall cell)",
-                        it->second.size(), cells_.size()));
-    cells_.clear();
-    for (int c = 0; c < cells_.size(); ++c)
-      if (it->second[static_cast<std::size_t>(c)] > 0.5) cells_.paint(c);
-  }
-  if (const auto it = perceived.world.find("board_offset_m"); it != perceived.world.end() && shared_->world.iron) {
-    require(it->second.size() == 1 && std::isfinite(it->second[0]),
-            "simbody sync: world estimate 'board_offset_m' must hold one finite value [m]");
-    board_dz_ = it->second[0];
-  }
+  if (!perceived.world.empty())
+    for (std::size_t k = 0; k < shared_->objects.size(); ++k)
+      shared_->objects[k].entry->object->sync(perceived.world, state_of(k));
   simbody_->valid = false;
 }
 
@@ -256,16 +366,22 @@ void SimbodySimulator::move(std::span<const double> target_in) {
     target[i] = std::clamp(target[i], shared_->limits[i].first, shared_->limits[i].second);
     largest = std::max(largest, std::abs(target[i] - q_[i]));
   }
-  if (const auto& wall = shared_->world.wall) {
+  if (!shared_->followers.empty()) {
     // Sub-steps of at most max_step_deg in any joint; between sub-steps the
-    // tip moves on a segment whose every crossed cell is painted.
+    // tip moves on a segment, which the objects that follow it get whole.
+    auto moved = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      for (std::size_t f : shared_->followers) {
+        const ObjectSlot& o = shared_->objects[f];
+        o.entry->object->tool_moved(o.root_to_object * a, o.root_to_object * b, state_of(f));
+      }
+    };
     const int steps = std::max(1, static_cast<int>(std::ceil(largest / (shared_->world.max_step_deg * kDeg))));
     const KinematicChain::Sweep sweep = shared_->tool_chain.sweep(q_, target);
     Eigen::Vector3d prev = sweep.position(0);
-    if (largest == 0) paint_segment(*wall, prev, prev, cells_);
+    if (largest == 0) moved(prev, prev);
     for (int s = 1; s <= steps && largest > 0; ++s) {
       const Eigen::Vector3d p = sweep.position(static_cast<double>(s) / steps);
-      paint_segment(*wall, prev, p, cells_);
+      moved(prev, p);
       prev = p;
     }
   }
@@ -277,22 +393,29 @@ Eigen::Vector3d SimbodySimulator::tool_position() const { return shared_->tool_c
 
 void SimbodySimulator::realize_contact() const {
   if (simbody_->valid) return;
-  shared_->multibody->realize(simbody_->state, q_, board_dz_);
-  simbody_->wrench = shared_->multibody->hand_wrench_on_tool(simbody_->state);
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+    const ObjectSlot& o = shared_->objects[k];
+    if (o.contact_body >= 0)
+      simbody_->displacements[static_cast<std::size_t>(o.contact_body)] = o.entry->object->displacement(state_of(k));
+  }
+  shared_->multibody->realize(simbody_->state, q_, simbody_->displacements);
+  simbody_->wrench = shared_->multibody->sensor_wrench(simbody_->state);
   // The sensor is not tared: it also reads what it carries out of contact.
-  if (const auto& iron = shared_->world.iron)
-    for (int k = 0; k < 3; ++k) simbody_->wrench[static_cast<std::size_t>(k)] += iron->sensor_force_offset[k];
+  if (const auto& sensor = shared_->world.sensor)
+    for (int k = 0; k < 3; ++k) simbody_->wrench[static_cast<std::size_t>(k)] += sensor->force_offset[k];
   simbody_->valid = true;
 }
 
 Wrench SimbodySimulator::wrench() const {
+  if (!shared_->world.sensor) return Wrench{};
   realize_contact();
   return simbody_->wrench;
 }
 
 Eigen::Vector3d SimbodySimulator::simbody_tool_position() const {
   realize_contact();
-  return shared_->multibody->link_pose(simbody_->state, shared_->tool_link) * shared_->world.tool.offset.translation();
+  return shared_->multibody->link_pose(simbody_->state, shared_->tool_link) *
+         shared_->world.robot.tool.offset.translation();
 }
 
 void SimbodySimulator::features(std::span<double> out) const {
@@ -300,85 +423,86 @@ void SimbodySimulator::features(std::span<double> out) const {
           fmt::format("simbody features: expected room for {} values, found {}", shared_->feature_names.size(),
                       out.size()));
   const Eigen::Vector3d p = tool_position();
-  if (shared_->world.iron) {
-    out[0] = p.x();
-    out[1] = p.y();
-    out[2] = p.z();
-    out[3] = wrench()[2];
-  } else {
-    out[0] = cells_.percent();
-    out[1] = p.x();
-    out[2] = p.y();
-    out[3] = p.z();
+  out[0] = p.x();
+  out[1] = p.y();
+  out[2] = p.z();
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+    const ObjectSlot& o = shared_->objects[k];
+    if (o.features > 0) o.entry->object->features(state_of(k), out.subspan(o.feature_offset, o.features));
+  }
+  if (shared_->world.sensor) {
+    const Wrench w = wrench();
+    std::copy(w.begin(), w.end(), out.begin() + static_cast<std::ptrdiff_t>(shared_->wrench_offset));
   }
 }
 
 void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const {
   if (d.joint_names != shared_->model.joint_names()) d.joint_names = shared_->model.joint_names();
   d.joint_positions.assign(q_.begin(), q_.end());
-  if (request.wrench && shared_->world.iron)
+  if (request.wrench && shared_->world.sensor)
     d.wrench = wrench();
   else
     d.wrench.reset();
-  if (request.image && shared_->world.camera)
-    d.image = shared_->world.camera->render(*shared_->world.wall, cells_);
-  else
-    d.image.reset();
-  d.world.clear();
-  if (request.world) {
-    if (shared_->world.wall) {
-      auto& cells = d.world["painted_cells"];
-      cells.resize(static_cast<std::size_t>(cells_.size()));
-      for (int c = 0; c < cells_.size(); ++c) cells[static_cast<std::size_t>(c)] = cells_.painted(c) ? 1.0 : 0.0;
+  if (request.image && shared_->world.camera) {
+    std::vector<DrawnObject> drawn;
+    drawn.reserve(shared_->objects.size());
+    for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+      const ObjectSlot& o = shared_->objects[k];
+      drawn.push_back({o.entry->object.get(), o.on_link ? o.chain.pose(q_).inverse() : o.root_to_object, state_of(k)});
     }
-    if (shared_->world.iron) d.world["board_offset_m"] = {board_dz_};
+    d.image = shared_->world.camera->render(drawn);
+  } else {
+    d.image.reset();
   }
+  d.world.clear();
+  if (request.world)
+    for (std::size_t k = 0; k < shared_->objects.size(); ++k)
+      shared_->objects[k].entry->object->estimate(state_of(k), d.world);
 }
 
 SensorRequest SimbodySimulator::provides() const {
-  return {shared_->world.iron.has_value(), shared_->world.camera.has_value(),
-          shared_->world.wall.has_value() || shared_->world.iron.has_value()};
+  return {shared_->world.sensor.has_value(), shared_->world.camera.has_value(), shared_->gives_estimates};
 }
 
 void SimbodySimulator::intervene(const std::string& what, const Config& params) {
   const std::string where = params.where();
-  if (what == "paint_cells" || what == "clean_cells") {
-    require(shared_->world.wall.has_value(), fmt::format("{}: intervention '{}' needs a wall; world {} has none",
-                                                          where, what, shared_->world.file.string()));
-    const std::vector<double> cells = params.get_numbers("cells");
-    PaintedCells next = cells_;
-    if (what == "clean_cells") next.clear();
-    for (double c : cells) {
-      if (!(c >= 0 && c < cells_.size() && c == std::floor(c)))
-        params.fail("cells", fmt::format("expected cell indices 0..{}, found {}", cells_.size() - 1, c));
-    }
-    if (what == "paint_cells") {
-      for (double c : cells) next.paint(static_cast<int>(c));
-    } else {
-      for (int c = 0; c < cells_.size(); ++c)
-        if (cells_.painted(c) && std::find(cells.begin(), cells.end(), static_cast<double>(c)) == cells.end())
-          next.paint(c);
-    }
-    cells_ = next;
-  } else if (what == "move_board") {
-    require(shared_->world.iron.has_value(), fmt::format("{}: intervention 'move_board' needs a board; world {} has none",
-                                                          where, shared_->world.file.string()));
-    for (const char* k : {"dx", "dy"})
-      if (params.has(k))
-        params.fail(k, "the board top is modelled as an unbounded plane, so only 'dz' (raise/lower, m) moves it");
-    board_dz_ += params.get_number("dz", 0.0, -1.0, 1.0);
-  } else if (what == "push_joint") {
+  if (what == "push_joint") {
     const std::string joint = params.get_string("joint");
     const int i = shared_->model.joint_index(joint, where + ": key 'joint'");
     const double delta = params.get_number("delta_deg", 0.0, -360, 360);
     std::vector<double> target = q_;
     target[static_cast<std::size_t>(i)] += delta * kDeg;
+    params.check_all_used();
     move(target);  // the push moves the arm along a path like any move
-  } else {
-    throw Error(fmt::format("{}: unknown intervention '{}' (known: paint_cells, clean_cells, move_board, push_joint)",
-                            where, what));
+    return;
   }
+  // The objects that take it; `object` names one when several could.
+  const std::string only = params.get_string("object", "");
+  std::vector<std::size_t> takers;
+  std::string known = "push_joint";
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+    const ObjectSlot& o = shared_->objects[k];
+    for (const std::string& i : o.interventions) {
+      known += fmt::format(", {} (object '{}')", i, o.entry->name);
+      if (i == what && (only.empty() || only == o.entry->name)) takers.push_back(k);
+    }
+  }
+  if (takers.empty())
+    throw Error(fmt::format("{}: unknown intervention '{}'{}: no object of world {} takes it (known: {})", where, what,
+                            only.empty() ? "" : " for object '" + only + "'", shared_->world.file.string(), known));
+  if (takers.size() > 1)
+    params.fail("object", fmt::format("intervention '{}' is taken by several objects: name one with `object = \"...\"` "
+                                      "(known: {})",
+                                      what, known));
+  // A copy of the object's state, so that an error in the parameters leaves
+  // the world as it was.
+  const std::size_t k = takers.front();
+  const std::span<double> state = state_of(k);
+  thread_local std::vector<double> next;
+  next.assign(state.begin(), state.end());
+  shared_->objects[k].entry->object->intervene(what, params, next);
   params.check_all_used();
+  std::copy(next.begin(), next.end(), state.begin());
   simbody_->valid = false;
 }
 

@@ -1,15 +1,17 @@
-// The "simbody" simulator plugin: TEO's mental model of itself and of the
-// paint or iron world (SPEC §4, §6). The robot is a Simbody multibody
-// system built from the URDF (a Pin mobilizer per revolute joint, a linear
-// stop at each joint's limits); the iron world adds the board and the iron
-// as compliant contact surfaces whose force Simbody computes. The arm is
-// position controlled: a move follows the straight joint-space path to the
-// (clamped) target, and the world changes along the whole path.
+// The "simbody" simulator plugin: TEO's mental model of itself and of a
+// world of objects (SPEC §4, §6). The robot is a Simbody multibody system
+// built from the URDF (a Pin mobilizer per revolute joint, a linear stop at
+// each joint's limits); the world's objects are plugins
+// (cgda/world_object.h) that give it contact shapes, which meet through
+// Simbody's compliant contact, and follow the tool, draw themselves for the
+// camera, give features and world estimates. The arm is position
+// controlled: a move follows the straight joint-space path to the (clamped)
+// target, and the world changes along the whole path.
 //
 // The hot path of mental execution never realizes Simbody for the arm: the
 // tool's path comes from the URDF chain (the same model, checked against
-// Simbody in the tests), and only the iron's contact force realizes the
-// Simbody state, once per evaluation.
+// Simbody in the tests), and only the wrist sensor's contact force realizes
+// the Simbody state, once per evaluation.
 #pragma once
 
 #include <memory>
@@ -21,9 +23,9 @@
 #include <Eigen/Geometry>
 
 #include "cgda/config.h"
-#include "cgda/simulator.h"
 #include "cgda/kinematics.h"
-#include "wall.h"
+#include "cgda/plugin.h"
+#include "cgda/simulator.h"
 #include "world.h"
 
 namespace cgda::sim {
@@ -31,12 +33,14 @@ namespace cgda::sim {
 class SimbodySimulator final : public Simulator {
  public:
   // Config keys: `model` (URDF path), `world` (world toml path), optional
-  // `check_reach` (bool, default true: every wall cell must be reachable).
+  // `check_reach` (bool, default true: the world's [reach] check).
   explicit SimbodySimulator(const Config& config);
   SimbodySimulator(const std::filesystem::path& model, const std::filesystem::path& world, bool check_reach = true);
   ~SimbodySimulator() override;
   SimbodySimulator(const SimbodySimulator&);
   SimbodySimulator& operator=(const SimbodySimulator&) = delete;
+
+  static PluginDescription describe();
 
   const std::vector<std::string>& joint_names() const override;
   std::vector<std::pair<double, double>> joint_limits() const override;
@@ -44,10 +48,14 @@ class SimbodySimulator final : public Simulator {
   void sync(const SensorData& perceived) override;
   void move(std::span<const double> target) override;
   std::vector<double> joint_positions() const override { return q_; }
+  // ee_x ee_y ee_z (the tool frame), then each object's features in world
+  // order, then fx fy fz tx ty tz when the world has a wrist sensor.
   std::vector<std::string> feature_names() const override;
   void features(std::span<double> out) const override;
   void sense(const SensorRequest& request, SensorData& out) const override;
   SensorRequest provides() const override;
+  // push_joint {joint, delta_deg}; any other is passed to the objects that
+  // take it (`object = "name"` picks one of them).
   void intervene(const std::string& what, const Config& params) override;
   std::unique_ptr<Simulator> clone() const override;
   bool copy_state_from(const Simulator& other) override;  // another SimbodySimulator of the same model and world
@@ -55,21 +63,22 @@ class SimbodySimulator final : public Simulator {
   // Beyond the interface, for tests and tools.
   const RobotModel& model() const;
   const WorldDescription& world() const;
-  const PaintedCells& painted_cells() const { return cells_; }
+  // The state of the object named `name` (cgda::Error if the world has none).
+  std::span<const double> object_state(const std::string& name) const;
   Eigen::Vector3d tool_position() const;           // from the URDF chain (root frame of the demos)
   Eigen::Vector3d simbody_tool_position() const;   // the same point from the realized Simbody state
-  Wrench wrench() const;                           // iron: what the wrist sensor reads
-  double board_offset_m() const { return board_dz_; }
+  Wrench wrench() const;                           // what the wrist sensor reads (zero without one)
 
  private:
   struct Shared;
   void check_reach() const;
   void realize_contact() const;
+  std::span<double> state_of(std::size_t object);
+  std::span<const double> state_of(std::size_t object) const;
 
   std::shared_ptr<const Shared> shared_;
   std::vector<double> q_;
-  PaintedCells cells_;
-  double board_dz_ = 0;
+  std::vector<double> state_;  // every object's state, in world order
   struct SimbodyState;
   std::unique_ptr<SimbodyState> simbody_;  // per instance: SimTK::State + wrench cache
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -70,51 +71,36 @@ bool VirtualCamera::project(const Eigen::Vector3d& p, Eigen::Vector2d& pixel) co
   return true;
 }
 
-Image VirtualCamera::render(const WallGeometry& wall, const PaintedCells& cells) const {
+CameraView VirtualCamera::view(const Eigen::Isometry3d& root_to_object) const {
+  CameraView v;
+  v.width = width_;
+  v.height = height_;
+  v.fx = fx_;
+  v.cx = cx_;
+  v.cy = cy_;
+  v.camera_to_object = root_to_object * camera_to_root_;
+  return v;
+}
+
+Image VirtualCamera::render(std::span<const DrawnObject> objects) const {
   Image img;
   img.width = width_;
   img.height = height_;
-  img.rgb.resize(static_cast<std::size_t>(width_) * height_ * 3);
-  // Rays in the wall frame: origin o, direction d(u, v) = d0 + u du + v dv.
-  const Eigen::Isometry3d to_wall = wall.pose.inverse() * camera_to_root_;
-  const Eigen::Vector3d o = to_wall.translation();
-  const Eigen::Matrix3d r = to_wall.linear();
-  const double half_w = wall.width_m() / 2, half_h = wall.height_m() / 2;
-  const double line = colours.grid_line_fraction;
+  const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+  img.rgb.resize(pixels * 3);
+  for (std::size_t p = 0; p < pixels; ++p) std::copy(background, background + 3, &img.rgb[p * 3]);
+  std::vector<double> depth(pixels, std::numeric_limits<double>::infinity());
+  // One draw from the generator per frame, before the objects: the noise of
+  // frame k depends only on the seed and k.
   std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
-  // d is affine in (col, row): one row's part once, then one column's term
-  // a pixel.
-  const Eigen::Vector3d r0 = r.col(0), r1 = r.col(1), r2 = r.col(2);
-  for (int row = 0; row < height_; ++row) {
-    const Eigen::Vector3d row_part = ((row + 0.5 - cy_) / fx_) * r1 + r2;
-    for (int col = 0; col < width_; ++col) {
-      const Eigen::Vector3d d = ((col + 0.5 - cx_) / fx_) * r0 + row_part;
-      const std::uint8_t* colour = colours.background;
-      if (std::abs(d.x()) > 1e-12) {
-        const double t = -o.x() / d.x();  // hit the plane x = 0
-        if (t > 0) {
-          const double y = o.y() + t * d.y(), z = o.z() + t * d.z();
-          const double u = (half_w - y) / wall.cell_width_m, v = (half_h - z) / wall.cell_height_m;
-          if (u >= 0 && u < wall.cols && v >= 0 && v < wall.rows) {
-            const int cu = static_cast<int>(u), cv = static_cast<int>(v);
-            const double fu = u - cu, fv = v - cv;
-            // Lines only between cells: the wall's outline stays a clean edge.
-            const bool on_line = (fu < line && cu > 0) || (fu > 1 - line && cu < wall.cols - 1) ||
-                                 (fv < line && cv > 0) || (fv > 1 - line && cv < wall.rows - 1);
-            colour = on_line ? colours.grid : (cells.painted(cv * wall.cols + cu) ? colours.paint : colours.wall);
-          }
-        }
-      }
-      std::uint8_t* px = &img.rgb[(static_cast<std::size_t>(row) * width_ + col) * 3];
-      if (noise_table_.empty()) {
-        std::copy(colour, colour + 3, px);
-        continue;
-      }
-      const std::uint64_t bits = next(state);  // 16 bits for each channel
-      for (int k = 0; k < 3; ++k) {
-        const int offset = noise_table_[(bits >> (16 * k)) & (kNoiseTable - 1)];
-        px[k] = static_cast<std::uint8_t>(std::clamp(colour[k] + offset, 0, 255));
-      }
+  for (const DrawnObject& o : objects) o.object->draw(view(o.root_to_object), o.state, img, depth);
+  if (noise_table_.empty()) return img;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    std::uint8_t* px = &img.rgb[p * 3];
+    const std::uint64_t bits = next(state);  // 16 bits for each channel
+    for (int k = 0; k < 3; ++k) {
+      const int offset = noise_table_[(bits >> (16 * k)) & (kNoiseTable - 1)];
+      px[k] = static_cast<std::uint8_t>(std::clamp(px[k] + offset, 0, 255));
     }
   }
   return img;

@@ -1,30 +1,31 @@
-// A virtual RGB camera looking at the paint wall, for perception (SPEC §6:
-// the real robot counted painted cells in an RGB-D camera image). Pinhole
+// A virtual RGB camera looking at the world, for perception (SPEC §6: the
+// real robot counted painted cells in an RGB-D camera image). Pinhole
 // model, OpenCV axis convention (x right, y down, z forward), configurable
 // resolution, field of view, pose, mounting error and Gaussian pixel noise.
-// The arm is not drawn (it never hides the wall in this model).
+// It draws the background, asks every object to draw itself (nearest one
+// wins a pixel), then adds its noise. The arm is not drawn (it never hides
+// the wall in this model).
 #pragma once
 
 #include <cstdint>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "cgda/config.h"
 #include "cgda/sensors.h"
-#include "wall.h"
+#include "cgda/world_object.h"
 
 namespace cgda::sim {
 
-// Colours of the rendered scene (RGB); painted_area relies only on the wall
-// being brighter or more saturated than the background, never on these values.
-struct SceneColours {
-  std::uint8_t background[3] = {45, 45, 50};
-  std::uint8_t wall[3] = {235, 235, 230};
-  std::uint8_t paint[3] = {200, 40, 35};
-  std::uint8_t grid[3] = {80, 80, 80};
-  double grid_line_fraction = 0.04;  // line half-width, fraction of a cell side
+// An object as the camera sees it now: where the root frame is in the
+// object's frame (its pose, inverted) and its state.
+struct DrawnObject {
+  const WorldObject* object = nullptr;
+  Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();
+  std::span<const double> state;
 };
 
 class VirtualCamera {
@@ -45,11 +46,16 @@ class VirtualCamera {
   // Pixel (column, row) of a root-frame point; false if behind the camera.
   bool project(const Eigen::Vector3d& p, Eigen::Vector2d& pixel) const;
 
-  // Renders the wall with its painted cells. Each call draws fresh noise
-  // from the camera's own generator (repeatable from the seed).
-  Image render(const WallGeometry& wall, const PaintedCells& cells) const;
+  // What the camera sees in an object's frame.
+  CameraView view(const Eigen::Isometry3d& root_to_object) const;
 
-  SceneColours colours;
+  // Renders the objects over the background. Each call draws fresh noise
+  // from the camera's own generator (repeatable from the seed).
+  Image render(std::span<const DrawnObject> objects) const;
+
+  // painted_area relies only on the wall being brighter or more saturated
+  // than this, never on the value (RGB).
+  std::uint8_t background[3] = {45, 45, 50};
 
  private:
   int width_ = 0, height_ = 0;

@@ -1,7 +1,7 @@
 # Test-only plugins: one of each kind (a toy world where the feature "reach"
-# is the sum of the joint angles), plus broken libraries for the loader's
-# error paths. They go to their own folder, never the real plugin folder,
-# and are never installed.
+# is the sum of the joint angles; an object type the simbody simulator
+# loads), plus broken libraries for the loader's error paths. They go to
+# their own folder, never the real plugin folder, and are never installed.
 unset(CGDA_BUILD_PLUGIN_DIR)
 unset(CGDA_INSTALL_PLUGIN_DIR)
 set(CGDA_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/cgda/test-plugins)
@@ -19,13 +19,14 @@ cgda_add_test_plugin(testsimulator simulator test_simulator.cc)
 cgda_add_test_plugin(testrobot robot test_robot.cc)
 cgda_add_test_plugin(testoptimizer optimizer test_optimizer.cc)
 cgda_add_test_plugin(teststrategy strategy test_strategy.cc)
+cgda_add_test_plugin(touch_counter object test_object.cc)
 cgda_add_test_plugin(throwing feature throwing_feature.cc)
 # Broken on purpose: a record with another ABI version, and no record at all.
 cgda_add_test_plugin(badabi feature bad_abi.cc)
 cgda_add_test_plugin(norecord feature no_record.cc)
 
 # The suites that load these (and run cgda-host) need them built first.
-foreach(_t plugin_loader_test host_test)
+foreach(_t plugin_loader_test host_test simbody_test)
   if(TARGET ${_t})
     add_dependencies(${_t} cgda_test_plugins)
   endif()

@@ -36,6 +36,14 @@ std::string error_of(const std::function<void()>& f) {
 
 Config config(const std::string& text) { return Config::parse(text, (kConfigs / "features.toml").string()); }
 
+// The simulator's own painted_percent (its fast path).
+double painted_percent(const sim::SimbodySimulator& sim) {
+  const auto names = sim.feature_names();
+  std::vector<double> f(names.size());
+  sim.features(f);
+  return f[static_cast<std::size_t>(std::find(names.begin(), names.end(), "painted_percent") - names.begin())];
+}
+
 // Random painted cells, then the camera image, then painted_area.
 void expect_camera_path_agrees(sim::SimbodySimulator& sim, std::uint32_t seed) {
   const PaintedArea feature(PaintedAreaOptions{});
@@ -47,16 +55,17 @@ void expect_camera_path_agrees(sim::SimbodySimulator& sim, std::uint32_t seed) {
     for (int c = 0; c < 64; ++c)
       if (std::bernoulli_distribution(p)(rng)) cells += (cells.empty() ? "" : ", ") + std::to_string(c);
     sim.intervene("paint_cells", Config::parse("cells = [" + cells + "]", "test"));
-    std::vector<double> state(4);
-    sim.features(state);
+    const double painted = painted_percent(sim);
     const SensorData seen = sim.sense_sensors();
     double percent = -1;
     WorldEstimate world;
     feature.extract(seen, std::span<double>(&percent, 1), world);
-    EXPECT_DOUBLE_EQ(percent, state[0]) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(percent, painted) << "trial " << trial;
     ASSERT_EQ(world["painted_cells"].size(), 64u);
+    const auto wall = sim.object_state("wall");
     for (int c = 0; c < 64; ++c)
-      EXPECT_EQ(world["painted_cells"][c] > 0.5, sim.painted_cells().painted(c)) << "trial " << trial << " cell " << c;
+      EXPECT_EQ(world["painted_cells"][c] > 0.5, wall[static_cast<std::size_t>(c)] > 0.5)
+          << "trial " << trial << " cell " << c;
   }
 }
 
@@ -100,21 +109,18 @@ TEST(PaintedArea, AfterRealBrushStrokes) {
   sim.move(q);
   q[3] = -65 * kDeg;
   sim.move(q);
-  std::vector<double> state(4);
-  sim.features(state);
-  EXPECT_GT(state[0], 5.0);
+  const double painted = painted_percent(sim);
+  EXPECT_GT(painted, 5.0);
   double percent = 0;
   WorldEstimate world;
   PaintedArea(PaintedAreaOptions{}).extract(sim.sense_sensors(), std::span<double>(&percent, 1), world);
-  EXPECT_DOUBLE_EQ(percent, state[0]);
+  EXPECT_DOUBLE_EQ(percent, painted);
   // The estimate syncs a fresh mental simulator to the same wall.
   sim::SimbodySimulator mind(kUrdf, kPaint);
   SensorData perceived;
   perceived.world = world;
   mind.sync(perceived);
-  std::vector<double> f(4);
-  mind.features(f);
-  EXPECT_DOUBLE_EQ(f[0], state[0]);
+  EXPECT_DOUBLE_EQ(painted_percent(mind), painted);
 }
 
 TEST(PaintedArea, ErrorsWithoutAWall) {
@@ -184,17 +190,19 @@ TEST(WrenchAxis, PicksOneComponent) {
   std::vector<double> q = sim.joint_positions();
   q[2] = -15 * kDeg, q[3] = -23 * kDeg, q[5] = 26 * kDeg;
   sim.move(q);
-  std::vector<double> state(4);
+  std::vector<double> state(sim.feature_names().size());  // ee_x ee_y ee_z fx fy fz tx ty tz
   sim.features(state);
   const WrenchAxis fz(config("axis = \"fz\""));
   EXPECT_EQ(fz.names(), std::vector<std::string>{"fz"});
   double v = 0;
   WorldEstimate w;
   fz.extract(sim.sense_sensors(), std::span<double>(&v, 1), w);
-  EXPECT_EQ(v, state[3]);
+  EXPECT_EQ(v, state[5]);
   EXPECT_LT(v, 0.0);
   const WrenchAxis tx(config("axis = \"tx\""));
   EXPECT_EQ(tx.names(), std::vector<std::string>{"tx"});
+  tx.extract(sim.sense_sensors(), std::span<double>(&v, 1), w);
+  EXPECT_EQ(v, state[6]);  // the simulator's fast path gives every axis the sensor reads
   EXPECT_NE(error_of([] { WrenchAxis a(config("axis = \"fw\"")); }).find("fw"), std::string::npos);
   EXPECT_NE(error_of([&] { fz.extract(SensorData{}, std::span<double>(&v, 1), w); }).find("no wrench"),
             std::string::npos);

@@ -47,7 +47,9 @@ void sync_evaluations(benchmark::State& state, const char* world) {
   const auto goals = targets(sim, 1024);
   cgda::SensorData seen = sim.sense_sensors();
   seen.image.reset();
-  if (sim.world().wall) seen.world["painted_cells"] = std::vector<double>(64, 0.0);
+  // What perception infers in paint (painted_area): the wall's cells.
+  for (const auto& o : sim.world().objects)
+    if (o.type == "paintable_surface") seen.world["painted_cells"] = std::vector<double>(64, 0.0);
   std::vector<double> f(sim.feature_names().size());
   std::size_t k = 0;
   for (auto _ : state) {

@@ -1,6 +1,7 @@
 // Tests of the simbody simulator plugin: the TEO model against an
 // independent forward kinematics of the reference URDF, the paint wall
-// (reach, path painting), the iron contact, bad input, and the plugin.
+// (reach, path painting), the iron contact, worlds made of other objects
+// (none, a rigid box, a third-party object type), bad input, and the plugin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,8 @@
 
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <fmt/format.h>
 
 #include "cgda/action_model.h"
 #include "cgda/error.h"
@@ -26,6 +29,7 @@ const std::filesystem::path kConfigs = std::filesystem::path(CGDA_SOURCE_DIR) / 
 const std::filesystem::path kUrdf = kConfigs / "teo/teo.urdf";
 const std::filesystem::path kPaint = kConfigs / "worlds/paint.toml";
 const std::filesystem::path kIron = kConfigs / "worlds/iron.toml";
+const std::filesystem::path kTemp = std::filesystem::temp_directory_path() / "cgda_simbody_test";
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -41,11 +45,31 @@ std::filesystem::path variant(const std::filesystem::path& original, const std::
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) text.replace(at, from.size(), to);
-  const auto dir = std::filesystem::temp_directory_path() / "cgda_simbody_test";
-  std::filesystem::create_directories(dir);
-  const auto file = dir / name;
+  std::filesystem::create_directories(kTemp);
+  const auto file = kTemp / name;
   std::ofstream(file) << text;
   return file;
+}
+
+// Writes a world file.
+std::filesystem::path world_file(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(kTemp);
+  const auto file = kTemp / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+// Index of a feature by name (-1 if absent).
+int feature(const Simulator& sim, const std::string& name) {
+  const auto names = sim.feature_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+std::vector<double> features_of(const Simulator& sim) {
+  std::vector<double> f(sim.feature_names().size());
+  sim.features(f);
+  return f;
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -87,7 +111,7 @@ TEST(TeoModel, ToolPositionsAgreeWithIndependentKinematicsOfTheReferenceUrdf) {
   const auto reference = urdf::parseURDFFile(std::string(CGDA_SHARED_DIR) + "/models/teo/TEO.urdf");
   ASSERT_TRUE(reference);
   SimbodySimulator sim(kUrdf, kPaint, false);
-  const Eigen::Vector3d tool = sim.world().tool.offset.translation();
+  const Eigen::Vector3d tool = sim.world().robot.tool.offset.translation();
   const auto limits = sim.joint_limits();
   std::mt19937 rng(7);
   for (int trial = 0; trial < 200; ++trial) {
@@ -98,7 +122,7 @@ TEST(TeoModel, ToolPositionsAgreeWithIndependentKinematicsOfTheReferenceUrdf) {
       named[sim.joint_names()[i]] = q[i];
     }
     sim.move(q);
-    const Eigen::Matrix4d t = reference_fk(*reference, sim.world().tool.link, named);
+    const Eigen::Matrix4d t = reference_fk(*reference, sim.world().robot.tool.link, named);
     const Eigen::Vector3d expected = t.block<3, 3>(0, 0) * tool + t.block<3, 1>(0, 3);
     EXPECT_LT((sim.tool_position() - expected).norm(), 1e-9) << "trial " << trial;
     // The Simbody system built from the same model puts the tool at the same place.
@@ -137,14 +161,47 @@ std::vector<double> arm(const SimbodySimulator& sim, double sp_deg, double sr_de
 TEST(SimbodyPaint, EveryCellIsReachableAndAnUnreachableWallIsAnError) {
   // Construction checks reach (throws otherwise).
   SimbodySimulator sim(kUrdf, kPaint);
-  EXPECT_EQ(sim.painted_cells().size(), 64);
-  const auto far = variant(kPaint, "far.toml", "centre_xyz = [0.59, -0.35, 0.27]", "centre_xyz = [1.5, -0.35, 0.27]");
+  EXPECT_EQ(sim.object_state("wall").size(), 64u);
+  const auto far = variant(kPaint, "far.toml", "\nxyz = [0.59, -0.35, 0.27]", "\nxyz = [1.5, -0.35, 0.27]");
   const std::string e = error_of([&] { SimbodySimulator s(kUrdf, far); });
   EXPECT_NE(e.find("64 of 64 cells the tool cannot reach"), std::string::npos) << e;
-  const auto high = variant(kPaint, "high.toml", "centre_xyz = [0.59, -0.35, 0.27]", "centre_xyz = [0.59, -0.35, 0.45]");
+  const auto high = variant(kPaint, "high.toml", "\nxyz = [0.59, -0.35, 0.27]", "\nxyz = [0.59, -0.35, 0.45]");
   const std::string e2 = error_of([&] { SimbodySimulator s(kUrdf, high); });
   EXPECT_NE(e2.find("cells the tool cannot reach"), std::string::npos) << e2;
   EXPECT_NE(e2.find("row 0"), std::string::npos) << e2;
+}
+
+// The wall as the tests see it: its pose from the world, its grid from the
+// world file's keys (the simulator itself knows neither).
+struct TestWall {
+  Eigen::Isometry3d pose;
+  int rows = 8, cols = 8;
+  double cell_width_m = 0.09, cell_height_m = 0.065, touch_m = 0.005, depth_m = 0.05;
+  int cell_at(double y, double z) const {
+    const double u = (cols * cell_width_m / 2 - y) / cell_width_m, v = (rows * cell_height_m / 2 - z) / cell_height_m;
+    if (!(u >= 0 && u < cols && v >= 0 && v < rows)) return -1;
+    return static_cast<int>(v) * cols + static_cast<int>(u);
+  }
+  Eigen::Vector3d cell_centre(int cell) const {  // wall frame
+    return {0, cols * cell_width_m / 2 - (cell % cols + 0.5) * cell_width_m,
+            rows * cell_height_m / 2 - (cell / cols + 0.5) * cell_height_m};
+  }
+};
+TestWall wall_of(const SimbodySimulator& sim) {
+  TestWall w;
+  const Config world = Config::load(sim.world().file);
+  for (std::size_t k = 0; k < sim.world().objects.size(); ++k) {
+    if (sim.world().objects[k].name != "wall") continue;
+    const Config t = world.get_tables("objects")[k];
+    w.pose = sim.world().objects[k].pose;
+    w.rows = static_cast<int>(t.get_int("rows"));
+    w.cols = static_cast<int>(t.get_int("cols"));
+    w.cell_width_m = t.get_number("cell_width_m");
+    w.cell_height_m = t.get_number("cell_height_m");
+    w.touch_m = t.get_number("touch_m");
+    w.depth_m = t.get_number("depth_m");
+  }
+  return w;
 }
 
 // The straight joint path from -> to, densely sampled: the cells its tip
@@ -155,7 +212,7 @@ struct DensePath {
 };
 DensePath densely_sampled(const SimbodySimulator& sim, const std::vector<double>& from,
                           const std::vector<double>& to) {
-  const WallGeometry& wall = *sim.world().wall;
+  const TestWall wall = wall_of(sim);
   SimbodySimulator probe(sim);
   DensePath path;
   const int n = 20000;
@@ -174,8 +231,8 @@ DensePath densely_sampled(const SimbodySimulator& sim, const std::vector<double>
 }
 
 // How close the path comes to a cell (0 when it enters it) [m].
-double distance_to_cell(const WallGeometry& wall, int cell, const DensePath& path) {
-  const Eigen::Vector3d c = wall.pose.inverse() * wall.cell_centre(cell);
+double distance_to_cell(const TestWall& wall, int cell, const DensePath& path) {
+  const Eigen::Vector3d c = wall.cell_centre(cell);
   double best = 1e9;
   for (const auto& p : path.points) {
     const double dy = std::max(0.0, std::abs(p.x() - c.y()) - wall.cell_width_m / 2);
@@ -187,8 +244,9 @@ double distance_to_cell(const WallGeometry& wall, int cell, const DensePath& pat
 
 std::set<int> painted(const SimbodySimulator& sim) {
   std::set<int> out;
-  for (int c = 0; c < sim.painted_cells().size(); ++c)
-    if (sim.painted_cells().painted(c)) out.insert(c);
+  const auto cells = sim.object_state("wall");
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    if (cells[c] > 0.5) out.insert(static_cast<int>(c));
   return out;
 }
 
@@ -201,7 +259,7 @@ void expect_paints_path(const SimbodySimulator& sim, const DensePath& path, doub
   std::set_symmetric_difference(got.begin(), got.end(), path.cells.begin(), path.cells.end(),
                                 std::inserter(diff, diff.begin()));
   for (int c : diff) {
-    EXPECT_LT(distance_to_cell(*sim.world().wall, c, path), tolerance)
+    EXPECT_LT(distance_to_cell(wall_of(sim), c, path), tolerance)
         << "cell " << c << (got.count(c) ? " painted but off the path" : " on the path but not painted");
   }
   EXPECT_LE(diff.size(), 2u);
@@ -227,9 +285,8 @@ TEST(SimbodyPaint, SweepsAcrossTheWallPaintEveryCellOnThePath) {
     const DensePath path = densely_sampled(sim, from, to);
     expect_paints_path(sim, path, 0.001);
     total += path.cells.size();
-    std::vector<double> f(4);
-    sim.features(f);
-    EXPECT_DOUBLE_EQ(f[0], 100.0 * static_cast<double>(painted(sim).size()) / 64);
+    EXPECT_DOUBLE_EQ(features_of(sim)[static_cast<std::size_t>(feature(sim, "painted_percent"))],
+                     100.0 * static_cast<double>(painted(sim).size()) / 64);
   }
   EXPECT_GT(total, 12u);  // the sweeps really cross the wall
 }
@@ -344,32 +401,32 @@ TEST(SimbodyPaint, SenseRendersTheCameraImage) {
 
 TEST(SimbodyIron, PressingDeeperGivesMoreForce) {
   SimbodySimulator sim(kUrdf, kIron);
-  EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "fz"}));
+  EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "fx", "fy", "fz", "tx", "ty", "tz"}));
   // Pressing posture near the demonstrated one; raise the board millimetre
   // by millimetre into the iron.
   sim.move(arm(sim, -15, -23, 26));
-  std::vector<double> f(4);
+  std::vector<double> f(9);  // ee_x ee_y ee_z fx fy fz tx ty tz
   sim.features(f);
-  double previous = f[3];
+  double previous = f[5];
   EXPECT_LT(previous, 0.0);  // already touching: presses (negative Fz, as the JR3 read)
   for (int mm = 1; mm <= 10; ++mm) {
     sim.intervene("move_board", Config::parse("dz = 0.001", "test"));
     sim.features(f);
-    EXPECT_LT(f[3], previous - 1.0) << mm << " mm higher";
-    previous = f[3];
+    EXPECT_LT(f[5], previous - 1.0) << mm << " mm higher";
+    previous = f[5];
   }
   // Lifted off the board: no contact force, the sensor reads its offset (the
   // hand and the iron it carries, as the JR3 read out of contact).
   sim.move(arm(sim, -15, -23, 60));
   sim.features(f);
-  EXPECT_EQ(f[3], sim.world().iron->sensor_force_offset.z());
+  EXPECT_EQ(f[5], sim.world().sensor->force_offset.z());
 }
 
 TEST(SimbodyIron, ForceGrowsWithPenetrationLikeHertzContact) {
   SimbodySimulator sim(kUrdf, kIron);
   const auto q = arm(sim, -15, -23, 26);
   sim.move(q);
-  const double offset = sim.world().iron->sensor_force_offset.z();
+  const double offset = sim.world().sensor->force_offset.z();
   // Find the board height where contact begins, then read 2 and 8 mm deeper.
   double lo = -0.2, hi = 0.2;
   for (int k = 0; k < 60; ++k) {
@@ -439,7 +496,7 @@ TEST(SimbodyIron, GeneralizedIronGoalsAreReachable) {
   const ActionModel model = read_action_model(kConfigs / "models/iron.txt");
   ASSERT_EQ(model.m(), 4);
   SimbodySimulator sim(kUrdf, kIron);
-  std::vector<double> f(4);
+  std::vector<double> f(9);  // ee_x ee_y ee_z fx fy fz tx ty tz
   for (int j = 0; j < model.n(); ++j) {
     const Eigen::Vector3d goal = model.goals.block<1, 3>(j, 0).transpose();
     const auto q = solve(sim, [&](SimbodySimulator& s) { return (s.tool_position() - goal).norm(); });
@@ -456,16 +513,16 @@ TEST(SimbodyIron, GeneralizedIronGoalsAreReachable) {
       sim,
       [&](SimbodySimulator& s) {
         s.features(f);
-        return std::hypot((s.tool_position() - press.head<3>()).norm() / 0.003, (f[3] - press[3]) / 1.0);
+        return std::hypot((s.tool_position() - press.head<3>()).norm() / 0.003, (f[5] - press[3]) / 1.0);
       },
       start);
   sim.reset();
   sim.move(q);
   sim.features(f);
   EXPECT_LT((sim.tool_position() - press.head<3>()).norm(), 0.005);
-  EXPECT_NEAR(f[3], press[3], 2.0);
+  EXPECT_NEAR(f[5], press[3], 2.0);
   std::printf("iron press: |ee - goal 5| = %.1f mm, fz = %.1f N (goal %.1f N)\n",
-              1000 * (sim.tool_position() - press.head<3>()).norm(), f[3], press[3]);
+              1000 * (sim.tool_position() - press.head<3>()).norm(), f[5], press[3]);
 }
 
 TEST(SimbodyIron, StartsWhereTheDemonstrationsStartedAndReadsTheirSensorOffset) {
@@ -474,24 +531,24 @@ TEST(SimbodyIron, StartsWhereTheDemonstrationsStartedAndReadsTheirSensorOffset) 
   // OET's first perception localizes at goal 0 (eq. 5).
   const ActionModel model = read_action_model(kConfigs / "models/iron.txt");
   SimbodySimulator sim(kUrdf, kIron);
-  std::vector<double> f(4);
+  std::vector<double> f(9);  // ee_x ee_y ee_z fx fy fz tx ty tz
   sim.features(f);
-  const Eigen::Vector4d start(f[0], f[1], f[2], f[3]);
+  const Eigen::Vector4d start(f[0], f[1], f[2], f[5]);
   EXPECT_LT((start.head<3>() - model.goals.block<1, 3>(0, 0).transpose()).norm(), 0.001);
-  EXPECT_NEAR(f[3], model.goals(0, 3), 0.1);
-  EXPECT_EQ(sim.simbody_tool_position().z() > sim.world().iron->board_top_z_m, true);
+  EXPECT_NEAR(f[5], model.goals(0, 3), 0.1);
+  EXPECT_EQ(sim.simbody_tool_position().z() > sim.world().objects[0].pose.translation().z(), true);
   const Eigen::VectorXd scales = Eigen::Vector4d(1, 1, 1, 300);
   EXPECT_EQ(localize(Eigen::VectorXd(start), model.goals, scales, 0, std::nullopt), 0);
   // Out of contact the reading is the offset whatever the posture; without
   // the key the sensor is tared.
   sim.move(arm(sim, -20, -29, 32));
   sim.features(f);
-  EXPECT_EQ(f[3], 5.8);
+  EXPECT_EQ(f[5], 5.8);
   EXPECT_EQ(sim.sense_sensors().wrench.value()[0], 0.0);
   const auto tared = variant(kIron, "tared.toml", "force_offset_n = [0.0, 0.0, 5.8]", "");
   SimbodySimulator bare(kUrdf, tared);
   bare.features(f);
-  EXPECT_EQ(f[3], 0.0);
+  EXPECT_EQ(f[5], 0.0);
   const auto bad = variant(kIron, "offset.toml", "force_offset_n = [0.0, 0.0, 5.8]", "force_offset_n = [5.8]");
   const std::string e = error_of([&] { SimbodySimulator s(kUrdf, bad); });
   EXPECT_NE(e.find("key 'sensor.force_offset_n': expected 3 numbers, found 1"), std::string::npos) << e;
@@ -503,11 +560,178 @@ TEST(SimbodyIron, SenseReportsTheWrench) {
   const SensorData d = sim.sense_sensors();
   ASSERT_TRUE(d.wrench.has_value());
   EXPECT_FALSE(d.image.has_value());
-  std::vector<double> f(4);
+  std::vector<double> f(9);  // ee_x ee_y ee_z fx fy fz tx ty tz
   sim.features(f);
-  EXPECT_EQ((*d.wrench)[2], f[3]);
+  EXPECT_EQ((*d.wrench)[2], f[5]);
   EXPECT_NE(error_of([&] { sim.intervene("move_board", Config::parse("dx = 0.1", "test")); }).find("only 'dz'"),
             std::string::npos);
+}
+
+// --- worlds of other objects ---------------------------------------------------
+
+const std::string kTeoTool = "[tool]\nlink = \"r_wrist_pitch_link\"\nxyz = [0.0, 0.0, -0.12]\n";
+const std::string kIronRobot =
+    "[robot]\ninitial_deg = { r_shoulder_pitch = -5.1, r_shoulder_roll = -31.2, r_shoulder_yaw = 30.0, "
+    "r_elbow_pitch = 55.0, r_wrist_yaw = 45.0 }\n";
+const std::string kWristSensor = "[sensor]\nlink = \"r_wrist_pitch_link\"\nxyz = [0.0, 0.0, -0.056]\n";
+
+TEST(SimbodyObjects, AWorldWithNoObjectsOnlyMovesTheArm) {
+  const auto empty = world_file("empty.toml", kTeoTool);
+  SimbodySimulator sim(kUrdf, empty);
+  EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z"}));
+  const SensorRequest p = sim.provides();
+  EXPECT_FALSE(p.wrench);
+  EXPECT_FALSE(p.image);
+  EXPECT_FALSE(p.world);
+  const auto q = arm(sim, -20, -30, 40);
+  sim.move(q);
+  const auto f = features_of(sim);
+  EXPECT_EQ(Eigen::Vector3d(f[0], f[1], f[2]), sim.tool_position());
+  EXPECT_LT((sim.simbody_tool_position() - sim.tool_position()).norm(), 1e-9);
+  EXPECT_EQ(sim.joint_positions(), q);
+  SensorData d;
+  sim.sense(SensorRequest::all(), d);
+  EXPECT_FALSE(d.wrench.has_value());
+  EXPECT_FALSE(d.image.has_value());
+  EXPECT_TRUE(d.world.empty());
+  EXPECT_EQ(d.joint_positions, q);
+  // push_joint is the simulator's own; nothing else is known here.
+  sim.intervene("push_joint", Config::parse("joint = \"r_elbow_pitch\"\ndelta_deg = 5", "test"));
+  EXPECT_NEAR(sim.joint_positions()[5], q[5] + 5 * kDeg, 1e-12);
+  const std::string e = error_of([&] { sim.intervene("paint_cells", Config::parse("cells = [1]", "test")); });
+  EXPECT_NE(e.find("unknown intervention 'paint_cells'"), std::string::npos) << e;
+  EXPECT_NE(e.find("known: push_joint)"), std::string::npos) << e;
+  EXPECT_NE(e.find("empty.toml"), std::string::npos) << e;
+}
+
+// A box the iron's sole presses on (a table instead of the board): the
+// wrist sensor reads the contact like the board's, pressing down reads
+// lower, and more so deeper; out of contact it reads nothing.
+TEST(SimbodyObjects, TheToolPressingOnARigidBoxReadsAForce) {
+  auto world_with_box_top_at = [&](double top_z) {
+    return world_file("box.toml", kIronRobot + kTeoTool + kWristSensor +
+                                      fmt::format("[[objects]]\ntype = \"rigid_box\"\nname = \"table\"\n"
+                                                  "xyz = [0.3, -0.5, {}]\nsize_m = [0.4, 0.4, 0.1]\n"
+                                                  "[[objects]]\ntype = \"contact_sphere\"\nlink = \"r_wrist_pitch_link\"\n"
+                                                  "xyz = [-0.043, 0.0, -0.175]\nradius_m = 0.03\n",
+                                                  top_z - 0.05));
+  };
+  std::vector<double> fz;
+  for (double top : {-0.30, -0.140, -0.137, -0.134}) {
+    SimbodySimulator sim(kUrdf, world_with_box_top_at(top));
+    EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "fx", "fy", "fz", "tx", "ty", "tz"}));
+    EXPECT_TRUE(sim.provides().wrench);
+    sim.move(arm(sim, -15, -23, 26));  // the iron's pressing posture, over the box
+    fz.push_back(features_of(sim)[5]);
+    EXPECT_EQ(sim.sense_sensors().wrench.value()[2], fz.back());
+  }
+  std::printf("rigid box: fz = %.2f, %.2f, %.2f, %.2f N (box top far below, then 0, 3, 6 mm higher)\n", fz[0], fz[1],
+              fz[2], fz[3]);
+  EXPECT_EQ(fz[0], 0.0);  // far below the sole: no contact, a tared sensor
+  EXPECT_LT(fz[1], -1.0);  // the box pushes the sole up: the hand pushes down
+  EXPECT_LT(fz[2], fz[1] - 1.0);
+  EXPECT_LT(fz[3], fz[2] - 1.0);
+  EXPECT_GT(fz[3], -1000.0);
+}
+
+TEST(SimbodyObjects, TheCameraDrawsARigidBoxInView) {
+  const auto boxed = world_file("box-camera.toml",
+                                kTeoTool +
+                                    "[camera]\nwidth = 64\nheight = 48\nfov_deg = 60\nposition_xyz = [0.0, 0.0, 0.5]\n"
+                                    "look_at_xyz = [1.0, 0.0, 0.5]\n"
+                                    "[[objects]]\ntype = \"rigid_box\"\nxyz = [1.0, 0.0, 0.5]\nsize_m = [0.2, 0.2, 0.2]\n"
+                                    "colour = [10, 200, 30]\n");
+  SimbodySimulator sim(kUrdf, boxed);
+  EXPECT_TRUE(sim.provides().image);
+  EXPECT_FALSE(sim.provides().wrench);
+  const Image img = sim.sense_sensors().image.value();
+  auto pixel = [&](int col, int row) {
+    const auto* p = &img.rgb[(static_cast<std::size_t>(row) * img.width + col) * 3];
+    return std::vector<int>{p[0], p[1], p[2]};
+  };
+  EXPECT_EQ(pixel(32, 24), (std::vector<int>{10, 200, 30}));  // the box, straight ahead
+  EXPECT_EQ(pixel(0, 0), (std::vector<int>{45, 45, 50}));     // background at the corner
+}
+
+// An object type only the test plugin folder holds, named in a world file:
+// the simulator loads it, lets it follow the tool, and serves its feature,
+// estimate and intervention, with no change to the simulator.
+TEST(SimbodyObjects, AThirdPartyObjectTypeIsLoadedByItsType) {
+  SimbodySimulator probe(kUrdf, world_file("probe.toml", kTeoTool));
+  const Eigen::Vector3d start = probe.tool_position();
+  const auto counted = world_file(
+      "counter.toml", fmt::format("[plugins]\npaths = [\"{}\"]\n{}[[objects]]\ntype = \"touch_counter\"\nname = "
+                                  "\"counter\"\nxyz = [{}, {}, {}]\nradius_m = 0.02\n",
+                                  CGDA_TEST_PLUGIN_DIR, kTeoTool, start.x(), start.y(), start.z()));
+  SimbodySimulator sim(kUrdf, counted);
+  EXPECT_EQ(sim.feature_names(), (std::vector<std::string>{"ee_x", "ee_y", "ee_z", "touches"}));
+  EXPECT_TRUE(sim.provides().world);
+  const auto here = sim.joint_positions();
+  sim.move(here);  // no motion: one sub-step, at the counter
+  EXPECT_EQ(features_of(sim)[3], 1.0);
+  const auto away = arm(sim, -40, -60, 90);
+  sim.move(away);  // leaves: only sub-steps that end near the start count
+  const double left = features_of(sim)[3];
+  EXPECT_LE(left, 3.0);
+  sim.move(away);  // stays away: nothing more
+  EXPECT_EQ(features_of(sim)[3], left);
+  sim.move(here);  // comes back: at least the last sub-step ends at it
+  const double back = features_of(sim)[3];
+  EXPECT_GT(back, left);
+  // Its state is the simulator's: clones and copies carry it, reset clears it.
+  auto copy = sim.clone();
+  EXPECT_EQ(features_of(*copy)[3], back);
+  sim.reset();
+  EXPECT_EQ(features_of(sim)[3], 0.0);
+  ASSERT_TRUE(sim.copy_state_from(*copy));
+  EXPECT_EQ(features_of(sim)[3], back);
+  SensorData d;
+  sim.sense(SensorRequest::all(), d);
+  EXPECT_EQ(d.world.at("touches"), std::vector<double>{back});
+  d.world["touches"] = {7.0};
+  sim.sync(d);
+  EXPECT_EQ(features_of(sim)[3], 7.0);
+  sim.intervene("reset_touches", Config::parse("to = 1", "test"));
+  EXPECT_EQ(features_of(sim)[3], 1.0);
+  const std::string e = error_of([&] { sim.intervene("move_board", Config::parse("dz = 0.1", "test")); });
+  EXPECT_NE(e.find("unknown intervention 'move_board'"), std::string::npos) << e;
+  EXPECT_NE(e.find("reset_touches (object 'counter')"), std::string::npos) << e;
+}
+
+TEST(SimbodyObjects, AnUnknownTypeIsAnErrorNamingTheFileLineKeyAndTheTypesFound) {
+  const auto typo = variant(kPaint, "typo.toml", "type = \"paintable_surface\"", "type = \"paintable_surfac\"");
+  const std::string e = error_of([&] { SimbodySimulator s(kUrdf, typo); });
+  EXPECT_NE(e.find("typo.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'objects[0].type'"), std::string::npos) << e;
+  EXPECT_NE(e.find("no object plugin named 'paintable_surfac' (did you mean 'paintable_surface'?)"), std::string::npos)
+      << e;
+  for (const char* type : {"paintable_surface", "compliant_surface", "rigid_box", "contact_sphere"})
+    EXPECT_NE(e.find(type), std::string::npos) << type << " not listed: " << e;
+  // The line: the file's 'type' line of the first [[objects]] table.
+  const std::string text = read(typo);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(text.find("type = \"paintable_surfac\"")), '\n'));
+  EXPECT_NE(e.find(fmt::format("typo.toml:{}:", line)), std::string::npos) << e;
+}
+
+TEST(SimbodyObjects, PartsThatCannotBeAreErrors) {
+  // Two objects giving one feature; an object that follows the tool fixed to
+  // a link; a name used twice.
+  const std::string wall = "[[objects]]\ntype = \"paintable_surface\"\nxyz = [0.59, -0.35, 0.27]\n";
+  std::string e = error_of([&] { SimbodySimulator s(kUrdf, world_file("two.toml", kTeoTool + wall + wall)); });
+  EXPECT_NE(e.find("gives feature 'painted_percent', which object 'paintable_surface1' gives already"),
+            std::string::npos)
+      << e;
+  e = error_of([&] {
+    SimbodySimulator s(kUrdf, world_file("held.toml", kTeoTool + "[[objects]]\ntype = \"paintable_surface\"\nlink = "
+                                                                 "\"r_wrist_pitch_link\"\n"));
+  });
+  EXPECT_NE(e.find("cannot be fixed to a link"), std::string::npos) << e;
+  e = error_of([&] {
+    SimbodySimulator s(kUrdf, world_file("names.toml", kTeoTool + "[[objects]]\ntype = \"rigid_box\"\nname = \"a\"\n"
+                                                                  "size_m = [1, 1, 1]\n[[objects]]\ntype = "
+                                                                  "\"contact_sphere\"\nname = \"a\"\n"));
+  });
+  EXPECT_NE(e.find("found 'a' twice"), std::string::npos) << e;
 }
 
 // --- bad input -----------------------------------------------------------------
@@ -558,8 +782,8 @@ TEST(SimbodyPlugin, LoadsThroughThePluginLoader) {
   auto sim = loader.create<Simulator>("simbody", c);
   ASSERT_TRUE(sim);
   EXPECT_EQ(sim->joint_names().size(), 8u);
-  EXPECT_EQ(sim->feature_names().size(), 4u);
-  std::vector<double> f(4);
+  EXPECT_EQ(sim->feature_names().size(), 9u);
+  std::vector<double> f(9);
   sim->features(f);
   for (double v : f) EXPECT_TRUE(std::isfinite(v));
   c.check_all_used();
