@@ -82,7 +82,7 @@ class PaintableSurface final : public WorldObject {
     }
     // Grid coordinates: u = columns from the left end, v = rows from the top.
     auto uv = [&](const Eigen::Vector3d& p) {
-      return Eigen::Vector2d((width() / 2 - p.y()) / cell_width_, (height() / 2 - p.z()) / cell_height_);
+      return Eigen::Vector2d((width_m() / 2 - p.y()) / cell_width_, (height_m() / 2 - p.z()) / cell_height_);
     };
     Eigen::Vector2d p = uv(a + t0 * (b - a));
     const Eigen::Vector2d q = uv(a + t1 * (b - a));
@@ -146,30 +146,37 @@ class PaintableSurface final : public WorldObject {
             std::vector<double>& depth) const override {
     const Eigen::Vector3d o = camera.camera_to_object.translation();
     const Eigen::Matrix3d r = camera.camera_to_object.linear();
-    const double half_w = width() / 2, half_h = height() / 2;
+    // Locals, not members or references: every byte written to the image
+    // may alias them for the compiler, which would reload them per pixel.
+    const int width = camera.width, height_px = camera.height, rows = rows_, cols = cols_;
+    const double fx = camera.fx, cx = camera.cx, cy = camera.cy, cell_w = cell_width_, cell_h = cell_height_;
+    const double half_w = width_m() / 2, half_h = height_m() / 2;
+    std::uint8_t* const rgb = image.rgb.data();
+    double* const z_buffer = depth.data();
+    const double* const cells = state.data();
     // d is affine in (col, row): one row's part once, then one column's term
     // a pixel.
     const Eigen::Vector3d r0 = r.col(0), r1 = r.col(1), r2 = r.col(2);
-    for (int row = 0; row < camera.height; ++row) {
-      const Eigen::Vector3d row_part = ((row + 0.5 - camera.cy) / camera.fx) * r1 + r2;
-      for (int col = 0; col < camera.width; ++col) {
-        const Eigen::Vector3d d = ((col + 0.5 - camera.cx) / camera.fx) * r0 + row_part;
+    for (int row = 0; row < height_px; ++row) {
+      const Eigen::Vector3d row_part = ((row + 0.5 - cy) / fx) * r1 + r2;
+      for (int col = 0; col < width; ++col) {
+        const Eigen::Vector3d d = ((col + 0.5 - cx) / fx) * r0 + row_part;
         if (!(std::abs(d.x()) > 1e-12)) continue;
         const double t = -o.x() / d.x();  // hit the plane x = 0, t = depth along the camera's z
-        const std::size_t pixel = static_cast<std::size_t>(row) * camera.width + col;
-        if (!(t > 0) || !(t < depth[pixel])) continue;
+        const std::size_t pixel = static_cast<std::size_t>(row) * width + col;
+        if (!(t > 0) || !(t < z_buffer[pixel])) continue;
         const double y = o.y() + t * d.y(), z = o.z() + t * d.z();
-        const double u = (half_w - y) / cell_width_, v = (half_h - z) / cell_height_;
-        if (!(u >= 0 && u < cols_ && v >= 0 && v < rows_)) continue;
+        const double u = (half_w - y) / cell_w, v = (half_h - z) / cell_h;
+        if (!(u >= 0 && u < cols && v >= 0 && v < rows)) continue;
         const int cu = static_cast<int>(u), cv = static_cast<int>(v);
         const double fu = u - cu, fv = v - cv;
         // Lines only between cells: the wall's outline stays a clean edge.
-        const bool on_line = (fu < kGridLine && cu > 0) || (fu > 1 - kGridLine && cu < cols_ - 1) ||
-                             (fv < kGridLine && cv > 0) || (fv > 1 - kGridLine && cv < rows_ - 1);
-        const std::uint8_t* colour =
-            on_line ? kGrid : (state[static_cast<std::size_t>(cv * cols_ + cu)] > 0.5 ? kPaint : kWall);
-        std::copy(colour, colour + 3, &image.rgb[pixel * 3]);
-        depth[pixel] = t;
+        const bool on_line = (fu < kGridLine && cu > 0) || (fu > 1 - kGridLine && cu < cols - 1) ||
+                             (fv < kGridLine && cv > 0) || (fv > 1 - kGridLine && cv < rows - 1);
+        const std::uint8_t* colour = on_line ? kGrid : (cells[cv * cols + cu] > 0.5 ? kPaint : kWall);
+        std::uint8_t* px = rgb + pixel * 3;
+        px[0] = colour[0], px[1] = colour[1], px[2] = colour[2];
+        z_buffer[pixel] = t;
       }
     }
   }
@@ -206,10 +213,10 @@ class PaintableSurface final : public WorldObject {
 
  private:
   int cells() const { return rows_ * cols_; }
-  double width() const { return cols_ * cell_width_; }
-  double height() const { return rows_ * cell_height_; }
-  double cell_y(int col) const { return width() / 2 - (col + 0.5) * cell_width_; }
-  double cell_z(int row) const { return height() / 2 - (row + 0.5) * cell_height_; }
+  double width_m() const { return cols_ * cell_width_; }
+  double height_m() const { return rows_ * cell_height_; }
+  double cell_y(int col) const { return width_m() / 2 - (col + 0.5) * cell_width_; }
+  double cell_z(int row) const { return height_m() / 2 - (row + 0.5) * cell_height_; }
 
   int rows_, cols_;
   double cell_width_, cell_height_;

@@ -88,18 +88,23 @@ Image VirtualCamera::render(std::span<const DrawnObject> objects) const {
   img.height = height_;
   const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
   img.rgb.resize(pixels * 3);
-  for (std::size_t p = 0; p < pixels; ++p) std::copy(background, background + 3, &img.rgb[p * 3]);
-  std::vector<double> depth(pixels, std::numeric_limits<double>::infinity());
+  const std::uint8_t b0 = background[0], b1 = background[1], b2 = background[2];
+  std::uint8_t* const rgb = img.rgb.data();
+  for (std::size_t p = 0; p < pixels; ++p) rgb[p * 3] = b0, rgb[p * 3 + 1] = b1, rgb[p * 3 + 2] = b2;
+  // Per thread and reused, not a fresh 600 kB a frame.
+  thread_local std::vector<double> depth;
+  depth.assign(pixels, std::numeric_limits<double>::infinity());
   // One draw from the generator per frame, before the objects: the noise of
   // frame k depends only on the seed and k.
   std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
   for (const DrawnObject& o : objects) o.object->draw(view(o.root_to_object), o.state, img, depth);
   if (noise_table_.empty()) return img;
+  const int* const noise = noise_table_.data();  // a local: image bytes may alias members
   for (std::size_t p = 0; p < pixels; ++p) {
-    std::uint8_t* px = &img.rgb[p * 3];
+    std::uint8_t* px = rgb + p * 3;
     const std::uint64_t bits = next(state);  // 16 bits for each channel
     for (int k = 0; k < 3; ++k) {
-      const int offset = noise_table_[(bits >> (16 * k)) & (kNoiseTable - 1)];
+      const int offset = noise[(bits >> (16 * k)) & (kNoiseTable - 1)];
       px[k] = static_cast<std::uint8_t>(std::clamp(px[k] + offset, 0, 255));
     }
   }

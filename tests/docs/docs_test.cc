@@ -118,8 +118,12 @@ struct Check {
 std::vector<Check> write_configs(const fs::path& configs) {
   const std::string paint = cgda::test::read_file(configs / "paint.toml");
   write(configs / "worlds" / "paint-keys.toml", "extends = \"paint.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n");
+  // A crate well away from the arm: the iron world with every object type.
   write(configs / "worlds" / "iron-keys.toml",
-        "extends = \"iron.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n[sensor]\nrpy_deg = [0.0, 0.0, 0.0]\n");
+        "extends = \"iron.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n[sensor]\nrpy_deg = [0.0, 0.0, 0.0]\n"
+        "[plugins]\npaths = []\n"
+        "[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\nxyz = [2.0, 0.0, 0.5]\nrpy_deg = [0.0, 0.0, 0.0]\n"
+        "size_m = [0.2, 0.2, 0.2]\ncolour = [140, 100, 60]\n");
   const std::string dds_keys =
       "domain = 0\nname = \"cgda\"\ninterfaces = []\npeers = []\nmax_initial_peers_range = 32\n"
       "shm_segment_bytes = 8388608\nannouncement_period_s = 0.5\nprofile = \"\"\n";
@@ -241,6 +245,14 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   // escape this test.
   const Result list = run({(kBin / "cgda-host").string(), "--list-plugins"}, tmp);
   ASSERT_EQ(list.status, 0) << list.err;
+  // Object plugins are loaded by the simulator, from the world files: one
+  // is reached when a world of the checks names it as an object's type.
+  std::string worlds;
+  for (const auto& e : fs::directory_iterator(tmp / "configs" / "worlds"))
+    if (e.path().extension() == ".toml") worlds += cgda::test::read_file(e.path());
+  const std::regex type_line("type = \"([a-z_0-9]+)\"");
+  for (std::sregex_iterator it(worlds.begin(), worlds.end(), type_line), stop; it != stop; ++it)
+    loaded.insert((*it)[1].str());
   fs::remove_all(tmp);
   std::vector<std::string> errors;
   int plugins = 0;
