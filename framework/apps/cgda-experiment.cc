@@ -2,8 +2,10 @@
 // R times with different seeds on one config, writes table.md and table.csv
 // (mean and standard deviation of each column), one JSON report per run, and
 // PNG plots: the generalized action against the goals each strategy achieved
-// (the paper's Fig. 4) and, with --intervention, painted % over the moves of
-// an OET run that a person disturbs against an undisturbed one.
+// (the paper's Fig. 4) and, with --intervention, the features over the moves
+// of an OET run that a person disturbs against an undisturbed one. The tables
+// give each feature's final value in a column headed by its name; the tool
+// knows no feature by name.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -68,9 +70,27 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-int feature_index(const cgda::RunReport& r, const std::string& name) {
-  const auto it = std::find(r.feature_names.begin(), r.feature_names.end(), name);
-  return it == r.feature_names.end() ? -1 : static_cast<int>(it - r.feature_names.begin());
+int feature_index(const std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+// The features the tables and the intervention plot show: those --features
+// names (each must be the action's), else all of the action's, in order.
+std::vector<std::string> shown_features(const std::vector<std::string>& asked, const std::vector<std::string>& names,
+                                        const std::string& what) {
+  if (asked.empty()) return names;
+  for (const auto& name : asked)
+    if (feature_index(names, name) < 0)
+      throw cgda::Error(fmt::format("--features {}: {} has no feature '{}' (its features: {})", join(asked, ","), what,
+                                    name, join(names)));
+  return asked;
 }
 
 void write_atomically(const fs::path& file, const std::string& text) {
@@ -88,7 +108,7 @@ void write_atomically(const fs::path& file, const std::string& text) {
 int main(int argc, char** argv) {
   CLI::App app{"cgda-experiment: run strategies repeatedly on one action and tabulate them (the paper's "
                "Tables I and II, Fig. 4)"};
-  std::string config_file, strategies_arg = "fte,iet,oet", out_dir, intervention_file;
+  std::string config_file, strategies_arg = "fte,iet,oet", out_dir, intervention_file, features_arg;
   int repetitions = 3;
   std::uint64_t first_seed = 1;
   std::vector<std::string> overrides;
@@ -103,19 +123,24 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a config key for every run: KEY=VALUE (repeatable)");
   app.add_option("--intervention", intervention_file,
                  "a config whose robot is disturbed mid-run (e.g. configs/paint-intervention.toml): run its "
-                 "strategy once and plot painted % against an undisturbed run")
+                 "strategy once and plot its features over the moves against an undisturbed run")
       ->check(CLI::ExistingFile);
+  app.add_option("--features", features_arg,
+                 "comma-separated features of the action to tabulate (final value, one column each) and to "
+                 "plot with --intervention; default: all");
   app.add_flag("--quiet,-q", quiet, "no progress lines, only the table");
   CLI11_PARSE(app, argc, argv);
 
   try {
     const auto strategies = split(strategies_arg, ',');
+    const auto asked_features = split(features_arg, ',');
     if (strategies.empty()) throw cgda::Error("--strategies: expected at least one strategy, found none");
     fs::create_directories(fs::path(out_dir) / "runs");
 
     std::map<std::string, std::vector<cgda::RunReport>> runs;
     cgda::ActionModel model;
     std::string action;
+    std::vector<std::string> features;  // the tables' feature columns, checked before the first run
     for (const auto& strategy : strategies) {
       for (int r = 0; r < repetitions; ++r) {
         cgda::HostOptions options;
@@ -126,6 +151,7 @@ int main(int argc, char** argv) {
         auto host = cgda::Host::from_config(config_file, options);
         model = host.model();
         action = host.action_name();
+        if (features.empty()) features = shown_features(asked_features, model.feature_names, config_file);
         std::cerr << fmt::format("== {} {} run {}/{} (seed {})\n", action, strategy, r + 1, repetitions,
                                  *options.seed);
         auto report = host.run();
@@ -134,12 +160,14 @@ int main(int argc, char** argv) {
       }
     }
 
-    // Tables I and II: mean ± sd per strategy.
-    const bool paint = std::any_of(model.feature_names.begin(), model.feature_names.end(),
-                                   [](const auto& n) { return n == "painted_percent"; });
-    std::vector<std::string> columns = {"evaluations", "fitness", "discrepancy", "rit_s", "rit_median_s",
-                                        "goals_reached"};
-    if (paint) columns.push_back("painted_percent");
+    // Tables I and II: mean ± sd per strategy. A feature's column holds its
+    // final value; its stats are keyed apart from the fixed columns, so a
+    // feature may be named like one of them.
+    const std::vector<std::string> fixed = {"evaluations", "fitness", "discrepancy", "rit_s", "rit_median_s",
+                                            "goals_reached"};
+    std::vector<std::string> columns = fixed;
+    columns.insert(columns.end(), features.begin(), features.end());
+    const auto key_of = [&](std::size_t c) { return c < fixed.size() ? columns[c] : "feature:" + columns[c]; };
     std::ostringstream md, csv;
     md << fmt::format("# {}: {} repetitions per strategy (mean ± sd)\n\n| strategy |", action, repetitions);
     csv << "strategy";
@@ -160,13 +188,16 @@ int main(int argc, char** argv) {
         stats["rit_s"].values.push_back(run_rit(report));
         stats["rit_median_s"].values.push_back(median(gaps));
         stats["goals_reached"].values.push_back(report.goals_reached);
-        if (paint) stats["painted_percent"].add(report.painted_percent);
+        for (const auto& name : features) {
+          const cgda::FinalFeature* f = report.final_feature(name);
+          stats["feature:" + name].add(f ? std::optional<double>(f->value) : std::nullopt);
+        }
       }
       md << "| " << strategy << " |";
       csv << strategy;
-      for (const auto& c : columns) {
-        const auto& s = stats[c];
-        const int digits = c.starts_with("rit") ? 4 : 2;
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const auto& s = stats[key_of(c)];
+        const int digits = c < fixed.size() && columns[c].starts_with("rit") ? 4 : 2;
         // A run without the value (no motor execution, so nothing perceived
         // to compare) is left out and said, never averaged in as NaN.
         if (s.values.empty()) {
@@ -184,7 +215,8 @@ int main(int argc, char** argv) {
     }
     md << "\nRIT: mean Real Iteration Time of a run's planning gaps (the time before a motor execution that "
           "evaluations were spent on), motion time excluded. Discrepancy: DTW of the perceived feature "
-          "trajectory against the action model.\n";
+          "trajectory against the action model. A feature's column: its value perceived after the last motor "
+          "execution.\n";
     write_atomically(fs::path(out_dir) / "table.md", md.str());
     write_atomically(fs::path(out_dir) / "table.csv", csv.str());
 
@@ -219,20 +251,27 @@ int main(int argc, char** argv) {
                                disturbed_host.strategy_name(), first_seed);
       const auto disturbed = disturbed_host.run();
       cgda::write_report(disturbed, fs::path(out_dir) / "runs" / "intervention.json");
-      const int f = feature_index(disturbed, "painted_percent");
-      if (f < 0) throw cgda::Error(fmt::format("--intervention {}: its model has no painted_percent feature", intervention_file));
+      // One chart per shown feature: its value after each move, disturbed
+      // against undisturbed (nothing is assumed of it before the first move).
+      const auto plotted = shown_features(asked_features, disturbed.feature_names, intervention_file);
       const auto undisturbed_it = runs.find(disturbed.strategy);
-      cgda::plot::Chart chart{"painted wall over the run", "motor execution", "painted %", {}};
-      const auto series = [&](const cgda::RunReport& r, const std::string& label, int c) {
-        cgda::plot::Series s{label, {0}, {0}, cgda::plot::color(c), true, c != 1};
-        for (std::size_t i = 0; i < r.steps.size(); ++i)
-          s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[f]);
-        return s;
-      };
-      if (undisturbed_it != runs.end())
-        chart.series.push_back(series(undisturbed_it->second.front(), disturbed.strategy + " undisturbed", 2));
-      chart.series.push_back(series(disturbed, disturbed.strategy + " with interventions", 1));
-      cgda::plot::write_png({chart}, fs::path(out_dir) / "intervention.png");
+      std::vector<cgda::plot::Chart> intervention_charts;
+      for (const auto& name : plotted) {
+        cgda::plot::Chart chart{fmt::format("{} over the run", name), "motor execution", name, {}};
+        const auto series = [&](const cgda::RunReport& r, const std::string& label, int c) {
+          cgda::plot::Series s{label, {}, {}, cgda::plot::color(c), true, c != 1};
+          const int g = feature_index(r.feature_names, name);
+          if (g < 0) return s;
+          for (std::size_t i = 0; i < r.steps.size(); ++i)
+            s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[g]);
+          return s;
+        };
+        if (undisturbed_it != runs.end() && feature_index(undisturbed_it->second.front().feature_names, name) >= 0)
+          chart.series.push_back(series(undisturbed_it->second.front(), disturbed.strategy + " undisturbed", 2));
+        chart.series.push_back(series(disturbed, disturbed.strategy + " with interventions", 1));
+        intervention_charts.push_back(chart);
+      }
+      cgda::plot::write_png(intervention_charts, fs::path(out_dir) / "intervention.png");
     }
     std::cout << md.str();
     std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png{} and runs/*.json\n", out_dir,

@@ -95,7 +95,7 @@ cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
   out.fitness = report.fitness;
   out.discrepancy = report.discrepancy.value_or(0.0);
   out.goals_reached = report.goals_reached;
-  out.painted_percent = report.painted_percent;
+  out.final_features = report.final_features;
   std::vector<double> rit = report.rit_s;
   if (!rit.empty()) {
     std::sort(rit.begin(), rit.end());

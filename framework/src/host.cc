@@ -197,8 +197,22 @@ Host Host::from_config(Config config, const HostOptions& options) {
   host.strategy_name_ = strategy_table.get_string("plugin");
   host.strategy_ = make_plugin<Strategy>(loader, strategy_table, host.loaded_);
 
-  if (auto run = config.optional_section("run"))
+  // The progress line shows every feature unless [run] progress names some.
+  for (int j = 0; j < host.model_.m(); ++j) host.progress_features_.push_back(j);
+  if (auto run = config.optional_section("run")) {
     host.seed_ = static_cast<std::uint64_t>(run->get_int("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    if (run->has("progress")) {
+      host.progress_features_.clear();
+      const auto shown = run->get_strings("progress");
+      for (std::size_t i = 0; i < shown.size(); ++i) {
+        const auto it = std::find(names.begin(), names.end(), shown[i]);
+        if (it == names.end())
+          run->fail(fmt::format("progress[{}]", i),
+                    fmt::format("expected a feature of the action ({}), found '{}'", join(names), shown[i]));
+        host.progress_features_.push_back(static_cast<int>(it - names.begin()));
+      }
+    }
+  }
 
   config.check_all_used();
 
@@ -240,24 +254,11 @@ std::string Host::progress_line(const StepRecord& step, long total_evaluations) 
   std::string line = fmt::format("[{}] goal {}/{}  evals {}  fitness {:.3g}  RIT {:.1f} ms", strategy_name_,
                                  step.move.goal + 1, model_.n(), total_evaluations, step.move.fitness,
                                  step.rit_s * 1e3);
-  // The action's own feature: painted area, force, or (for a small model)
-  // each feature by name.
-  const auto& names = model_.feature_names;
-  bool shown = false;
-  for (std::size_t j = 0; j < names.size(); ++j) {
-    const double v = step.features[static_cast<Eigen::Index>(j)];
-    if (names[j] == "painted_percent") {
-      line += fmt::format("  painted {:.1f} %", v);
-      shown = true;
-    } else if (names[j].find("force") != std::string::npos || names[j] == "fx" || names[j] == "fy" ||
-               names[j] == "fz") {
-      line += fmt::format("  {} {:.2f} N", names[j], v);
-      shown = true;
-    }
-  }
-  if (!shown && names.size() <= 3)
-    for (std::size_t j = 0; j < names.size(); ++j)
-      line += fmt::format("  {} {:.4g}", names[j], step.features[static_cast<Eigen::Index>(j)]);
+  // The features the config asked for ([run] progress; all by default), by
+  // name, against the goal this move aimed at.
+  for (const int j : progress_features_)
+    line += fmt::format("  {} {:.4g} (goal {:.4g})", model_.feature_names[static_cast<std::size_t>(j)],
+                        step.features[j], model_.goals(step.move.goal, j));
   return line;
 }
 
@@ -337,9 +338,10 @@ RunReport Host::run() {
       achieved.row(static_cast<Eigen::Index>(i)) = report.steps[i].features.transpose();
     const double d = discrepancy(achieved, model_.goals, scales_, dtw_mode_);
     if (std::isfinite(d)) report.discrepancy = d;
-    const auto& names = model_.feature_names;
-    auto it = std::find(names.begin(), names.end(), "painted_percent");
-    if (it != names.end()) report.painted_percent = report.steps.back().features[it - names.begin()];
+    const Eigen::VectorXd& last = report.steps.back().features;
+    for (int j = 0; j < model_.m(); ++j)
+      report.final_features.push_back(
+          {model_.feature_names[static_cast<std::size_t>(j)], last[j], model_.goals(model_.n() - 1, j)});
   }
 
   if (progress_) {
@@ -351,7 +353,11 @@ RunReport Host::run() {
                     strategy_name_, report.steps.size(), report.n_goals, report.goals_reached, report.evaluations,
                     report.fitness);
     if (report.discrepancy) line += fmt::format(", discrepancy {:.4g}", *report.discrepancy);
-    if (report.painted_percent) line += fmt::format(", painted {:.1f} %", *report.painted_percent);
+    if (!report.final_features.empty())
+      for (const int j : progress_features_) {
+        const FinalFeature& f = report.final_features[static_cast<std::size_t>(j)];
+        line += fmt::format(", {} {:.4g} (goal {:.4g})", f.name, f.value, f.goal);
+      }
     line += fmt::format(", mean RIT {:.1f} ms, {:.2f} s", mean_rit * 1e3, report.wall_time_s);
     *progress_ << line << std::endl;
   }

@@ -50,6 +50,12 @@ std::string array(const Range& range, F&& item) {
 
 }  // namespace
 
+const FinalFeature* RunReport::final_feature(std::string_view name) const {
+  for (const FinalFeature& f : final_features)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
 std::string to_json(const RunReport& r) {
   auto num = [](double v) { return number(v); };
   std::string out = "{\n";
@@ -63,7 +69,10 @@ std::string to_json(const RunReport& r) {
   out += fmt::format("  \"evaluations\": {},\n", r.evaluations);
   out += fmt::format("  \"fitness\": {},\n", number(r.fitness));
   out += fmt::format("  \"discrepancy\": {},\n", number(r.discrepancy));
-  out += fmt::format("  \"painted_percent\": {},\n", number(r.painted_percent));
+  out += fmt::format("  \"final_features\": {},\n", array(r.final_features, [](const FinalFeature& f) {
+                       return fmt::format("{{\"name\": {}, \"value\": {}, \"goal\": {}}}", quote(f.name),
+                                          number(f.value), number(f.goal));
+                     }));
   out += fmt::format("  \"wall_time_s\": {},\n", number(r.wall_time_s));
   out += fmt::format("  \"rit_s\": {},\n", array(r.rit_s, num));
   out += "  \"steps\": [";

@@ -126,7 +126,7 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
     step.rit_s = 0.01;
     progress.publish_step(step);
   }
-  progress.publish_summary({30, 0.5, 12.25, 3, 30.0, 0.01});
+  progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.01});
   const std::string d = " --timeout 10 --domain " + std::to_string(test_domain::kEchoLatched);
 
   const auto steps = test::run(kEcho + " cgda/progress --count 3" + d);
@@ -143,7 +143,10 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
   ASSERT_EQ(summary.exit_code, 0) << summary.output;
   const auto s = json_lines(summary.output).at(0);
   EXPECT_EQ(s.at("discrepancy"), 12.25);
-  EXPECT_EQ(s.at("painted_percent"), 30.0);
+  ASSERT_EQ(s.at("final_features").size(), 1u);
+  EXPECT_EQ(s.at("final_features")[0].at("name"), "painted_percent");
+  EXPECT_EQ(s.at("final_features")[0].at("value"), 30.0);
+  EXPECT_EQ(s.at("final_features")[0].at("goal"), 3.0);
   EXPECT_EQ(s.at("n_goals"), 3);
 
   const auto action = test::run(kEcho + " cgda/action_model --count 1" + d);

@@ -62,6 +62,7 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   summary.discrepancy = 0.3;
   summary.goals_reached = 2;
   summary.median_rit_s = 0.004;
+  summary.final_features = {{"x", 0.4, 0.4}, {"y", 0.5, 0.5}, {"z", 0.6, 0.6}, {"fz", -29.5, -30.0}};
   publisher.publish_summary(summary);
 
   const auto m = models.wait_for_newer(0, 10s);
@@ -92,7 +93,14 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   const auto s = summaries.wait_for_newer(0, 10s);
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->data.evaluations(), 40);
-  EXPECT_FALSE(s->data.has_painted_percent());
+  // Every feature's final value and goal, by name, in model order.
+  const auto& final_features = s->data.final_features();
+  ASSERT_EQ(final_features.size(), 4u);
+  EXPECT_EQ(final_features[3].name(), "fz");
+  EXPECT_DOUBLE_EQ(final_features[3].value(), -29.5);
+  EXPECT_DOUBLE_EQ(final_features[3].goal(), -30.0);
+  EXPECT_EQ(final_features[0].name(), "x");
+  EXPECT_DOUBLE_EQ(final_features[0].value(), 0.4);
   EXPECT_DOUBLE_EQ(s->data.discrepancy(), 0.3);
   EXPECT_EQ(s->data.goals_reached(), 2);
 }
@@ -128,8 +136,27 @@ TEST(ProgressPublisher, RefusesNaNAndWrongSizes) {
   EXPECT_THROW(publisher.publish_step(nan_rit), Error);
   EXPECT_EQ(publisher.steps(), 0);  // nothing was counted
   RunSummaryRecord summary;
-  summary.painted_percent = std::nan("");
-  EXPECT_THROW(publisher.publish_summary(summary), Error);
+  summary.final_features = {{"x", 0.4, 0.4}, {"y", 0.5, 0.5}, {"z", 0.6, 0.6}, {"fz", std::nan(""), -30.0}};
+  try {
+    publisher.publish_summary(summary);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("summary final value of 'fz'"));
+  }
+  summary.final_features[3] = {"force", -29.5, -30.0};
+  try {
+    publisher.publish_summary(summary);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("final feature 3 is 'force'; expected the action model's 'fz'"));
+  }
+  summary.final_features.pop_back();
+  try {
+    publisher.publish_summary(summary);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the action model's 4 or none, found 3"));
+  }
 }
 
 }  // namespace

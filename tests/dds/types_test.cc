@@ -98,9 +98,15 @@ TEST(DdsTypes, EveryTypeRoundTrips) {
   summary.discrepancy(0.7);
   summary.goals_reached(9);
   summary.n_goals(9);
-  summary.has_painted_percent(false);
+  msg::FinalFeature fz;
+  fz.name("fz");
+  fz.value(-29.5);
+  fz.goal(-30.0);
+  summary.final_features({fz});
   summary.median_rit_s(2.5);
   EXPECT_EQ(round_trip(summary), summary);
+  ASSERT_EQ(round_trip(summary).final_features().size(), 1u);
+  EXPECT_EQ(round_trip(summary).final_features()[0].name(), "fz");
 
   msg::ActionModel model;
   model.action("iron");
@@ -156,13 +162,20 @@ TEST(DdsTypes, JsonNamesTheIdlFieldsAndHidesPixels) {
   EXPECT_EQ(f.at("values")[0], 1.5);
   EXPECT_TRUE(f.at("values")[1].is_null());  // JSON has no NaN
 
+  // The final features: a list of {name, value, goal}, empty when the run
+  // made no motor execution; a non-finite number is null.
   msg::RunSummary summary;
-  summary.has_painted_percent(false);
-  summary.painted_percent(0);
-  EXPECT_TRUE(nlohmann::json(summary).at("painted_percent").is_null());
-  summary.has_painted_percent(true);
-  summary.painted_percent(87.5);
-  EXPECT_EQ(nlohmann::json(summary).at("painted_percent"), 87.5);
+  EXPECT_EQ(nlohmann::json(summary).at("final_features"), nlohmann::json::array());
+  msg::FinalFeature a;
+  a.name("a");
+  a.value(87.5);
+  a.goal(std::nan(""));
+  summary.final_features({a});
+  const nlohmann::json s = summary;
+  ASSERT_EQ(s.at("final_features").size(), 1u);
+  EXPECT_EQ(s.at("final_features")[0].at("name"), "a");
+  EXPECT_EQ(s.at("final_features")[0].at("value"), 87.5);
+  EXPECT_TRUE(s.at("final_features")[0].at("goal").is_null());
 }
 
 }  // namespace

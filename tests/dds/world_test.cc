@@ -111,6 +111,15 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// A feature's final value, by name, from a report's or summary's
+// "final_features" list of {name, value, goal}.
+double final_value(const json& j, const std::string& name) {
+  for (const auto& f : j.at("final_features"))
+    if (f.at("name") == name) return f.at("value").get<double>();
+  ADD_FAILURE() << "no final feature '" << name << "' in " << j.at("final_features").dump();
+  return 0;
+}
+
 // The host's painted % over DDS against the embedded default, the run
 // followed with cgda-echo from outside; the world stops cleanly on SIGTERM.
 TEST(CgdaWorld, PaintOverDdsPaintsAsMuchAsTheEmbeddedDefaultAndIsFollowedWithEcho) {
@@ -136,8 +145,8 @@ TEST(CgdaWorld, PaintOverDdsPaintsAsMuchAsTheEmbeddedDefaultAndIsFollowedWithEch
 
   const json embedded = json::parse(read(dir / "embedded.json"));
   const json teo = json::parse(read(dir / "teo.json"));
-  const double painted_embedded = embedded.at("painted_percent").get<double>();
-  const double painted_dds = teo.at("painted_percent").get<double>();
+  const double painted_embedded = final_value(embedded, "painted_percent");
+  const double painted_dds = final_value(teo, "painted_percent");
   std::vector<double> rit;
   for (const auto& r : teo.at("rit_s")) rit.push_back(r.get<double>());
   const WorldRates rates = world_rates(world_log);
@@ -171,7 +180,7 @@ TEST(CgdaWorld, PaintOverDdsPaintsAsMuchAsTheEmbeddedDefaultAndIsFollowedWithEch
   const auto summary = lines_of(read(dir / "summary.jsonl"));
   ASSERT_EQ(summary.size(), 1u) << read(dir / "echo.log");
   const json s = json::parse(summary[0]);
-  EXPECT_DOUBLE_EQ(s.at("painted_percent").get<double>(), painted_dds);
+  EXPECT_DOUBLE_EQ(final_value(s, "painted_percent"), painted_dds);
   EXPECT_EQ(s.at("evaluations").get<long>(), teo.at("evaluations").get<long>());
   const auto model = lines_of(read(dir / "model.jsonl"));
   ASSERT_EQ(model.size(), 1u);

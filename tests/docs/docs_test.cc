@@ -126,6 +126,7 @@ std::vector<Check> write_configs(const fs::path& configs) {
   write(configs / "paint-keys.toml",
         "extends = \"paint.toml\"\n"
         "[plugins]\npaths = []\n"
+        "[run]\nprogress = [\"painted_percent\"]\n"
         "[dds]\n" + dds_keys +
         "[simulator]\nworld = \"worlds/paint-keys.toml\"\ncheck_reach = true\n"
         "[robot]\nplugin_paths = []\n"

@@ -29,12 +29,22 @@ int painted_column(const RunReport& r) {
   return it == r.feature_names.end() ? -1 : static_cast<int>(it - r.feature_names.begin());
 }
 
+// The painted wall at the end, read by name from the report's final features.
+double painted(const RunReport& r) {
+  const FinalFeature* f = r.final_feature("painted_percent");
+  if (f == nullptr) {
+    ADD_FAILURE() << "the report has no final painted_percent";
+    return 0;
+  }
+  return f->value;
+}
+
 class PaintSeeds : public ::testing::TestWithParam<std::uint64_t> {};
 
 TEST_P(PaintSeeds, OetPaintsAtLeastNinetyPercent) {
   const auto report = run("paint.toml", GetParam());
-  ASSERT_TRUE(report.painted_percent.has_value());
-  EXPECT_GE(*report.painted_percent, 90.0);  // the paper: 89.58 ± 3.6
+  ASSERT_NE(report.final_feature("painted_percent"), nullptr);
+  EXPECT_GE(painted(report), 90.0);  // the paper: 89.58 ± 3.6
   EXPECT_EQ(report.strategy, "oet");
   EXPECT_EQ(report.n_goals, 13);
   EXPECT_LE(report.steps.size(), 30u);  // otc
@@ -63,7 +73,7 @@ TEST(Paint, TheSameSeedRepeatsTheRun) {
 TEST(Paint, TheReportHasEveryField) {
   const auto report = run("paint.toml", 1);
   const auto json = nlohmann::json::parse(to_json(report));
-  for (const char* key : {"action", "strategy", "evaluations", "discrepancy", "painted_percent", "rit_s", "n_goals",
+  for (const char* key : {"action", "strategy", "evaluations", "discrepancy", "final_features", "rit_s", "n_goals",
                           "goals_reached", "steps"})
     EXPECT_TRUE(json.contains(key)) << key;
   EXPECT_EQ(json["action"], "paint");
@@ -79,7 +89,14 @@ TEST(Paint, TheReportHasEveryField) {
     evaluations += step["evaluations"].get<long>();
   }
   EXPECT_EQ(json["evaluations"].get<long>(), evaluations);
-  EXPECT_DOUBLE_EQ(json["painted_percent"].get<double>(), report.steps.back().features[0]);
+  // The final features: one object per feature, the last perceived value
+  // against the model's last goal.
+  ASSERT_EQ(json["final_features"].size(), 1u);
+  const auto& last = json["final_features"][0];
+  EXPECT_EQ(last["name"], "painted_percent");
+  EXPECT_DOUBLE_EQ(last["value"].get<double>(), report.steps.back().features[0]);
+  const auto model = read_action_model(kConfigs / "models" / "paint.txt");
+  EXPECT_DOUBLE_EQ(last["goal"].get<double>(), model.goals(model.n() - 1, 0));
   EXPECT_LE(json["goals_reached"].get<int>(), 13);
 }
 
@@ -95,8 +112,8 @@ TEST(Paint, AnInterventionMidRunIsPerceivedAndTheWallStillGetsPainted) {
   // ... and OET localizes further along the action (eq. 5): its next move
   // aims at least two goals beyond the undisturbed run's.
   EXPECT_GE(disturbed.steps[4].move.goal, undisturbed.steps[4].move.goal + 2);
-  EXPECT_GE(*disturbed.painted_percent, 90.0);
-  EXPECT_GE(*disturbed.painted_percent, *undisturbed.painted_percent - 5.0);
+  EXPECT_GE(painted(disturbed), 90.0);
+  EXPECT_GE(painted(disturbed), painted(undisturbed) - 5.0);
 }
 
 // The robot's wall and camera stand 1 cm and 1-2 deg away from where the
@@ -106,10 +123,9 @@ TEST(Paint, OnAMisplacedWallOetStillPaintsAndOfflinePlansFallShort) {
   const auto oet = run("paint-misplaced.toml", 1);
   const auto iet = run("paint-misplaced.toml", 1, {"strategy.plugin=iet"});
   const auto fte = run("paint-misplaced.toml", 1, {"strategy.plugin=fte"});
-  ASSERT_TRUE(oet.painted_percent && iet.painted_percent && fte.painted_percent);
-  EXPECT_GE(*oet.painted_percent, 85.0);
-  EXPECT_GT(*oet.painted_percent, *iet.painted_percent + 10.0);
-  EXPECT_GT(*oet.painted_percent, *fte.painted_percent + 10.0);
+  EXPECT_GE(painted(oet), 85.0);
+  EXPECT_GT(painted(oet), painted(iet) + 10.0);
+  EXPECT_GT(painted(oet), painted(fte) + 10.0);
   // IET's plan reached its goals in the mind (fitness per goal); executed on
   // the real wall, the perceived trajectory is far from it.
   ASSERT_TRUE(oet.discrepancy && iet.discrepancy && fte.discrepancy);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -122,14 +123,66 @@ TEST_F(HostTest, RunRecordsEveryMotorExecution) {
   scales << 0.1;
   ASSERT_TRUE(r.discrepancy.has_value());
   EXPECT_DOUBLE_EQ(*r.discrepancy, discrepancy(achieved, h.model().goals, scales));
-  EXPECT_FALSE(r.painted_percent.has_value());
+  // Every feature's final value, against the model's last goal X_n.
+  ASSERT_EQ(r.final_features.size(), 1u);
+  EXPECT_EQ(r.final_features[0].name, "reach");
+  EXPECT_EQ(r.final_features[0].value, r.steps.back().features[0]);
+  EXPECT_EQ(r.final_features[0].goal, 0.8);
+  ASSERT_NE(r.final_feature("reach"), nullptr);
+  EXPECT_EQ(r.final_feature("reach")->value, r.steps.back().features[0]);
+  EXPECT_EQ(r.final_feature("painted_percent"), nullptr);
   // The optimizer reaches near every goal of this easy world.
   EXPECT_LT(*r.discrepancy, 4 * 1.0);
   const std::string text = progress.str();
   EXPECT_THAT(text, HasSubstr("[teststrategy] goal 1/4  evals "));
   EXPECT_THAT(text, HasSubstr("[teststrategy] goal 4/4  evals "));
-  EXPECT_THAT(text, HasSubstr("  reach "));
+  // Each line names the feature with its value and the goal it aimed at.
+  EXPECT_THAT(text, HasSubstr(fmt::format("  reach {:.4g} (goal 0.2)\n", r.steps[0].features[0])));
+  EXPECT_THAT(text, HasSubstr(fmt::format("  reach {:.4g} (goal 0.8)\n", r.steps[3].features[0])));
+  EXPECT_THAT(text, HasSubstr(fmt::format(", reach {:.4g} (goal 0.8), mean RIT", r.final_features[0].value)));
   EXPECT_THAT(text, HasSubstr("[teststrategy] done: 4 motor executions, 4 intermediate goals (4 reached)"));
+}
+
+TEST_F(HostTest, ProgressShowsTheFeaturesTheConfigNames) {
+  // Two features; [run] progress names one: only it is on the lines.
+  HostOptions options;
+  options.overrides = {"features[0].names=[\"reach\", \"first\"]", "action.model=\"model2.txt\"",
+                       "action.scales=[0.1, 0.1]", "run.progress=[\"first\"]"};
+  std::ostringstream progress;
+  options.progress = &progress;
+  const RunReport r = Host::from_config(write_config(), options).run();
+  ASSERT_EQ(r.steps.size(), 2u);
+  const std::string text = progress.str();
+  EXPECT_THAT(text, HasSubstr(fmt::format("  first {:.4g} (goal 0.1)\n", r.steps[0].features[1])));
+  EXPECT_THAT(text, Not(HasSubstr("  reach ")));
+  // The report still has every feature, in model order.
+  ASSERT_EQ(r.final_features.size(), 2u);
+  EXPECT_EQ(r.final_features[0].name, "reach");
+  EXPECT_EQ(r.final_features[0].goal, 0.4);
+  EXPECT_EQ(r.final_features[1].name, "first");
+  EXPECT_EQ(r.final_features[1].goal, 0.2);
+
+  // By default, all of them.
+  options.overrides.pop_back();
+  progress.str("");
+  Host::from_config(write_config(), options).run();
+  EXPECT_THAT(progress.str(), AllOf(HasSubstr("  reach "), HasSubstr("  first ")));
+
+  // An empty list shows none; a name the action lacks is an error at its key.
+  options.overrides.push_back("run.progress=[]");
+  progress.str("");
+  Host::from_config(write_config(), options).run();
+  EXPECT_THAT(progress.str(), AllOf(HasSubstr("goal 1/2"), Not(HasSubstr("  reach ")), Not(HasSubstr("  first "))));
+  options.overrides.back() = "run.progress=[\"reach\", \"reech\"]";
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("--set:1:"), HasSubstr("key 'run.progress[1]'"),
+                    HasSubstr("expected a feature of the action (reach, first), found 'reech'")));
+  // In the file, the message gives its line.
+  const std::string plain = read_file(write_config());
+  const auto line = std::count(plain.begin(), plain.end(), '\n') + 1;
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config("progress = [\"far\"]\n")); }),
+              AllOf(HasSubstr("toy.toml:" + std::to_string(line) + ":"), HasSubstr("key 'run.progress[0]'"),
+                    HasSubstr("expected a feature of the action (reach), found 'far'")));
 }
 
 TEST_F(HostTest, SameSeedSameRun) {
@@ -152,7 +205,10 @@ TEST_F(HostTest, ReportIsJsonWithTheRun) {
   const std::string json = read_file(file);
   EXPECT_THAT(json, AllOf(HasSubstr("\"action\": \"reach\""), HasSubstr("\"strategy\": \"teststrategy\""),
                           HasSubstr("\"seed\": 7"), HasSubstr("\"n_goals\": 4"), HasSubstr("\"goals_reached\": 4"),
-                          HasSubstr("\"painted_percent\": null"), HasSubstr("\"rit_s\": ["),
+                          HasSubstr(fmt::format("\"final_features\": [{{\"name\": \"reach\", \"value\": {}, "
+                                                "\"goal\": 0.8}}]",
+                                                r.final_features[0].value)),
+                          HasSubstr("\"rit_s\": ["),
                           HasSubstr("\"steps\": ["), HasSubstr("\"joints_rad\": ["),
                           HasSubstr("\"evaluations\": " + std::to_string(r.evaluations))));
   EXPECT_THAT(json, Not(HasSubstr("nan")));

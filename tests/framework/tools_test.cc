@@ -1,9 +1,11 @@
-// cgda-generalize and cgda-recognize run as processes, as a user runs them.
+// cgda-generalize, cgda-recognize and cgda-experiment run as processes, as a
+// user runs them.
 
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 using test::read_file;
 
@@ -224,6 +227,95 @@ TEST_F(Tools, RecognizeErrors) {
   const fs::path bad = write("bad.txt", "1 2\n3\n");
   expect_error({"--model", "goals.txt", "--observed", bad.string()},
                bad.string() + ":2: expected 2 columns (as on line 1), found 1");
+}
+
+// ---------------------------------------------------------------- cgda-experiment
+
+// A toy run on the test plugins (the reach world of host_test), two features.
+class Experiment : public Tools {
+ protected:
+  fs::path write_config() {
+    write("model.txt", "# features: reach first\n0.2 0.1\n0.4 0.2\n");
+    const fs::path plugins = fs::path(CGDA_BINARY_DIR) / "lib/cgda/test-plugins";
+    return write("toy.toml",
+                 "[plugins]\npaths = [\"" + plugins.string() +
+                     "\"]\n"
+                     "[action]\nname = \"reach\"\nmodel = \"model.txt\"\nscales = [0.1, 0.1]\n"
+                     "[[features]]\nplugin = \"testfeature\"\nnames = [\"reach\", \"first\"]\n"
+                     "[simulator]\nplugin = \"testsimulator\"\njoints = [\"j1\", \"j2\", \"j3\"]\n"
+                     "[robot]\nplugin = \"testrobot\"\njoints = [\"j3\", \"j2\", \"j1\"]\n"
+                     "[genes]\njoints = [{ joint = \"j1\", lower_deg = -30.0, upper_deg = 60.0 },\n"
+                     "  { joint = \"j2\", lower_deg = -60.0, upper_deg = 30.0 }]\nhold_deg = { j3 = 5.0 }\n"
+                     "[optimizer]\nplugin = \"testoptimizer\"\npopulation = 6\n"
+                     "[strategy]\nplugin = \"teststrategy\"\ntc = 30\ntcf = 8\ntarget = 0.05\n");
+  }
+
+  Result experiment(std::vector<std::string> args) {
+    args.insert(args.begin(), {"--config", write_config().string(), "--strategies", "teststrategy", "-r", "1",
+                               "--quiet"});
+    return run("cgda-experiment", args, tmp_.path());
+  }
+};
+
+// The number after `key` in `text` (e.g. a report's "value": ).
+double number_after(const std::string& text, const std::string& key) {
+  const auto at = text.find(key);
+  EXPECT_NE(at, std::string::npos) << key << " not in:\n" << text;
+  if (at == std::string::npos) return NAN;
+  double v = NAN;
+  const char* begin = text.data() + at + key.size();
+  std::from_chars(begin, text.data() + text.size(), v);
+  return v;
+}
+
+std::vector<std::string> csv_row(const std::string& text, int row) {
+  std::istringstream lines(text);
+  std::string line;
+  for (int i = 0; i <= row; ++i) std::getline(lines, line);
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
+  const Result r = experiment({"--out", "out"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = read_file(tmp_.path() / "out" / "table.md");
+  EXPECT_THAT(md, HasSubstr("| strategy | evaluations | fitness | discrepancy | rit_s | rit_median_s | "
+                            "goals_reached | reach | first |\n"));
+  EXPECT_EQ(r.out, md);
+  const std::string csv = read_file(tmp_.path() / "out" / "table.csv");
+  const auto header = csv_row(csv, 0);
+  const auto values = csv_row(csv, 1);
+  ASSERT_EQ(header.size(), values.size());
+  ASSERT_EQ(header.size(), 17u);
+  EXPECT_EQ(header[13], "reach_mean");
+  EXPECT_EQ(header[14], "reach_sd");
+  EXPECT_EQ(header[15], "first_mean");
+  EXPECT_EQ(header[16], "first_sd");
+  // One run: the mean is the run's final value, as its report has it.
+  const std::string report = read_file(tmp_.path() / "out" / "runs" / "teststrategy-1.json");
+  const double reach = number_after(report, "{\"name\": \"reach\", \"value\": ");
+  const double first = number_after(report, "{\"name\": \"first\", \"value\": ");
+  EXPECT_NEAR(std::stod(values[13]), reach, 1e-8 * std::abs(reach));
+  EXPECT_EQ(values[14], "0");
+  EXPECT_NEAR(std::stod(values[15]), first, 1e-8 * std::abs(first));
+  EXPECT_TRUE(fs::exists(tmp_.path() / "out" / "goals.png"));
+}
+
+TEST_F(Experiment, FeaturesNamesTheColumns) {
+  const Result r = experiment({"--out", "out", "--features", "first"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = read_file(tmp_.path() / "out" / "table.md");
+  EXPECT_THAT(md, HasSubstr("| goals_reached | first |\n"));
+  EXPECT_THAT(md, Not(HasSubstr("reach |")));
+  EXPECT_EQ(csv_row(read_file(tmp_.path() / "out" / "table.csv"), 0).back(), "first_sd");
+
+  const Result bad = experiment({"--out", "out2", "--features", "first,reech"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, AllOf(HasSubstr("--features first,reech"), HasSubstr("toy.toml has no feature 'reech'"),
+                             HasSubstr("(its features: reach, first)")));
 }
 
 }  // namespace

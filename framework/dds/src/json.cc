@@ -60,6 +60,10 @@ void to_json(nlohmann::json& j, const ExecutionProgress& v) {
        {"features", numbers(v.features())}};
 }
 
+void to_json(nlohmann::json& j, const FinalFeature& v) {
+  j = {{"name", v.name()}, {"value", number(v.value())}, {"goal", number(v.goal())}};
+}
+
 void to_json(nlohmann::json& j, const RunSummary& v) {
   j = {{"stamp", v.stamp()},
        {"action", v.action()},
@@ -69,7 +73,7 @@ void to_json(nlohmann::json& j, const RunSummary& v) {
        {"discrepancy", number(v.discrepancy())},
        {"goals_reached", v.goals_reached()},
        {"n_goals", v.n_goals()},
-       {"painted_percent", v.has_painted_percent() ? number(v.painted_percent()) : nlohmann::json(nullptr)},
+       {"final_features", v.final_features()},
        {"median_rit_s", number(v.median_rit_s())}};
 }
 

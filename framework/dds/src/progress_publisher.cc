@@ -108,7 +108,23 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   require_finite(summary.fitness, "summary fitness");
   require_finite(summary.discrepancy, "summary discrepancy");
   require_finite(summary.median_rit_s, "summary median RIT");
-  if (summary.painted_percent) require_finite(*summary.painted_percent, "summary painted percent");
+  const auto& names = impl_->feature_names;
+  require(summary.final_features.empty() || summary.final_features.size() == names.size(),
+          "progress publisher: expected the summary's final features to be the action model's " +
+              std::to_string(names.size()) + " or none, found " + std::to_string(summary.final_features.size()));
+  std::vector<msg::FinalFeature> final_features;
+  for (std::size_t i = 0; i < summary.final_features.size(); ++i) {
+    const FinalFeature& f = summary.final_features[i];
+    require(f.name == names[i], "progress publisher: summary final feature " + std::to_string(i) + " is '" + f.name +
+                                    "'; expected the action model's '" + names[i] + "'");
+    require_finite(f.value, "summary final value of '" + f.name + "'");
+    require_finite(f.goal, "summary final goal of '" + f.name + "'");
+    msg::FinalFeature out;
+    out.name(f.name);
+    out.value(f.value);
+    out.goal(f.goal);
+    final_features.push_back(std::move(out));
+  }
   msg::RunSummary sample;
   sample.stamp(now_stamp());
   sample.action(impl_->action);
@@ -118,8 +134,7 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.discrepancy(summary.discrepancy);
   sample.goals_reached(summary.goals_reached);
   sample.n_goals(impl_->n_goals);
-  sample.has_painted_percent(summary.painted_percent.has_value());
-  sample.painted_percent(summary.painted_percent.value_or(0.0));
+  sample.final_features(std::move(final_features));
   sample.median_rit_s(summary.median_rit_s);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");

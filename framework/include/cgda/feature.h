@@ -1,6 +1,7 @@
-// Feature plugin: turns sensor data into named scalar features (painted %,
-// end-effector x y z, a force axis). It may also leave world estimates in
-// `world` (e.g. which wall cells are painted) for the mental simulator.
+// Feature plugin: turns sensor data into named scalar features (whatever the
+// action is measured in; the plugin names them). It may also leave world
+// estimates in `world` (e.g. the state of an object it sees) for the mental
+// simulator.
 //
 // The same extract() serves sensor perception (SensorData from the robot)
 // and mental execution (SensorData the mental simulator senses in its

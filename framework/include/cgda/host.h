@@ -100,6 +100,7 @@ class Host {
   std::vector<int> robot_index_;  // robot joint k = gene-map joint robot_index_[k]
   std::uint64_t seed_ = 1;
   std::ostream* progress_ = nullptr;
+  std::vector<int> progress_features_;  // model columns the progress line shows ([run] progress)
   std::vector<LoadedPlugin> loaded_;
   std::vector<std::filesystem::path> plugin_paths_;
   std::vector<std::string> warnings_;

@@ -8,11 +8,21 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cgda/strategy.h"
 
 namespace cgda {
+
+// One feature at the end of a run: what was perceived after the last motor
+// execution, and the action model's last goal X_n for it (SPEC §2), so that
+// a reader sees how close the run came without knowing what the feature is.
+struct FinalFeature {
+  std::string name;
+  double value = 0;
+  double goal = 0;
+};
 
 struct RunReport {
   std::string action;                    // [action] name
@@ -27,14 +37,20 @@ struct RunReport {
   // DTW of the perceived features after each step against the model, with
   // the configured scales and mode; empty when no motor execution happened.
   std::optional<double> discrepancy;
-  // The last value of a feature named "painted_percent", when the model has one.
-  std::optional<double> painted_percent;
+  // Every feature of the model, in column order; empty when no motor
+  // execution happened (nothing was perceived).
+  std::vector<FinalFeature> final_features;
   std::vector<double> rit_s;             // Real Iteration Time before each step
   std::vector<StepRecord> steps;
   double wall_time_s = 0;
+
+  // The final feature named `name`, or nullptr (no such feature, or no step).
+  const FinalFeature* final_feature(std::string_view name) const;
 };
 
 // The report as JSON (UTF-8, one object; numbers finite, absent values null).
+// "final_features" is a list in feature order of {"name", "value", "goal"} objects;
+// steps[].features is a list in feature_names order.
 std::string to_json(const RunReport& report);
 // Writes to_json() atomically: a temporary file in the same folder, then a
 // rename, so a reader never sees half a report. Errors name the file.

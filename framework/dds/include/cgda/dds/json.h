@@ -16,6 +16,7 @@ void to_json(nlohmann::json& j, const Wrench& v);
 void to_json(nlohmann::json& j, const Image& v);
 void to_json(nlohmann::json& j, const FeatureVector& v);
 void to_json(nlohmann::json& j, const ExecutionProgress& v);
+void to_json(nlohmann::json& j, const FinalFeature& v);
 void to_json(nlohmann::json& j, const RunSummary& v);
 void to_json(nlohmann::json& j, const ActionModel& v);
 

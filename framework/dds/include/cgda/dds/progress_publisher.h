@@ -14,6 +14,7 @@
 
 #include "cgda/action_model.h"
 #include "cgda/dds/participant.h"
+#include "cgda/host_report.h"
 #include "cgda/strategy.h"
 
 namespace cgda::dds {
@@ -23,7 +24,8 @@ struct RunSummaryRecord {
   double fitness = 0;          // final fitness the strategy achieved
   double discrepancy = 0;      // DTW discrepancy of the achieved trajectory (SPEC §7)
   int goals_reached = 0;
-  std::optional<double> painted_percent;  // paint only
+  // Every feature of the model, in order, or none (no motor execution).
+  std::vector<FinalFeature> final_features;
   double median_rit_s = 0;
 };
 
