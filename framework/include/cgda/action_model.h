@@ -20,6 +20,8 @@ struct DemonstrationSource {
 
   // Parses "GLOB:FIELDS", e.g. "iron/jr3/*.csv:4" or "iron/teo/rightArm/*.csv:2,3,4".
   static DemonstrationSource parse(const std::string& spec);
+  // "GLOB:FIELDS", as parse() reads it (for messages).
+  std::string spec() const;
 };
 
 // One recorded demonstration of one source: timestamps and a row per sample.
