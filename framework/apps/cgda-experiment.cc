@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -19,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
 #include "cgda/plot.h"
@@ -91,16 +91,6 @@ std::vector<std::string> shown_features(const std::vector<std::string>& asked, c
       throw cgda::Error(fmt::format("--features {}: {} has no feature '{}' (its features: {})", join(asked, ","), what,
                                     name, join(names)));
   return asked;
-}
-
-void write_atomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw cgda::Error(fmt::format("cannot write {}", tmp.string()));
-  }
-  fs::rename(tmp, file);
 }
 
 }  // namespace
@@ -217,8 +207,8 @@ int main(int argc, char** argv) {
           "evaluations were spent on), motion time excluded. Discrepancy: DTW of the perceived feature "
           "trajectory against the action model. A feature's column: its value perceived after the last motor "
           "execution.\n";
-    write_atomically(fs::path(out_dir) / "table.md", md.str());
-    write_atomically(fs::path(out_dir) / "table.csv", csv.str());
+    cgda::write_file_atomically(fs::path(out_dir) / "table.md", md.str(), "the table");
+    cgda::write_file_atomically(fs::path(out_dir) / "table.csv", csv.str(), "the table");
 
     // Fig. 4: per feature, the generalized action against what the first run
     // of each strategy achieved, at the goal each move aimed at.

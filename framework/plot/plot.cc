@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 
 namespace cgda::plot {
@@ -118,12 +119,11 @@ void write_png(const std::vector<Chart>& charts, const std::filesystem::path& fi
   cv::Mat img(chart_height * static_cast<int>(charts.size()), width, CV_8UC3, cv::Scalar(255, 255, 255));
   for (std::size_t i = 0; i < charts.size(); ++i)
     draw_chart(img, charts[i], static_cast<int>(i) * chart_height, width, chart_height);
-  auto tmp = file;
-  tmp += ".tmp.png";
-  if (!cv::imwrite(tmp.string(), img)) throw Error(fmt::format("cannot write plot {}", tmp.string()));
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw Error(fmt::format("cannot write plot {}: {}", file.string(), ec.message()));
+  // Encoded in memory, so that the one atomic writer puts it on disk.
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png))
+    throw Error(fmt::format("{}: cannot write the plot: PNG encoding failed", file.string()));
+  write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()), "the plot");
 }
 
 }  // namespace cgda::plot

@@ -2,11 +2,7 @@
 // the model file format (read and write). The maths is in action_model.cc.
 #include "cgda/action_model.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -18,6 +14,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "glob.h"
 #include "text.h"
@@ -104,22 +101,6 @@ std::string model_text(const ActionModel& model, const std::string& comment) {
     text += '\n';
   }
   return text;
-}
-
-// Writes all of `text` to fd, retrying short writes.
-bool write_all(int fd, const std::string& text) {
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
-  return true;
 }
 
 }  // namespace
@@ -240,39 +221,7 @@ void write_action_model(const ActionModel& model, std::ostream& out, const std::
 
 void write_action_model(const ActionModel& model, const fs::path& file, const std::string& comment) {
   const std::string text = model_text(model, comment);  // validate before touching the disk
-  require(!file.empty() && file.has_filename(), "action model: expected a file name, found '" +
-                                                    file.string() + "'");
-  const fs::path folder = file.parent_path();
-  // A temporary file in the destination folder, so that rename(2) is atomic:
-  // readers see the old file or the complete new one, never a partial one.
-  static std::atomic<unsigned> counter{0};
-  fs::path temp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    std::string name = ".";  // hidden, and never matched by a "*.txt" glob
-    name.append(file.filename().string()).append(".tmp.").append(std::to_string(::getpid()));
-    name.append(".").append(std::to_string(counter.fetch_add(1)));
-    temp = folder / name;
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) {
-    throw Error(name_of(file) + ": cannot write action model: cannot create a temporary file in '" +
-                (folder.empty() ? std::string(".") : folder.string()) + "': " + std::strerror(errno));
-  }
-  const bool written = write_all(fd, text) && ::fsync(fd) == 0;
-  const int write_errno = errno;
-  const bool closed = ::close(fd) == 0;
-  if (!written || !closed) {
-    ::unlink(temp.c_str());
-    throw Error(name_of(file) + ": cannot write action model: " +
-                std::strerror(written ? errno : write_errno));
-  }
-  if (::rename(temp.c_str(), file.c_str()) != 0) {
-    const int rename_errno = errno;
-    ::unlink(temp.c_str());
-    throw Error(name_of(file) + ": cannot write action model: " + std::strerror(rename_errno));
-  }
+  write_file_atomically(file, text, "action model");
 }
 
 ActionModel read_action_model(const fs::path& file) {

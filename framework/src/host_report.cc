@@ -1,13 +1,10 @@
 #include "cgda/host_report.h"
 
 #include <cmath>
-#include <fstream>
-#include <system_error>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include "cgda/error.h"
+#include "cgda/atomic_file.h"
 
 namespace cgda {
 namespace {
@@ -91,26 +88,7 @@ std::string to_json(const RunReport& r) {
 }
 
 void write_report(const RunReport& report, const std::filesystem::path& file) {
-  const std::string text = to_json(report);
-  std::filesystem::path tmp = file;
-  tmp += fmt::format(".tmp.{}", ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot write the run report (cannot create {})", file.string(), tmp.string()));
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(fmt::format("{}: cannot write the run report (write failed)", file.string()));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(fmt::format("{}: cannot write the run report: {}", file.string(), ec.message()));
-  }
+  write_file_atomically(file, to_json(report), "the run report");
 }
 
 }  // namespace cgda

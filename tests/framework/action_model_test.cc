@@ -638,7 +638,8 @@ TEST(ActionModelFile, AtomicWriteLeavesNoPartialFile) {
   // The target is a folder: rename fails, the temp file is removed, the folder stays.
   const fs::path folder = dir.path() / "taken";
   fs::create_directories(folder / "inside");
-  EXPECT_THAT(error_of([&] { write_action_model(model, folder); }), HasSubstr("cannot write action model"));
+  EXPECT_THAT(error_of([&] { write_action_model(model, folder); }),
+              HasSubstr(folder.string() + ": cannot write action model: it is a directory"));
   EXPECT_TRUE(fs::is_directory(folder));
   // An existing model is replaced whole; no temporary file is left behind.
   const fs::path file = dir.path() / "model.txt";
@@ -651,6 +652,15 @@ TEST(ActionModelFile, AtomicWriteLeavesNoPartialFile) {
     ++entries;
   }
   EXPECT_EQ(entries, 2);  // model.txt and taken/
+  // A symbolic link to the model is refused; the model stays as it was.
+  const fs::path link = dir.path() / "link.txt";
+  fs::create_symlink(file, link);
+  ActionModel other;
+  other.goals = Eigen::MatrixXd::Constant(2, 1, 1.0);
+  EXPECT_THAT(error_of([&] { write_action_model(other, link); }),
+              HasSubstr(link.string() + ": cannot write action model: it is a symbolic link"));
+  EXPECT_EQ(read_action_model(file).goals, model.goals);
+  fs::remove(link);
   // A bad model never touches the existing file.
   ActionModel bad;
   EXPECT_ANY_THROW(write_action_model(bad, file));

@@ -313,6 +313,23 @@ TEST_F(HostTest, GeneBoundsNarrowToTheJointLimits) {
 
 // ---- the command line ------------------------------------------------------
 
+TEST_F(HostTest, CliReportOntoAFolderSaysSoAndLeavesIt) {
+  const fs::path folder = dir_.path() / "taken";
+  fs::create_directories(folder);
+  const Outcome o = host("--config " + write_config().string() + " --no-dds --quiet --report " + folder.string());
+  EXPECT_EQ(o.status, 1);
+  EXPECT_THAT(o.err, AllOf(HasSubstr(folder.string() + ": cannot write the run report: it is a directory"),
+                           Not(HasSubstr("Success"))));
+  EXPECT_TRUE(fs::is_directory(folder));
+  // Into a folder that does not exist: the system's reason.
+  const fs::path missing = dir_.path() / "no" / "r.json";
+  const Outcome m = host("--config " + write_config().string() + " --no-dds --quiet --report " + missing.string());
+  EXPECT_EQ(m.status, 1);
+  EXPECT_THAT(m.err, AllOf(HasSubstr(missing.string() + ": cannot write the run report: cannot create a temporary "
+                                     "file in '" + missing.parent_path().string() + "': No such file or directory"),
+                           Not(HasSubstr("Success"))));
+}
+
 TEST_F(HostTest, CliHelp) {
   const Outcome o = host("--help");
   EXPECT_EQ(o.status, 0);

@@ -1,7 +1,10 @@
 #include "cgda/plot.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -38,6 +41,21 @@ TEST(Plot, WritesAPngWithEverySeriesDrawn) {
   EXPECT_GT(count_color(img, color(2)), 50);
   EXPECT_FALSE(fs::exists(file.string() + ".tmp.png"));
   fs::remove(file);
+}
+
+TEST(Plot, ANonRegularFileIsRefusedAndLeftAlone) {
+  const auto folder = fs::temp_directory_path() / ("cgda_plot_folder_" + std::to_string(::getpid()));
+  fs::create_directories(folder / "inside");
+  Chart a{"a", "x", "y", {{"s", {0, 1}, {0, 1}, color(0), true, false}}};
+  try {
+    write_png({a}, folder);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              folder.string() + ": cannot write the plot: it is a directory; expected a regular file or none");
+  }
+  EXPECT_TRUE(fs::is_directory(folder / "inside"));
+  fs::remove_all(folder);
 }
 
 TEST(Plot, NonFinitePointsAreAnErrorAndLeaveNoFile) {

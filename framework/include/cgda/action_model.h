@@ -69,7 +69,7 @@ ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, d
 // printed with max_digits10 so that write -> read is exact.
 void write_action_model(const ActionModel& model, std::ostream& out, const std::string& comment = {});
 void write_action_model(const ActionModel& model, const std::filesystem::path& file,
-                        const std::string& comment = {});  // atomic: temp file + rename
+                        const std::string& comment = {});  // write_file_atomically() (cgda/atomic_file.h)
 ActionModel read_action_model(const std::filesystem::path& file);
 
 }  // namespace cgda

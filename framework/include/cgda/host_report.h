@@ -52,8 +52,9 @@ struct RunReport {
 // "final_features" is a list in feature order of {"name", "value", "goal"} objects;
 // steps[].features is a list in feature_names order.
 std::string to_json(const RunReport& report);
-// Writes to_json() atomically: a temporary file in the same folder, then a
-// rename, so a reader never sees half a report. Errors name the file.
+// Writes to_json() with write_file_atomically() (cgda/atomic_file.h): a
+// reader never sees half a report; a path that is not a regular file (a
+// folder, a symbolic link, a FIFO) is refused. Errors name the file.
 void write_report(const RunReport& report, const std::filesystem::path& file);
 
 }  // namespace cgda

@@ -26,7 +26,8 @@ struct Chart {
 };
 
 // Several charts stacked vertically in one image (one per feature).
-// Written atomically (temp file + rename). Non-finite points are an error.
+// Written with write_file_atomically() (cgda/atomic_file.h). Non-finite
+// points are an error.
 void write_png(const std::vector<Chart>& charts, const std::filesystem::path& file, int width = 900,
                int chart_height = 380);
 
