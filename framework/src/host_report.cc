@@ -1,13 +1,10 @@
 #include "cgda/host_report.h"
 
 #include <cmath>
-#include <fstream>
-#include <system_error>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include "cgda/error.h"
+#include "cgda/atomic_file.h"
 
 namespace cgda {
 namespace {
@@ -50,6 +47,12 @@ std::string array(const Range& range, F&& item) {
 
 }  // namespace
 
+const FinalFeature* RunReport::final_feature(std::string_view name) const {
+  for (const FinalFeature& f : final_features)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
 std::string to_json(const RunReport& r) {
   auto num = [](double v) { return number(v); };
   std::string out = "{\n";
@@ -63,7 +66,10 @@ std::string to_json(const RunReport& r) {
   out += fmt::format("  \"evaluations\": {},\n", r.evaluations);
   out += fmt::format("  \"fitness\": {},\n", number(r.fitness));
   out += fmt::format("  \"discrepancy\": {},\n", number(r.discrepancy));
-  out += fmt::format("  \"painted_percent\": {},\n", number(r.painted_percent));
+  out += fmt::format("  \"final_features\": {},\n", array(r.final_features, [](const FinalFeature& f) {
+                       return fmt::format("{{\"name\": {}, \"value\": {}, \"goal\": {}}}", quote(f.name),
+                                          number(f.value), number(f.goal));
+                     }));
   out += fmt::format("  \"wall_time_s\": {},\n", number(r.wall_time_s));
   out += fmt::format("  \"rit_s\": {},\n", array(r.rit_s, num));
   out += "  \"steps\": [";
@@ -82,26 +88,7 @@ std::string to_json(const RunReport& r) {
 }
 
 void write_report(const RunReport& report, const std::filesystem::path& file) {
-  const std::string text = to_json(report);
-  std::filesystem::path tmp = file;
-  tmp += fmt::format(".tmp.{}", ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot write the run report (cannot create {})", file.string(), tmp.string()));
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(fmt::format("{}: cannot write the run report (write failed)", file.string()));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(fmt::format("{}: cannot write the run report: {}", file.string(), ec.message()));
-  }
+  write_file_atomically(file, to_json(report), "the run report");
 }
 
 }  // namespace cgda

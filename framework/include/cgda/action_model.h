@@ -20,6 +20,8 @@ struct DemonstrationSource {
 
   // Parses "GLOB:FIELDS", e.g. "iron/jr3/*.csv:4" or "iron/teo/rightArm/*.csv:2,3,4".
   static DemonstrationSource parse(const std::string& spec);
+  // "GLOB:FIELDS", as parse() reads it (for messages).
+  std::string spec() const;
 };
 
 // One recorded demonstration of one source: timestamps and a row per sample.
@@ -67,7 +69,7 @@ ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, d
 // printed with max_digits10 so that write -> read is exact.
 void write_action_model(const ActionModel& model, std::ostream& out, const std::string& comment = {});
 void write_action_model(const ActionModel& model, const std::filesystem::path& file,
-                        const std::string& comment = {});  // atomic: temp file + rename
+                        const std::string& comment = {});  // write_file_atomically() (cgda/atomic_file.h)
 ActionModel read_action_model(const std::filesystem::path& file);
 
 }  // namespace cgda
