@@ -212,6 +212,46 @@ Host Host::from_config(Config config, const HostOptions& options) {
                                      sim_table.get_string("plugin"), join(path.names),
                                      sim_names.empty() ? "none" : join(sim_names)));
     path.mind_by_simulator = mind == "simulator" || (mind == "auto" && offered);
+    // A name is a promise, not a proof: a simulator's ee_x is its world's
+    // tool, while this plugin may be configured for another point. Both
+    // paths compute the feature in two probe states (the initial one, and
+    // after a move to the middle of the gene bounds); where they disagree
+    // the plugin serves the mind ("auto") or the user is warned ("simulator").
+    if (path.mind_by_simulator && host.simulator_->provides().covers(path.needs)) {
+      const auto mismatch = at_key(table, "plugin", [&] {
+        auto probe = adopt<Simulator>(host.simulator_, host.simulator_->clone());
+        probe->reset();
+        const Bounds b = host.genes_.bounds();
+        const Eigen::VectorXd middle = (b.lower + b.upper) / 2;
+        std::string found;
+        for (int state = 0; state < 2 && found.empty(); ++state) {
+          if (state == 1) probe->move(host.genes_.to_joints(middle));
+          std::vector<double> raw(sim_names.size());
+          probe->features(raw);
+          SensorData sensed;
+          probe->sense(path.needs, sensed);
+          std::vector<double> own(path.names.size());
+          WorldEstimate ignored;
+          feature->extract(sensed, own, ignored);
+          for (std::size_t k = 0; k < own.size() && found.empty(); ++k) {
+            const double by_state =
+                raw[static_cast<std::size_t>(std::find(sim_names.begin(), sim_names.end(), path.names[k]) -
+                                             sim_names.begin())];
+            if (!(std::abs(by_state - own[k]) <= 1e-9 * std::max(1.0, std::abs(own[k]))))
+              found = fmt::format("'{}' is {} from the simulator's state but {} by the plugin{}", path.names[k],
+                                  by_state, own[k], state == 0 ? " in the initial state" : " after a probe move");
+          }
+        }
+        return found;
+      });
+      if (!mismatch.empty()) {
+        host.warnings_.push_back(fmt::format(
+            "{}: {}; {}", table.where("plugin"), mismatch,
+            mind == "auto" ? "the plugin serves the mind (set mind = \"plugin\" to say so)"
+                           : "mind = \"simulator\" keeps the simulator's values"));
+        if (mind == "auto") path.mind_by_simulator = false;
+      }
+    }
     const auto lacking = [](const SensorRequest& gives, const SensorRequest& needs) {
       std::vector<std::string> out;
       if (needs.wrench && !gives.wrench) out.push_back("a wrench");

@@ -11,6 +11,13 @@
 
 namespace cgda::features {
 EndEffectorPosition::EndEffectorPosition(const Config& c) {
+  if (c.has("names")) {
+    names_ = c.get_strings("names");
+    if (names_.size() != 3)
+      c.fail("names", fmt::format("expected 3 names (x, y, z), found {}", names_.size()));
+    for (const auto& n : names_)
+      if (n.empty()) c.fail("names", "expected non-empty names");
+  }
   model_ = RobotModel::load(c.get_path("model"));
   sim::LinkFrame tool;
   Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();

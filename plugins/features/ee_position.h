@@ -19,14 +19,16 @@ class EndEffectorPosition final : public Feature {
   // Keys: `model` (URDF path, required); `world` (a world toml: its tool frame
   // and root offset are used), and/or `link` + `xyz` (+ `rpy_deg`) +
   // `root_offset_xyz`, which override the world's. Without a world, `link`
-  // is required.
+  // is required. `names` (3 strings, default ee_x ee_y ee_z) names the
+  // columns, e.g. for a second point of the arm (elbow_x elbow_y elbow_z).
   explicit EndEffectorPosition(const Config& config);
 
-  std::vector<std::string> names() const override { return {"ee_x", "ee_y", "ee_z"}; }
+  std::vector<std::string> names() const override { return names_; }
   // Joints are matched by name; a chain joint missing from the data is an error.
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
  private:
+  std::vector<std::string> names_ = {"ee_x", "ee_y", "ee_z"};
   RobotModel model_;
   KinematicChain chain_;
   std::vector<int> chain_joints_;  // joint vector indices the chain uses

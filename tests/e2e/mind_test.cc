@@ -77,20 +77,62 @@ TEST(Mind, FeaturePluginsInTheMindGiveTheSameRunAsTheSimulatorsState) {
   }
 }
 
-// A feature the simulator does not know (the wrench's torque about x) is
-// served in the mind by its plugin: before, no strategy could use it ("the
-// mental simulator cannot report feature 'tx' from its state").
-TEST(Mind, AFeatureTheSimulatorDoesNotNameServesTheMindThroughItsPlugin) {
+// The issue's own example: a torque axis as the action's feature. Before,
+// no strategy could use it ("the mental simulator cannot report feature
+// 'tx' from its state"); simbody now reports every wrench axis of its
+// sensor, and the two paths agree in the probe states.
+TEST(Mind, ATorqueAxisServesTheMind) {
   Host h = host("iron.toml", {model_of("tx"), "action.scales=[1.0]",
                               "features=[{plugin=\"wrench_axis\",axis=\"tx\"}]", "strategy.plugin=iet"});
+  ASSERT_EQ(h.feature_paths().size(), 1u);
+  EXPECT_TRUE(h.feature_paths()[0].mind_by_simulator);
+  const RunReport r = h.run();
+  ASSERT_FALSE(r.steps.empty());
+  ASSERT_TRUE(r.discrepancy.has_value());
+  EXPECT_TRUE(std::isfinite(*r.discrepancy));
+}
+
+// The elbow's position, a feature no simulator names: its plugin serves
+// the mind, and OET uses it like any other.
+const std::string kElbow =
+    "features=[{plugin=\"ee_position\",model=\"teo/teo.urdf\",link=\"r_elbow_pitch_link\","
+    "names=[\"elbow_x\",\"elbow_y\",\"elbow_z\"]}]";
+
+std::string elbow_model() {
+  const fs::path dir = fs::temp_directory_path() / "cgda-mind-test";
+  fs::create_directories(dir);
+  const fs::path model = dir / "elbow.txt";
+  // The elbow sits near (0.0, -0.35, 0.0) in the iron start pose: ask it to
+  // come forward 4 cm and back.
+  std::ofstream(model) << "# features: elbow_x elbow_y elbow_z\n0.02 -0.34 -0.05\n0.06 -0.34 -0.05\n0.02 -0.34 -0.05\n";
+  return "action.model=\"" + model.string() + "\"";
+}
+
+TEST(Mind, AFeatureTheSimulatorDoesNotNameServesTheMindThroughItsPlugin) {
+  Host h = host("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", kElbow, "strategy.plugin=iet"});
   ASSERT_EQ(h.feature_paths().size(), 1u);
   EXPECT_FALSE(h.feature_paths()[0].mind_by_simulator);
   const RunReport r = h.run();
   ASSERT_FALSE(r.steps.empty());
-  EXPECT_EQ(r.feature_names, std::vector<std::string>{"tx"});
+  EXPECT_EQ(r.feature_names, (std::vector<std::string>{"elbow_x", "elbow_y", "elbow_z"}));
   ASSERT_TRUE(r.discrepancy.has_value());
   EXPECT_TRUE(std::isfinite(*r.discrepancy));
   EXPECT_GT(r.evaluations, 0);
+}
+
+// ee_position configured for the elbow but keeping the default names: the
+// simulator's ee_x is the world's tool, another point. The probe tells them
+// apart and the plugin serves the mind, with a warning.
+TEST(Mind, ASimulatorNameThatMeansAnotherPointIsNotTrusted) {
+  Host h = host("iron.toml",
+                {"features=[{plugin=\"ee_position\",model=\"teo/teo.urdf\",link=\"r_elbow_pitch_link\"},"
+                 "{plugin=\"wrench_axis\",axis=\"fz\"}]"});
+  ASSERT_EQ(h.feature_paths().size(), 2u);
+  EXPECT_FALSE(h.feature_paths()[0].mind_by_simulator);
+  EXPECT_TRUE(h.feature_paths()[1].mind_by_simulator);
+  std::string warnings;
+  for (const auto& w : h.warnings()) warnings += w + "\n";
+  EXPECT_THAT(warnings, AllOf(HasSubstr("features[0]"), HasSubstr("'ee_x' is"), HasSubstr("the plugin serves the mind")));
 }
 
 TEST(Mind, PaintedAreaInTheMindSeesWhatTheSimulatorCounts) {
@@ -108,9 +150,11 @@ TEST(Mind, PaintedAreaInTheMindSeesWhatTheSimulatorCounts) {
 }
 
 TEST(Mind, AskingForTheSimulatorsStateItDoesNotHaveIsAnError) {
-  const std::string e = error_of("iron.toml", {"features=[{plugin=\"wrench_axis\",axis=\"tx\",mind=\"simulator\"}]",
-                                               "action.scales=[1.0]", model_of("tx")});
-  EXPECT_THAT(e, AllOf(HasSubstr("features[0].mind"), HasSubstr("does not report (tx)"), HasSubstr("fz")));
+  std::string elbow = kElbow;
+  elbow.insert(elbow.size() - 2, ",mind=\"simulator\"");
+  const std::string e = error_of("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", elbow});
+  EXPECT_THAT(e, AllOf(HasSubstr("features[0].mind"), HasSubstr("does not report (elbow_x, elbow_y, elbow_z)"),
+                       HasSubstr("fz")));
 }
 
 TEST(Mind, AFeatureReadingWhatTheRobotDoesNotGiveIsRefusedAtAssembly) {
