@@ -33,6 +33,21 @@ class Config {
   std::optional<Config> optional_section(std::string_view key) const;
   std::vector<std::string> keys() const;       // keys of this table, in file order
 
+  // This table merged with its sub-table `sub` (how a plugin sees
+  // [strategy] + [strategy.oet]): a key the sub-table holds is read from
+  // there, and errors point there; any other key from this table.
+  Config merged_with(std::string_view sub) const;
+  // Marks a present key and everything below it as read, for what the host
+  // checked itself and no plugin reads (another plugin's sub-table, a key
+  // its sub-table overrides).
+  void mark_read(std::string_view key) const;
+  // The keys present in this table (or in its sub-table `table`, dotted), in
+  // file order, neither read nor noted as asked: for checking a table
+  // against a plugin's declarations.
+  std::vector<std::string> present_keys(std::string_view table = {}) const;
+  // Whether `key` is present and holds a table (not read).
+  bool holds_table(std::string_view key) const;
+
   // Required values; wrong type or missing key -> cgda::Error.
   std::string get_string(std::string_view key) const;
   double get_number(std::string_view key) const;  // integer or float
@@ -96,8 +111,12 @@ class Config {
 
  private:
   Config(std::shared_ptr<State> state, std::string prefix);
+  // The dotted prefix `key` is read under: the sub-table of a merged view
+  // when it holds the key's first segment, else this table.
+  std::string scope(std::string_view key) const;
   std::shared_ptr<State> state_;
   std::string prefix_;
+  std::string overlay_;  // merged_with(): the sub-table's dotted path
 };
 
 }  // namespace cgda
