@@ -16,6 +16,15 @@ class RandomSearch final : public cgda::Optimizer {
   explicit RandomSearch(const cgda::Config& config)
       : samples_(static_cast<int>(config.get_int("samples", 10, 1, 100000))) {}
 
+  // Every key the constructor reads, declared: the host checks a config
+  // against this before the plugin is made, and `cgda-host --describe
+  // random_search` prints it.
+  static cgda::PluginDescription describe() {
+    return {"Samples the bounds uniformly (a plugin template)",
+            {{"samples", "integer", "10", "", "candidates per generation, 1 to 100000", false}},
+            {}};
+  }
+
   void start(const cgda::Bounds& bounds, std::uint64_t seed) override {
     for (int i = 0; i < bounds.size(); ++i)
       cgda::require(bounds.lower[i] < bounds.upper[i], "random_search: bounds of gene " + std::to_string(i) +

@@ -31,15 +31,19 @@ int error(int status, const std::string& message) {
   return status;
 }
 
-int list_plugins(const std::string& config_file) {
+cgda::PluginLoader loader_for(const std::string& config_file) {
   std::vector<std::filesystem::path> extra;
   if (!config_file.empty()) extra = cgda::plugin_search_paths(cgda::Config::load(config_file));
-  const cgda::PluginLoader loader(extra);
+  return cgda::PluginLoader(extra);
+}
+
+int list_plugins(const std::string& config_file) {
+  const cgda::PluginLoader loader = loader_for(config_file);
   std::vector<std::string> rejected;
   const auto found = loader.list(&rejected);
   for (const auto& p : found)
-    std::cout << fmt::format("{:<10} {:<16} {:<8} {}\n", cgda::to_string(p.info.kind), p.name, p.version,
-                             p.library.string());
+    std::cout << fmt::format("{:<10} {:<16} {:<8} {}  {}\n", cgda::to_string(p.info.kind), p.name, p.version,
+                             p.library.string(), p.description.summary);
   for (const auto& r : rejected) std::cerr << "cgda-host: rejected " << r << "\n";
   if (found.empty()) {
     std::string searched;
@@ -47,6 +51,89 @@ int list_plugins(const std::string& config_file) {
     std::cerr << "cgda-host: no plugins found; searched: " << (searched.empty() ? "(no folders)" : searched) << "\n";
   }
   return 0;
+}
+
+// The config table a plugin of `kind` takes its keys from.
+std::string table_of(cgda::PluginKind kind, const std::string& name) {
+  switch (kind) {
+    case cgda::PluginKind::feature: return "a [[features]] table";
+    case cgda::PluginKind::simulator: return fmt::format("[simulator] (its own keys also in [simulator.{}])", name);
+    case cgda::PluginKind::robot: return fmt::format("[robot] (its own keys also in [robot.{}])", name);
+    case cgda::PluginKind::optimizer: return fmt::format("[optimizer] (its own keys also in [optimizer.{}])", name);
+    case cgda::PluginKind::strategy: return fmt::format("[strategy] (its own keys also in [strategy.{}])", name);
+    case cgda::PluginKind::world_object: return "its object table";
+  }
+  return "its table";
+}
+
+std::string default_of(const cgda::KeySpec& k) {
+  if (k.required) return "required";
+  return k.default_value.empty() ? "none" : k.default_value;
+}
+
+void print_description(const cgda::FoundPlugin& p) {
+  const auto& d = p.description;
+  std::cout << fmt::format("{} {} {}\n", cgda::to_string(p.info.kind), p.name, p.version);
+  std::cout << fmt::format("  library  {}\n", p.library.string());
+  std::cout << fmt::format("  summary  {}\n", d.summary);
+  std::cout << fmt::format("  table    {}\n", table_of(p.info.kind, p.name));
+  if (!d.gives.empty()) {
+    std::string gives;
+    for (const auto& g : d.gives) gives += (gives.empty() ? "" : ", ") + g;
+    std::cout << fmt::format("  gives    {}\n", gives);
+  }
+  if (d.keys.empty()) {
+    std::cout << "  keys     none\n";
+    return;
+  }
+  std::size_t wk = 3, wt = 4, wd = 7, wu = 4;
+  for (const auto& k : d.keys) {
+    wk = std::max(wk, k.name.size());
+    wt = std::max(wt, k.type.size());
+    wd = std::max(wd, default_of(k).size());
+    wu = std::max(wu, k.unit.size());
+  }
+  std::cout << "  keys:\n";
+  std::cout << fmt::format("    {:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", "key", wk, "type", wt, "default", wd, "unit", wu,
+                           "meaning");
+  for (const auto& k : d.keys)
+    std::cout << fmt::format("    {:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", k.name, wk, k.type, wt, default_of(k), wd,
+                             k.unit, wu, k.doc);
+}
+
+// The keys as a table of docs/config.md (the doc's blocks are this output,
+// tested by docs_test).
+void print_markdown(const cgda::FoundPlugin& p) {
+  std::cout << "| key | type | default | unit | meaning |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& k : p.description.keys) {
+    std::string doc = k.doc;
+    for (std::size_t i = 0; (i = doc.find('|', i)) != std::string::npos; i += 2) doc.replace(i, 1, "\\|");
+    const std::string def = k.required ? "required" : k.default_value.empty() ? "none" : "`" + k.default_value + "`";
+    std::cout << fmt::format("| `{}` | `{}` | {} | {} | {} |\n", k.name, k.type, def, k.unit, doc);
+  }
+}
+
+int describe_plugin(const std::string& config_file, const std::string& name, bool markdown) {
+  const cgda::PluginLoader loader = loader_for(config_file);
+  std::vector<std::string> rejected;
+  const auto found = loader.list(&rejected);
+  int shown = 0;
+  for (const auto& p : found) {
+    if (p.name != name) continue;
+    if (shown++) std::cout << "\n";
+    if (markdown)
+      print_markdown(p);
+    else
+      print_description(p);
+  }
+  if (shown) return 0;
+  for (const auto& r : rejected)
+    if (r.find("libcgda_plugin_" + name + ".so:") != std::string::npos)
+      return error(kConfigError, fmt::format("--describe {}: rejected {}", name, r));
+  std::string names;
+  for (const auto& p : found) names += (names.empty() ? "" : ", ") + p.name;
+  return error(kConfigError, fmt::format("--describe {}: no plugin named '{}'; plugins found: {}", name, name,
+                                         names.empty() ? "none" : names));
 }
 
 void print_check(const std::string& config_file, const cgda::Host& host) {
@@ -127,7 +214,13 @@ int main(int argc, char** argv) {
                "Load the config, construct every plugin and check the model against the features and\n"
                "every key; print what was loaded and exit (0 when all is well)");
   app.add_flag("--list-plugins", list,
-               "List the plugins found (kind, name, version, library); rejected libraries go to stderr");
+               "List the plugins found (kind, name, version, library, summary); rejected libraries go to stderr");
+  std::string describe;
+  app.add_option("--describe", describe,
+                 "Print plugin PLUGIN's kind, name, version, library, summary, the feature names it gives and\n"
+                 "the table of its config keys (type, default, unit, meaning), without making it");
+  bool markdown = false;
+  app.add_flag("--markdown", markdown, "With --describe: the keys as a Markdown table (as docs/config.md has them)");
   app.add_option("--set", overrides,
                  "KEY=VALUE: override or add a config key (VALUE in TOML syntax; a bare word is a string),\n"
                  "e.g. --set optimizer.population=20 --set strategy.plugin=iet; repeatable")
@@ -160,10 +253,13 @@ int main(int argc, char** argv) {
 
   try {
     if (list) return list_plugins(config_file);
+    if (!describe.empty()) return describe_plugin(config_file, describe, markdown);
+    if (markdown) return error(kConfigError, "--markdown goes with --describe");
   } catch (const std::exception& e) {
     return error(kConfigError, e.what());
   }
-  if (config_file.empty()) return error(kConfigError, "--config FILE is required (or use --list-plugins)");
+  if (config_file.empty())
+    return error(kConfigError, "--config FILE is required (or use --list-plugins or --describe PLUGIN)");
   if (list_keys && !check) return error(kConfigError, "--list-keys goes with --check");
 
   cgda::HostOptions options;

@@ -39,12 +39,14 @@ auto at_key(const Config& config, std::string_view key, F&& f) {
 }
 
 // The plugin a table names: its `plugin` key (read by the host; the rest of
-// the table belongs to the plugin).
+// the table belongs to the plugin). The table is checked against what the
+// plugin declares first, and the plugin gets it merged with its own
+// sub-table ([strategy] + [strategy.oet]): see plugin_table().
 template <class T>
 std::shared_ptr<T> make_plugin(const PluginLoader& loader, const Config& table, std::vector<LoadedPlugin>& loaded) {
+  const Config own = plugin_table(loader, KindOf<T>::value, table);
   const std::string name = table.get_string("plugin");
-  if (name.empty()) table.fail("plugin", "expected a plugin name, found an empty string");
-  std::shared_ptr<T> object = at_key(table, "plugin", [&] { return loader.create<T>(name, table); });
+  std::shared_ptr<T> object = at_key(table, "plugin", [&] { return loader.create<T>(name, own); });
   loaded.push_back({KindOf<T>::value, name, "", {}, table.prefix()});
   return object;
 }

@@ -7,9 +7,24 @@
 
 namespace cgda {
 
-Termination per_goal_termination(const StrategySettings& settings, int n) {
-  return settings.termination.divided_by(settings.scale_by.value_or(n));
+GoalByGoalOptions GoalByGoalOptions::read(const Config& config) {
+  GoalByGoalOptions o;
+  o.termination = read_termination(config);
+  if (config.has("scale_by")) o.scale_by = static_cast<int>(config.get_int("scale_by", 1, 1, 1000000));
+  o.reinitialise = config.get_bool("reinitialise", false);
+  return o;
 }
+
+std::vector<KeySpec> GoalByGoalOptions::keys() {
+  auto keys = termination_keys();
+  keys.push_back({"scale_by", "integer", "", "", "what tc and tcf are divided by per goal, 1 to 1000000 (default: n, "
+                                                 "the goals)", false});
+  keys.push_back({"reinitialise", "bool", "false", "",
+                  "a new random population per goal, instead of carrying the last one over", false});
+  return keys;
+}
+
+Termination GoalByGoalOptions::per_goal(int n) const { return termination.divided_by(scale_by.value_or(n)); }
 
 Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
                          const std::function<void(const Eigen::VectorXd& genes)>& chosen) {

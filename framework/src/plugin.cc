@@ -50,6 +50,7 @@ using Library = boost::dll::shared_library;
 
 constexpr const char* kInfoSymbol = "cgda_plugin_info";
 constexpr const char* kFactorySymbol = "cgda_plugin_factory";
+constexpr const char* kDescribeSymbol = "cgda_plugin_describe";
 constexpr const char* kFilePrefix = "libcgda_plugin_";
 constexpr const char* kFileSuffix = ".so";
 
@@ -144,7 +145,25 @@ std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
     *reason = fmt::format("no '{}' factory", kFactorySymbol);
     return std::nullopt;
   }
+  // The description is what the host checks a plugin's table against: a
+  // plugin without one could take any key, so it is refused like a missing
+  // record.
+  if (!lib->has(kDescribeSymbol)) {
+    *reason = fmt::format("no '{}' function (not built with this cgda's CGDA_PLUGIN; rebuild the plugin against "
+                          "this cgda)",
+                          kDescribeSymbol);
+    return std::nullopt;
+  }
   Entry e;
+  try {
+    e.plugin.description = lib->get_alias<PluginDescription()>(kDescribeSymbol)();
+  } catch (const std::exception& ex) {
+    *reason = fmt::format("its describe() failed: {}", ex.what());
+    return std::nullopt;
+  } catch (...) {
+    *reason = "its describe() failed with an unknown exception";
+    return std::nullopt;
+  }
   e.plugin.name = info.name;
   e.plugin.version = info.version ? info.version : "";
   e.plugin.library = file;
@@ -233,7 +252,74 @@ bool loaded_from_build_tree() {
   }
 }
 
+// The library of plugin `name` of `kind`; errors name what was asked, the
+// kind, the paths searched and the plugins of that kind found.
+Entry locate(const std::vector<fs::path>& paths, PluginKind kind, const std::string& name) {
+  const char* kind_name = to_string(kind);
+  // Fast path: the conventional file name, first folder that has it. Only
+  // when that fails is every library scanned (to say what exists and why
+  // others were rejected), so a run does not load every plugin it could.
+  std::optional<Entry> direct;
+  for (const auto& dir : paths) {
+    const fs::path file = dir / (kFilePrefix + name + kFileSuffix);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) continue;
+    std::string reason;
+    auto e = inspect(file, &reason);
+    if (e && e->plugin.info.kind == kind && e->plugin.name == name) direct = std::move(e);
+    break;
+  }
+  Scan s;
+  if (direct) s.found.push_back(std::move(*direct));
+  else s = scan(paths);
+  const Entry* match = nullptr;
+  const Entry* other_kind = nullptr;
+  for (const auto& e : s.found) {
+    if (e.plugin.name != name) continue;
+    if (e.plugin.info.kind == kind) {
+      match = &e;
+      break;
+    }
+    if (!other_kind) other_kind = &e;
+  }
+  if (!match) {
+    // A library named after the plugin that was rejected says why.
+    for (const auto& r : s.rejected)
+      if (name_from_file(r.library) == name)
+        throw Error(fmt::format("{} plugin '{}': library {} rejected: {}", kind_name, name, r.library.string(),
+                                r.reason));
+    if (other_kind)
+      throw Error(fmt::format("{} plugin '{}': library {} holds a {} plugin named '{}', not a {} plugin", kind_name,
+                              name, other_kind->plugin.library.string(), to_string(other_kind->plugin.info.kind),
+                              name, kind_name));
+    std::string list;
+    std::string best;
+    std::size_t best_d = std::string::npos;
+    for (const auto& e : s.found) {
+      if (e.plugin.info.kind != kind) continue;
+      list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.plugin.name, e.plugin.library.string());
+      const std::size_t d = internal::edit_distance(name, e.plugin.name);
+      if (d < best_d) {
+        best_d = d;
+        best = e.plugin.name;
+      }
+    }
+    const std::string hint = !best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)
+                                 ? fmt::format(" (did you mean '{}'?)", best)
+                                 : "";
+    throw Error(fmt::format("no {} plugin named '{}'{}; {} plugins found: {}; searched: {}", kind_name, name, hint,
+                            kind_name, list.empty() ? "none" : list, join_paths(paths)));
+  }
+  return *match;
+}
+
 }  // namespace
+
+const KeySpec* find_key(const PluginDescription& description, std::string_view key) {
+  for (const auto& k : description.keys)
+    if (k.name == key) return &k;
+  return nullptr;
+}
 
 PluginLoader::PluginLoader(std::vector<fs::path> extra_paths) {
   auto add = [&](const fs::path& p, bool only_if_exists) {
@@ -275,67 +361,17 @@ std::vector<FoundPlugin> PluginLoader::list(std::vector<std::string>* rejected) 
   return out;
 }
 
+FoundPlugin PluginLoader::find(PluginKind kind, const std::string& name) const {
+  return locate(paths_, kind, name).plugin;
+}
+
 std::shared_ptr<void> PluginLoader::create_any(PluginKind kind, const std::string& name,
                                                const Config& config) const {
   const char* kind_name = to_string(kind);
-  // Fast path: the conventional file name, first folder that has it. Only
-  // when that fails is every library scanned (to say what exists and why
-  // others were rejected), so a run does not load every plugin it could.
-  std::optional<Entry> direct;
-  for (const auto& dir : paths_) {
-    const fs::path file = dir / (kFilePrefix + name + kFileSuffix);
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) continue;
-    std::string reason;
-    auto e = inspect(file, &reason);
-    if (e && e->plugin.info.kind == kind && e->plugin.name == name) direct = std::move(e);
-    break;
-  }
-  Scan s;
-  if (direct) s.found.push_back(std::move(*direct));
-  else s = scan(paths_);
-  const Entry* match = nullptr;
-  const Entry* other_kind = nullptr;
-  for (const auto& e : s.found) {
-    if (e.plugin.name != name) continue;
-    if (e.plugin.info.kind == kind) {
-      match = &e;
-      break;
-    }
-    if (!other_kind) other_kind = &e;
-  }
-  if (!match) {
-    // A library named after the plugin that was rejected says why.
-    for (const auto& r : s.rejected)
-      if (name_from_file(r.library) == name)
-        throw Error(fmt::format("{} plugin '{}': library {} rejected: {}", kind_name, name, r.library.string(),
-                                r.reason));
-    if (other_kind)
-      throw Error(fmt::format("{} plugin '{}': library {} holds a {} plugin named '{}', not a {} plugin", kind_name,
-                              name, other_kind->plugin.library.string(), to_string(other_kind->plugin.info.kind),
-                              name, kind_name));
-    std::string list;
-    std::string best;
-    std::size_t best_d = std::string::npos;
-    for (const auto& e : s.found) {
-      if (e.plugin.info.kind != kind) continue;
-      list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.plugin.name, e.plugin.library.string());
-      const std::size_t d = internal::edit_distance(name, e.plugin.name);
-      if (d < best_d) {
-        best_d = d;
-        best = e.plugin.name;
-      }
-    }
-    const std::string hint = !best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)
-                                 ? fmt::format(" (did you mean '{}'?)", best)
-                                 : "";
-    throw Error(fmt::format("no {} plugin named '{}'{}; {} plugins found: {}; searched: {}", kind_name, name, hint,
-                            kind_name, list.empty() ? "none" : list, join_paths(paths_)));
-  }
-
+  Entry match = locate(paths_, kind, name);
   // The library stays referenced by `library` until the object owns it, so an
   // exception from the factory is copied while its code is still loaded.
-  std::shared_ptr<Library> library = match->library;
+  std::shared_ptr<Library> library = std::move(match.library);
   auto [factory, destroy] = kind_ops(kind);
   void* object = nullptr;
   std::string failure;
@@ -346,7 +382,6 @@ std::shared_ptr<void> PluginLoader::create_any(PluginKind kind, const std::strin
   } catch (...) {
     failure = "unknown exception";
   }
-  s = Scan{};  // drop the other libraries of the scan
   if (!failure.empty() || !object) {
     if (failure.empty()) failure = "the factory returned no object";
     throw Error(fmt::format("{} plugin '{}': {}", kind_name, name, failure));

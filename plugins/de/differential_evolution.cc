@@ -29,6 +29,17 @@ DifferentialEvolution::DifferentialEvolution(const Config& config) {
                                                      crossover_probability_));
 }
 
+PluginDescription DifferentialEvolution::describe() {
+  return {"Differential Evolution (DE/rand/1/bin): each target against a mutant of three distinct donors",
+          {
+              {"population", "integer", "20", "", "individuals, 4 to 1000000 (a target and three distinct donors)", false},
+              {"differential_weight", "number", "0.5", "", "F, the weight of the difference vector, in (0, 2]", false},
+              {"crossover_probability", "number", "0.9", "", "CR, the binomial crossover probability, in [0, 1]",
+               false},
+          },
+          {}};
+}
+
 void DifferentialEvolution::start(const Bounds& bounds, std::uint64_t seed) {
   require(bounds.size() >= 1 && bounds.upper.size() == bounds.lower.size(),
           fmt::format("de: bounds: expected lower and upper of the same size >= 1, found {} and {}",

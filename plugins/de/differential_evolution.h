@@ -31,6 +31,7 @@ namespace cgda::de {
 class DifferentialEvolution final : public HallOfFameOptimizer {
  public:
   explicit DifferentialEvolution(const Config& config);
+  static PluginDescription describe();  // its config keys
 
   void start(const Bounds& bounds, std::uint64_t seed) override;
   void retarget(bool reinitialise = false) override;

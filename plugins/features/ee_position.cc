@@ -37,6 +37,23 @@ EndEffectorPosition::EndEffectorPosition(const Config& c) {
     if (s.index >= 0) chain_joints_.push_back(s.index);
 }
 
+PluginDescription EndEffectorPosition::describe() {
+  return {"The end-effector position from the perceived joints, by the robot's forward kinematics",
+          {
+              {"model", "path", "", "", "the robot's URDF (`teo/teo.urdf`)", true},
+              {"world", "path", "", "",
+               "a world file whose [tool] frame and robot.root_offset_xyz define the point (required unless `link`)",
+               false},
+              {"link", "string", "", "", "the link the point is fixed to (replaces the world's tool)", false},
+              {"xyz", "numbers", "", "m", "the point in the link frame (default [0, 0, 0] or the world's)", false},
+              {"rpy_deg", "numbers", "", "deg",
+               "the tool frame's roll, pitch, yaw in the link frame (default [0, 0, 0] or the world's)", false},
+              {"root_offset_xyz", "numbers", "", "m",
+               "the model root in the demonstrations' frame (default [0, 0, 0] or the world's)", false},
+          },
+          {"ee_x", "ee_y", "ee_z"}};
+}
+
 void EndEffectorPosition::extract(const SensorData& sensors, std::span<double> out, WorldEstimate&) const {
   require(out.size() == 3, fmt::format("ee_position: expected room for 3 values, found {}", out.size()));
   require(sensors.joint_names.size() == sensors.joint_positions.size(),

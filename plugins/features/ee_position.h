@@ -21,6 +21,7 @@ class EndEffectorPosition final : public Feature {
   // `root_offset_xyz`, which override the world's. Without a world, `link`
   // is required.
   explicit EndEffectorPosition(const Config& config);
+  static PluginDescription describe();  // its config keys
 
   std::vector<std::string> names() const override { return {"ee_x", "ee_y", "ee_z"}; }
   // Joints are matched by name; a chain joint missing from the data is an error.

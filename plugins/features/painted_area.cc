@@ -17,6 +17,22 @@ PaintedArea::PaintedArea(const Config& c) {
   options_.min_wall_fraction = c.get_number("min_wall_fraction", 0.01, 1e-6, 1);
 }
 
+PluginDescription PaintedArea::describe() {
+  return {"The painted wall percentage from a camera image: finds the wall, rectifies it to a grid, counts "
+          "saturated cells",
+          {
+              {"rows", "integer", "8", "", "grid rows of the wall, 1 to 256 (must match the world's wall.rows)", false},
+              {"cols", "integer", "8", "", "grid columns, 1 to 256", false},
+              {"brightness_threshold", "number", "130", "",
+               "1 to 254 (of 0-255): wall pixels are brighter than this (max channel)", false},
+              {"saturation_threshold", "number", "60", "",
+               "1 to 254 (of 0-255): a cell is painted when its max - min channel exceeds this", false},
+              {"min_wall_fraction", "number", "0.01", "",
+               "of the image area, 1e-06 to 1; a smaller bright region is \"no wall found\" (an error)", false},
+          },
+          {"painted_percent"}};
+}
+
 std::vector<double> PaintedArea::painted_cells(const Image& image) const {
   require(image.width > 0 && image.height > 0 &&
               image.rgb.size() == static_cast<std::size_t>(image.width) * image.height * 3,

@@ -32,6 +32,7 @@ class PaintedArea final : public Feature {
  public:
   // Keys (all optional): rows, cols, brightness_threshold, saturation_threshold, min_wall_fraction.
   explicit PaintedArea(const Config& config);
+  static PluginDescription describe();  // its config keys
   explicit PaintedArea(PaintedAreaOptions options) : options_(options) {}
 
   std::vector<std::string> names() const override { return {"painted_percent"}; }

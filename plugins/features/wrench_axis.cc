@@ -15,6 +15,13 @@ WrenchAxis::WrenchAxis(const Config& c) {
   index_ = static_cast<int>(std::find(axes.begin(), axes.end(), name_) - axes.begin());
 }
 
+PluginDescription WrenchAxis::describe() {
+  return {"One axis of the wrist force/torque sensor, named after the axis",
+          {{"axis", "string", "\"fz\"", "", "the axis: fx, fy, fz (forces [N]) or tx, ty, tz (torques [N m])",
+            false}},
+          {"fx|fy|fz|tx|ty|tz (the `axis` key)"}};
+}
+
 void WrenchAxis::extract(const SensorData& sensors, std::span<double> out, WorldEstimate&) const {
   require(out.size() == 1, fmt::format("wrench_axis: expected room for 1 value, found {}", out.size()));
   require(sensors.wrench.has_value(),

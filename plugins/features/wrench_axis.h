@@ -16,6 +16,7 @@ class WrenchAxis final : public Feature {
  public:
   // Key: `axis` (one of fx fy fz tx ty tz, default "fz").
   explicit WrenchAxis(const Config& config);
+  static PluginDescription describe();  // its config keys
 
   std::vector<std::string> names() const override { return {name_}; }
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;

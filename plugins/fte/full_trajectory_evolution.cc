@@ -6,7 +6,14 @@
 namespace cgda::fte {
 
 FullTrajectoryEvolution::FullTrajectoryEvolution(const Config& config) {
-  termination_ = StrategySettings::read(config).termination;
+  termination_ = read_termination(config);
+}
+
+PluginDescription FullTrajectoryEvolution::describe() {
+  return {"Full Trajectory Evolution (paper Alg. 1): one individual is the whole trajectory, fitness its DTW "
+          "discrepancy; offline",
+          termination_keys(),
+          {}};
 }
 
 RunResult FullTrajectoryEvolution::run(Context& context) {

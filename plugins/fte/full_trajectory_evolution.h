@@ -6,8 +6,6 @@
 //
 // Config keys ([strategy] table): tc (300, max generations), tcf (75, max
 // generations without improvement), target_fitness (0).
-// Accepted and checked, without effect here, so that one [strategy] table
-// serves all four strategies: otc, scale_by, reinitialise, window.
 //
 // RunResult: evaluations = passes through mental recognition; fitness = DTW
 // discrepancy of the features perceived after each motor execution against
@@ -26,6 +24,7 @@ class FullTrajectoryEvolution final : public Strategy {
   explicit FullTrajectoryEvolution(const Config& config);
   RunResult run(Context& context) override;
   const Termination& termination() const { return termination_; }
+  static PluginDescription describe();
 
  private:
   Termination termination_;

@@ -4,9 +4,15 @@
 #include "cgda/recognition.h"
 
 namespace cgda::ie {
-IndividualEvolution::IndividualEvolution(const Config& config) : settings_(StrategySettings::read(config)) {}
+IndividualEvolution::IndividualEvolution(const Config& config) : options_(GoalByGoalOptions::read(config)) {}
 
-Termination IndividualEvolution::termination(int n) const { return per_goal_termination(settings_, n); }
+Termination IndividualEvolution::termination(int n) const { return options_.per_goal(n); }
+
+PluginDescription IndividualEvolution::describe() {
+  return {"Individual Evolution (paper Alg. 2): goal by goal, each candidate from the initial state; offline",
+          GoalByGoalOptions::keys(),
+          {}};
+}
 
 RunResult IndividualEvolution::run(Context& context) {
   check_context(context, "ie");
@@ -15,7 +21,7 @@ RunResult IndividualEvolution::run(Context& context) {
   // Every candidate: mental execution from the initial state, mental
   // recognition against X_j.
   auto mental = context.mental();
-  const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), settings_.reinitialise,
+  const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), options_.reinitialise,
                                         [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
                                           mental->simulator().reset();
                                           return point_distance(mental->move(genes, u), goal, context.scales);

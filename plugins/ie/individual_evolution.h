@@ -4,13 +4,12 @@
 // features O_j it reaches and X_j. Offline, like the paper's pseudocode and
 // IET: all of U is planned first, then U_0 .. U_{n-1} are executed in order.
 //
-// Config keys ([strategy] table): tc (300), tcf (75), target_fitness (0),
+// Config keys ([strategy], or [strategy.ie] for IE's own): tc (300), tcf
+// (75), target_fitness (0),
 // scale_by (default n: per goal, tc / scale_by and tcf / scale_by
 // generations, integer division but at least 1, as the paper does for IET),
 // reinitialise (false: the population is initialised once and carried over
 // between goals, as in Alg. 2; true: drawn anew for every goal).
-// Accepted and checked, without effect here, so that one [strategy] table
-// serves all four strategies: otc, window.
 //
 // RunResult: evaluations = passes through mental recognition; fitness = DTW
 // discrepancy of the features perceived after each motor execution against
@@ -19,6 +18,7 @@
 
 #include "cgda/config.h"
 #include "cgda/evolution.h"
+#include "cgda/plan.h"
 #include "cgda/strategy.h"
 
 namespace cgda::ie {
@@ -29,9 +29,10 @@ class IndividualEvolution final : public Strategy {
   RunResult run(Context& context) override;
   // The per-goal termination for an action of n goals.
   Termination termination(int n) const;
+  static PluginDescription describe();
 
  private:
-  StrategySettings settings_;  // IE uses tc, tcf, target_fitness, scale_by, reinitialise
+  GoalByGoalOptions options_;
 };
 
 }  // namespace cgda::ie

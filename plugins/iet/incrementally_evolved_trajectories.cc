@@ -7,9 +7,16 @@
 
 namespace cgda::iet {
 IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config)
-    : settings_(StrategySettings::read(config)) {}
+    : options_(GoalByGoalOptions::read(config)) {}
 
-Termination IncrementallyEvolvedTrajectories::termination(int n) const { return per_goal_termination(settings_, n); }
+Termination IncrementallyEvolvedTrajectories::termination(int n) const { return options_.per_goal(n); }
+
+PluginDescription IncrementallyEvolvedTrajectories::describe() {
+  return {"Incrementally Evolved Trajectories (paper Alg. 3): goal by goal, each candidate after the chosen "
+          "prefix; offline",
+          GoalByGoalOptions::keys(),
+          {}};
+}
 
 RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   check_context(context, "iet");
@@ -23,7 +30,7 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   auto prefix = context.mental();
   std::unique_ptr<MentalExecution> candidate;
   const Plan plan = evolve_goal_by_goal(
-      context, termination(model.n()), settings_.reinitialise,
+      context, termination(model.n()), options_.reinitialise,
       [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
         return point_distance(MentalExecution::restart(candidate, *prefix).move(genes, u), goal, context.scales);
       },

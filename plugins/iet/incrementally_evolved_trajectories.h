@@ -7,12 +7,11 @@
 // The prefix is not replayed per candidate: one mental simulator follows the
 // chosen prefix, and each candidate runs on a clone of it (Simulator::clone).
 //
-// Config keys ([strategy] table): tc (300), tcf (75), target_fitness (0),
-// scale_by (default n: per goal tc / scale_by and tcf / scale_by
-// generations, integer division but at least 1; paper §V), reinitialise
-// (false: one population carried over between goals, as in Alg. 3).
-// Accepted and checked, without effect here, so that one [strategy] table
-// serves all four strategies: otc, window.
+// Config keys ([strategy], or [strategy.iet] for IET's own): tc (300), tcf
+// (75), target_fitness (0), scale_by (default n: per goal tc / scale_by and
+// tcf / scale_by generations, integer division but at least 1; paper §V),
+// reinitialise (false: one population carried over between goals, as in
+// Alg. 3).
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features
 // perceived after each motor execution against X; goals_reached = n.
@@ -20,6 +19,7 @@
 
 #include "cgda/config.h"
 #include "cgda/evolution.h"
+#include "cgda/plan.h"
 #include "cgda/strategy.h"
 
 namespace cgda::iet {
@@ -29,9 +29,10 @@ class IncrementallyEvolvedTrajectories final : public Strategy {
   explicit IncrementallyEvolvedTrajectories(const Config& config);
   RunResult run(Context& context) override;
   Termination termination(int n) const;  // per goal, for n goals
+  static PluginDescription describe();
 
  private:
-  StrategySettings settings_;  // IET uses tc, tcf, target_fitness, scale_by, reinitialise
+  GoalByGoalOptions options_;
 };
 
 }  // namespace cgda::iet

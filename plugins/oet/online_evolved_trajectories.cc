@@ -1,6 +1,7 @@
 #include "online_evolved_trajectories.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -39,15 +40,46 @@ Bounds move_bounds(const GeneMap& genes, const SensorData& sensors, double max_m
 }  // namespace
 
 OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
-  const auto settings = StrategySettings::read(config);
-  termination_ = settings.termination;
-  otc_ = settings.otc;
-  reinitialise_ = settings.reinitialise;
-  window_ = settings.window;
-  skip_futile_moves_ = settings.skip_futile_moves;
-  reinitialise_on_retry_ = settings.reinitialise_on_retry;
-  max_move_deg_ = settings.max_move_deg;
-  persist_to_goal_ = settings.persist_to_goal;
+  termination_ = read_termination(config);
+  otc_ = static_cast<int>(config.get_int("otc", 30));
+  if (otc_ < 1) config.fail("otc", fmt::format("expected an integer >= 1 (the most motor executions), found {}", otc_));
+  reinitialise_ = config.get_bool("reinitialise", false);
+  if (config.has("window")) window_ = static_cast<int>(config.get_int("window", 1, 1, 1000000));
+  skip_futile_moves_ = config.get_bool("skip_futile_moves", false);
+  reinitialise_on_retry_ = config.get_bool("reinitialise_on_retry", false);
+  persist_to_goal_ = config.get_bool("persist_to_goal", false);
+  if (config.has("max_move_deg")) {
+    max_move_deg_ = config.get_number("max_move_deg", 10.0);
+    if (!(*max_move_deg_ > 0) || !std::isfinite(*max_move_deg_))
+      config.fail("max_move_deg", fmt::format("expected a finite number of degrees > 0, found {}", *max_move_deg_));
+  }
+}
+
+PluginDescription OnlineEvolvedTrajectories::describe() {
+  auto keys = termination_keys();
+  keys.insert(keys.end(), {
+      {"otc", "integer", "30", "", "most motor executions, at least 1; tc and tcf are divided by it per step, "
+                                   "rounding up", false},
+      {"reinitialise", "bool", "false", "", "a new random population per step, instead of carrying the last one over",
+       false},
+      {"window", "integer", "", "", "localization looks at most this many goals ahead (eq. 5), 1 to 1000000 "
+                                    "(default: all goals)", false},
+      {"skip_futile_moves", "bool", "false", "",
+       "do not execute a move the mental model predicts to end no nearer the next goal than staying put; search "
+       "again instead (not in the paper)", false},
+      {"reinitialise_on_retry", "bool", "false", "",
+       "a new population when localization repeats its goal (not in the paper)", false},
+      {"persist_to_goal", "bool", "false", "",
+       "tcf stagnation ends a step only once its best move would reach the next goal; tc/otc still bounds the step "
+       "(not in the paper)", false},
+      {"max_move_deg", "number", "", "deg",
+       "each step searches only genes within this of the perceived pose, a population drawn inside that box "
+       "(default: the whole gene range; not in the paper)", false},
+  });
+  return {"Online Evolved Trajectories (paper Alg. 7): perceive, localize, evolve the next move in the mental "
+          "model, execute it; online",
+          std::move(keys),
+          {}};
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {

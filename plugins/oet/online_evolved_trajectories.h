@@ -35,13 +35,12 @@
 // between moves: a goal done by someone else is skipped by localization, a
 // pushed arm or a moved board is synced into the mental simulator.
 //
-// Config keys ([strategy] table): otc (30, >= 1), tc (300), tcf (75): per
-// step tc / otc and tcf / otc generations (rounded up, at least 1; paper
-// §V, SPEC §4), target_fitness (0), reinitialise (false), window (optional,
-// >= 1), skip_futile_moves (false), reinitialise_on_retry (false),
-// max_move_deg (optional, > 0), persist_to_goal (false).
-// Accepted and checked, without effect here, so that one [strategy] table
-// serves all four strategies: scale_by.
+// Config keys ([strategy], or [strategy.oet] for OET's own, which no other
+// strategy takes): otc (30, >= 1), tc (300), tcf (75): per step tc / otc and
+// tcf / otc generations (rounded up, at least 1; paper §V, SPEC §4),
+// target_fitness (0), reinitialise (false), window (optional, >= 1),
+// skip_futile_moves (false), reinitialise_on_retry (false), max_move_deg
+// (optional, > 0), persist_to_goal (false).
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features perceived
 // after each motor execution against X (just P_0 when no move was needed);
@@ -63,6 +62,7 @@ class OnlineEvolvedTrajectories final : public Strategy {
   RunResult run(Context& context) override;
   int otc() const { return otc_; }
   Termination termination() const;  // per step
+  static PluginDescription describe();
 
  private:
   int otc_ = 30;

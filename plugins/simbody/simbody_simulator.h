@@ -33,6 +33,7 @@ class SimbodySimulator final : public Simulator {
   // Config keys: `model` (URDF path), `world` (world toml path), optional
   // `check_reach` (bool, default true: every wall cell must be reachable).
   explicit SimbodySimulator(const Config& config);
+  static PluginDescription describe();  // its config keys
   SimbodySimulator(const std::filesystem::path& model, const std::filesystem::path& world, bool check_reach = true);
   ~SimbodySimulator() override;
   SimbodySimulator(const SimbodySimulator&);

@@ -26,15 +26,31 @@ std::vector<fs::path> search_paths(const Config& config) {
   return out;
 }
 
+// The robot's world: a simulator plugin table, checked against that
+// plugin's declarations as the host checks its own tables.
 std::shared_ptr<Simulator> make_world(const Config& config) {
   const Config table = config.section("simulator");
-  const std::string name = table.get_string("plugin");
-  if (name.empty()) table.fail("plugin", "expected a simulator plugin name, found an empty string");
   const PluginLoader loader(search_paths(config));
-  return loader.create<Simulator>(name, table);
+  const Config own = plugin_table(loader, PluginKind::simulator, table);
+  return loader.create<Simulator>(table.get_string("plugin"), own);
 }
 
 }  // namespace
+
+PluginDescription SimulatedRobot::describe() {
+  return {"The real world as a separate simulator instance, reached only by motor execution and sensor "
+          "perception, with scripted interventions",
+          {
+              {"simulator", "table", "", "",
+               "the robot's world: a simulator plugin table (`plugin` and that plugin's keys)", true},
+              {"plugin_paths", "strings", "", "",
+               "extra folders to find the robot's simulator plugin in (relative to the config)", false},
+              {"interventions", "tables", "", "",
+               "[[robot.interventions]]: changes of the world mid-run (what, after_step or at_time_s, and the "
+               "simulator's parameters), each checked at start-up on a copy of the world", false},
+          },
+          {}};
+}
 
 SimulatedRobot::SimulatedRobot(const Config& config)
     : SimulatedRobot(make_world(config), read_interventions(config)) {}

@@ -40,6 +40,7 @@ namespace cgda::simulated {
 class SimulatedRobot final : public Robot {
  public:
   explicit SimulatedRobot(const Config& config);
+  static PluginDescription describe();  // its config keys
   // A robot around a simulator made elsewhere (tests).
   SimulatedRobot(std::shared_ptr<Simulator> world, std::vector<Intervention> interventions);
 

@@ -72,6 +72,23 @@ Parameters read(const Config& config) {
 
 SteadyStateTournament::SteadyStateTournament(const Config& config) : parameters_(read(config)) {}
 
+PluginDescription SteadyStateTournament::describe() {
+  return {"Steady State Tournament (SPEC §5): the best of a random tournament breed a child that replaces its worst",
+          {
+              {"population", "integer", "10", "", "individuals (the paper's 10), at least 2", false},
+              {"tournament", "integer", "3", "",
+               "tournament size, 3 to `population` (two parents and the one their child replaces)", false},
+              {"mutation_probability", "number", "0.6", "", "probability that a child is mutated, in [0, 1]", false},
+              {"crossovers", "strings", "", "",
+               "the crossover operators to pick from (default: all twelve): " + joined(crossover_names()), false},
+              {"sbx_eta", "number", "1", "", "SBX distribution index η", false},
+              {"blx_alpha", "number", "0.5", "", "BLX-α: extension α of the parents' interval", false},
+              {"blx_ab_alpha", "number", "0.75", "", "BLX-α-β: extension beyond the better parent", false},
+              {"blx_ab_beta", "number", "0.25", "", "BLX-α-β: extension beyond the worse parent", false},
+          },
+          {}};
+}
+
 SteadyStateTournament::SteadyStateTournament(Parameters parameters) : parameters_(std::move(parameters)) {
   validate(parameters_, [](std::string_view key, const std::string& what) {
     throw Error(fmt::format("sst: '{}': {}", key, what));

@@ -42,6 +42,7 @@ struct Parameters {
 class SteadyStateTournament final : public HallOfFameOptimizer {
  public:
   explicit SteadyStateTournament(const Config& config);  // validates every key
+  static PluginDescription describe();  // its config keys
   explicit SteadyStateTournament(Parameters parameters);  // validates too
 
   void start(const Bounds& bounds, std::uint64_t seed) override;

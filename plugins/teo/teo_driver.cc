@@ -99,6 +99,39 @@ void check_options(const TeoOptions& o) {
 
 }  // namespace
 
+PluginDescription TeoDriver::describe() {
+  const TeoOptions d;
+  auto number = [](double v) { return fmt::format("{}", v); };
+  return {"The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
+          "and camera streams",
+          {
+              {"name", "string", fmt::format("\"{}\"", d.robot), "",
+               "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false},
+              {"max_velocity", "number", number(d.max_velocity), "rad/s",
+               "the fastest any joint is commanded to move, 1e-06 to 10", false},
+              {"command_period_s", "number", number(d.command_period_s), "s",
+               "between two setpoints of the streamed path, 0.001 to 1", false},
+              {"tolerance", "number", number(d.tolerance), "rad",
+               "|state - target| that counts as \"there\", 1e-06 to 1", false},
+              {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
+               "how long after the path's end the joints may take to get there", false},
+              {"stale_after_s", "number", number(d.stale_after_s), "s",
+               "a state, wrench or camera stream older than this has gone quiet (an error)", false},
+              {"startup_timeout_s", "number", number(d.startup_timeout_s), "s",
+               "for the robot side to show up, at the first motor execution or perception", false},
+              {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none",
+               false},
+              {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
+              {"limits_csv", "path", "", "",
+               "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
+              {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
+              {"parts", "tables", "", "",
+               "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics",
+               true},
+          },
+          {}};
+}
+
 TeoOptions TeoOptions::from_config(const Config& config) {
   TeoOptions o;
   o.robot = config.get_string("name", o.robot);

@@ -51,6 +51,7 @@ struct TeoOptions {
 class TeoDriver : public Robot {
  public:
   explicit TeoDriver(const Config& config);
+  static PluginDescription describe();  // its config keys
   explicit TeoDriver(TeoOptions options);
   ~TeoDriver() override;
   TeoDriver(const TeoDriver&) = delete;

@@ -1,8 +1,14 @@
 // The references in docs/ cannot drift from the code:
-// - docs/config.md lists exactly the keys cgda-host and the reference plugins
-//   ask for (cgda-host --check --list-keys over configs that together load
-//   every reference plugin and reach every optional key), with their types
-//   and defaults;
+// - docs/config.md holds, for every reference plugin, the table of its
+//   declared keys exactly as `cgda-host --describe NAME --markdown` prints
+//   it (PluginDescription);
+// - every key the reference plugins ask for (cgda-host --check --list-keys
+//   over configs that together load every reference plugin and reach every
+//   optional key) is declared by the plugin that asked, with the same type
+//   and default, and the other keys (the host's, world files', and the
+//   contents of tables a plugin declares as a whole, e.g. [robot.simulator])
+//   are listed in docs/config.md's other tables, with their types and
+//   defaults;
 // - docs/cli.md names every option of every tool's --help.
 #include <unistd.h>
 
@@ -22,6 +28,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cgda/plugin.h"
 #include "test_files.h"
 
 namespace {
@@ -130,8 +137,8 @@ std::vector<Check> write_configs(const fs::path& configs) {
         "[simulator]\nworld = \"worlds/paint-keys.toml\"\ncheck_reach = true\n"
         "[robot]\nplugin_paths = []\n"
         "[robot.simulator]\nworld = \"worlds/paint-keys.toml\"\n"
-        "[optimizer]\ncrossovers = [\"sbx\", \"blx_alpha\"]\n"
-        "[strategy]\nscale_by = 13\nwindow = 2\n"
+        "[optimizer.sst]\ncrossovers = [\"sbx\", \"blx_alpha\"]\n"
+        "[strategy.oet]\nwindow = 2\nmax_move_deg = 10.0\n"
         "[[robot.interventions]]\nafter_step = 4\nwhat = \"paint_cells\"\ncells = [0]\n"
         "[[robot.interventions]]\nat_time_s = 1000.0\nwhat = \"clean_cells\"\ncells = [0]\n"
         "[[robot.interventions]]\nafter_step = 1000\nwhat = \"push_joint\"\njoint = \"r_elbow_pitch\"\n"
@@ -175,14 +182,23 @@ std::vector<Check> write_configs(const fs::path& configs) {
   return checks;
 }
 
-// The keys in the tables of docs/config.md: rows "| `key` | `type` | default
-// | meaning |"; a "## World files" section holds the world file's keys.
+// A block of docs/config.md made by `cgda-host --describe NAME --markdown`.
+const std::string kBlockStart = "<!-- cgda-host --describe ";
+const std::string kBlockEnd = "<!-- end -->";
+
+// The keys in the hand-written tables of docs/config.md (not in a plugin's
+// block): rows "| `key` | `type` | default | meaning |"; a "## World files"
+// section holds the world file's keys.
 std::vector<Key> documented_keys(const std::string& doc, std::vector<std::string>* errors) {
   std::vector<Key> out;
   std::string space = "run";
   int line_no = 0;
+  bool in_block = false;
   for (const auto& line : split(doc, '\n')) {
     ++line_no;
+    if (line.rfind(kBlockStart, 0) == 0) in_block = true;
+    if (line.rfind(kBlockEnd, 0) == 0) in_block = false;
+    if (in_block) continue;
     if (line.rfind("## ", 0) == 0) space = line.find("World file") != std::string::npos ? "world" : "run";
     if (line.rfind("| `", 0) != 0) continue;
     auto cells = split(line.substr(1), '|');
@@ -199,6 +215,59 @@ std::vector<Key> documented_keys(const std::string& doc, std::vector<std::string
   return out;
 }
 
+// "features[2].plugin" -> "features[].plugin".
+std::string fold(const std::string& path) {
+  return std::regex_replace(path, std::regex(R"(\[[0-9]+\])"), "[]");
+}
+
+// The declared type a type of --list-keys stands for ("integer in [1, 256]"
+// -> integer, "one of a, b" -> string).
+std::string base_type(const std::string& asked) {
+  if (asked.rfind("one of ", 0) == 0) return "string";
+  return asked.substr(0, asked.find(' '));
+}
+
+// Whether `key`, asked by the code, lies in the table of a plugin of the
+// check (`at_table`), and so must be one of its declared keys (reported in
+// `errors` when it is not, or when its type or default differ). A key inside
+// a table the plugin declares as a whole (type table or tables, e.g. the
+// simulated robot's `simulator`) is not: the doc lists those by hand.
+bool declared_by_plugin(const Key& key, const std::map<std::string, std::set<std::string>>& at_table,
+                        const std::map<std::string, cgda::PluginDescription>& declared,
+                        std::vector<std::string>* errors) {
+  for (const auto& [table, names] : at_table) {
+    if (key.key.rfind(table + ".", 0) != 0 || key.key == table + ".plugin") continue;
+    const std::string rest = key.key.substr(table.size() + 1);
+    for (const auto& name : names) {
+      auto it = declared.find(name);
+      if (it == declared.end()) continue;
+      // A key of the plugin's own sub-table ([strategy.oet]) is its key too.
+      const std::string own = rest.rfind(name + ".", 0) == 0 ? rest.substr(name.size() + 1) : rest;
+      for (const std::string& k : {own, rest}) {
+        const cgda::KeySpec* spec = cgda::find_key(it->second, k);
+        if (!spec) continue;
+        if (spec->type != base_type(key.type))
+          errors->push_back("plugin '" + name + "' declares '" + k + "' as " + spec->type + ", the code reads " +
+                            key.type);
+        if (key.default_value && !spec->default_value.empty() && *key.default_value != spec->default_value)
+          errors->push_back("plugin '" + name + "' declares '" + k + "' with default " + spec->default_value +
+                            ", the code's is " + *key.default_value);
+        return true;
+      }
+      const std::string top = own.substr(0, own.find_first_of(".["));
+      if (const cgda::KeySpec* spec = cgda::find_key(it->second, top);
+          top != own && spec && (spec->type == "table" || spec->type == "tables"))
+        return false;
+    }
+    std::string plugins;
+    for (const auto& n : names) plugins += (plugins.empty() ? "" : ", ") + n;
+    errors->push_back("the code asks for '" + key.key + "', which no plugin made from [" + table + "] (" + plugins +
+                      ") declares: add it to its describe()");
+    return true;
+  }
+  return false;
+}
+
 TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_config_" + std::to_string(::getpid()));
   fs::remove_all(tmp);
@@ -210,6 +279,9 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   // What the code asks for, over every check, and which plugins were loaded.
   std::set<Key> asked;
   std::set<std::string> loaded;
+  std::vector<std::string> errors;
+  std::map<std::string, cgda::PluginDescription> declared;
+  for (const auto& p : cgda::PluginLoader({fs::path(CGDA_PLUGIN_DIR)}).list()) declared[p.name] = p.description;
   for (const auto& c : checks) {
     std::vector<std::string> args = {(kBin / "cgda-host").string()};
     args.insert(args.end(), c.args.begin(), c.args.end());
@@ -219,10 +291,18 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
     const Result r = run(args, tmp);
     ASSERT_EQ(r.status, 0) << c.args[1] << ":\n" << r.err;
     const std::set<std::string> kinds = {"feature", "simulator", "robot", "optimizer", "strategy"};
+    // The plugins of this check by the table they were made from
+    // ("strategy" -> oet; "features[]" -> each feature plugin).
+    std::map<std::string, std::set<std::string>> at_table;
     for (const auto& line : split(r.out, '\n')) {
       std::istringstream words(line);
       std::string kind, name;
-      if (line.rfind("  ", 0) == 0 && words >> kind >> name && kinds.count(kind)) loaded.insert(name);
+      if (line.rfind("  ", 0) == 0 && words >> kind >> name && kinds.count(kind)) {
+        loaded.insert(name);
+        const auto open = line.rfind("  [");
+        if (open != std::string::npos && line.back() == ']')
+          at_table[fold(line.substr(open + 3, line.size() - open - 4))].insert(name);
+      }
     }
     int rows = 0;
     for (const auto& line : split(r.out, '\n')) {
@@ -232,8 +312,11 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
       if (cells[2] == "table") continue;  // tables are headings in the doc
       const fs::path source(cells[0]);
       const std::string space = source.parent_path().filename() == "worlds" ? "world" : "run";
-      asked.insert({space, cells[1], cells[2],
-                    cells[3] == "(required)" ? std::nullopt : std::optional<std::string>(cells[3])});
+      const Key key{space, cells[1], cells[2],
+                    cells[3] == "(required)" ? std::nullopt : std::optional<std::string>(cells[3])};
+      // A key of a plugin's table is the plugin's declaration's business.
+      if (space == "run" && declared_by_plugin(key, at_table, declared, &errors)) continue;
+      asked.insert(key);
     }
     EXPECT_GT(rows, 10) << c.args[1] << ": --list-keys printed almost nothing:\n" << r.out;
   }
@@ -242,7 +325,6 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   const Result list = run({(kBin / "cgda-host").string(), "--list-plugins"}, tmp);
   ASSERT_EQ(list.status, 0) << list.err;
   fs::remove_all(tmp);
-  std::vector<std::string> errors;
   int plugins = 0;
   for (const auto& line : split(list.out, '\n')) {
     std::istringstream words(line);
@@ -281,6 +363,41 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
   std::string all;
   for (const auto& e : errors) all += e + "\n";
   EXPECT_TRUE(errors.empty()) << errors.size() << " differences between docs/config.md and the code:\n" << all;
+}
+
+TEST(ConfigReference, HoldsEveryReferencePluginsDeclaredKeys) {
+  const std::string doc = cgda::test::read_file(kRepo / "docs" / "config.md");
+  const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_plugins_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const auto found = cgda::PluginLoader({fs::path(CGDA_PLUGIN_DIR)}).list();
+  EXPECT_GE(found.size(), 12u);
+  std::set<std::string> names;
+  for (const auto& p : found) {
+    names.insert(p.name);
+    const std::string start = kBlockStart + p.name + " --markdown -->\n";
+    const auto begin = doc.find(start);
+    const Result r = run({(kBin / "cgda-host").string(), "--describe", p.name, "--markdown"}, tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+    if (begin == std::string::npos) {
+      ADD_FAILURE() << "docs/config.md has no table of plugin '" << p.name << "''s keys: add\n" << start << r.out
+                    << kBlockEnd;
+      continue;
+    }
+    const auto end = doc.find(kBlockEnd, begin);
+    ASSERT_NE(end, std::string::npos) << start << "has no " << kBlockEnd;
+    const std::string block = doc.substr(begin + start.size(), end - begin - start.size());
+    EXPECT_EQ(block, r.out) << "docs/config.md's table of plugin '" << p.name
+                            << "' differs from its declarations; replace it with the output of `cgda-host --describe "
+                            << p.name << " --markdown`";
+  }
+  // No block for a plugin that does not exist (or no longer does).
+  for (std::size_t at = doc.find(kBlockStart); at != std::string::npos; at = doc.find(kBlockStart, at + 1)) {
+    std::istringstream words(doc.substr(at + kBlockStart.size()));
+    std::string name;
+    words >> name;
+    EXPECT_TRUE(names.count(name)) << "docs/config.md has a table of keys of '" << name << "', no reference plugin";
+  }
+  fs::remove_all(tmp);
 }
 
 // Every tool: framework/apps/*.cc, framework/dds/apps/*.cc, framework/dds/bench/*.cc.

@@ -169,7 +169,8 @@ TEST_F(HostTest, UnknownKeyInAPluginTable) {
   HostOptions options;
   options.overrides = {"optimizer.populaton=3"};
   EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
-              AllOf(HasSubstr("--set optimizer.populaton"), HasSubstr("unknown key"),
+              AllOf(HasSubstr("--set optimizer.populaton"),
+                    HasSubstr("optimizer 'testoptimizer' takes no key 'populaton'"),
                     HasSubstr("did you mean 'population'?")));
   const std::string plain = read_file(write_config());
   const auto line = std::count(plain.begin(), plain.end(), '\n') + 1;
@@ -325,6 +326,43 @@ TEST_F(HostTest, CliListPlugins) {
   EXPECT_THAT(o.err, AllOf(HasSubstr("rejected"), HasSubstr("libcgda_plugin_badabi.so"), HasSubstr("ABI version 999")));
 }
 
+TEST_F(HostTest, CliDescribe) {
+  const std::string env = "CGDA_PLUGIN_PATH=" + kTestPlugins.string();
+  Outcome o = host("--describe teststrategy", env);
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("strategy teststrategy 0.1.0"),
+                           HasSubstr("library  " + (kTestPlugins / "libcgda_plugin_teststrategy.so").string()),
+                           HasSubstr("summary  Goal by goal"), HasSubstr("[strategy] (its own keys also in "
+                                                                          "[strategy.teststrategy])")));
+  EXPECT_THAT(o.out, testing::ContainsRegex("tc +integer +20 +most generations per goal"));
+  EXPECT_THAT(o.out, testing::ContainsRegex("target +number +0 +stop evolving"));
+  o = host("--describe testfeature", env);
+  EXPECT_THAT(o.out, AllOf(HasSubstr("feature testfeature 1.2.3"), HasSubstr("gives    reach|first (the `names` key)"),
+                           HasSubstr("a [[features]] table")));
+  o = host("--describe testsimulator --markdown", env);
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("| key | type | default | unit | meaning |"),
+                           HasSubstr("| `limit_rad` | `number` | `3.141592653589793` | rad | every joint within")));
+  o = host("--describe testsimulatr", env);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, AllOf(HasSubstr("--describe testsimulatr: no plugin named 'testsimulatr'"),
+                           HasSubstr("testsimulator")));
+  o = host("--describe badabi", env);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, AllOf(HasSubstr("rejected"), HasSubstr("ABI version 999")));
+}
+
+TEST_F(HostTest, PluginTablesAreCheckedAgainstTheDeclarations) {
+  // A key the test strategy does not declare: the error names the key and
+  // the strategy's keys, before the plugin is made.
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config("[strategy.teststrategy]\ntcc = 3\n")); }),
+              AllOf(HasSubstr("key 'strategy.teststrategy.tcc': strategy 'teststrategy' takes no key 'tcc'"),
+                    HasSubstr("did you mean 'tc'?"), HasSubstr("its keys: tc, tcf, target")));
+  // Its own sub-table is merged over [strategy].
+  Host h = Host::from_config(write_config("[strategy.teststrategy]\ntc = 0\n"));
+  EXPECT_EQ(h.run().evaluations, 4 * 6);  // tc = 0: only each goal's initial population
+}
+
 
 // ---- the real run configs --------------------------------------------------
 
@@ -344,6 +382,25 @@ TEST_P(RealConfigTest, CheckPasses) {
   const Outcome o = host("--config " + file.string() + " --check");
   EXPECT_EQ(o.status, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr(file.string() + ": ok"));
+}
+
+// Switching the plugin of a shipped config from the command line keeps it
+// valid (the other plugins' sub-tables are left alone); a key of one
+// strategy set in [strategy] while running another is an error.
+TEST_F(HostTest, ShippedConfigsSwitchPlugins) {
+  for (const char* name : {"simbody", "simulated", "sst", "de", "iet", "fte", "oet", "painted_area"})
+    if (!fs::exists(fs::path(CGDA_PLUGIN_DIR) / (std::string("libcgda_plugin_") + name + ".so")))
+      GTEST_SKIP() << "plugin not built yet: " << name;
+  const std::string paint = (fs::path(CGDA_SOURCE_DIR) / "configs" / "paint.toml").string();
+  Outcome o = host("--config " + paint + " --check --set strategy.plugin=iet --set optimizer.plugin=de");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("strategy   iet"), HasSubstr("optimizer  de")));
+  o = host("--config " + paint + " --check --set strategy.plugin=iet --set strategy.window=2");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, AllOf(HasSubstr("--set strategy.window: strategy 'iet' takes no key 'window'"),
+                           HasSubstr("strategy 'oet' takes it: put it in [strategy.oet]")));
+  o = host("--config " + paint + " --check --set strategy.oet.otc=10");
+  EXPECT_EQ(o.status, 0) << o.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest,

@@ -118,6 +118,36 @@ TEST(PluginLoaderTest, MissingRecordIsRejected) {
               AllOf(HasSubstr(library_of("norecord").string()), HasSubstr("no 'cgda_plugin_info' record")));
 }
 
+TEST(PluginLoaderTest, MissingDescribeIsRejected) {
+  PluginLoader loader({kTestPlugins});
+  EXPECT_THAT(error_of([&] { loader.create<Feature>("nodescribe", empty_config()); }),
+              AllOf(HasSubstr(library_of("nodescribe").string()), HasSubstr("no 'cgda_plugin_describe' function"),
+                    HasSubstr("rebuild the plugin against this cgda")));
+}
+
+TEST(PluginLoaderTest, FindsADescriptionWithoutMakingThePlugin) {
+  PluginLoader loader({kTestPlugins});
+  const FoundPlugin p = loader.find(PluginKind::strategy, "teststrategy");
+  EXPECT_EQ(p.name, "teststrategy");
+  EXPECT_EQ(p.library, library_of("teststrategy"));
+  EXPECT_THAT(p.description.summary, HasSubstr("test-only"));
+  ASSERT_EQ(p.description.keys.size(), 3u);
+  EXPECT_EQ(p.description.keys[0].name, "tc");
+  EXPECT_EQ(p.description.keys[0].default_value, "20");
+  ASSERT_NE(find_key(p.description, "target"), nullptr);
+  EXPECT_EQ(find_key(p.description, "nothing"), nullptr);
+  EXPECT_EQ(loader.find(PluginKind::feature, "testfeature").description.gives,
+            (std::vector<std::string>{"reach|first (the `names` key)"}));
+  // list() carries the descriptions too; find() fails as create() does.
+  for (const auto& f : loader.list()) {
+    if (f.name == "testoptimizer") {
+      EXPECT_EQ(f.description.keys.at(0).name, "population");
+    }
+  }
+  EXPECT_THAT(error_of([&] { loader.find(PluginKind::strategy, "teststrategi"); }),
+              HasSubstr("did you mean 'teststrategy'?"));
+}
+
 TEST(PluginLoaderTest, WrongKindNamesBothKinds) {
   PluginLoader loader({kTestPlugins});
   EXPECT_THAT(error_of([&] { loader.create<Simulator>("testfeature", empty_config()); }),

@@ -3,49 +3,59 @@
 
 #include "cgda/config.h"
 #include "cgda/error.h"
+#include "cgda/plan.h"
 #include "cgda/strategy.h"
+#include "test_files.h"
 
 namespace cgda {
 namespace {
 
-TEST(StrategySettings, DefaultsAreThePapers) {
+using ::testing::HasSubstr;
+using test::error_of;
+
+TEST(ReadTermination, DefaultsAreThePapers) {
   const auto config = Config::parse("", "strategy.toml");
-  const auto s = StrategySettings::read(config);
-  EXPECT_EQ(s.termination.max_generations, 300);
-  EXPECT_EQ(s.termination.max_stagnation, 75);
-  EXPECT_EQ(s.termination.target_fitness, 0.0);
-  EXPECT_EQ(s.otc, 30);
-  EXPECT_FALSE(s.scale_by.has_value());
-  EXPECT_FALSE(s.window.has_value());
-  EXPECT_FALSE(s.reinitialise);
-  EXPECT_FALSE(s.skip_futile_moves);
-  EXPECT_FALSE(s.max_move_deg.has_value());
-  EXPECT_FALSE(s.persist_to_goal);
+  const Termination t = read_termination(config);
+  EXPECT_EQ(t.max_generations, 300);
+  EXPECT_EQ(t.max_stagnation, 75);
+  EXPECT_EQ(t.target_fitness, 0.0);
 }
 
-TEST(StrategySettings, ReadsEveryKeySoAnyStrategyAcceptsTheTable) {
-  const auto config = Config::parse(
-      "tc = 100\ntcf = 20\ntarget_fitness = 0.5\notc = 10\nscale_by = 4\nreinitialise = true\nwindow = 2\n"
-      "skip_futile_moves = true\nmax_move_deg = 12.5\npersist_to_goal = true\n",
-      "strategy.toml");
-  const auto s = StrategySettings::read(config);
+TEST(ReadTermination, ReadsOnlyTheTerminationKeys) {
+  const auto config = Config::parse("tc = 100\ntcf = 20\ntarget_fitness = 0.5\nwindow = 2\n", "strategy.toml");
+  const Termination t = read_termination(config);
+  EXPECT_EQ(t.max_generations, 100);
+  EXPECT_EQ(t.max_stagnation, 20);
+  EXPECT_EQ(t.target_fitness, 0.5);
+  // A strategy's own keys are the strategy's to read: left unread here.
+  EXPECT_THAT(error_of([&] { config.check_all_used(); }), HasSubstr("key 'window': unknown key"));
+}
+
+TEST(ReadTermination, DeclaresWhatItReads) {
+  std::vector<std::string> names;
+  for (const auto& k : termination_keys()) names.push_back(k.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"tc", "tcf", "target_fitness"}));
+  EXPECT_EQ(termination_keys()[0].default_value, "300");
+  EXPECT_EQ(termination_keys()[1].default_value, "75");
+}
+
+TEST(GoalByGoalOptions, ReadsScaleByAndReinitialise) {
+  const auto defaults = GoalByGoalOptions::read(Config::parse("", "strategy.toml"));
+  EXPECT_FALSE(defaults.scale_by.has_value());
+  EXPECT_FALSE(defaults.reinitialise);
+  EXPECT_EQ(defaults.per_goal(10).max_generations, 30);  // tc / n
+  const auto config = Config::parse("tc = 100\nscale_by = 4\nreinitialise = true\n", "strategy.toml");
+  const auto o = GoalByGoalOptions::read(config);
   EXPECT_NO_THROW(config.check_all_used());
-  EXPECT_EQ(s.termination.max_generations, 100);
-  EXPECT_EQ(s.termination.max_stagnation, 20);
-  EXPECT_EQ(s.otc, 10);
-  EXPECT_EQ(s.scale_by, 4);
-  EXPECT_EQ(s.window, 2);
-  EXPECT_TRUE(s.reinitialise);
-  EXPECT_TRUE(s.skip_futile_moves);
-  EXPECT_EQ(s.max_move_deg, 12.5);
-  EXPECT_TRUE(s.persist_to_goal);
+  EXPECT_EQ(o.scale_by, 4);
+  EXPECT_TRUE(o.reinitialise);
+  EXPECT_EQ(o.per_goal(10).max_generations, 25);
 }
 
-TEST(StrategySettings, BadValuesNameTheKey) {
-  for (const char* bad : {"otc = 0", "tc = -1", "tcf = 0", "window = 0", "scale_by = 0", "reinitialise = 3",
-                          "max_move_deg = 0", "max_move_deg = -3", "max_move_deg = nan", "max_move_deg = inf"}) {
+TEST(ReadTermination, BadValuesNameTheKey) {
+  for (const char* bad : {"tc = -1", "tcf = 0", "target_fitness = \"x\"", "scale_by = 0", "reinitialise = 3"}) {
     try {
-      StrategySettings::read(Config::parse(bad, "strategy.toml"));
+      GoalByGoalOptions::read(Config::parse(bad, "strategy.toml"));
       FAIL() << bad;
     } catch (const Error& e) {
       const std::string key = std::string(bad).substr(0, std::string(bad).find(' '));

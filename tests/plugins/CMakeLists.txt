@@ -20,9 +20,11 @@ cgda_add_test_plugin(testrobot robot test_robot.cc)
 cgda_add_test_plugin(testoptimizer optimizer test_optimizer.cc)
 cgda_add_test_plugin(teststrategy strategy test_strategy.cc)
 cgda_add_test_plugin(throwing feature throwing_feature.cc)
-# Broken on purpose: a record with another ABI version, and no record at all.
+# Broken on purpose: a record with another ABI version, no record at all, and
+# a record without the describe function.
 cgda_add_test_plugin(badabi feature bad_abi.cc)
 cgda_add_test_plugin(norecord feature no_record.cc)
+cgda_add_test_plugin(nodescribe feature no_describe.cc)
 
 # The suites that load these (and run cgda-host) need them built first.
 foreach(_t plugin_loader_test host_test)

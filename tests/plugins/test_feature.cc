@@ -17,6 +17,12 @@ class TestFeature final : public Feature {
       if (std::find(toy_feature_names().begin(), toy_feature_names().end(), n) == toy_feature_names().end())
         config.fail("names", fmt::format("expected names among reach, first; found '{}'", n));
   }
+  static PluginDescription describe() {
+    return {"Toy features of the perceived joints (test-only)",
+            {{"names", "strings", "", "", "the features, among reach and first (default [\"reach\"])", false},
+             {"gain", "number", "1", "", "every feature is multiplied by it, -100 to 100", false}},
+            {"reach|first (the `names` key)"}};
+  }
   std::vector<std::string> names() const override { return names_; }
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override {
     require(out.size() == names_.size(), "testfeature: wrong output size");

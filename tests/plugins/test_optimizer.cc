@@ -14,6 +14,12 @@ class TestOptimizer final : public Optimizer {
  public:
   explicit TestOptimizer(const Config& config) : population_(static_cast<int>(config.get_int("population", 8, 1, 10000))) {}
 
+  static PluginDescription describe() {
+    return {"Seeded random search (test-only)",
+            {{"population", "integer", "8", "", "candidates per generation, 1 to 10000", false}},
+            {}};
+  }
+
   void start(const Bounds& bounds, std::uint64_t seed) override {
     require(bounds.lower.size() == bounds.upper.size() && bounds.size() > 0, "testoptimizer: bad bounds");
     for (int i = 0; i < bounds.size(); ++i)

@@ -18,6 +18,12 @@ class TestRobot final : public Robot {
         fail_after_(config.get_int("fail_after", -1, -1, 1000000)) {
     position_.assign(joints_.size(), 0.0);
   }
+  static PluginDescription describe() {
+    return {"An ideal robot of the toy world (test-only)",
+            {{"joints", "strings", "", "", "its joints (default [\"j1\", \"j2\", \"j3\"])", false},
+             {"fail_after", "integer", "-1", "", "motor execution fails after this many moves (-1: never)", false}},
+            {}};
+  }
   const std::vector<std::string>& joint_names() const override { return joints_; }
   void execute(std::span<const double> target) override {
     require(target.size() == joints_.size(),

@@ -18,6 +18,12 @@ class TestSimulator final : public Simulator {
     if (joints_.empty()) config.fail("joints", "expected at least one joint name, found none");
     position_.assign(joints_.size(), 0.0);
   }
+  static PluginDescription describe() {
+    return {"Joints only, features of the toy world (test-only)",
+            {{"joints", "strings", "", "", "its joints (default [\"j1\", \"j2\", \"j3\"])", false},
+             {"limit_rad", "number", "3.141592653589793", "rad", "every joint within +-this, 0 to 10", false}},
+            {}};
+  }
   const std::vector<std::string>& joint_names() const override { return joints_; }
   std::vector<std::pair<double, double>> joint_limits() const override {
     return std::vector<std::pair<double, double>>(joints_.size(), {-limit_, limit_});

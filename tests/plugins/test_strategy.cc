@@ -16,6 +16,13 @@ class TestStrategy final : public Strategy {
     termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 5, 1, 100000));
     termination_.target_fitness = config.get_number("target", 0.0);
   }
+  static PluginDescription describe() {
+    return {"Goal by goal from the perceived state, each best move executed once (test-only)",
+            {{"tc", "integer", "20", "", "most generations per goal, 0 to 100000", false},
+             {"tcf", "integer", "5", "", "most generations without improvement per goal, 1 to 100000", false},
+             {"target", "number", "0", "", "stop evolving once the fitness is at most this", false}},
+            {}};
+  }
   RunResult run(Context& context) override {
     require(context.model && context.genes && context.optimizer && context.mental && context.execute &&
                 context.perceive,

@@ -11,6 +11,11 @@ class ThrowingFeature final : public Feature {
   explicit ThrowingFeature(const Config& config) {
     throw Error(config.where("reason") + ": deliberate failure in the throwing plugin");
   }
+  static PluginDescription describe() {
+    return {"Its constructor always throws (test-only)",
+            {{"reason", "string", "", "", "never read: the constructor throws first", false}},
+            {}};
+  }
   std::vector<std::string> names() const override { return {}; }
   void extract(const SensorData&, std::span<double>, WorldEstimate&) const override {}
 };

@@ -70,6 +70,7 @@ namespace {
 class Broken final : public cgda::Feature {
  public:
   explicit Broken(const cgda::Config&) {}
+  static cgda::PluginDescription describe() { return {"broken on purpose", {}, {}}; }
   std::vector<std::string> names() const override { return {"broken"}; }
   void extract(const cgda::SensorData&, std::span<double> out, cgda::WorldEstimate&) const override {
     out[0] = nowhere_defined();
@@ -129,10 +130,10 @@ grep -E '^optimizer +random_search ' "$work/list.txt" >/dev/null || fail "random
 
 echo "== the installed host runs paint with it"
 configs=$prefix/share/cgda/configs
-# paint.toml with its [optimizer] table replaced by one for the new plugin
+# paint.toml with its [optimizer] table (and [optimizer.sst]) replaced by one for the new plugin
 # (written beside it, so that its relative paths still resolve), as
 # docs/quickstart.md does.
-awk '/^\[optimizer\]/{skip=1; next} /^\[/{skip=0} !skip' "$configs/paint.toml" >"$configs/my-paint.toml"
+awk '/^\[optimizer[].]/{skip=1; next} /^\[/{skip=0} !skip' "$configs/paint.toml" >"$configs/my-paint.toml"
 printf '\n[optimizer]\nplugin = "random_search"\nsamples = 10\n' >>"$configs/my-paint.toml"
 CGDA_PLUGIN_PATH=$plugin_dir "$prefix/bin/cgda-host" --config "$configs/my-paint.toml" --check | tee "$work/check.txt"
 grep -E "optimizer +random_search +1\.0\.0 +$plugin_dir/libcgda_plugin_random_search\.so" "$work/check.txt" >/dev/null ||

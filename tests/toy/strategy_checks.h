@@ -29,22 +29,23 @@ inline RunResult run_as_plugin(const std::string& name, const std::string& strat
   return strategy->run(context);
 }
 
-// cgda-experiment runs every strategy on one config, switching only
-// `plugin`: strategy S must read every key of the shared [strategy] table
-// (plus `extra_keys`, TOML lines of keys only some strategies take), leave a
-// misspelt key unread so that the host reports it, and check otc even where
-// it has no effect.
+// Each strategy reads its own keys: S reads every key of `own_keys` (TOML
+// lines, a valid value for each key S declares), declares exactly those in
+// describe(), and leaves `foreign_key` (another strategy's) and a misspelt
+// key unread, so that the host reports them instead of ignoring them.
 template <class S>
-void expect_shares_one_strategy_table(const std::string& extra_keys = {}) {
-  auto config = Config::parse("plugin = \"x\"\notc = 30\ntc = 300\ntcf = 75\nscale_by = 2\nreinitialise = false\n"
-                              "window = 3\n" + extra_keys, "strategy.toml");
-  config.get_string("plugin");  // read by the host
+void expect_reads_its_declared_keys(const std::string& own_keys, const std::string& foreign_key) {
+  auto config = Config::parse(own_keys, "strategy.toml");
   S strategy(config);
   EXPECT_NO_THROW(config.check_all_used());
-  auto misspelt = Config::parse("otcc = 30\n", "strategy.toml");
-  S other(misspelt);
-  EXPECT_THROW(misspelt.check_all_used(), Error);
-  EXPECT_THROW(S(Config::parse("otc = 0\n", "strategy.toml")), Error);
+  const PluginDescription description = S::describe();
+  for (const auto& key : config.present_keys()) EXPECT_NE(find_key(description, key), nullptr) << key;
+  EXPECT_EQ(description.keys.size(), config.present_keys().size());
+  for (const std::string& other : {foreign_key, std::string("tcc = 30\n")}) {
+    auto unread = Config::parse(other, "strategy.toml");
+    S ignoring(unread);
+    EXPECT_THROW(unread.check_all_used(), Error) << other;
+  }
 }
 
 }  // namespace cgda::toy

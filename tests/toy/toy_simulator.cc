@@ -31,6 +31,18 @@ ToySimulator::ToySimulator(const Config& config) {
   reset();
 }
 
+PluginDescription ToySimulator::describe() {
+  return {"A planar two-joint arm before a one-dimensional wall (test-only)",
+          {
+              {"cells", "integer", "10", "", "wall cells, 1 to 1000", false},
+              {"wall_lower_deg", "number", "0", "deg", "where the wall starts along q0", false},
+              {"wall_upper_deg", "number", "90", "deg", "where it ends (more than wall_lower_deg)", false},
+              {"brush_deg", "number", "45", "deg", "the brush is down while q1 is at least this", false},
+              {"initial_deg", "numbers", "", "deg", "the initial q0, q1 (default [0, 0])", false},
+          },
+          {}};
+}
+
 std::vector<std::pair<double, double>> ToySimulator::joint_limits() const {
   return {{-kLimit, kLimit}, {-kLimit, kLimit}};
 }

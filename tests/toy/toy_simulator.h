@@ -30,6 +30,7 @@ namespace cgda::toy {
 class ToySimulator final : public Simulator {
  public:
   explicit ToySimulator(const Config& config);
+  static PluginDescription describe();
 
   const std::vector<std::string>& joint_names() const override { return joint_names_; }
   std::vector<std::pair<double, double>> joint_limits() const override;

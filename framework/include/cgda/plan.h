@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,10 +30,22 @@ struct Plan {
 // mental execution, then mental recognition against X_j.
 using GoalFitness = std::function<double(const Eigen::VectorXd& goal, const Eigen::VectorXd& u)>;
 
-// IE and IET's termination for each goal of an action of n goals: tc and
-// tcf divided by scale_by, n when not given (paper §V), as
-// Termination::divided_by() does.
-Termination per_goal_termination(const StrategySettings& settings, int n);
+// IE and IET's keys, read by each of the two plugins from its own table:
+// the termination keys, scale_by (default n: per goal, tc / scale_by and
+// tcf / scale_by generations, as the paper does for IET) and reinitialise
+// (false: one population carried over between goals, as in Alg. 2).
+struct GoalByGoalOptions {
+  Termination termination;
+  std::optional<int> scale_by;
+  bool reinitialise = false;
+
+  static GoalByGoalOptions read(const Config& strategy_table);
+  static std::vector<KeySpec> keys();  // for describe()
+  // The termination for each goal of an action of n goals: tc and tcf
+  // divided by scale_by, n when not given (paper §V), as
+  // Termination::divided_by() does.
+  Termination per_goal(int n) const;
+};
 
 // IE and IET: evolves U_j for j = 0 .. n-1 in turn with the context's
 // optimizer under `per_goal`: started for X_0 (context.seed), retarget()ed

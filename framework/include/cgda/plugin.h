@@ -1,13 +1,15 @@
 // Plugins: shared libraries loaded with Boost.DLL. Each library holds one
-// plugin and exports two symbols through CGDA_PLUGIN: a plain-data record
+// plugin and exports three symbols through CGDA_PLUGIN: a plain-data record
 // (ABI version, kind, name, version), read and checked before anything else
-// is called, and a factory. Every object a plugin makes holds a reference to
+// is called, a describe function (the plugin's keys, PluginDescription) and
+// a factory. Every object a plugin makes holds a reference to
 // its library, so the library stays loaded as long as any object lives.
 #pragma once
 
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <boost/config.hpp>
@@ -77,7 +79,12 @@ struct FoundPlugin {
   std::string name;
   std::string version;
   std::filesystem::path library;
+  PluginDescription description;  // what Class::describe() returned (a host-owned copy)
 };
+
+// A declared key of `description` named `key` (dotted for nested tables),
+// or nullptr.
+const KeySpec* find_key(const PluginDescription& description, std::string_view key);
 
 // Finds and loads plugins. Search order: `extra_paths` (from the config),
 // CGDA_PLUGIN_PATH (':'-separated), the build tree, the install prefix.
@@ -100,11 +107,26 @@ class PluginLoader {
     return std::static_pointer_cast<T>(create_any(KindOf<T>::value, name, config));
   }
 
+  // Plugin `name` of `kind` without constructing it: its record checked and
+  // its description read. Errors as create()'s.
+  FoundPlugin find(PluginKind kind, const std::string& name) const;
+
  private:
   std::shared_ptr<void> create_any(PluginKind kind, const std::string& name,
                                    const Config& config) const;
   std::vector<std::filesystem::path> paths_;
 };
+
+// A plugin table (`plugin = NAME` and its keys, e.g. [strategy]) checked
+// against the declarations of the plugin it names, and the view the plugin
+// is made with: the table merged with its sub-table named after the plugin
+// ([strategy.oet]; the sub-table's keys win). Sub-tables named after other
+// plugins of `kind` are checked against their plugin's declarations and left
+// unread by this one. An undeclared key, or a sub-table that names no plugin
+// of `kind` and is no key the plugin declares, is a cgda::Error naming the
+// file, line and key, the plugin's keys, a "did you mean", and the other
+// plugins of `kind` that take the key.
+Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& table);
 
 // Wraps an object made by plugin code so that it keeps `like`'s library
 // loaded (for objects a plugin object creates, e.g. Simulator::clone()).
@@ -119,7 +141,8 @@ std::shared_ptr<T> adopt(const std::shared_ptr<const T>& like, std::unique_ptr<T
 }  // namespace cgda
 
 // One per plugin library: CGDA_PLUGIN(Simulator, SimbodySimulator, "simbody", "0.1.0")
-// Class must be constructible from `const cgda::Config&`.
+// Class must be constructible from `const cgda::Config&` and have
+// `static cgda::PluginDescription describe();`.
 #define CGDA_PLUGIN(Interface, Class, Name, Version)                                          \
   extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info;                   \
   extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info = {                \
@@ -129,5 +152,7 @@ std::shared_ptr<T> adopt(const std::shared_ptr<const T>& like, std::unique_ptr<T
   ::cgda::Interface* cgda_plugin_make(const ::cgda::Config& config) {                         \
     return new Class(config);                                                                 \
   }                                                                                           \
+  ::cgda::PluginDescription cgda_plugin_describe_class() { return Class::describe(); }        \
   }                                                                                           \
+  BOOST_DLL_ALIAS(cgda_plugin_describe_class, cgda_plugin_describe)                           \
   BOOST_DLL_ALIAS(cgda_plugin_make, cgda_plugin_factory)

@@ -94,22 +94,14 @@ struct RunResult {
   int goals_reached = 0;    // goals reached, at most n: OET localizes the last perception, offline strategies count the goals executed
 };
 
-// The [strategy] table's keys. Every reference strategy reads them all, so
-// that one table serves each of them (cgda-experiment and --set
-// strategy.plugin=... switch only `plugin`); each uses what applies to it.
-struct StrategySettings {
-  Termination termination;        // tc (300), tcf (75), target_fitness (0): paper §V
-  int otc = 30;                   // OET: most motor executions; divides tc and tcf
-  std::optional<int> scale_by;    // IE, IET: divides tc and tcf (default: n)
-  bool reinitialise = false;      // IE, IET, OET: a new population per goal or step
-  std::optional<int> window;      // OET: localization looks at most this far ahead (eq. 5)
-  bool skip_futile_moves = false;  // OET: skip a move the mental model predicts no nearer the goal than staying (not in the paper)
-  bool reinitialise_on_retry = false;  // OET: a new population when localization repeats its goal (not in the paper)
-  bool persist_to_goal = false;   // OET: tcf ends a step only once its best move would reach X_{j+1} (not in the paper)
-  std::optional<double> max_move_deg;  // OET: each step searches genes within this of the perceived pose (not in the paper)
-
-  static StrategySettings read(const Config& strategy_table);
-};
+// The termination keys every reference strategy takes (paper §V): tc (300,
+// most generations), tcf (75, most generations without improvement),
+// target_fitness (0). Each strategy reads its other keys itself (OET's otc,
+// window, ...; IE and IET's scale_by, reinitialise), so that a key set for
+// one strategy while running another is an error, not silently ignored.
+Termination read_termination(const Config& strategy_table);
+// Their declarations, for a strategy's describe().
+std::vector<KeySpec> termination_keys();
 
 // Throws cgda::Error, naming `who`, unless the context has a model, genes, an
 // optimizer, mental execution and motor execution, and scales that fit the

@@ -95,8 +95,8 @@ TEST(FullTrajectoryEvolution, LoadsAsPlugin) {
   EXPECT_EQ(toy::run_as_plugin("fte", "tc = 2", world, optimizer).evaluations, 30);
 }
 
-TEST(FullTrajectoryEvolution, SharesOneStrategyTableWithTheOtherStrategies) {
-  toy::expect_shares_one_strategy_table<FullTrajectoryEvolution>();
+TEST(FullTrajectoryEvolution, ReadsItsDeclaredKeysOnly) {
+  toy::expect_reads_its_declared_keys<FullTrajectoryEvolution>("tc = 300\ntcf = 75\ntarget_fitness = 0.0\n", "scale_by = 2\n");
 }
 
 }  // namespace

@@ -86,8 +86,9 @@ TEST(IndividualEvolution, LoadsAsPlugin) {
   EXPECT_LE(toy::run_as_plugin("ie", "tc = 2\nscale_by = 1", world, optimizer).evaluations, 2 * 30);
 }
 
-TEST(IndividualEvolution, SharesOneStrategyTableWithTheOtherStrategies) {
-  toy::expect_shares_one_strategy_table<IndividualEvolution>();
+TEST(IndividualEvolution, ReadsItsDeclaredKeysOnly) {
+  toy::expect_reads_its_declared_keys<IndividualEvolution>("tc = 300\ntcf = 75\ntarget_fitness = 0.0\n" "scale_by = 2\nreinitialise = true\n",
+                                                           "window = 3\n");
 }
 
 }  // namespace

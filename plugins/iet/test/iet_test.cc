@@ -75,8 +75,9 @@ TEST(IncrementallyEvolvedTrajectories, LoadsAsPlugin) {
   EXPECT_LE(toy::run_as_plugin("iet", "tc = 4\nreinitialise = true", world, optimizer).evaluations, 2 * 30);
 }
 
-TEST(IncrementallyEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
-  toy::expect_shares_one_strategy_table<IncrementallyEvolvedTrajectories>();
+TEST(IncrementallyEvolvedTrajectories, ReadsItsDeclaredKeysOnly) {
+  toy::expect_reads_its_declared_keys<IncrementallyEvolvedTrajectories>(
+      "tc = 300\ntcf = 75\ntarget_fitness = 0.0\n" "scale_by = 2\nreinitialise = true\n", "otc = 30\n");
 }
 
 }  // namespace

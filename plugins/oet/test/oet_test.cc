@@ -28,6 +28,34 @@ std::vector<int> goals_of(const ToyWorld& world) {
   return out;
 }
 
+TEST(OnlineEvolvedTrajectories, ReadsItsOwnKeysAndDeclaresThem) {
+  const auto config = Config::parse(
+      "tc = 100\ntcf = 20\ntarget_fitness = 0.5\notc = 10\nreinitialise = true\nwindow = 2\n"
+      "skip_futile_moves = true\nreinitialise_on_retry = true\npersist_to_goal = true\nmax_move_deg = 12.5\n",
+      "strategy.toml");
+  const auto oet = OnlineEvolvedTrajectories(config);
+  EXPECT_NO_THROW(config.check_all_used());
+  EXPECT_EQ(oet.otc(), 10);
+  EXPECT_EQ(oet.termination().max_generations, 10);
+  const auto description = OnlineEvolvedTrajectories::describe();
+  for (const auto& key : config.present_keys()) EXPECT_NE(find_key(description, key), nullptr) << key;
+  EXPECT_EQ(description.keys.size(), config.present_keys().size());
+}
+
+TEST(OnlineEvolvedTrajectories, BadValuesNameTheKey) {
+  for (const char* bad : {"otc = 0", "window = 0", "reinitialise = 3", "max_move_deg = 0", "max_move_deg = -3",
+                          "max_move_deg = nan", "max_move_deg = inf", "persist_to_goal = 1"}) {
+    try {
+      make(bad);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(' '));
+      EXPECT_THAT(e.what(), HasSubstr(key)) << bad;
+      EXPECT_THAT(e.what(), HasSubstr("strategy.toml:1")) << bad;
+    }
+  }
+}
+
 TEST(OnlineEvolvedTrajectories, TerminationIsScaledByOtc) {
   EXPECT_EQ(make().termination().max_generations, 10);  // paper §V: 300 / 30
   EXPECT_EQ(make().termination().max_stagnation, 3);    // 75 / 30 rounded up: SPEC §4
@@ -341,9 +369,10 @@ TEST(OnlineEvolvedTrajectories, LoadsAsPlugin) {
   EXPECT_LE(world.moves.size(), 2u);
 }
 
-TEST(OnlineEvolvedTrajectories, SharesOneStrategyTableWithTheOtherStrategies) {
-  toy::expect_shares_one_strategy_table<OnlineEvolvedTrajectories>(
-      "skip_futile_moves = false\nreinitialise_on_retry = true\n");
+TEST(OnlineEvolvedTrajectories, ReadsItsDeclaredKeysOnly) {
+  toy::expect_reads_its_declared_keys<OnlineEvolvedTrajectories>(
+      "tc = 300\ntcf = 75\ntarget_fitness = 0.0\n" "otc = 30\nreinitialise = false\nwindow = 3\nskip_futile_moves = false\n"
+      "reinitialise_on_retry = true\npersist_to_goal = false\nmax_move_deg = 6.0\n", "scale_by = 2\n");
 }
 
 }  // namespace
