@@ -79,7 +79,7 @@ configure_package_config_file(framework/cmake/cgdaConfig.cmake.in ${PROJECT_BINA
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cgdaConfig.cmake ${PROJECT_BINARY_DIR}/cgdaConfigVersion.cmake
-  framework/cmake/CgdaPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
+  framework/cmake/CgdaPlugin.cmake framework/cmake/CgdaAbi.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgda)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cgda/idl FILES_MATCHING PATTERN "*.idl")
 # cgda::dds (and the generated types, cgda::idl) for plugins that talk DDS
 # themselves, as the teo robot does; find_package(cgda) offers them when

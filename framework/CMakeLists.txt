@@ -5,7 +5,19 @@ add_library(cgda SHARED ${CGDA_SOURCES})
 add_library(cgda::cgda ALIAS cgda)
 target_include_directories(cgda PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# cgda/abi.h: the hash of the interface headers plugins are checked against
+# (CgdaAbi.cmake). Configure runs again whenever one of them changes.
+include(CgdaAbi)
+set(CGDA_INTERFACE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/dds/include
+    ${PROJECT_SOURCE_DIR}/idl)
+set(CGDA_INTERFACE_DIRS ${CGDA_INTERFACE_DIRS} PARENT_SCOPE)
+foreach(_dir IN LISTS CGDA_INTERFACE_DIRS)
+  file(GLOB_RECURSE _interface_files CONFIGURE_DEPENDS ${_dir}/*.h ${_dir}/*.idl)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_interface_files})
+endforeach()
+cgda_write_abi_header(${PROJECT_BINARY_DIR}/generated/include/cgda/abi.h ${CGDA_INTERFACE_DIRS})
 target_link_libraries(cgda
   PUBLIC Eigen3::Eigen Boost::headers Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
   PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt ${urdfdom_LIBRARIES})
@@ -17,6 +29,7 @@ target_compile_definitions(cgda PRIVATE
 set_target_properties(cgda PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS cgda EXPORT cgdaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cgda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/generated/include/cgda/abi.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cgda)
 
 # Apps: apps/NAME.cc -> NAME, linked with libcgda and the CLI/logging/JSON libraries.
 file(GLOB CGDA_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)

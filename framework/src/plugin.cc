@@ -123,7 +123,7 @@ std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
   }
   const PluginInfo& info = lib->get<const PluginInfo>(kInfoSymbol);
   if (info.abi_version != kPluginAbiVersion) {
-    *reason = fmt::format("plugin ABI version {}, this host expects {} (rebuild the plugin against this framework)",
+    *reason = fmt::format("plugin ABI version {}, this host expects {} (rebuild the plugin against this cgda)",
                           info.abi_version, kPluginAbiVersion);
     return std::nullopt;
   }
@@ -137,8 +137,19 @@ std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
     return std::nullopt;
   }
   const char* compiler = info.compiler ? info.compiler : "";
-  if (std::strcmp(compiler, __VERSION__) != 0) {
-    *reason = fmt::format("built with compiler '{}', this host with '{}'", compiler, __VERSION__);
+  if (std::strcmp(compiler, CGDA_COMPILER_ABI) != 0) {
+    *reason = fmt::format("built with compiler '{}', this host with '{}' (rebuild the plugin with the same compiler "
+                          "family, major version and standard library)",
+                          compiler, CGDA_COMPILER_ABI);
+    return std::nullopt;
+  }
+  // The headers the plugin was compiled against: any change to them (a
+  // virtual function, a struct field) may change what crosses the boundary.
+  const char* hash = info.interface_hash ? info.interface_hash : "";
+  if (std::strcmp(hash, kPluginInterfaceHash) != 0) {
+    *reason = fmt::format("built against other cgda interface headers (hash {}, this cgda's {}): rebuild the "
+                          "plugin against this cgda",
+                          std::string_view(hash).substr(0, 12), std::string_view(kPluginInterfaceHash).substr(0, 12));
     return std::nullopt;
   }
   if (!lib->has(kFactorySymbol)) {
@@ -167,7 +178,8 @@ std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
   e.plugin.name = info.name;
   e.plugin.version = info.version ? info.version : "";
   e.plugin.library = file;
-  e.plugin.info = PluginInfo{info.abi_version, info.kind, intern(info.name), intern(info.version), intern(compiler)};
+  e.plugin.info = PluginInfo{info.abi_version, info.kind, intern(info.name), intern(info.version), intern(compiler),
+                             intern(hash)};
   e.library = std::move(lib);
   return e;
 }

@@ -118,6 +118,24 @@ TEST(PluginLoaderTest, MissingRecordIsRejected) {
               AllOf(HasSubstr(library_of("norecord").string()), HasSubstr("no 'cgda_plugin_info' record")));
 }
 
+TEST(PluginLoaderTest, APluginBuiltAgainstChangedHeadersIsRejected) {
+  PluginLoader loader({kTestPlugins});
+  EXPECT_THAT(error_of([&] { loader.create<Feature>("changedabi", empty_config()); }),
+              AllOf(HasSubstr(library_of("changedabi").string()),
+                    HasSubstr("built against other cgda interface headers"),
+                    HasSubstr(std::string(kPluginInterfaceHash).substr(0, 12)),
+                    HasSubstr("rebuild the plugin against this cgda")));
+}
+
+TEST(PluginLoaderTest, AnotherCompilerMajorVersionIsRejected) {
+  PluginLoader loader({kTestPlugins});
+  EXPECT_THAT(error_of([&] { loader.create<Feature>("badcompiler", empty_config()); }),
+              AllOf(HasSubstr(library_of("badcompiler").string()),
+                    HasSubstr("built with compiler 'gcc 1 libstdc++ cxx11-abi', this host with '" CGDA_COMPILER_ABI "'")));
+  // What is compared is what the ABI depends on, not the patch level.
+  EXPECT_THAT(std::string(CGDA_COMPILER_ABI), ::testing::MatchesRegex("(gcc|clang) [0-9]+ lib(stdc|c)\\+\\+ .*"));
+}
+
 TEST(PluginLoaderTest, MissingDescribeIsRejected) {
   PluginLoader loader({kTestPlugins});
   EXPECT_THAT(error_of([&] { loader.create<Feature>("nodescribe", empty_config()); }),

@@ -25,6 +25,18 @@ cgda_add_test_plugin(throwing feature throwing_feature.cc)
 cgda_add_test_plugin(badabi feature bad_abi.cc)
 cgda_add_test_plugin(norecord feature no_record.cc)
 cgda_add_test_plugin(nodescribe feature no_describe.cc)
+cgda_add_test_plugin(badcompiler feature bad_compiler.cc)
+# Built against a copy of the interface headers with feature.h changed, and
+# the cgda/abi.h those headers give: the record's interface hash differs.
+set(_changed ${CMAKE_CURRENT_BINARY_DIR}/changed_headers)
+file(REMOVE_RECURSE ${_changed})
+file(COPY ${PROJECT_SOURCE_DIR}/framework/include/cgda DESTINATION ${_changed})
+file(APPEND ${_changed}/cgda/feature.h "\n// changed: as in a plugin built against another cgda\n")
+set(_changed_dirs ${CGDA_INTERFACE_DIRS})
+list(TRANSFORM _changed_dirs REPLACE "^${PROJECT_SOURCE_DIR}/framework/include$" "${_changed}")
+cgda_write_abi_header(${_changed}/cgda/abi.h ${_changed_dirs})
+cgda_add_test_plugin(changedabi feature changed_abi.cc)
+target_include_directories(cgda_plugin_changedabi BEFORE PRIVATE ${_changed})
 
 # The suites that load these (and run cgda-host) need them built first.
 foreach(_t plugin_loader_test host_test)

@@ -14,5 +14,5 @@ cgda::Feature* make(const cgda::Config&) {
 
 extern "C" BOOST_SYMBOL_EXPORT const cgda::PluginInfo cgda_plugin_info;
 extern "C" BOOST_SYMBOL_EXPORT const cgda::PluginInfo cgda_plugin_info = {
-    999, cgda::PluginKind::feature, "badabi", "9.9.9", __VERSION__};
+    999, cgda::PluginKind::feature, "badabi", "9.9.9", CGDA_COMPILER_ABI, CGDA_INTERFACE_HASH};
 BOOST_DLL_ALIAS(make, cgda_plugin_factory)

@@ -15,5 +15,5 @@ cgda::Feature* make(const cgda::Config&) {
 
 extern "C" BOOST_SYMBOL_EXPORT const cgda::PluginInfo cgda_plugin_info;
 extern "C" BOOST_SYMBOL_EXPORT const cgda::PluginInfo cgda_plugin_info = {
-    cgda::kPluginAbiVersion, cgda::PluginKind::feature, "nodescribe", "0.0.1", __VERSION__};
+    cgda::kPluginAbiVersion, cgda::PluginKind::feature, "nodescribe", "0.0.1", CGDA_COMPILER_ABI, CGDA_INTERFACE_HASH};
 BOOST_DLL_ALIAS(make, cgda_plugin_factory)

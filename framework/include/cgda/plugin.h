@@ -15,12 +15,40 @@
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>
 
+#include "cgda/abi.h"
 #include "cgda/config.h"
 
 namespace cgda {
 
-// Bumped whenever an interface in framework/include/cgda changes shape.
-inline constexpr int kPluginAbiVersion = 1;
+// The layout of PluginInfo, the one thing read from a library before its
+// other fields can be trusted: bumped when the record changes. Changes to
+// the interfaces themselves are caught by the interface hash (cgda/abi.h,
+// generated from the headers), and the compiler's ABI by CGDA_COMPILER_ABI.
+inline constexpr int kPluginAbiVersion = 2;
+inline constexpr const char* kPluginInterfaceHash = CGDA_INTERFACE_HASH;
+
+#define CGDA_PLUGIN_STR2(x) #x
+#define CGDA_PLUGIN_STR(x) CGDA_PLUGIN_STR2(x)
+// What the C++ ABI between a plugin and the host depends on: the compiler
+// family and major version, the standard library and its ABI (not the whole
+// version string: a distribution's patch release keeps the ABI).
+#if defined(__clang__)
+#define CGDA_COMPILER_FAMILY "clang " CGDA_PLUGIN_STR(__clang_major__)
+#elif defined(__GNUC__)
+#define CGDA_COMPILER_FAMILY "gcc " CGDA_PLUGIN_STR(__GNUC__)
+#else
+#define CGDA_COMPILER_FAMILY "unknown-compiler"
+#endif
+#if defined(_LIBCPP_VERSION)
+#define CGDA_STDLIB_ABI " libc++ abi" CGDA_PLUGIN_STR(_LIBCPP_ABI_VERSION)
+#elif defined(__GLIBCXX__) && _GLIBCXX_USE_CXX11_ABI
+#define CGDA_STDLIB_ABI " libstdc++ cxx11-abi"
+#elif defined(__GLIBCXX__)
+#define CGDA_STDLIB_ABI " libstdc++ old-abi"
+#else
+#define CGDA_STDLIB_ABI " unknown-stdlib"
+#endif
+#define CGDA_COMPILER_ABI CGDA_COMPILER_FAMILY CGDA_STDLIB_ABI
 
 enum class PluginKind : int { feature = 1, simulator = 2, optimizer = 3, strategy = 4, robot = 5, world_object = 6 };
 const char* to_string(PluginKind kind);
@@ -31,7 +59,8 @@ struct PluginInfo {
   PluginKind kind;
   const char* name;
   const char* version;
-  const char* compiler;  // __VERSION__ of the compiler the plugin was built with
+  const char* compiler;        // CGDA_COMPILER_ABI of the compiler the plugin was built with
+  const char* interface_hash;  // CGDA_INTERFACE_HASH of the headers it was built against
 };
 
 class Feature;
@@ -147,7 +176,7 @@ std::shared_ptr<T> adopt(const std::shared_ptr<const T>& like, std::unique_ptr<T
   extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info;                   \
   extern "C" BOOST_SYMBOL_EXPORT const ::cgda::PluginInfo cgda_plugin_info = {                \
       ::cgda::kPluginAbiVersion, ::cgda::KindOf<::cgda::Interface>::value, Name, Version,     \
-      __VERSION__};                                                                           \
+      CGDA_COMPILER_ABI, CGDA_INTERFACE_HASH};                                                \
   namespace {                                                                                 \
   ::cgda::Interface* cgda_plugin_make(const ::cgda::Config& config) {                         \
     return new Class(config);                                                                 \
