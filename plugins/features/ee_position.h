@@ -22,6 +22,7 @@ class EndEffectorPosition final : public Feature {
   // is required. `names` (3 strings, default ee_x ee_y ee_z) names the
   // columns, e.g. for a second point of the arm (elbow_x elbow_y elbow_z).
   explicit EndEffectorPosition(const Config& config);
+  static PluginDescription describe();  // its config keys
 
   std::vector<std::string> names() const override { return names_; }
   // Joints are matched by name; a chain joint missing from the data is an error.
