@@ -120,18 +120,6 @@ PluginDescription SimbodySimulator::describe() {
 SimbodySimulator::SimbodySimulator(const Config& config)
     : SimbodySimulator(config.get_path("model"), config.get_path("world"), config.get_bool("check_reach", true)) {}
 
-PluginDescription SimbodySimulator::describe() {
-  return {"TEO's mental model: the URDF as a Simbody multibody system in a world file (a wall and a camera, or a "
-          "board and an iron)",
-          {
-              {"model", "path", "", "", "the robot's URDF", true},
-              {"world", "path", "", "", "the world file (`worlds/paint.toml`, `worlds/iron.toml`)", true},
-              {"check_reach", "bool", "true", "",
-               "at start-up, check that the tool can reach the wall over the world's [reach] box", false},
-          },
-          {}};
-}
-
 SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, const std::filesystem::path& world_file,
                                    bool check)
     : simbody_(std::make_unique<SimbodyState>()) {

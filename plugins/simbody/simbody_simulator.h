@@ -41,8 +41,6 @@ class SimbodySimulator final : public Simulator {
   SimbodySimulator(const SimbodySimulator&);
   SimbodySimulator& operator=(const SimbodySimulator&) = delete;
 
-  static PluginDescription describe();
-
   const std::vector<std::string>& joint_names() const override;
   std::vector<std::pair<double, double>> joint_limits() const override;
   void reset() override;
