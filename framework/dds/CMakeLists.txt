@@ -13,7 +13,7 @@ target_include_directories(cgda_dds PUBLIC
 # cgda_idl carries the generated headers (SYSTEM) and Fast DDS / Fast CDR.
 target_link_libraries(cgda_dds
   PUBLIC cgda cgda_idl fastrtps nlohmann_json::nlohmann_json
-  PRIVATE cgda_warnings)
+  PRIVATE cgda_warnings fmt::fmt)
 set_target_properties(cgda_dds PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS cgda_dds LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cgda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cgda/dds/publisher.h"
+#include "cgda/dds/robot_table.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
@@ -101,26 +102,29 @@ void check_options(const TeoOptions& o) {
 
 TeoOptions TeoOptions::from_config(const Config& config) {
   TeoOptions o;
-  o.robot = config.get_string("name", o.robot);
   o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
   o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
   o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
   o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
   o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
   o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
-  o.wrench_sensor = config.get_string("wrench", "");
-  o.camera = config.get_string("camera", "");
   if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
   o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
 
+  // Name, parts, wrench and camera as cgda-world reads them; the driver
+  // reads only the streams named (no wrench or camera by default).
+  const dds::RobotLink link = dds::RobotLink::from_config(config);
+  o.robot = link.robot;
+  o.wrench_sensor = link.wrench_sensor;
+  o.camera = link.camera;
+
   std::optional<std::map<std::string, std::pair<double, double>>> csv;
   if (config.has("limits_csv")) csv = read_limits_csv(config.get_path("limits_csv"));
-  if (!config.has("parts")) config.fail("parts", "expected [[robot.parts]] tables (name, joints), found none");
-  for (const auto& t : config.get_tables("parts")) {
+  for (const auto& linked : link.parts) {
+    const Config& t = linked.table;
     BodyPart part;
-    part.name = t.get_string("name");
-    part.joints = t.get_strings("joints");
-    if (part.joints.empty()) t.fail("joints", "expected at least one joint name, found an empty list");
+    part.name = linked.name;
+    part.joints = linked.joints;
     if (t.has("lower") || t.has("upper")) {
       part.lower = t.get_numbers("lower");
       part.upper = t.get_numbers("upper");
@@ -141,11 +145,6 @@ TeoOptions TeoOptions::from_config(const Config& config) {
       }
     } else {
       t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv in the robot table");
-    }
-    try {
-      dds::topics::joint_state(o.robot, part.name);  // checks the name segments
-    } catch (const Error& e) {
-      t.fail("name", e.what());
     }
     o.parts.push_back(std::move(part));
   }

@@ -40,9 +40,11 @@ struct TeoOptions {
   double startup_timeout_s = 5;    // for the first states and the command readers
   dds::ParticipantOptions dds;
 
-  // The [robot] table: name, max_velocity, command_period_s, tolerance,
-  // settle_timeout_s, stale_after_s, startup_timeout_s, wrench, camera,
-  // limits_csv, [dds], [[parts]] {name, joints, lower, upper}. Limits come
+  // The [robot] table: name, wrench, camera and [[parts]] {name, joints}
+  // as every DDS tool reads them (cgda::dds::RobotLink), and the driver's
+  // own max_velocity, command_period_s, tolerance, settle_timeout_s,
+  // stale_after_s, startup_timeout_s, limits_csv, [dds], [[parts]]
+  // {lower, upper}. Limits come
   // from the part (lower/upper [rad]) or else from limits_csv (columns
   // "Joint", "Soft Min", "Soft Max" [rad], e.g. TEO's joint_limits.csv).
   static TeoOptions from_config(const Config& config);

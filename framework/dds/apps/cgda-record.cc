@@ -33,6 +33,7 @@
 
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
+#include "cgda/dds/robot_table.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
@@ -179,8 +180,8 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
 
 // ---------------------------------------------------------- features mode
 
-// The streams a run config's [robot] table names, read the way the teo
-// driver reads them, and the config's feature plugins.
+// The streams a run config's [robot] table names (cgda::dds::RobotLink, as
+// the teo driver reads them), and the config's feature plugins.
 struct FeatureRecorder {
   FeatureRecorder(const cgda::Config& config, const dds::ParticipantOptions& dds_options)
       : participant(dds_options) {
@@ -191,22 +192,20 @@ struct FeatureRecorder {
       for (const auto& n : features.back()->names()) names.push_back(n);
     }
     if (features.empty()) config.fail("features", "expected [[features]] tables, found none");
-    const cgda::Config robot = config.section("robot");
-    robot_name = robot.get_string("name", "teo");
-    for (const auto& part : robot.get_tables("parts")) {
-      const std::string topic = dds::topics::joint_state(robot_name, part.get_string("name"));
-      const auto joints = part.get_strings("joints");
-      states.push_back(std::make_unique<dds::Subscriber<msg::JointState>>(participant, topic, dds::Qos::sensor()));
-      state_topics.push_back(topic);
-      part_joints.push_back(joints);
+    // The host's reading of [robot] (no wrench or camera unless named).
+    const dds::RobotLink link = dds::RobotLink::from_config(config.section("robot"));
+    for (const auto& part : link.parts) {
+      states.push_back(
+          std::make_unique<dds::Subscriber<msg::JointState>>(participant, part.state_topic, dds::Qos::sensor()));
+      state_topics.push_back(part.state_topic);
+      part_joints.push_back(part.joints);
     }
-    if (states.empty()) robot.fail("parts", "expected [[robot.parts]] tables (name, joints), found none");
-    if (const std::string w = robot.get_string("wrench", ""); !w.empty()) {
-      wrench_topic = dds::topics::wrench(robot_name, w);
+    if (!link.wrench_topic.empty()) {
+      wrench_topic = link.wrench_topic;
       wrench = std::make_unique<dds::Subscriber<msg::Wrench>>(participant, wrench_topic, dds::Qos::sensor());
     }
-    if (const std::string c = robot.get_string("camera", ""); !c.empty()) {
-      image_topic = dds::topics::image(robot_name, c);
+    if (!link.image_topic.empty()) {
+      image_topic = link.image_topic;
       image = std::make_unique<dds::Subscriber<msg::Image>>(participant, image_topic, dds::Qos::sensor());
     }
   }
@@ -267,7 +266,6 @@ struct FeatureRecorder {
   dds::Participant participant;
   std::vector<std::shared_ptr<cgda::Feature>> features;
   std::vector<std::string> names;
-  std::string robot_name;
   std::vector<std::unique_ptr<dds::Subscriber<msg::JointState>>> states;
   std::vector<std::string> state_topics;
   std::vector<std::vector<std::string>> part_joints;
