@@ -1,0 +1,641 @@
+#include "cgda/dds/world_server.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <exception>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/robot_table.h"
+#include "cgda/dds/stamp.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/topics.h"
+#include "cgda/error.h"
+#include "cgda/host.h"
+#include "cgda/intervention.h"
+#include "cgda/plugin.h"
+#include "cgda/simulator.h"
+
+namespace cgda::dds {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Seconds = std::chrono::duration<double>;
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// ------------------------------------------------------------------ config
+
+struct Part {
+  RobotPart link;          // name, joints, topics
+  std::vector<int> index;  // of each joint in the simulator's joint vector
+};
+
+// The [robot] table: what the world looks like from DDS.
+struct WorldOptions {
+  RobotLink link;
+  std::vector<Part> parts;
+  double max_velocity = 2.0;   // [rad/s]: the fastest any joint follows a command
+  double state_rate_hz = 200;  // joint states (and wrench)
+  double image_rate_hz = 15;   // camera frames when nothing moves
+  // The last motor execution of a run is over once the arm has been at its
+  // last command for rest_s (see MotorExecutions).
+  double rest_s = 0.1;
+  double progress_period_s = 5;  // a progress line every so often (0: none)
+};
+
+WorldOptions read_options(const Config& robot, const Simulator& world) {
+  WorldOptions o;
+  o.max_velocity = robot.get_number("max_velocity", o.max_velocity, 1e-3, 100.0);
+  o.state_rate_hz = robot.get_number("state_rate_hz", o.state_rate_hz, 1.0, 2000.0);
+  o.image_rate_hz = robot.get_number("image_rate_hz", o.image_rate_hz, 0.1, 200.0);
+  o.rest_s = robot.get_number("rest_s", o.rest_s, 1e-3, 60.0);
+  o.progress_period_s = robot.get_number("progress_period_s", o.progress_period_s, 0.0, 3600.0);
+
+  const auto& sim_joints = world.joint_names();
+  // Said before RobotLink would, with what the parts are for here.
+  if (!robot.has("parts"))
+    robot.fail("parts", fmt::format("expected [[robot.parts]] tables (name, joints) covering the world's joints "
+                                    "({}), found none",
+                                    join(sim_joints)));
+  // The world publishes what it senses under TEO's names unless told otherwise.
+  o.link = RobotLink::from_config(robot, {.wrench_sensor = "jr3", .camera = "camera"});
+  for (const auto& linked : o.link.parts) {
+    Part part{linked, {}};
+    for (const auto& joint : linked.joints) {
+      const auto it = std::find(sim_joints.begin(), sim_joints.end(), joint);
+      if (it == sim_joints.end())
+        linked.table.fail("joints",
+                          fmt::format("joint '{}' is not a joint of the world; its joints: {}", joint, join(sim_joints)));
+      part.index.push_back(static_cast<int>(it - sim_joints.begin()));
+    }
+    o.parts.push_back(std::move(part));
+  }
+  return o;
+}
+
+// ---------------------------------------------------------------- commands
+
+// One accepted command, for telling motor executions apart: its stamp [s]
+// and whether it stands still next to the part's previous command.
+struct CommandEvent {
+  double stamp_s = 0;
+  bool still = false;
+};
+
+// The latest command of one body part, as the DDS thread left it.
+struct Inbox {
+  std::mutex mutex;
+  bool fresh = false;
+  unsigned long long id = 0;
+  std::vector<std::pair<int, double>> targets;  // (simulator joint, position [rad])
+  double max_velocity = 0;
+  std::vector<CommandEvent> events;             // since the main loop last looked
+  long accepted = 0;
+  long refused = 0;
+  std::string last_refusal;  // printed by the main loop
+};
+
+// Counts motor executions in the command stream (after_step interventions
+// need them). The teo driver streams each move as a path that starts where
+// the arm is: its first setpoint (every part commanded with one stamp) is,
+// to a few microseconds of motion, a position the world published; the
+// later ones lead the arm. So a setpoint "at a published position" starts a
+// motor execution and ends the one before; the last one of a run ends when
+// the arm has been at its command for rest_s. "At" means within
+// max_velocity times kStillFor, a few hundred times less than a path's step
+// per command (a path's final, shorter step is rarely that short).
+class MotorExecutions {
+ public:
+  static constexpr double kStillFor = 50e-6;  // [s]
+
+  void command(const CommandEvent& e, Clock::time_point arrival) {
+    auto& s = setpoints_[e.stamp_s];
+    s.still = s.commands == 0 ? e.still : s.still && e.still;
+    ++s.commands;
+    s.arrival = arrival;
+    last_command_ = arrival;
+  }
+
+  // Motor executions that ended by `now` (cumulative).
+  int update(Clock::time_point now, bool at_goal, double rest_s) {
+    // A setpoint is complete once a newer one came, or a few ms after its
+    // last command (the parts of one setpoint arrive back to back).
+    while (!setpoints_.empty()) {
+      const auto first = setpoints_.begin();
+      const bool newer = setpoints_.size() > 1;
+      if (!newer && now - first->second.arrival < std::chrono::milliseconds(10)) break;
+      if (first->second.still && in_progress_) ++ended_;
+      in_progress_ = true;
+      setpoints_.erase(first);
+    }
+    if (in_progress_ && setpoints_.empty() && at_goal && Seconds(now - last_command_).count() >= rest_s) {
+      ++ended_;
+      in_progress_ = false;
+    }
+    return ended_;
+  }
+
+ private:
+  struct Setpoint {
+    bool still = true;
+    int commands = 0;
+    Clock::time_point arrival;
+  };
+  std::map<double, Setpoint> setpoints_;  // by stamp, not yet complete
+  bool in_progress_ = false;
+  int ended_ = 0;
+  Clock::time_point last_command_;
+};
+
+// Checks one command against its part; the refusal reason, or empty.
+std::string check_command(const RobotPart& part, const msg::JointCommand& c) {
+  if (c.names().size() != c.positions().size())
+    return fmt::format("{} names but {} positions", c.names().size(), c.positions().size());
+  if (c.names().empty()) return "no joints";
+  if (!(std::isfinite(c.max_velocity()) && c.max_velocity() > 0))
+    return fmt::format("max_velocity must be > 0 [rad/s], found {}", c.max_velocity());
+  for (std::size_t k = 0; k < c.names().size(); ++k) {
+    if (std::find(part.joints.begin(), part.joints.end(), c.names()[k]) == part.joints.end())
+      return fmt::format("joint '{}' is not in body part '{}' ({})", c.names()[k], part.name, join(part.joints));
+    if (!std::isfinite(c.positions()[k])) return fmt::format("joint '{}': position is not finite", c.names()[k]);
+  }
+  return {};
+}
+
+// The joint positions the world published lately, for MotorExecutions.
+class PublishedPositions {
+ public:
+  void add(Clock::time_point t, const std::vector<double>& q) {
+    std::lock_guard lock(mutex_);
+    recent_.emplace_back(t, q);
+    while (!recent_.empty() && t - recent_.front().first > std::chrono::seconds(1)) recent_.pop_front();
+  }
+  // Whether every (joint, position) is within `tolerance` of one published state.
+  bool contains(const std::vector<std::pair<int, double>>& targets, double tolerance) const {
+    std::lock_guard lock(mutex_);
+    if (recent_.empty()) return true;  // nothing published yet: a first command starts a motion
+    for (const auto& [t, q] : recent_) {
+      bool all = true;
+      for (const auto& [i, position] : targets)
+        if (!(std::abs(position - q[static_cast<std::size_t>(i)]) <= tolerance)) {
+          all = false;
+          break;
+        }
+      if (all) return true;
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::deque<std::pair<Clock::time_point, std::vector<double>>> recent_;
+};
+
+struct Counters {
+  std::int64_t states = 0, images = 0, wrenches = 0;
+  Counters& operator+=(const Counters& o) {
+    states += o.states;
+    images += o.images;
+    wrenches += o.wrenches;
+    return *this;
+  }
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------- world
+
+struct WorldServer::Impl {
+  Impl(std::shared_ptr<Simulator> sim, WorldOptions options, std::vector<Intervention> interventions,
+       const ParticipantOptions& participant_options, std::ostream& log, double duration_s)
+      : sim_(std::move(sim)),
+        o_(std::move(options)),
+        interventions_(std::move(interventions)),
+        log_(log),
+        duration_s_(duration_s),
+        participant_(participant_options),
+        limits_(sim_->joint_limits()),
+        inboxes_(o_.parts.size()) {
+    // What this world senses decides which streams exist.
+    const SensorData probe = sim_->sense_sensors();
+    if (probe.image && !o_.link.image_topic.empty())
+      image_writer_ = std::make_unique<Publisher<msg::Image>>(participant_, o_.link.image_topic, Qos::sensor());
+    if (probe.wrench && !o_.link.wrench_topic.empty())
+      wrench_writer_ = std::make_unique<Publisher<msg::Wrench>>(participant_, o_.link.wrench_topic, Qos::sensor());
+    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
+      const RobotPart& part = o_.parts[p].link;
+      state_writers_.push_back(std::make_unique<Publisher<msg::JointState>>(participant_, part.state_topic,
+                                                                            Qos::sensor()));
+      Inbox& inbox = inboxes_[p];
+      const auto& names = sim_->joint_names();
+      command_readers_.push_back(std::make_unique<Subscriber<msg::JointCommand>>(
+          participant_, part.command_topic, Qos::command(),
+          [this, &part, &inbox, &names](const Received<msg::JointCommand>& sample) {
+            const auto& c = sample.data;
+            const std::string refusal = check_command(part, c);
+            std::lock_guard lock(inbox.mutex);
+            if (!refusal.empty()) {
+              ++inbox.refused;
+              inbox.last_refusal = fmt::format("command {} on '{}' refused: {}", c.id(), part.command_topic, refusal);
+              return;
+            }
+            inbox.targets.clear();
+            for (std::size_t k = 0; k < c.names().size(); ++k) {
+              const auto it = std::find(names.begin(), names.end(), c.names()[k]);
+              inbox.targets.emplace_back(static_cast<int>(it - names.begin()), c.positions()[k]);
+            }
+            inbox.events.push_back({to_seconds(c.stamp()),
+                                    published_.contains(inbox.targets, c.max_velocity() * MotorExecutions::kStillFor)});
+            inbox.id = c.id();
+            inbox.max_velocity = c.max_velocity();
+            inbox.fresh = true;
+            ++inbox.accepted;
+          }));
+    }
+  }
+
+  std::string describe() const {
+    std::string states;
+    for (const auto& part : o_.parts) states += (states.empty() ? "" : ", ") + part.link.state_topic;
+    std::string commands;
+    for (const auto& part : o_.parts) commands += (commands.empty() ? "" : ", ") + part.link.command_topic;
+    std::string out =
+        fmt::format("serving on DDS domain {}: {} at {} Hz", participant_.domain_id(), states, o_.state_rate_hz);
+    if (wrench_writer_) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
+    if (image_writer_) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
+    out += fmt::format("; following {} at up to {} rad/s", commands, o_.max_velocity);
+    if (!interventions_.empty()) out += fmt::format("; {} scripted intervention(s)", interventions_.size());
+    return out;
+  }
+
+  // The loop's state starts at the first tick, so that a world made long
+  // before it runs neither counts that time nor moves for it.
+  void begin(Clock::time_point now) {
+    start_ = now;
+    q_ = sim_->joint_positions();
+    goal_ = q_;
+    speed_.assign(q_.size(), o_.max_velocity);
+    next_.assign(q_.size(), 0.0);
+    velocity_.assign(q_.size(), 0.0);
+    command_id_.assign(o_.parts.size(), 0);
+    last_tick_ = now;
+    last_image_ = now - std::chrono::hours(1);
+    last_progress_ = now;
+    begun_ = true;
+  }
+
+  // One period: take the latest commands, apply interventions that are due,
+  // one small move toward the goal, publish sensors and joint states.
+  void tick(Clock::time_point now) {
+    std::lock_guard sim_lock(sim_mutex_);
+    if (!begun_) begin(now);
+    const double elapsed = Seconds(now - start_).count();
+    // At most a few periods of motion per tick: a process that was not
+    // scheduled for a while does not teleport the arm.
+    const double dt = std::min(Seconds(now - last_tick_).count(), 4.0 / o_.state_rate_hz);
+    last_tick_ = now;
+
+    // The latest command of each part sets where its joints go and how fast.
+    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
+      Inbox& inbox = inboxes_[p];
+      std::lock_guard lock(inbox.mutex);
+      if (!inbox.last_refusal.empty()) {
+        if (inbox.refused <= 5 || inbox.refused % 100 == 0)
+          log_ << fmt::format("[cgda-world] warning: {} ({} refused so far)\n", inbox.last_refusal, inbox.refused);
+        inbox.last_refusal.clear();
+      }
+      for (const auto& e : inbox.events) executions_.command(e, now);
+      inbox.events.clear();
+      if (!inbox.fresh) continue;
+      inbox.fresh = false;
+      for (const auto& [i, target] : inbox.targets) {
+        const auto& [lo, hi] = limits_[static_cast<std::size_t>(i)];
+        goal_[static_cast<std::size_t>(i)] = std::clamp(target, lo, hi);
+        speed_[static_cast<std::size_t>(i)] = std::min(o_.max_velocity, inbox.max_velocity);
+      }
+      command_id_[p] = inbox.id;
+    }
+
+    // Interventions: after the k-th motor execution, or at a time (before
+    // the arm moves on, so that it applies where the execution ended).
+    bool intervened = false;
+    for (const int ended = executions_.update(now, q_ == goal_, o_.rest_s); steps_ < ended;) {
+      ++steps_;
+      log_ << fmt::format("[cgda-world] motor execution {} over at {:.3f} s{}\n", steps_, elapsed, features_text());
+      for (auto& iv : interventions_)
+        if (!iv.done && iv.after_step && *iv.after_step == steps_)
+          intervened |= apply(iv, fmt::format("after motor execution {}", steps_));
+    }
+    for (auto& iv : interventions_)
+      if (!iv.done && iv.at_time_s && elapsed >= *iv.at_time_s)
+        intervened |= apply(iv, fmt::format("at {:.3f} s (due at {} s)", elapsed, *iv.at_time_s));
+    if (intervened && sim_->joint_positions() != q_) {
+      // A push moved the arm: it stays where it was pushed until the next command.
+      q_ = sim_->joint_positions();
+      goal_ = q_;
+    }
+
+    // One small move toward the goal at finite joint speed; the simulator
+    // paints (or presses) along it.
+    bool moved = false, at_goal = true;
+    for (std::size_t i = 0; i < q_.size(); ++i) {
+      const double d = goal_[i] - q_[i];
+      const double step = speed_[i] * dt;
+      next_[i] = std::abs(d) <= step ? goal_[i] : q_[i] + std::copysign(step, d);
+      if (next_[i] != goal_[i]) at_goal = false;
+      if (next_[i] != q_[i]) moved = true;
+    }
+    if (moved) {
+      sim_->move(next_);
+      const auto reached = sim_->joint_positions();
+      for (std::size_t i = 0; i < q_.size(); ++i) velocity_[i] = dt > 0 ? (reached[i] - q_[i]) / dt : 0.0;
+      q_ = reached;
+    } else {
+      std::fill(velocity_.begin(), velocity_.end(), 0.0);
+    }
+
+    // Sensors: the image first, so that a reader that sees the arm arrive
+    // already finds the frame of the arrival.
+    const bool image_due =
+        image_writer_ && (Seconds(now - last_image_) >= image_period() || (moved && at_goal) || intervened);
+    if (image_due || wrench_writer_) {
+      SensorData sensed = sim_->sense_sensors();
+      const auto stamp = now_stamp();
+      if (image_due && sensed.image) {
+        image_.stamp(stamp);
+        image_.frame(o_.link.camera);
+        image_.width(static_cast<uint32_t>(sensed.image->width));
+        image_.height(static_cast<uint32_t>(sensed.image->height));
+        image_.encoding("rgb8");
+        image_.data(std::move(sensed.image->rgb));
+        if (image_writer_->write(image_)) ++window_.images;
+        last_image_ = now;
+      }
+      if (wrench_writer_ && sensed.wrench) {
+        const auto& w = *sensed.wrench;
+        msg::Wrench out;
+        out.stamp(stamp);
+        out.frame(o_.link.wrench_sensor);
+        out.fx(w[0]);
+        out.fy(w[1]);
+        out.fz(w[2]);
+        out.tx(w[3]);
+        out.ty(w[4]);
+        out.tz(w[5]);
+        if (wrench_writer_->write(out)) ++window_.wrenches;
+      }
+    }
+    const auto stamp = now_stamp();
+    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
+      const Part& part = o_.parts[p];
+      msg::JointState state;
+      state.stamp(stamp);
+      state.part(part.link.name);
+      state.names(part.link.joints);
+      std::vector<double> positions, velocities;
+      for (int i : part.index) {
+        positions.push_back(q_[static_cast<std::size_t>(i)]);
+        velocities.push_back(velocity_[static_cast<std::size_t>(i)]);
+      }
+      state.positions(std::move(positions));
+      state.velocities(std::move(velocities));
+      state.command_id(command_id_[p]);
+      state_writers_[p]->write(state);
+    }
+    published_.add(now, q_);
+    ++window_.states;
+    ++ticks_;
+
+    if (o_.progress_period_s > 0 && Seconds(now - last_progress_).count() >= o_.progress_period_s) {
+      const double span = Seconds(now - last_progress_).count();
+      log_ << fmt::format("[cgda-world] {:.1f} s: {:.0f} states/s, {:.1f} images/s, {:.0f} wrenches/s, {} "
+                          "commands, {} motor executions{}\n",
+                          elapsed, static_cast<double>(window_.states) / span,
+                          static_cast<double>(window_.images) / span, static_cast<double>(window_.wrenches) / span,
+                          commands().first, steps_, features_text());
+      total_ += window_;
+      window_ = {};
+      last_progress_ = now;
+    }
+  }
+
+  // The summary line run() ends with.
+  void log_summary() {
+    std::lock_guard sim_lock(sim_mutex_);
+    const Counters all = totals();
+    const double span = std::max(1e-9, begun_ ? Seconds(Clock::now() - start_).count() : 0.0);
+    const auto [accepted, refused] = commands();
+    log_ << fmt::format("[cgda-world] stopped after {:.1f} s: {} joint states a part ({:.1f} Hz), {} images "
+                        "({:.1f} Hz), {} wrenches ({:.1f} Hz); {} commands accepted, {} refused; {} motor "
+                        "executions{}\n",
+                        span, all.states, static_cast<double>(all.states) / span, all.images,
+                        static_cast<double>(all.images) / span, all.wrenches,
+                        static_cast<double>(all.wrenches) / span, accepted, refused, steps_, features_text());
+    log_.flush();
+  }
+
+  WorldStats stats() {
+    std::lock_guard sim_lock(sim_mutex_);
+    const Counters all = totals();
+    WorldStats s;
+    s.ticks = ticks_;
+    s.images = all.images;
+    s.wrenches = all.wrenches;
+    std::tie(s.commands_accepted, s.commands_refused) = commands();
+    s.motor_executions = steps_;
+    s.interventions = static_cast<int>(
+        std::count_if(interventions_.begin(), interventions_.end(), [](const Intervention& iv) { return iv.done; }));
+    s.elapsed_s = begun_ ? Seconds(last_tick_ - start_).count() : 0.0;
+    return s;
+  }
+
+  Seconds image_period() const { return Seconds(1.0 / o_.image_rate_hz); }
+  Clock::duration state_period() const {
+    return std::chrono::duration_cast<Clock::duration>(Seconds(1.0 / o_.state_rate_hz));
+  }
+
+  Counters totals() const {
+    Counters all = total_;
+    all += window_;
+    return all;
+  }
+
+  // Commands accepted and refused so far, over every part.
+  std::pair<std::int64_t, std::int64_t> commands() {
+    std::pair<std::int64_t, std::int64_t> n{0, 0};
+    for (auto& inbox : inboxes_) {
+      std::lock_guard lock(inbox.mutex);
+      n.first += inbox.accepted;
+      n.second += inbox.refused;
+    }
+    return n;
+  }
+
+  std::string features_text() const {
+    const auto names = sim_->feature_names();
+    std::vector<double> values(names.size());
+    sim_->features(values);
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      out += fmt::format("{}{} {:.4g}", out.empty() ? "; " : ", ", names[i], values[i]);
+    return out;
+  }
+
+  bool apply(Intervention& iv, const std::string& when) {
+    sim_->intervene(iv.what, iv.params);
+    iv.done = true;
+    log_ << fmt::format("[cgda-world] intervention \"{}\" {} ({}){}\n", iv.what, when, iv.where, features_text());
+    return true;
+  }
+
+  std::shared_ptr<Simulator> sim_;
+  WorldOptions o_;
+  std::vector<Intervention> interventions_;
+  std::ostream& log_;
+  double duration_s_;
+  Participant participant_;
+  std::vector<std::pair<double, double>> limits_;
+  std::vector<Inbox> inboxes_;
+  PublishedPositions published_;  // before the readers, which use it
+  std::vector<std::unique_ptr<Publisher<msg::JointState>>> state_writers_;
+  std::vector<std::unique_ptr<Subscriber<msg::JointCommand>>> command_readers_;
+  std::unique_ptr<Publisher<msg::Image>> image_writer_;
+  std::unique_ptr<Publisher<msg::Wrench>> wrench_writer_;
+  msg::Image image_;  // reused: a frame's buffer is not reallocated each time
+
+  // The loop (tick()), guarded by sim_mutex_ with the simulator: the
+  // queries read them from other threads.
+  mutable std::mutex sim_mutex_;
+  bool begun_ = false;
+  Clock::time_point start_, last_tick_, last_image_, last_progress_;
+  std::vector<double> q_, goal_, speed_, next_, velocity_;
+  std::vector<unsigned long long> command_id_;
+  MotorExecutions executions_;
+  Counters window_;  // since the last progress line
+  Counters total_;   // before it
+  std::int64_t ticks_ = 0;
+  int steps_ = 0;
+
+  std::atomic<bool> stop_requested_{false};
+  static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be async-signal-safe");
+  std::thread thread_;
+  std::exception_ptr thread_error_;
+};
+
+WorldServer::WorldServer(Config config, WorldServerOptions options) {
+  const PluginLoader loader(plugin_search_paths(config));
+  const Config sim_table = config.section("simulator");
+  const std::string plugin = sim_table.get_string("plugin");
+  if (plugin.empty()) sim_table.fail("plugin", "expected a simulator plugin name, found an empty string");
+  std::shared_ptr<Simulator> sim = loader.create<Simulator>(plugin, sim_table);
+  WorldOptions world = read_options(config.section("robot"), *sim);
+  std::vector<Intervention> interventions = read_interventions(config);
+  // A dry run of each intervention on a clone: a misspelt name or key
+  // fails now, not mid-run (as the simulated robot does).
+  for (const auto& iv : interventions) {
+    const auto probe = sim->clone();
+    try {
+      probe->intervene(iv.what, iv.params);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: intervention \"{}\": {}", iv.where, iv.what, e.what()));
+    }
+  }
+  // [dds] is read (and checked) even when the caller brings its own participant.
+  ParticipantOptions participant;
+  if (auto table = config.optional_section("dds")) participant = ParticipantOptions::from_config(*table);
+  if (options.participant) participant = *options.participant;
+  if (options.domain_id) participant.domain_id = options.domain_id;
+  if (participant.name == "cgda") participant.name = "cgda_world";
+  config.check_all_used();
+  impl_ = std::make_unique<Impl>(std::move(sim), std::move(world), std::move(interventions), participant,
+                                 options.log ? *options.log : std::cerr, options.duration_s);
+}
+
+WorldServer::~WorldServer() {
+  if (impl_->thread_.joinable()) {
+    request_stop();
+    impl_->thread_.join();
+  }
+}
+
+std::string WorldServer::describe() const { return impl_->describe(); }
+int WorldServer::domain_id() const { return impl_->participant_.domain_id(); }
+
+void WorldServer::run(std::int64_t max_ticks) {
+  Impl& w = *impl_;
+  const auto period = w.state_period();
+  auto next_tick = Clock::now();
+  for (std::int64_t n = 0; !w.stop_requested_.exchange(false);) {
+    const auto now = Clock::now();
+    if (w.duration_s_ > 0 && w.begun_ && Seconds(now - w.start_).count() >= w.duration_s_) break;
+    w.tick(now);
+    if (max_ticks > 0 && ++n >= max_ticks) break;
+    // Keep the rate; after a stall start afresh rather than burst.
+    next_tick += period;
+    if (next_tick < Clock::now() - 4 * period) next_tick = Clock::now();
+    std::this_thread::sleep_until(next_tick);
+  }
+  w.log_summary();
+}
+
+void WorldServer::request_stop() noexcept { impl_->stop_requested_.store(true); }
+
+void WorldServer::start() {
+  require(!impl_->thread_.joinable(), "WorldServer::start(): the world is already running; stop() it first");
+  impl_->stop_requested_ = false;
+  impl_->thread_error_ = nullptr;
+  impl_->thread_ = std::thread([this] {
+    try {
+      run();
+    } catch (...) {
+      impl_->thread_error_ = std::current_exception();
+    }
+  });
+}
+
+void WorldServer::stop() {
+  if (!impl_->thread_.joinable()) return;
+  request_stop();
+  impl_->thread_.join();
+  if (impl_->thread_error_) std::rethrow_exception(std::exchange(impl_->thread_error_, nullptr));
+}
+
+WorldStats WorldServer::stats() const { return impl_->stats(); }
+
+const std::vector<std::string>& WorldServer::joint_names() const { return impl_->sim_->joint_names(); }
+
+std::vector<double> WorldServer::joint_positions() const {
+  std::lock_guard lock(impl_->sim_mutex_);
+  return impl_->sim_->joint_positions();
+}
+
+std::vector<std::string> WorldServer::feature_names() const {
+  std::lock_guard lock(impl_->sim_mutex_);
+  return impl_->sim_->feature_names();
+}
+
+std::vector<double> WorldServer::features() const {
+  std::lock_guard lock(impl_->sim_mutex_);
+  std::vector<double> out(impl_->sim_->feature_names().size());
+  impl_->sim_->features(out);
+  return out;
+}
+
+}  // namespace cgda::dds
