@@ -31,5 +31,9 @@ inline constexpr int kWorldPaint = 170;
 inline constexpr int kWorldIntervention = 171;
 inline constexpr int kWorldRecord = 172;
 inline constexpr int kWorldIron = 173;
+// world_test.cc: cgda::dds::WorldServer in the test's own process.
+inline constexpr int kWorldServerFollows = 174;
+inline constexpr int kWorldServerTicks = 175;
+inline constexpr int kWorldServerErrors = 176;
 
 }  // namespace cgda::dds::test_domain

@@ -1,4 +1,6 @@
-// The whole DDS path, end to end, with the real binaries and configs:
+// The robot side in the test's own process (cgda::dds::WorldServer: joint
+// commands followed at finite speed, ticks, interventions, config errors),
+// then the whole DDS path, end to end, with the real binaries and configs:
 // cgda-world serves the Simbody world on TEO's topics, cgda-host drives it
 // through the teo driver (configs/paint-teo.toml), cgda-echo follows the run
 // from outside, cgda-record turns the robot's streams into a demonstration
@@ -6,19 +8,30 @@
 // own when the machine allows it (only `lo`, no multicast: nothing can leak
 // and parallel cases cannot hear each other), else on the host's loopback,
 // and each on its own DDS domain.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cgda/config.h"
+#include "cgda/dds/participant.h"
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/stamp.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/world_server.h"
+#include "cgda/error.h"
 #include "domain_ids.h"
 #include "process_helpers.h"
 
@@ -27,7 +40,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::AllOf;
 using testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
 
 const std::string kWorld = CGDA_WORLD;
 const std::string kHost = CGDA_HOST;
@@ -109,6 +125,180 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::size_t index_of(const std::vector<std::string>& names, const std::string& name) {
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+// A world in this process, on the framework's localhost-only participant
+// and a domain of the test's own.
+WorldServerOptions in_process(int domain, std::ostream& log) {
+  WorldServerOptions o;
+  o.domain_id = domain;
+  o.log = &log;
+  return o;
+}
+
+// The right arm's command as the teo driver sends one: every joint of the part.
+msg::JointCommand arm_command(unsigned long long id, const std::vector<std::string>& joints,
+                              std::vector<double> positions, double max_velocity) {
+  msg::JointCommand c;
+  c.stamp(now_stamp());
+  c.part("rightArm");
+  c.id(id);
+  c.names(joints);
+  c.positions(std::move(positions));
+  c.max_velocity(max_velocity);
+  return c;
+}
+
+// A command on teo/rightArm/command moves the world's arm there at the
+// command's joint speed (not at once), the states say so with the command's
+// id, the move counts as one motor execution once the arm has rested, and a
+// command naming a joint of another part is refused and counted.
+TEST(WorldServer, FollowsJointCommandsAtFiniteSpeedInProcess) {
+  const fs::path dir = scratch("in_process_follows");
+  write_world(dir / "world.toml", "paint.toml", "max_velocity = 4.0\nprogress_period_s = 0\n", "");
+  std::ostringstream log;
+  WorldServer world(Config::load(dir / "world.toml"), in_process(test_domain::kWorldServerFollows, log));
+  EXPECT_EQ(world.domain_id(), test_domain::kWorldServerFollows);
+  EXPECT_THAT(world.describe(), AllOf(HasSubstr("teo/rightArm/state"), HasSubstr("teo/camera/rgb")));
+  const auto names = world.joint_names();
+  const std::vector<std::string> arm = {"r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw",
+                                        "r_elbow_pitch",    "r_wrist_yaw",     "r_wrist_pitch"};
+  const std::vector<double> start = world.joint_positions();
+  std::vector<double> target;
+  for (const auto& joint : arm) target.push_back(start[index_of(names, joint)]);
+  const std::size_t elbow = 3;
+  target[elbow] += 0.3;  // [rad], inside the elbow's limits from rest
+
+  ParticipantOptions options;
+  options.domain_id = test_domain::kWorldServerFollows;
+  options.name = "world_test";
+  const Participant host(options);
+  Subscriber<msg::JointState> states(host, "teo/rightArm/state", Qos::sensor());
+  Publisher<msg::JointCommand> commands(host, "teo/rightArm/command", Qos::command());
+  world.start();
+  ASSERT_TRUE(commands.wait_for_matched(1, 10s));
+  ASSERT_TRUE(states.wait_for_newer(0, 10s).has_value());
+
+  // 0.3 rad at 1 rad/s (the command's speed; the world's own limit is 4).
+  const auto sent = Clock::now();
+  ASSERT_TRUE(commands.write(arm_command(7, arm, target, 1.0)));
+  double arrived_s = -1;
+  for (auto deadline = sent + 10s; Clock::now() < deadline; std::this_thread::sleep_for(5ms)) {
+    const auto s = states.latest();
+    if (s && s->data.command_id() == 7 && s->data.positions().size() == arm.size() &&
+        s->data.positions()[elbow] == target[elbow]) {
+      arrived_s = std::chrono::duration<double>(Clock::now() - sent).count();
+      break;
+    }
+  }
+  ASSERT_GE(arrived_s, 0) << "the state never reached the command; world log:\n" << log.str();
+  EXPECT_GE(arrived_s, 0.25);  // not a jump: 0.3 rad at 1 rad/s
+  EXPECT_EQ(world.joint_positions()[index_of(names, "r_elbow_pitch")], target[elbow]);
+  EXPECT_EQ(world.joint_positions()[index_of(names, "waist_yaw")], start[index_of(names, "waist_yaw")]);
+
+  // The move ends rest_s (0.1 s) after the arm arrived at the last command.
+  for (auto deadline = Clock::now() + 5s; world.stats().motor_executions < 1 && Clock::now() < deadline;)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(world.stats().motor_executions, 1) << log.str();
+
+  ASSERT_TRUE(commands.write(arm_command(8, {"waist_yaw"}, {0.1}, 1.0)));
+  for (auto deadline = Clock::now() + 5s; world.stats().commands_refused < 1 && Clock::now() < deadline;)
+    std::this_thread::sleep_for(10ms);
+  // The refusal is logged by the next tick.
+  const auto refused_at = world.stats().ticks;
+  for (auto deadline = Clock::now() + 5s; world.stats().ticks < refused_at + 2 && Clock::now() < deadline;)
+    std::this_thread::sleep_for(5ms);
+  world.stop();
+  const WorldStats stats = world.stats();
+  EXPECT_EQ(stats.commands_accepted, 1);
+  EXPECT_EQ(stats.commands_refused, 1);
+  EXPECT_EQ(world.joint_positions()[index_of(names, "waist_yaw")], start[index_of(names, "waist_yaw")]);
+  EXPECT_GT(stats.images, 0);
+  EXPECT_THAT(log.str(), HasSubstr("command 8 on 'teo/rightArm/command' refused: joint 'waist_yaw' is not in body "
+                                   "part 'rightArm'"));
+  EXPECT_THAT(log.str(), HasSubstr("motor execution 1 over at"));
+  EXPECT_THAT(log.str(), HasSubstr("1 commands accepted, 1 refused; 1 motor executions"));
+}
+
+// run(N) serves N ticks in the caller's thread and goes on where it left;
+// an at_time_s intervention (a push) applies at its tick and moves the
+// world's arm, which the states then publish.
+TEST(WorldServer, RunsTickByTickAndAppliesATimedIntervention) {
+  const fs::path dir = scratch("in_process_ticks");
+  write_world(dir / "world.toml", "iron.toml", "progress_period_s = 0\nstate_rate_hz = 100\n",
+              "[[interventions]]\nat_time_s = 0.0\nwhat = \"push_joint\"\njoint = \"r_elbow_pitch\"\n"
+              "delta_deg = 20.0\n");
+  std::ostringstream log;
+  WorldServer world(Config::load(dir / "world.toml"), in_process(test_domain::kWorldServerTicks, log));
+  EXPECT_THAT(world.describe(), HasSubstr("teo/jr3/wrench"));  // the iron world senses a wrench
+  const std::size_t elbow = index_of(world.joint_names(), "r_elbow_pitch");
+  const double before = world.joint_positions()[elbow];
+
+  ParticipantOptions options;
+  options.domain_id = test_domain::kWorldServerTicks;
+  const Participant reader(options);
+  Subscriber<msg::JointState> states(reader, "teo/rightArm/state", Qos::sensor());
+
+  const auto t0 = Clock::now();
+  world.run(10);
+  const double took_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  WorldStats stats = world.stats();
+  EXPECT_EQ(stats.ticks, 10);
+  EXPECT_GE(took_s, 0.08);  // paced at 100 Hz: nine periods between ten ticks
+  EXPECT_EQ(stats.interventions, 1);
+  EXPECT_EQ(stats.wrenches, 10);
+  const double pushed = world.joint_positions()[elbow];
+  EXPECT_NEAR(pushed - before, 20.0 * std::numbers::pi / 180.0, 1e-3);
+  EXPECT_THAT(log.str(), HasSubstr("intervention \"push_joint\" at 0.000 s (due at 0 s)"));
+
+  // Discovery takes a moment: tick until the reader has a state (bounded).
+  for (int i = 0; i < 500 && !states.latest(); ++i) world.run(1);
+  const auto state = states.latest();
+  ASSERT_TRUE(state.has_value());
+  EXPECT_EQ(state->data.positions()[3], pushed);  // the push stays: no command came
+  const auto ticks = world.stats().ticks;
+  world.run(5);
+  stats = world.stats();
+  EXPECT_EQ(stats.ticks, ticks + 5);
+  EXPECT_EQ(stats.interventions, 1);  // once
+  EXPECT_EQ(stats.commands_accepted, 0);
+}
+
+// A config error is a cgda::Error when the world is made, naming the file
+// and the key (the binary's exit status for it: ConfigErrorsNameTheFileAndTheKey).
+TEST(WorldServer, ConfigErrorsNameTheFileAndTheKeyInProcess) {
+  const fs::path dir = scratch("in_process_errors");
+  std::ostringstream log;
+  auto error_of = [&](const fs::path& file) {
+    try {
+      WorldServer world(Config::load(file), in_process(test_domain::kWorldServerErrors, log));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  write_world(dir / "bad.toml", "paint.toml", "",
+              "[[interventions]]\nafter_step = 1\nwhat = \"paint_cell\"\ncells = [1]\n");
+  EXPECT_THAT(error_of(dir / "bad.toml"), AllOf(HasSubstr("bad.toml"), HasSubstr("unknown intervention 'paint_cell'")));
+  write_world(dir / "rate.toml", "paint.toml", "state_rate_hz = 0.5\n", "");
+  EXPECT_THAT(error_of(dir / "rate.toml"),
+              AllOf(HasSubstr("rate.toml:"), HasSubstr("robot.state_rate_hz"), HasSubstr("[1, 2000]")));
+
+  write(dir / "joint.toml", "[simulator]\nplugin = \"simbody\"\nmodel = \"" + (kConfigs / "teo/teo.urdf").string() +
+                                "\"\nworld = \"" + (kConfigs / "worlds/paint.toml").string() +
+                                "\"\n[robot]\n[[robot.parts]]\nname = \"rightArm\"\njoints = [\"r_elbow\"]\n");
+  EXPECT_THAT(error_of(dir / "joint.toml"),
+              AllOf(HasSubstr("joint.toml:8:"), HasSubstr("robot.parts[0].joints"),
+                    HasSubstr("joint 'r_elbow' is not a joint of the world")));
+  write(dir / "parts.toml", "[simulator]\nplugin = \"simbody\"\nmodel = \"" + (kConfigs / "teo/teo.urdf").string() +
+                                "\"\nworld = \"" + (kConfigs / "worlds/paint.toml").string() + "\"\n[robot]\n");
+  EXPECT_THAT(error_of(dir / "parts.toml"),
+              AllOf(HasSubstr("parts.toml"), HasSubstr("covering the world's joints (waist_yaw")));
+  EXPECT_EQ(log.str(), "");  // nothing ran
 }
 
 // The host's painted % over DDS against the embedded default, the run
@@ -318,17 +508,14 @@ TEST(CgdaWorld, ConfigErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(typo.output, HasSubstr("max_velocty")) << typo.output;
   EXPECT_THAT(typo.output, HasSubstr("unknown key")) << typo.output;
 
-  write_world(dir / "bad.toml", "paint.toml", "", "[[interventions]]\nafter_step = 1\nwhat = \"paint_cell\"\ncells = [1]\n");
-  auto bad = test::run(kWorld + " --config " + (dir / "bad.toml").string() + " --duration 1", 20);
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_THAT(bad.output, HasSubstr("bad.toml")) << bad.output;
-  EXPECT_THAT(bad.output, HasSubstr("unknown intervention 'paint_cell'")) << bad.output;
-
+  // The other config errors are checked in-process (WorldServer.ConfigErrors...):
+  // here only that one reaches the exit status with its file.
   write(dir / "joint.toml", "[simulator]\nplugin = \"simbody\"\nmodel = \"" + (kConfigs / "teo/teo.urdf").string() +
                                 "\"\nworld = \"" + (kConfigs / "worlds/paint.toml").string() +
                                 "\"\n[robot]\n[[robot.parts]]\nname = \"rightArm\"\njoints = [\"r_elbow\"]\n");
   auto joint = test::run(kWorld + " --config " + (dir / "joint.toml").string() + " --duration 1", 20);
   EXPECT_EQ(joint.exit_code, 2) << joint.output;
+  EXPECT_THAT(joint.output, HasSubstr("joint.toml")) << joint.output;
   EXPECT_THAT(joint.output, HasSubstr("joint 'r_elbow' is not a joint of the world")) << joint.output;
 
   auto help = test::run(kWorld + " --help", 10);
