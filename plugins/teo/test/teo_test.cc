@@ -134,6 +134,12 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
   test::FakeTeo robot(kStale, fake_parts(), /*speed_rad_s=*/0.05);  // slow: the move lasts
   TeoDriver driver(options(kStale));
   std::thread silence([&] {
+    // Quiet once the move is under way (the driver connected and commands),
+    // not at a fixed time: on a loaded machine discovery alone can take
+    // longer, and a stream quiet from the start is the "no robot" case.
+    for (auto deadline = std::chrono::steady_clock::now() + 10s;
+         robot.commands().empty() && std::chrono::steady_clock::now() < deadline;)
+      std::this_thread::sleep_for(5ms);
     std::this_thread::sleep_for(150ms);
     robot.set_quiet("leftArm", true);
   });
