@@ -255,8 +255,9 @@ TEST(WorldServer, RunsTickByTickAndAppliesATimedIntervention) {
   EXPECT_NEAR(pushed - before, 20.0 * std::numbers::pi / 180.0, 1e-3);
   EXPECT_THAT(log.str(), HasSubstr("intervention \"push_joint\" at 0.000 s (due at 0 s)"));
 
-  // Discovery takes a moment: tick until the reader has a state (bounded).
-  for (int i = 0; i < 500 && !states.latest(); ++i) world.run(1);
+  // Discovery takes a moment: tick (paced, 0.1 s a call) until the reader
+  // has a state, for at most 10 s.
+  for (auto deadline = Clock::now() + 10s; !states.latest() && Clock::now() < deadline;) world.run(10);
   const auto state = states.latest();
   ASSERT_TRUE(state.has_value());
   EXPECT_EQ(state->data.positions()[3], pushed);  // the push stays: no command came
