@@ -352,11 +352,13 @@ void TeoDriver::execute(std::span<const double> target_span) {
   const VelocityLimitedPath path(start, target, o.max_velocity);
 
   // Stream the path in real time: the setpoint sent at t is the path's at t,
-  // so the commanded motion never exceeds max_velocity.
+  // so the commanded motion never exceeds max_velocity. The first is the
+  // start itself, where the robot is: a robot side that tells moves apart by
+  // it (cgda-world) must not depend on how soon this thread ran again.
   const auto t0 = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(o.command_period_s));
   for (auto tick = t0;; tick += period) {
-    const double t = Seconds(Clock::now() - t0).count();
+    const double t = tick == t0 ? 0.0 : Seconds(Clock::now() - t0).count();
     d.send(path.at(t));
     d.check_streams();
     if (t >= path.duration_s()) break;
