@@ -45,7 +45,10 @@ auto at_key(const Config& config, std::string_view key, F&& f) {
 // sub-table ([strategy] + [strategy.oet]): see plugin_table().
 template <class T>
 std::shared_ptr<T> make_plugin(const PluginLoader& loader, const Config& table, std::vector<LoadedPlugin>& loaded) {
-  const Config own = plugin_table(loader, KindOf<T>::value, table);
+  // The host's own keys of a [[features]] table: how the feature serves the mind.
+  static const std::vector<std::string> host_keys =
+      KindOf<T>::value == PluginKind::feature ? std::vector<std::string>{"mind"} : std::vector<std::string>{};
+  const Config own = plugin_table(loader, KindOf<T>::value, table, host_keys);
   const std::string name = table.get_string("plugin");
   std::shared_ptr<T> object = at_key(table, "plugin", [&] { return loader.create<T>(name, own); });
   loaded.push_back({KindOf<T>::value, name, "", {}, table.prefix()});

@@ -153,7 +153,8 @@ void check_sub_table(const Config& table, const std::string& sub, const FoundPlu
 
 }  // namespace
 
-Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& table) {
+Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& table,
+                    const std::vector<std::string>& host_keys) {
   const std::string name = table.get_string("plugin");
   if (name.empty()) table.fail("plugin", "expected a plugin name, found an empty string");
   const FoundPlugin own = [&] {
@@ -167,7 +168,7 @@ Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& t
   Catalog catalog(loader, kind);
   bool merged = false;
   for (const auto& key : table.present_keys()) {
-    if (key == "plugin") continue;
+    if (key == "plugin" || std::find(host_keys.begin(), host_keys.end(), key) != host_keys.end()) continue;
     // A sub-table the plugin does not declare as a key of its own: a
     // plugin's own keys ([strategy.oet]).
     if (table.holds_table(key) && !find_key(own.description, key) && !declares_below(own.description, key)) {

@@ -59,8 +59,10 @@ PluginDescription EndEffectorPosition::describe() {
                "the tool frame's roll, pitch, yaw in the link frame (default [0, 0, 0] or the world's)", false},
               {"root_offset_xyz", "numbers", "", "m",
                "the model root in the demonstrations' frame (default [0, 0, 0] or the world's)", false},
+              {"names", "strings", "[\"ee_x\", \"ee_y\", \"ee_z\"]", "",
+               "the three columns' names (e.g. elbow_x, elbow_y, elbow_z for another point)", false},
           },
-          {"ee_x", "ee_y", "ee_z"}};
+          {"ee_x, ee_y, ee_z (or the `names` key)"}};
 }
 
 void EndEffectorPosition::extract(const SensorData& sensors, std::span<double> out, WorldEstimate&) const {

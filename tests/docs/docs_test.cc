@@ -241,7 +241,8 @@ bool declared_by_plugin(const Key& key, const std::map<std::string, std::set<std
                         const std::map<std::string, cgda::PluginDescription>& declared,
                         std::vector<std::string>* errors) {
   for (const auto& [table, names] : at_table) {
-    if (key.key.rfind(table + ".", 0) != 0 || key.key == table + ".plugin") continue;
+    // `plugin`, and a [[features]] table's `mind`, are the host's keys.
+    if (key.key.rfind(table + ".", 0) != 0 || key.key == table + ".plugin" || key.key == "features[].mind") continue;
     const std::string rest = key.key.substr(table.size() + 1);
     for (const auto& name : names) {
       auto it = declared.find(name);

@@ -154,8 +154,10 @@ class PluginLoader {
 // unread by this one. An undeclared key, or a sub-table that names no plugin
 // of `kind` and is no key the plugin declares, is a cgda::Error naming the
 // file, line and key, the plugin's keys, a "did you mean", and the other
-// plugins of `kind` that take the key.
-Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& table);
+// plugins of `kind` that take the key. `host_keys` are keys the host itself
+// reads in such a table besides `plugin` (a [[features]] table's `mind`).
+Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& table,
+                    const std::vector<std::string>& host_keys = {});
 
 // Wraps an object made by plugin code so that it keeps `like`'s library
 // loaded (for objects a plugin object creates, e.g. Simulator::clone()).
