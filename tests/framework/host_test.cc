@@ -447,7 +447,7 @@ class RealConfigTest : public HostTest, public ::testing::WithParamInterface<con
 TEST_P(RealConfigTest, CheckPasses) {
   const fs::path file = fs::path(CGDA_SOURCE_DIR) / "configs" / GetParam();
   std::vector<std::string> needed = {"simbody", "simulated", "sst", "de", "oet", "painted_area"};
-  if (std::string(GetParam()) == "iron.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position", "wrench_axis"};
+  if (std::string(GetParam()).starts_with("iron")) needed = {"simbody", "simulated", "sst", "oet", "ee_position", "wrench_axis"};
   if (std::string(GetParam()) == "reach.toml") needed = {"simbody", "simulated", "sst", "oet", "ee_position"};
   std::string missing;
   for (const auto& name : needed)
@@ -479,7 +479,8 @@ TEST_F(HostTest, ShippedConfigsSwitchPlugins) {
 
 INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest,
                          ::testing::Values("paint.toml", "iron.toml", "paint-intervention.toml", "paint-misplaced.toml",
-                                           "paint-de.toml", "reach.toml"),
+                                           "paint-de.toml", "reach.toml", "paint-paper.toml",
+                                           "iron-paper.toml"),
                          [](const auto& param_info) {
                            std::string name = fs::path(param_info.param).stem().string();
                            std::replace(name.begin(), name.end(), '-', '_');
