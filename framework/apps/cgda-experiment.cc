@@ -7,6 +7,7 @@
 // give each feature's final value in a column headed by its name; the tool
 // knows no feature by name.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "cgda/atomic_file.h"
+#include "cgda/config.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
 #include "cgda/plot.h"
@@ -93,6 +95,88 @@ std::vector<std::string> shown_features(const std::vector<std::string>& asked, c
   return asked;
 }
 
+// A column or axis label: the feature's name and, when the action gives
+// one ([action] units), its unit.
+std::string labelled(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : fmt::format("{} [{}]", name, unit);
+}
+
+// How tables and legends name a strategy plugin: "oet" -> "OET".
+std::string display_name(const std::string& plugin) {
+  std::string out = plugin;
+  for (char& ch : out) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return out;
+}
+
+// "seed 1" or "seeds 1–20".
+std::string seed_range(std::uint64_t first, int repetitions) {
+  if (repetitions == 1) return fmt::format("seed {}", first);
+  return fmt::format("seeds {}\u2013{}", first, first + static_cast<std::uint64_t>(repetitions) - 1);
+}
+
+// Feature f of a run at each goal j: its value after the last move aimed at
+// goal j, or at an earlier one when the run went past j without aiming at
+// it (OET's localization may skip goals); none before the run's first
+// move's goal and after the furthest goal it aimed at.
+std::vector<std::optional<double>> at_goals(const cgda::RunReport& report, int f, int n) {
+  std::vector<std::optional<double>> last(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n));
+  int furthest = -1;
+  for (const auto& step : report.steps)
+    if (step.move.goal >= 0 && step.move.goal < n) {
+      last[static_cast<std::size_t>(step.move.goal)] = step.features[f];
+      furthest = std::max(furthest, step.move.goal);
+    }
+  std::optional<double> carried;
+  for (int j = 0; j <= furthest; ++j) {
+    if (last[static_cast<std::size_t>(j)]) carried = last[static_cast<std::size_t>(j)];
+    out[static_cast<std::size_t>(j)] = carried;
+  }
+  return out;
+}
+
+// A run's retries, as rings: the moves that did not advance the goal (the
+// next move aimed at the same goal), feature f after each, at x_of(move).
+template <class X>
+cgda::plot::Series retries(const cgda::RunReport& report, int f, X x_of) {
+  cgda::plot::Series s{"", {}, {}, cgda::plot::color(0), true, false};
+  s.line = false;
+  s.hollow = true;
+  for (std::size_t i = 0; i + 1 < report.steps.size(); ++i)
+    if (report.steps[i + 1].move.goal == report.steps[i].move.goal)
+      s.x.push_back(x_of(i, report.steps[i])), s.y.push_back(report.steps[i].features[f]);
+  return s;
+}
+
+// [action] units of a config (with the runs' --set overrides), one per
+// feature, "" where none is given; the host has checked their count.
+std::vector<std::string> feature_units(const std::string& file, const std::vector<std::string>& overrides, int m) {
+  cgda::Config config = cgda::Config::load(file);
+  for (const auto& kv : overrides) {
+    const auto eq = kv.find('=');
+    if (eq != std::string::npos) config.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  std::vector<std::string> units(static_cast<std::size_t>(m));
+  if (config.has("action") && config.section("action").has("units")) {
+    const auto given = config.section("action").get_strings("units");
+    for (std::size_t i = 0; i < given.size() && i < units.size(); ++i) units[i] = given[i];
+  }
+  return units;
+}
+
+// When the intervention config's robot is disturbed: the after_step of each
+// [[robot.interventions]] (the simulated robot's table), in order; none if
+// the config has no such table.
+std::vector<int> intervention_moments(const std::string& file) {
+  std::vector<int> out;
+  const cgda::Config config = cgda::Config::load(file);
+  if (!config.has("robot")) return out;
+  const cgda::Config robot = config.section("robot");
+  if (!robot.has("interventions")) return out;
+  for (const auto& table : robot.get_tables("interventions"))
+    if (table.has("after_step")) out.push_back(static_cast<int>(table.get_int("after_step")));
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -152,16 +236,30 @@ int main(int argc, char** argv) {
 
     // Tables I and II: mean ± sd per strategy. A feature's column holds its
     // final value; its stats are keyed apart from the fixed columns, so a
-    // feature may be named like one of them.
+    // feature may be named like one of them. table.csv keeps the
+    // machine-readable names, table.md the readable ones.
+    const std::vector<std::string> units = feature_units(config_file, overrides, model.m());
+    const auto unit_of = [&](const std::string& name) {
+      const int i = feature_index(model.feature_names, name);
+      return i >= 0 && i < static_cast<int>(units.size()) ? units[static_cast<std::size_t>(i)] : std::string();
+    };
     const std::vector<std::string> fixed = {"evaluations", "fitness", "discrepancy", "rit_s", "rit_median_s",
                                             "goals_reached"};
+    const std::vector<std::string> fixed_headers = {"Evaluations",  "Fitness f",      "DTW discrepancy",
+                                                    "RIT mean [s]", "RIT median [s]", "Goals reached"};
     std::vector<std::string> columns = fixed;
     columns.insert(columns.end(), features.begin(), features.end());
     const auto key_of = [&](std::size_t c) { return c < fixed.size() ? columns[c] : "feature:" + columns[c]; };
+    const auto header_of = [&](std::size_t c) {
+      return c < fixed.size() ? fixed_headers[c] : labelled(columns[c], unit_of(columns[c]));
+    };
+    const std::string seeds = seed_range(first_seed, repetitions);
     std::ostringstream md, csv;
-    md << fmt::format("# {}: {} repetitions per strategy (mean ± sd)\n\n| strategy |", action, repetitions);
+    md << fmt::format("# {}: {} repetition{} per strategy (mean ± sd)\n\n| Strategy |", action, repetitions,
+                      repetitions == 1 ? "" : "s");
     csv << "strategy";
-    for (const auto& c : columns) md << " " << c << " |", csv << "," << c << "_mean," << c << "_sd";
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      md << " " << header_of(c) << " |", csv << "," << columns[c] << "_mean," << columns[c] << "_sd";
     md << "\n| --- |";
     for (std::size_t i = 0; i < columns.size(); ++i) md << " --- |";
     md << "\n";
@@ -183,11 +281,15 @@ int main(int argc, char** argv) {
           stats["feature:" + name].add(f ? std::optional<double>(f->value) : std::nullopt);
         }
       }
-      md << "| " << strategy << " |";
+      md << "| " << display_name(strategy) << " |";
       csv << strategy;
       for (std::size_t c = 0; c < columns.size(); ++c) {
         const auto& s = stats[key_of(c)];
-        const int digits = c < fixed.size() && columns[c].starts_with("rit") ? 4 : 2;
+        // Evaluations are counts: whole numbers; RIT in seconds, 4 decimals.
+        const bool is_fixed = c < fixed.size();
+        const int digits = is_fixed && columns[c] == "evaluations" ? 0
+                           : is_fixed && columns[c].starts_with("rit") ? 4
+                                                                       : 2;
         // A run without the value (no motor execution, so nothing perceived
         // to compare) is left out and said, never averaged in as NaN.
         if (s.values.empty()) {
@@ -203,33 +305,72 @@ int main(int argc, char** argv) {
       md << "\n";
       csv << "\n";
     }
-    md << "\nRIT: mean Real Iteration Time of a run's planning gaps (the time before a motor execution that "
-          "evaluations were spent on), motion time excluded. Discrepancy: DTW of the perceived feature "
-          "trajectory against the action model. A feature's column: its value perceived after the last motor "
+    md << fmt::format("\nRuns: {} (`--first-seed {}`, `--repetitions {}`), the same seeds for every strategy. Config: "
+                      "`{}`{}.\n",
+                      seeds, first_seed, repetitions, config_file,
+                      overrides.empty() ? "" : fmt::format(", with `--set {}`", join(overrides, "`, `--set ")));
+    md << "\nRIT: mean (and median) Real Iteration Time of a run's planning gaps (the time before a motor "
+          "execution that evaluations were spent on), motion time excluded, averaged over the runs. DTW "
+          "discrepancy: DTW of the perceived feature trajectory against the action model. Fitness f: what the "
+          "strategy reports as its final fitness. A feature's column: its value perceived after the last motor "
           "execution.\n";
     cgda::write_file_atomically(fs::path(out_dir) / "table.md", md.str(), "the table");
     cgda::write_file_atomically(fs::path(out_dir) / "table.csv", csv.str(), "the table");
 
-    // Fig. 4: per feature, the generalized action against what the first run
-    // of each strategy achieved, at the goal each move aimed at.
+    // Fig. 4: per feature, the generalized action against what each
+    // strategy achieved at each goal: a band of mean ± sd over every run,
+    // the first run as a line, its retries as rings.
     std::vector<cgda::plot::Chart> charts;
     for (int f = 0; f < model.m(); ++f) {
       const std::string name = f < static_cast<int>(model.feature_names.size()) ? model.feature_names[f]
                                                                                  : fmt::format("feature {}", f);
-      cgda::plot::Chart chart{fmt::format("{}: {}", action, name), "intermediate goal", name, {}};
+      cgda::plot::Chart chart{fmt::format("{}: {}", action, name), "intermediate goal",
+                              labelled(name, unit_of(name)), {}};
       cgda::plot::Series x{"generalized action", {}, {}, cgda::plot::color(0), true, true};
       for (int j = 0; j < model.n(); ++j) x.x.push_back(j + 1), x.y.push_back(model.goals(j, f));
       chart.series.push_back(x);
       int k = 1;
       for (const auto& strategy : strategies) {
-        cgda::plot::Series s{strategy, {}, {}, cgda::plot::color(k++), true, false};
-        for (const auto& step : runs[strategy].front().steps)
-          s.x.push_back(step.move.goal + 1), s.y.push_back(step.features[f]);
-        chart.series.push_back(s);
+        const auto colour = cgda::plot::color(k++);
+        const std::string shown = display_name(strategy);
+        // The band: at each goal, over the runs that got there.
+        cgda::plot::Series band{shown + " mean ± sd", {}, {}, colour, false, false};
+        band.line = false;
+        std::vector<std::vector<std::optional<double>>> per_run;
+        for (const auto& report : runs[strategy]) per_run.push_back(at_goals(report, f, model.n()));
+        for (int j = 0; j < model.n(); ++j) {
+          Stat s;
+          for (const auto& values : per_run)
+            if (values[static_cast<std::size_t>(j)]) s.values.push_back(*values[static_cast<std::size_t>(j)]);
+          if (s.values.empty()) continue;
+          band.x.push_back(j + 1), band.y.push_back(s.mean());
+          band.band_low.push_back(s.mean() - s.sd()), band.band_high.push_back(s.mean() + s.sd());
+        }
+        chart.series.push_back(band);
+        const cgda::RunReport& first = runs[strategy].front();
+        cgda::plot::Series line{fmt::format("{} seed {}", shown, first.seed), {}, {}, colour, true, false};
+        const auto values = per_run.front();
+        for (int j = 0; j < model.n(); ++j)
+          if (values[static_cast<std::size_t>(j)])
+            line.x.push_back(j + 1), line.y.push_back(*values[static_cast<std::size_t>(j)]);
+        chart.series.push_back(line);
+        cgda::plot::Series rings = retries(first, f, [](std::size_t i, const cgda::StepRecord& step) {
+          (void)i;
+          return static_cast<double>(step.move.goal + 1);
+        });
+        if (!rings.x.empty()) {
+          rings.name = shown + " retries";
+          rings.rgb = colour;
+          chart.series.push_back(rings);
+        }
       }
+      chart.note = fmt::format("Bands: mean ± sd over {} (the feature after the last move aimed at each goal); "
+                               "lines: seed {}; rings: its retries.",
+                               seeds, first_seed);
       charts.push_back(chart);
     }
     cgda::plot::write_png(charts, fs::path(out_dir) / "goals.png");
+    cgda::plot::write_svg(charts, fs::path(out_dir) / "goals.svg");
 
     if (!intervention_file.empty()) {
       cgda::HostOptions options;
@@ -245,27 +386,47 @@ int main(int argc, char** argv) {
       // against undisturbed (nothing is assumed of it before the first move).
       const auto plotted = shown_features(asked_features, disturbed.feature_names, intervention_file);
       const auto undisturbed_it = runs.find(disturbed.strategy);
+      const auto moments = intervention_moments(intervention_file);
       std::vector<cgda::plot::Chart> intervention_charts;
       for (const auto& name : plotted) {
-        cgda::plot::Chart chart{fmt::format("{} over the run", name), "motor execution", name, {}};
-        const auto series = [&](const cgda::RunReport& r, const std::string& label, int c) {
-          cgda::plot::Series s{label, {}, {}, cgda::plot::color(c), true, c != 1};
+        const int u = feature_index(disturbed.feature_names, name);
+        const auto disturbed_units =
+            feature_units(intervention_file, overrides, static_cast<int>(disturbed.feature_names.size()));
+        const std::string unit = u >= 0 ? disturbed_units[static_cast<std::size_t>(u)] : "";
+        cgda::plot::Chart chart{fmt::format("{} over the run", name), "motor execution", labelled(name, unit), {}};
+        const auto add = [&](const cgda::RunReport& r, const std::string& label, int c) {
+          cgda::plot::Series s{label, {}, {}, cgda::plot::color(c), true, false};
           const int g = feature_index(r.feature_names, name);
-          if (g < 0) return s;
+          if (g < 0) return;
           for (std::size_t i = 0; i < r.steps.size(); ++i)
             s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[g]);
-          return s;
+          chart.series.push_back(s);
+          cgda::plot::Series rings =
+              retries(r, g, [](std::size_t i, const cgda::StepRecord&) { return static_cast<double>(i + 1); });
+          if (!rings.x.empty()) {
+            rings.name = chart.series.size() < 3 ? "retries" : "";  // one legend entry for the rings
+            rings.rgb = cgda::plot::color(c);
+            chart.series.push_back(rings);
+          }
         };
-        if (undisturbed_it != runs.end() && feature_index(undisturbed_it->second.front().feature_names, name) >= 0)
-          chart.series.push_back(series(undisturbed_it->second.front(), disturbed.strategy + " undisturbed", 2));
-        chart.series.push_back(series(disturbed, disturbed.strategy + " with interventions", 1));
+        if (undisturbed_it != runs.end())
+          add(undisturbed_it->second.front(), display_name(disturbed.strategy) + " undisturbed", 2);
+        add(disturbed, display_name(disturbed.strategy) + " with interventions", 1);
+        // The simulated robot applies it after that motor execution, before
+        // the perception that follows: that move's point already shows it.
+        for (int after : moments)
+          chart.marks.push_back({static_cast<double>(after), fmt::format("intervention after move {}", after)});
+        chart.note = fmt::format("Seed {}, one run each; rings: retries (moves after which the next one aimed at "
+                                 "the same goal).",
+                                 first_seed);
         intervention_charts.push_back(chart);
       }
       cgda::plot::write_png(intervention_charts, fs::path(out_dir) / "intervention.png");
+      cgda::plot::write_svg(intervention_charts, fs::path(out_dir) / "intervention.svg");
     }
     std::cout << md.str();
-    std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png{} and runs/*.json\n", out_dir,
-                             intervention_file.empty() ? "" : ", intervention.png");
+    std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png, goals.svg{} and runs/*.json\n", out_dir,
+                             intervention_file.empty() ? "" : ", intervention.png, intervention.svg");
     return 0;
   } catch (const cgda::Error& e) {
     std::cerr << "cgda-experiment: error: " << e.what() << "\n";

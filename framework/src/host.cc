@@ -163,6 +163,15 @@ Host Host::from_config(Config config, const HostOptions& options) {
       host.scales_[static_cast<Eigen::Index>(i)] = scales[i];
     }
   }
+  // Units of the features: labels for cgda-experiment's tables and plots,
+  // which read them from the config; the host only checks them (one string
+  // per feature, "" for none) and computes nothing with them.
+  if (action.has("units")) {
+    const auto units = action.get_strings("units");
+    if (static_cast<int>(units.size()) != host.model_.m())
+      action.fail("units", fmt::format("expected {} units (one per feature: {}), found {}", host.model_.m(),
+                                       join(names), units.size()));
+  }
   host.dtw_mode_ = action.get_choice("dtw", "independent", {"independent", "multivariate"}) == "multivariate"
                        ? DtwMode::multivariate
                        : DtwMode::independent;

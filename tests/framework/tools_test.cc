@@ -21,6 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::AllOf;
+using ::testing::ContainsRegex;
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
@@ -290,8 +292,12 @@ TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
   const Result r = experiment({"--out", "out"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = read_file(tmp_.path() / "out" / "table.md");
-  EXPECT_THAT(md, HasSubstr("| strategy | evaluations | fitness | discrepancy | rit_s | rit_median_s | "
-                            "goals_reached | reach | first |\n"));
+  EXPECT_THAT(md, HasSubstr("| Strategy | Evaluations | Fitness f | DTW discrepancy | RIT mean [s] | "
+                            "RIT median [s] | Goals reached | reach | first |\n"));
+  // Evaluations are whole numbers; the seeds and the config are named.
+  EXPECT_THAT(md, ContainsRegex("\\| TESTSTRATEGY \\| [0-9]+ ± [0-9]+ \\| [0-9]+\\.[0-9]{2} ± "));
+  EXPECT_THAT(md, HasSubstr("Runs: seed 1 (`--first-seed 1`, `--repetitions 1`)"));
+  EXPECT_THAT(md, HasSubstr("Config: `" + (tmp_.path() / "toy.toml").string() + "`"));
   EXPECT_EQ(r.out, md);
   const std::string csv = read_file(tmp_.path() / "out" / "table.csv");
   const auto header = csv_row(csv, 0);
@@ -310,13 +316,43 @@ TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
   EXPECT_EQ(values[14], "0");
   EXPECT_NEAR(std::stod(values[15]), first, 1e-8 * std::abs(first));
   EXPECT_TRUE(fs::exists(tmp_.path() / "out" / "goals.png"));
+  // The SVG beside it: a document with a band per strategy and its note.
+  const std::string svg = read_file(tmp_.path() / "out" / "goals.svg");
+  EXPECT_THAT(svg, StartsWith("<?xml"));
+  EXPECT_THAT(svg, EndsWith("</svg>\n"));
+  EXPECT_THAT(svg, HasSubstr("<polygon class=\"band\""));
+  EXPECT_THAT(svg, HasSubstr("TESTSTRATEGY mean ± sd"));
+  EXPECT_THAT(svg, HasSubstr("Bands: mean ± sd over seed 1"));
+}
+
+// [action] units label the feature columns and the plots' axes.
+TEST_F(Experiment, UnitsLabelTheFeatures) {
+  const fs::path config = write_config();
+  std::string text = read_file(config);
+  text.replace(text.find("scales = "), 0, "units = [\"m\", \"\"]\n");
+  write("toy.toml", text);
+  const Result r = run("cgda-experiment", {"--config", config.string(), "--strategies", "teststrategy", "-r", "2",
+                                           "--quiet", "--out", "out"},
+                       tmp_.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(read_file(tmp_.path() / "out" / "table.md"),
+              AllOf(HasSubstr("| reach [m] | first |\n"), HasSubstr("Runs: seeds 1\u20132")));
+  EXPECT_THAT(read_file(tmp_.path() / "out" / "goals.svg"), AllOf(HasSubstr(">reach [m]<"), HasSubstr(">first<")));
+  // One unit a feature: a wrong count is the config's error.
+  text.replace(text.find("units = "), std::string("units = [\"m\", \"\"]").size(), "units = [\"m\"]");
+  write("toy.toml", text);
+  const Result bad = run("cgda-experiment", {"--config", config.string(), "--strategies", "teststrategy", "-r", "1",
+                                             "--quiet", "--out", "out2"},
+                         tmp_.path());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("expected 2 units (one per feature: reach, first), found 1"));
 }
 
 TEST_F(Experiment, FeaturesNamesTheColumns) {
   const Result r = experiment({"--out", "out", "--features", "first"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = read_file(tmp_.path() / "out" / "table.md");
-  EXPECT_THAT(md, HasSubstr("| goals_reached | first |\n"));
+  EXPECT_THAT(md, HasSubstr("| Goals reached | first |\n"));
   EXPECT_THAT(md, Not(HasSubstr("reach |")));
   EXPECT_EQ(csv_row(read_file(tmp_.path() / "out" / "table.csv"), 0).back(), "first_sd");
 
