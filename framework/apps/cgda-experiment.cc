@@ -1,11 +1,14 @@
 // cgda-experiment: reproduces the paper's Tables I and II. Runs each strategy
-// R times with different seeds on one config, writes table.md and table.csv
-// (mean and standard deviation of each column), one JSON report per run, and
-// PNG plots: the generalized action against the goals each strategy achieved
-// (the paper's Fig. 4) and, with --intervention, the features over the moves
-// of an OET run that a person disturbs against an undisturbed one. The tables
-// give each feature's final value in a column headed by its name; the tool
-// knows no feature by name.
+// R times with different seeds on one config, writes table.md (readable
+// headers, the seeds and config named) and table.csv (mean and standard
+// deviation of each column), one JSON report per run, and plots as SVG and
+// PNG: the generalized action against the goals each strategy achieved (the
+// paper's Fig. 4: mean ± sd over the runs as bands, the first run as a line,
+// its retries as rings) and, with --intervention, the features over the
+// moves of an OET run that a person disturbs against an undisturbed one, the
+// intervention's moment marked. The tables give each feature's final value
+// in a column headed by its name (and its unit, from [action] units); the
+// tool knows no feature by name.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -297,7 +300,9 @@ int main(int argc, char** argv) {
           csv << ",,";
           continue;
         }
-        md << fmt::format(" {:.{}f} ± {:.{}f}", s.mean(), digits, s.sd(), digits);
+        // Halves round away from zero (1530.5 evaluations: 1531), not to even.
+        const auto shown = [digits](double v) { return digits == 0 ? std::round(v) : v; };
+        md << fmt::format(" {:.{}f} ± {:.{}f}", shown(s.mean()), digits, shown(s.sd()), digits);
         if (s.missing > 0) md << fmt::format(" ({} of {} runs)", s.values.size(), s.values.size() + s.missing);
         md << " |";
         csv << fmt::format(",{:.9g},{:.9g}", s.mean(), s.sd());
