@@ -82,7 +82,7 @@ TEST(Mind, FeaturePluginsInTheMindGiveTheSameRunAsTheSimulatorsState) {
 // 'tx' from its state"); simbody now reports every wrench axis of its
 // sensor, and the two paths agree in the probe states.
 TEST(Mind, ATorqueAxisServesTheMind) {
-  Host h = host("iron.toml", {model_of("tx"), "action.scales=[1.0]",
+  Host h = host("iron.toml", {model_of("tx"), "action.scales=[1.0]", "action.units=[\"N m\"]",
                               "features=[{plugin=\"wrench_axis\",axis=\"tx\"}]", "strategy.plugin=iet"});
   ASSERT_EQ(h.feature_paths().size(), 1u);
   EXPECT_TRUE(h.feature_paths()[0].mind_by_simulator);
@@ -109,7 +109,8 @@ std::string elbow_model() {
 }
 
 TEST(Mind, AFeatureTheSimulatorDoesNotNameServesTheMindThroughItsPlugin) {
-  Host h = host("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", kElbow, "strategy.plugin=iet"});
+  Host h = host("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.units=[\"m\",\"m\",\"m\"]",
+                              kElbow, "strategy.plugin=iet"});
   ASSERT_EQ(h.feature_paths().size(), 1u);
   EXPECT_FALSE(h.feature_paths()[0].mind_by_simulator);
   const RunReport r = h.run();
@@ -152,7 +153,8 @@ TEST(Mind, PaintedAreaInTheMindSeesWhatTheSimulatorCounts) {
 TEST(Mind, AskingForTheSimulatorsStateItDoesNotHaveIsAnError) {
   std::string elbow = kElbow;
   elbow.insert(elbow.size() - 2, ",mind=\"simulator\"");
-  const std::string e = error_of("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", elbow});
+  const std::string e =
+      error_of("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.units=[\"m\",\"m\",\"m\"]", elbow});
   EXPECT_THAT(e, AllOf(HasSubstr("features[0].mind"), HasSubstr("does not report (elbow_x, elbow_y, elbow_z)"),
                        HasSubstr("fz")));
 }
