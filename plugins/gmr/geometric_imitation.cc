@@ -235,7 +235,6 @@ RunResult GeometricImitation::run(Context& context) {
     error.push_back(s.error_m);
     reached.row(i) = s.reached.transpose();
   }
-  if (plot_) write_plot(reached);
 
   Eigen::MatrixXd achieved(moves, model.m());
   std::set<int> goals;
@@ -252,6 +251,7 @@ RunResult GeometricImitation::run(Context& context) {
     achieved.row(i) = perceived.features.transpose();
     goals.insert(move.goal);
   }
+  if (plot_) write_plot(reached);  // after the moves: no part of a planning gap (RIT)
   RunResult result;
   result.evaluations = iterations;
   result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);

@@ -183,6 +183,9 @@ std::vector<Check> write_configs(const fs::path& configs) {
       {{"--config", (configs / "paint-de.toml").string()}},
       {{"--config", (configs / "paint-sources.toml").string()}},
       {{"--config", (configs / "paint-teo-keys.toml").string()}},
+      // The geometric baseline (plugins/gmr), its demonstrations read in place.
+      {{"--config", (configs / "paint-gmr.toml").string(), "--set",
+        "strategy.gmr.data_dir=" + (fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018").string()}},
   };
   return checks;
 }
