@@ -265,8 +265,8 @@ void GeometricImitation::write_plot(const Eigen::MatrixXd& reached) const {
   auto column = [](const Eigen::MatrixXd& m, int c) {
     return std::vector<double>(m.col(c).data(), m.col(c).data() + m.rows());
   };
-  plot::Chart front{"front view: the path in the wall's plane", "y [m] (robot's left +)", "z [m]", {}};
-  plot::Chart depth{"x (into the wall) over normalised time", "normalised time", "x [m]", {}};
+  plot::Chart front{"front view (y, z): the path as the robot faces it", "y [m] (robot's left +)", "z [m]", {}};
+  plot::Chart depth{"x (forward, into the wall for paint) over normalised time", "normalised time", "x [m]", {}};
   plot::Chart height{"z over normalised time", "normalised time", "z [m]", {}};
   const std::array<unsigned char, 3> grey{170, 170, 170};
   for (std::size_t i = 0; i < demos_.size(); ++i) {

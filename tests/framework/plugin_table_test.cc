@@ -109,7 +109,7 @@ TEST_F(PluginTableTest, ASubTableThatNamesNoPluginIsRefused) {
   const Config config = Config::parse("[strategy]\nplugin = \"oet\"\n[strategy.oets]\nwindow = 2\n", "run.toml");
   EXPECT_THAT(error_of([&] { plugin_table(loader_, PluginKind::strategy, config.section("strategy")); }),
               AllOf(HasSubstr("run.toml:3:1: key 'strategy.oets': names no strategy plugin"),
-                    HasSubstr("fte, ie, iet, oet"), HasSubstr("did you mean 'oet'?")));
+                    HasSubstr("fte, gmr, ie, iet, oet"), HasSubstr("did you mean 'oet'?")));
   const Config kind = Config::parse("[optimizer]\nplugin = \"sst\"\n[optimizer.oet]\nwindow = 2\n", "run.toml");
   EXPECT_THAT(error_of([&] { plugin_table(loader_, PluginKind::optimizer, kind.section("optimizer")); }),
               HasSubstr("key 'optimizer.oet': 'oet' is a strategy plugin, not an optimizer plugin"));
