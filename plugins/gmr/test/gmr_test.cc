@@ -193,6 +193,21 @@ TEST(IronGmr, FollowsTheDemonstratedPath) {
   }
 }
 
+TEST(GmrConfigs, TheOtherStrategiesRunAsOnTheBaseConfig) {
+  // cgda-experiment --strategies gmr,fte,iet,oet on paint-gmr.toml and
+  // iron-gmr.toml: OET (and its options) as on paint.toml and iron.toml.
+  for (const std::string action : {"paint", "iron"}) {
+    HostOptions options;
+    options.seed = 2;
+    const auto base = Host::from_config(kConfigs / (action + ".toml"), options).run();
+    const auto gmr = run(action + "-gmr.toml", 2, {"strategy.plugin=oet"});
+    EXPECT_EQ(gmr.strategy, "oet");
+    ASSERT_EQ(gmr.steps.size(), base.steps.size()) << action;
+    for (std::size_t i = 0; i < base.steps.size(); ++i)
+      EXPECT_EQ(gmr.steps[i].move.joints_rad, base.steps[i].move.joints_rad) << action << " step " << i;
+  }
+}
+
 // The constructor on a table as a config file would hold it.
 GeometricImitation make(const std::string& toml) {
   return GeometricImitation(Config::parse(toml, (kConfigs / "strategy.toml").string()));
