@@ -294,6 +294,7 @@ void GeometricImitation::write_plot(const Eigen::MatrixXd& reached) const {
                             false});
     depth.series.push_back({"wall plane", {0.0, 1.0}, {mapping_.wall_x, mapping_.wall_x}, grey, false, false});
   }
+  if (plot_->has_parent_path()) fs::create_directories(plot_->parent_path());  // out/ on a fresh clone
   plot::write_png({front, depth, height}, *plot_);
   std::cerr << fmt::format("[gmr] plot written to {}\n", plot_->string());
 }

@@ -152,8 +152,9 @@ RunReport run(const std::string& config, std::uint64_t seed, std::vector<std::st
 }
 
 TEST(PaintGmr, ThePathMeetsTheWallAndEverySeedGivesTheSameRun) {
-  const fs::path plot = fs::path(CGDA_BINARY_DIR) / "gmr_test_paint.png";
-  fs::remove(plot);
+  // Its folder made as needed (out/ on a fresh clone).
+  const fs::path plot = fs::path(CGDA_BINARY_DIR) / "gmr_test_plots" / "paint.png";
+  fs::remove_all(plot.parent_path());
   const auto a = run("paint-gmr.toml", 1, {"strategy.gmr.plot=\"" + plot.string() + "\""});
   EXPECT_EQ(a.strategy, "gmr");
   const FinalFeature* painted = a.final_feature("painted_percent");
