@@ -31,12 +31,18 @@ install(TARGETS cgda EXPORT cgdaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBD
 install(DIRECTORY include/cgda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/generated/include/cgda/abi.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cgda)
 
+# The command line every tool shares (apps/cli.h): --version, usage errors.
+add_library(cgda_cli INTERFACE)
+target_include_directories(cgda_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_compile_definitions(cgda_cli INTERFACE CGDA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cgda_cli INTERFACE CLI11::CLI11)
+
 # Apps: apps/NAME.cc -> NAME, linked with libcgda and the CLI/logging/JSON libraries.
 file(GLOB CGDA_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 foreach(app_src IN LISTS CGDA_APPS)
   get_filename_component(app ${app_src} NAME_WE)
   add_executable(${app} ${app_src})
-  target_link_libraries(${app} PRIVATE cgda cgda_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt
+  target_link_libraries(${app} PRIVATE cgda cgda_cli cgda_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt
                         nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -5,6 +5,8 @@ foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
   cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus cgda_plot opencv_imgcodecs fmt::fmt)
 endforeach()
+# tools_test runs every tool (framework/apps, framework/dds/apps, the DDS benchmark) and checks --version.
+target_compile_definitions(tools_test PRIVATE CGDA_VERSION="${PROJECT_VERSION}")
 foreach(_sub plugins toy e2e sdk docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
     add_subdirectory(${_sub})

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
@@ -98,6 +99,7 @@ std::vector<std::string> shown_features(const std::vector<std::string>& asked, c
 int main(int argc, char** argv) {
   CLI::App app{"cgda-experiment: run strategies repeatedly on one action and tabulate them (the paper's "
                "Tables I and II, Fig. 4)"};
+  cgda::cli::setup(app, "cgda-experiment");
   std::string config_file, strategies_arg = "fte,iet,oet", out_dir, intervention_file, features_arg;
   int repetitions = 3;
   std::uint64_t first_seed = 1;
@@ -119,7 +121,7 @@ int main(int argc, char** argv) {
                  "comma-separated features of the action to tabulate (final value, one column each) and to "
                  "plot with --intervention; default: all");
   app.add_flag("--quiet,-q", quiet, "no progress lines, only the table");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
     const auto strategies = split(strategies_arg, ',');

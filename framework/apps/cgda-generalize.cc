@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli.h"
 #include "cgda/action_model.h"
 #include "cgda/error.h"
 
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
       "pooled over the demonstrations, whose normalised time is in [j/n, (j+1)/n). Every SOURCE is\n"
       "sliced into the same n and their columns are concatenated in the order given.",
       "cgda-generalize"};
+  cgda::cli::setup(app, "cgda-generalize");
   double t_min_s = 0.0;
   std::string out_file;
   std::string names_list;
@@ -68,14 +70,7 @@ int main(int argc, char** argv) {
       "Exit status 0 on success; on bad input, 1 and a message naming the file and line.\n"
       "Example (from the icra2018 dataset folder):\n"
       "  cgda-generalize --tmin 10 --names painted_percent 'paint/paintSquaresOnScreen/*.csv:2'\n");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cgda-generalize: error: " << e.what() << "\nRun with --help for more information.\n";
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 1;
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
     std::vector<cgda::DemonstrationSource> sources;

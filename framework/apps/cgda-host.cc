@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/progress_publisher.h"
@@ -215,6 +216,7 @@ int main(int argc, char** argv) {
       "on the simulator and motor execution on the robot. Prints one progress line per motor\n"
       "execution and a summary; --report writes the run as JSON.",
       "cgda-host"};
+  cgda::cli::setup(app, "cgda-host");
   std::string config_file;
   bool check = false;
   bool list = false;
@@ -254,15 +256,7 @@ int main(int argc, char** argv) {
       "Plugins are searched in the config's [plugins] paths, then CGDA_PLUGIN_PATH (':'-separated),\n"
       "then the build tree and the install prefix.\n"
       "Example: cgda-host --config configs/paint.toml --report paint.json");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return error(kConfigError, std::string(e.what()) + " (run with --help for usage)");
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
     if (list) return list_plugins(config_file);

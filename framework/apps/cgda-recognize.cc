@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli.h"
 #include "cgda/action_model.h"
 #include "cgda/error.h"
 #include "cgda/recognition.h"
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
       "(the paper's) one scalar DTW a feature with cost |o - x| / s_i, summed over features; in\n"
       "multivariate mode one DTW with cost sqrt(sum_i ((o_i - x_i) / s_i)^2).",
       "cgda-recognize"};
+  cgda::cli::setup(app, "cgda-recognize");
   std::string model_file;
   std::string observed_file;
   std::string mode_name = "independent";
@@ -58,14 +60,7 @@ int main(int argc, char** argv) {
                  "divided by it (the reference iron action: 1,1,1,300)");
   app.footer("Output: the discrepancy on stdout, printed so that it reads back as the same double.\n"
              "Exit status 0 on success; on bad input, 1 and a message naming the file and line.\n");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cgda-recognize: error: " << e.what() << "\nRun with --help for more information.\n";
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 1;
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
     const std::vector<double> scales = parse_scales(scales_list);

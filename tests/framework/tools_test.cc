@@ -1,6 +1,7 @@
 // cgda-generalize, cgda-recognize and cgda-experiment run as processes, as a
 // user runs them.
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -56,6 +57,45 @@ double parse_output(const std::string& out) {
   EXPECT_EQ(ec, std::errc{}) << out;
   EXPECT_EQ(std::string(ptr), "\n") << out;
   return v;
+}
+
+// ---------------------------------------------------------------- every tool
+
+// The tools: one a source file of the framework's apps, DDS apps and benchmarks.
+std::vector<std::string> all_tools() {
+  std::vector<std::string> out;
+  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench"}) {
+    if (!fs::is_directory(kRepo / dir)) continue;
+    for (const auto& e : fs::directory_iterator(kRepo / dir))
+      if (e.path().extension() == ".cc") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every tool: a usage error exits 2 and names the option; --version prints
+// the project's version; usage lines name the tool, not its path.
+TEST_F(Tools, EveryToolSharesTheCommandLine) {
+  const auto tools = all_tools();
+  ASSERT_GE(tools.size(), 8u);
+  for (const std::string& tool : tools) {
+    SCOPED_TRACE(tool);
+    if (!fs::exists(kBin / tool) && tool == "cgda-dds-bench") continue;  // built with the benchmarks only
+    const Result bad = run(tool, {"--no-such-option"}, tmp_.path());
+    EXPECT_EQ(bad.status, 2) << bad.err;
+    EXPECT_EQ(bad.out, "");
+    EXPECT_THAT(bad.err, AllOf(StartsWith(tool + ": error: "), HasSubstr("unknown option '--no-such-option'"),
+                               HasSubstr("run " + tool + " --help")));
+    const Result bad_value = run(tool, {"--no-such-option=3"}, tmp_.path());
+    EXPECT_EQ(bad_value.status, 2) << bad_value.err;
+    EXPECT_THAT(bad_value.err, HasSubstr("'--no-such-option"));
+    const Result version = run(tool, {"--version"}, tmp_.path());
+    EXPECT_EQ(version.status, 0) << version.err;
+    EXPECT_EQ(version.out, tool + " " + CGDA_VERSION + "\n");
+    const Result help = run(tool, {"--help"}, tmp_.path());
+    EXPECT_EQ(help.status, 0) << help.err;
+    EXPECT_THAT(help.out, AllOf(HasSubstr("Usage: " + tool + " "), HasSubstr("--version"), Not(HasSubstr("bin/"))));
+  }
 }
 
 // ---------------------------------------------------------------- cgda-generalize

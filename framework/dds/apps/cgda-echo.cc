@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/config.h"
 #include "cgda/dds/json.h"
 #include "cgda/dds/participant.h"
@@ -259,6 +260,7 @@ int main(int argc, char** argv) {
       "Joins on loopback only (the framework's default participant) unless --config names a [dds] table\n"
       "with interfaces/peers, or FASTRTPS_DEFAULT_PROFILES_FILE points to an XML profile.",
       "cgda-echo"};
+  cgda::cli::setup(app, "cgda-echo");
   std::string topic;
   bool list = false;
   long count = 0;
@@ -277,7 +279,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--type", type, "DDS type name, when discovery does not tell it (e.g. cgda::msg::JointState)");
   app.add_option("--config,-c", config_file, "TOML file whose [dds] table sets up the participant");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   if (list == !topic.empty()) {
     std::cerr << "cgda-echo: give either --list or a TOPIC (see --help)\n";

@@ -31,6 +31,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/robot_table.h"
@@ -283,6 +284,7 @@ int main(int argc, char** argv) {
       "cgda-generalize makes an action model of it. Either the values of one topic (--topic) or\n"
       "the features of a run config computed from the robot's streams (--features).",
       "cgda-record"};
+  cgda::cli::setup(app, "cgda-record");
   std::string topic, features_config, out_file;
   double duration_s = 0, rate_hz = 0, startup_timeout_s = 10;
   long count = 0;
@@ -312,14 +314,7 @@ int main(int argc, char** argv) {
       "1 nothing arrived or a feature failed; 2 bad command line or config.\n"
       "Example: cgda-record --features configs/iron-teo.toml --duration 20 --out iron/demo-1.csv\n"
       "         cgda-generalize --tmin 3 --names ee_x,ee_y,ee_z,fz 'iron/demo-*.csv:2,3,4,5'");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cgda-record: error: " << e.what() << " (run with --help for usage)\n";
-    return kUsage;
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
   if (topic.empty() && features_config.empty()) {
     std::cerr << "cgda-record: error: expected --topic TOPIC or --features CONFIG (run with --help for usage)\n";
     return kUsage;

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/config.h"
 #include "cgda/dds/world_server.h"
 #include "cgda/error.h"
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
       "interventions ([[interventions]]) change the world mid-run, as a person would.\n"
       "Run the host against it with a config whose [robot] plugin is \"teo\".",
       "cgda-world"};
+  cgda::cli::setup(app, "cgda-world");
   std::string config_file;
   double duration_s = 0;
   std::vector<std::string> overrides;
@@ -59,14 +61,7 @@ int main(int argc, char** argv) {
       "2 the config or the command line is wrong.\n"
       "Example: cgda-world --config configs/paint-world.toml &\n"
       "         cgda-host --config configs/paint-teo.toml");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cgda-world: error: " << e.what() << " (run with --help for usage)\n";
-    return kConfigError;
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   std::unique_ptr<cgda::dds::WorldServer> world;
   try {

@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/publisher.h"
 #include "cgda/dds/stamp.h"
@@ -173,6 +174,7 @@ void camera_stream(const dds::Participant& p, int width, int height, double seco
 
 int main(int argc, char** argv) {
   CLI::App app{"cgda-dds-bench: DDS round trip and camera stream on loopback, between two processes"};
+  cgda::cli::setup(app, "cgda-dds-bench");
   int domain = 200;
   int samples = 1000;
   double seconds = 3;
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "camera stream duration [s]")->check(CLI::PositiveNumber);
   app.add_option("--width", width, "frame width [pixel]")->check(CLI::PositiveNumber);
   app.add_option("--height", height, "frame height [pixel]")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   // Fork before any DDS thread exists.
   const pid_t child = fork();
