@@ -16,6 +16,7 @@ using namespace config_internal;
 
 bool Config::has(std::string_view key) const {
   const std::string at = scope(key);
+  note_probe(*state_, at, key);
   std::lock_guard lock(state_->mutex);
   return resolve(*state_, at, key).node != nullptr;
 }

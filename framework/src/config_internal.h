@@ -78,6 +78,9 @@ void mark_used(Config::State& s, const std::string& full);
 // Records that `key` below `prefix` was asked for (Config::queries()).
 void note_query(const Config::State& s, const std::string& prefix, std::string_view key, std::string type,
                 std::optional<std::string> def = std::nullopt);
+// Records that `key` below `prefix` was asked by has(): the code goes on
+// without it, so it is optional.
+void note_probe(const Config::State& s, const std::string& prefix, std::string_view key);
 // Records that the table `prefix` was read as names (Config::keys()).
 void note_name_table(const Config::State& s, const std::string& prefix);
 std::string quoted(const std::string& text);

@@ -24,6 +24,7 @@ struct QueryLog {
   std::vector<Config::KeyQuery> rows;
   std::map<std::pair<std::string, std::string>, std::size_t> index;  // (source, key) -> row
   std::set<std::pair<std::string, std::string>> name_tables;         // (source, table) read by keys()
+  std::set<std::pair<std::string, std::string>> probed;              // (source, key) asked by has()
 };
 
 QueryLog& query_log() {
@@ -57,6 +58,15 @@ void note_query(const Config::State& s, const std::string& prefix, std::string_v
   }
   auto& row = log.rows[it->second];
   if (!row.default_value && def) row.default_value = std::move(def);
+}
+
+void note_probe(const Config::State& s, const std::string& prefix, std::string_view key) {
+  std::string full = fold_indexes(join(prefix, key));
+  QueryLog& log = query_log();
+  std::lock_guard lock(log.mutex);
+  const auto [parent, leaf] = split_last(full);
+  if (!parent.empty() && log.name_tables.count({s.source, parent})) full = parent + ".*";
+  log.probed.insert({s.source, full});
 }
 
 void note_name_table(const Config::State& s, const std::string& prefix) {
@@ -246,7 +256,9 @@ void Config::check_all_used() const {
 std::vector<Config::KeyQuery> Config::queries() {
   QueryLog& log = query_log();
   std::lock_guard lock(log.mutex);
-  return log.rows;
+  std::vector<Config::KeyQuery> rows = log.rows;
+  for (auto& row : rows) row.required = !row.default_value && !log.probed.count({row.source, row.key});
+  return rows;
 }
 
 }  // namespace cgda

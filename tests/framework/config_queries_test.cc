@@ -50,6 +50,21 @@ TEST(ConfigQueries, RecordTypeRangeAndDefaultOfAskedKeysPresentOrNot) {
   EXPECT_FALSE(needed->default_value);
 }
 
+// Required: no default and read without asking has() first.
+TEST(ConfigQueries, OnlyKeysTheCodeCannotDoWithoutAreRequired) {
+  const std::string src = "queries-required.toml";
+  const auto c = Config::parse("present = [1.0]\nname = \"x\"\n", src);
+  if (c.has("present")) c.get_numbers("present");
+  if (c.has("absent")) c.get_numbers("absent");
+  c.get_string("name");
+  c.get_number("with_default", 2.0);
+  EXPECT_FALSE(query(src, "present")->required);
+  EXPECT_FALSE(query(src, "present")->default_value);
+  EXPECT_FALSE(query(src, "absent").has_value());  // has() alone asks for nothing
+  EXPECT_TRUE(query(src, "name")->required);
+  EXPECT_FALSE(query(src, "with_default")->required);
+}
+
 TEST(ConfigQueries, FoldArrayIndexesAndNameTables) {
   const std::string src = "queries-fold.toml";
   const auto c = Config::parse(

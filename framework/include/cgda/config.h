@@ -97,7 +97,10 @@ class Config {
     // "table", "tables", with a range ("integer in [1, 100]") or a choice
     // ("one of independent, multivariate").
     std::string type;
-    std::optional<std::string> default_value;  // TOML text; none when required
+    std::optional<std::string> default_value;  // TOML text; none when required or optional without one
+    // False when the key has a default or the code asked has() before reading
+    // it (an optional key: the code works without it).
+    bool required = true;
   };
   // Every key asked of any Config in this process, in the order first asked.
   static std::vector<KeyQuery> queries();
