@@ -12,6 +12,8 @@ namespace cgda {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Bounds this close to a joint's limit [deg] are the limit (no warning).
+constexpr double kLimitToleranceDeg = 1e-6;
 
 int index_of(const std::vector<std::string>& names, const std::string& name) {
   const auto it = std::find(names.begin(), names.end(), name);
@@ -83,18 +85,22 @@ std::vector<std::string> GeneMap::clamp_to(const std::vector<std::pair<double, d
     double a = g.sign * (lo_rad / kDegToRad - g.offset_deg);
     double b = g.sign * (hi_rad / kDegToRad - g.offset_deg);
     if (a > b) std::swap(a, b);
-    const double lower = std::max(g.lower_deg, a), upper = std::min(g.upper_deg, b);
+    // A bound within kLimitToleranceDeg of the joint's limit is that limit
+    // (a config writes 70 for a limit of 1.2217304764 rad = 70.00000000002
+    // deg): it is narrowed (or widened) to it without a word.
+    double lower = std::max(g.lower_deg, a), upper = std::min(g.upper_deg, b);
+    if (std::abs(g.lower_deg - a) <= kLimitToleranceDeg) lower = a;
+    if (std::abs(g.upper_deg - b) <= kLimitToleranceDeg) upper = b;
     if (!(lower < upper))
       throw Error(fmt::format("gene {} (joint '{}'): bounds [{}, {}] deg lie outside the joint's limits, which allow "
                               "genes in [{:.3f}, {:.3f}] deg",
                               i, g.joint, g.lower_deg, g.upper_deg, a, b));
-    if (lower != g.lower_deg || upper != g.upper_deg) {
+    if (std::abs(lower - g.lower_deg) > kLimitToleranceDeg || std::abs(upper - g.upper_deg) > kLimitToleranceDeg)
       warnings.push_back(fmt::format("gene {} (joint '{}'): bounds [{}, {}] deg clamped to [{:.3f}, {:.3f}] deg, the "
                                      "joint's limits",
                                      i, g.joint, g.lower_deg, g.upper_deg, lower, upper));
-      g.lower_deg = lower;
-      g.upper_deg = upper;
-    }
+    g.lower_deg = lower;
+    g.upper_deg = upper;
   }
   return warnings;
 }

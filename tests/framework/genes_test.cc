@@ -86,6 +86,24 @@ TEST(GeneMap, ClampsBoundsToJointLimitsWithAWarning) {
   EXPECT_EQ(map.bounds().upper[1], 100);
 }
 
+// Bounds within 1e-6 deg of a joint's limit (TEO's limits in radians are
+// 70.00000000002 deg and the like) are that limit, exactly and silently;
+// bounds that move further are narrowed with a warning.
+TEST(GeneMap, BoundsAtTheLimitsWithinATolerancePassSilently) {
+  const double limit_rad = 1.2217304764;  // TEO's r_shoulder_roll: 70.00000000002 deg
+  const double limit_deg = limit_rad / kDeg;
+  ASSERT_GT(limit_deg, 70.0);
+  auto map = GeneMap({{"a", 1, 0, -15, 70}, {"b", -1, 0, -70, 15}}, {"a", "b"}, {0.0, 0.0});
+  EXPECT_TRUE(map.clamp_to({{-15.000000000004 * kDeg, limit_rad}, {-limit_rad, 70 * kDeg}}).empty());
+  EXPECT_EQ(map.bounds().upper[0], limit_deg);  // the limit itself, as when narrowed from above
+  EXPECT_NEAR(map.bounds().lower[1], -70.0, 1e-12);
+  auto wide = GeneMap({{"a", 1, 0, -15, 100}}, {"a"}, {0.0});
+  const auto warnings = wide.clamp_to({{-15 * kDeg, limit_rad}});
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("clamped"));
+  EXPECT_EQ(wide.bounds().upper[0], limit_deg);
+}
+
 TEST(GeneMap, BoundsOutsideTheLimitsAreAnError) {
   auto map = GeneMap({{"a", 1, 0, 50, 100}}, {"a"}, {0.0});
   try {

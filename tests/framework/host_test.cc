@@ -456,6 +456,7 @@ TEST_P(RealConfigTest, CheckPasses) {
   const Outcome o = host("--config " + file.string() + " --check");
   EXPECT_EQ(o.status, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr(file.string() + ": ok"));
+  EXPECT_EQ(o.err, "") << "a shipped config runs without warnings";
 }
 
 // Switching the plugin of a shipped config from the command line keeps it

@@ -1,4 +1,4 @@
-// Genes to joints (SPEC §5): which joints the genes drive, in which order,
+// Genes to joints (docs/algorithms.md §5): which joints the genes drive, in which order,
 // with sign, offset and bounds in degrees; every other joint holds a
 // configured value.
 //   joint = held value for undriven joints
@@ -38,7 +38,9 @@ class GeneMap {
   Bounds bounds() const;  // degrees, per gene
   // Narrows every gene's bounds to what its joint's limits [rad] allow (the
   // paper's [-15, 100] deg exceeds some of TEO's joints) and returns one
-  // warning per gene narrowed; bounds entirely outside the limits throw.
+  // warning per gene whose bounds move by more than 1e-6 deg; a bound within
+  // 1e-6 deg of its limit is set to the limit silently. Bounds entirely
+  // outside the limits throw.
   std::vector<std::string> clamp_to(const std::vector<std::pair<double, double>>& limits_rad);
   // Full joint vector [rad] for one DoF-sized slice of genes [deg].
   void to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const;
