@@ -47,7 +47,7 @@ struct Stat {
   }
 };
 
-// RIT of one run: the mean of its planning gaps (SPEC §7). A gap is the time
+// RIT of one run: the mean of its planning gaps (docs/algorithms.md §7). A gap is the time
 // before a motor execution that evaluations were spent on; an offline
 // strategy has one (its whole plan), OET one per move.
 double run_rit(const cgda::RunReport& report) {
@@ -105,13 +105,13 @@ int main(int argc, char** argv) {
   std::uint64_t first_seed = 1;
   std::vector<std::string> overrides;
   bool quiet = false;
-  app.add_option("--config", config_file, "run config (e.g. configs/paint.toml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--config,-c", config_file, "run config (e.g. configs/paint.toml)")->required()->check(CLI::ExistingFile);
   app.add_option("--strategies", strategies_arg, "comma-separated strategy plugins")->capture_default_str();
   app.add_option("--repetitions,-r", repetitions, "runs per strategy, seeds first-seed, first-seed+1, ...")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--first-seed", first_seed, "seed of the first repetition")->capture_default_str();
-  app.add_option("--out", out_dir, "output folder (created)")->required();
+  app.add_option("--out,-o", out_dir, "output folder (created)")->required();
   app.add_option("--set", overrides, "override a config key for every run: KEY=VALUE (repeatable)");
   app.add_option("--intervention", intervention_file,
                  "a config whose robot is disturbed mid-run (e.g. configs/paint-intervention.toml): run its "

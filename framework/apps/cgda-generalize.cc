@@ -1,11 +1,14 @@
-// cgda-generalize: demonstrations -> action model file (SPEC §2, paper eq. 1–2).
+// cgda-generalize: demonstrations -> action model file (docs/algorithms.md §2, paper eq. 1–2).
 #include <algorithm>
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "cli.h"
 #include "cgda/action_model.h"
@@ -39,7 +42,7 @@ std::vector<std::string> split_names(const std::string& list) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Generalizes demonstrations into an action model: n intermediate goals in feature space\n"
-      "(SPEC §2, paper eq. 1-2). Each demonstration's time is normalised to [0, 1];\n"
+      "(docs/algorithms.md §2, paper eq. 1-2). Each demonstration's time is normalised to [0, 1];\n"
       "n = floor(D_time / T_min), where D_time is the mean over the demonstrations of the first\n"
       "SOURCE of their durations rounded up to whole seconds; goal j is the mean of all samples,\n"
       "pooled over the demonstrations, whose normalised time is in [j/n, (j+1)/n). Every SOURCE is\n"
@@ -54,27 +57,48 @@ int main(int argc, char** argv) {
                  "T_min: the shortest time between two intermediate goals, in seconds (required: it is\n"
                  "a property of the action, e.g. 10 for paint, 3 for iron; there is no sensible default)")
       ->required();
-  app.add_option("--out", out_file,
+  app.add_option("--out,-o", out_file,
                  "Write the model to FILE (atomically: temp file + rename) instead of stdout");
   app.add_option("--names", names_list,
                  "Feature names, one a column, comma-separated (e.g. ee_x,ee_y,ee_z,fz); written as the\n"
                  "model's '# features:' line");
+  std::string data_dir;
+  app.add_option("--data-dir", data_dir,
+                 "Folder the GLOBs are relative to (default: env CGDA_DATA, else the current directory),\n"
+                 "e.g. the icra2018 dataset folder (docs/algorithms.md §1)");
   app.add_option("SOURCE", source_specs,
                  "GLOB:FIELDS, e.g. 'iron/teo/rightArm/*.csv:2,3,4': the files matched by GLOB (sorted;\n"
-                 "relative to the current directory) and their 0-based value FIELDS (field 0 is an id,\n"
+                 "relative to --data-dir) and their 0-based value FIELDS (field 0 is an id,\n"
                  "field 1 the time in seconds). Quote the glob so the shell does not expand it.")
       ->required();
   app.footer(
       "Output: the model (one row per goal, one column per feature) on stdout or in --out, and one\n"
       "line on stderr: n=N D_time=SECONDS demonstrations=K (K = demonstrations of the first SOURCE).\n"
       "Exit status 0 on success; on bad input, 1 and a message naming the file and line.\n"
-      "Example (from the icra2018 dataset folder):\n"
-      "  cgda-generalize --tmin 10 --names painted_percent 'paint/paintSquaresOnScreen/*.csv:2'\n");
+      "The demonstrations of the shipped models are the icra2018 dataset (docs/algorithms.md §1).\n"
+      "Example:\n"
+      "  cgda-generalize --data-dir ../shared/datasets/icra2018 --tmin 10 --names painted_percent \\\n"
+      "      'paint/paintSquaresOnScreen/*.csv:2'\n");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
+    if (data_dir.empty())
+      if (const char* env = std::getenv("CGDA_DATA"); env != nullptr) data_dir = env;
+    const bool from_env = !data_dir.empty() && app.count("--data-dir") == 0;
+    if (!data_dir.empty()) {
+      std::error_code ec;
+      cgda::require(std::filesystem::is_directory(data_dir, ec),
+                    fmt::format("{} '{}': no such folder; it should hold the demonstrations (e.g. the icra2018 "
+                                "dataset, see docs/algorithms.md §1)",
+                                from_env ? "CGDA_DATA" : "--data-dir", data_dir));
+    }
     std::vector<cgda::DemonstrationSource> sources;
-    for (const std::string& spec : source_specs) sources.push_back(cgda::DemonstrationSource::parse(spec));
+    for (const std::string& spec : source_specs) {
+      cgda::DemonstrationSource source = cgda::DemonstrationSource::parse(spec);
+      if (!data_dir.empty() && std::filesystem::path(source.glob).is_relative())
+        source.glob = (std::filesystem::path(data_dir) / source.glob).string();
+      sources.push_back(std::move(source));
+    }
     const std::vector<std::string> names = split_names(names_list);
     int n = 0;
     double d_time_s = 0.0;
@@ -98,7 +122,7 @@ int main(int argc, char** argv) {
     const std::string summary =
         "n=" + std::to_string(n) + " D_time=" + shortest(d_time_s) + " demonstrations=" +
         std::to_string(demonstrations);
-    const std::string comment = "CGDA action model (SPEC §2): " + std::to_string(model.n()) +
+    const std::string comment = "CGDA action model (docs/algorithms.md §2): " + std::to_string(model.n()) +
                                 " intermediate goals (rows) x " + std::to_string(model.m()) +
                                 " features (columns)\nmade by: " + command + "\n" + summary;
 

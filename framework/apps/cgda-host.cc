@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -224,7 +226,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   std::uint64_t seed = 0;
   std::string report_file;
-  app.add_option("--config", config_file, "The run config (TOML), e.g. configs/paint.toml");
+  app.add_option("--config,-c", config_file, "The run config (TOML), e.g. configs/paint.toml");
   app.add_flag("--check", check,
                "Load the config, construct every plugin and check the model against the features and\n"
                "every key; print what was loaded and exit (0 when all is well)");
@@ -242,15 +244,21 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   auto* seed_option = app.add_option("--seed", seed, "Random seed (replaces run.seed)");
   app.add_option("--report", report_file, "Write the run report (JSON) to FILE, atomically");
-  app.add_flag("--quiet", quiet, "No progress lines or summary (errors still go to stderr)");
+  app.add_flag("--quiet,-q", quiet, "No progress lines or summary (errors still go to stderr)");
   bool list_keys = false;
   app.add_flag("--list-keys", list_keys,
                "With --check: also print every config key the host and the plugins asked for, present or\n"
-               "not (file, key, type, default), tab-separated; the config reference is tested against it");
+               "not (file, key, type, default, else (required) or (optional)), tab-separated; the config\n"
+               "reference is tested against it");
   bool no_dds = false;
   app.add_flag("--no-dds", no_dds,
                "Do not publish the run on DDS (by default: cgda/action_model, cgda/progress, cgda/summary\n"
-               "on the localhost-only participant; [dds] table of the config, domain from CGDA_DOMAIN)");
+               "on the localhost-only participant; [dds] table of the config)");
+  std::optional<int> domain;
+  app.add_option("--domain,-d", domain,
+                 "DDS domain id of the run: the topics it publishes and a DDS robot's ([robot.dds])\n"
+                 "(default: the config's [dds] / [robot.dds] domain, else env CGDA_DOMAIN, else 0)")
+      ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.footer(
       "Exit status: 0 ok; 1 the run failed (e.g. the robot); 2 the config or the command line is wrong.\n"
       "Plugins are searched in the config's [plugins] paths, then CGDA_PLUGIN_PATH (':'-separated),\n"
@@ -281,7 +289,8 @@ int main(int argc, char** argv) {
   // far as it got: a robot that is not there still had its keys read).
   const auto print_keys = [] {
     for (const auto& q : cgda::Config::queries())
-      std::cout << fmt::format("{}\t{}\t{}\t{}\n", q.source, q.key, q.type, q.default_value.value_or("(required)"));
+      std::cout << fmt::format("{}\t{}\t{}\t{}\n", q.source, q.key, q.type,
+                               q.required ? "(required)" : q.default_value.value_or("(optional)"));
   };
   cgda::dds::ParticipantOptions participant_options;
   try {
@@ -293,7 +302,13 @@ int main(int argc, char** argv) {
       const std::size_t eq = assignment.find('=');
       if (eq != std::string::npos && eq != 0) config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
     }
+    if (domain) {
+      // --domain is every participant's of the run: the robot driver's too.
+      ::setenv("CGDA_DOMAIN", std::to_string(*domain).c_str(), 1);
+      if (config.has("robot.dds.domain")) config.set("robot.dds.domain", std::to_string(*domain));
+    }
     participant_options = dds_options(config);
+    if (domain) participant_options.domain_id = domain;
     host.emplace(cgda::Host::from_config(config, options));
   } catch (const cgda::Error& e) {
     if (list_keys) print_keys();
@@ -308,6 +323,15 @@ int main(int argc, char** argv) {
     for (const auto& w : host->warnings()) std::cerr << "cgda-host: warning: " << w << "\n";
   if (check) {
     print_check(config_file, *host);
+    if (no_dds) {
+      std::cout << "  dds        off (--no-dds)\n";
+    } else {
+      try {
+        std::cout << fmt::format("  dds        domain {}\n", cgda::dds::resolve_domain_id(participant_options.domain_id));
+      } catch (const std::exception& e) {
+        return error(kConfigError, e.what());
+      }
+    }
     if (list_keys) print_keys();
     return 0;
   }

@@ -5,6 +5,8 @@ file(GLOB _dds_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 # A peer process for the multi-process and network-namespace tests.
 add_executable(cgda_dds_peer ${CMAKE_CURRENT_SOURCE_DIR}/dds_peer.cc)
 target_link_libraries(cgda_dds_peer PRIVATE cgda_dds cgda_warnings CLI11::CLI11)
+# A test helper, not a tool: out of bin/ (which holds the tools a user runs).
+set_target_properties(cgda_dds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/dds/bin)
 foreach(_src IN LISTS _dds_tests)
   get_filename_component(_name ${_src} NAME_WE)
   cgda_add_test(${_name} SOURCES ${_src} LIBS cgda_dds)

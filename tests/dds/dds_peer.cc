@@ -1,8 +1,8 @@
 // A DDS peer process for the multi-process tests: publishes or receives
 // msg::JointState samples on one topic with the framework's default
 // (localhost-only) participant. Exit code 0 when the exchange happened.
-//   cgda_dds_peer publish TOPIC --domain D [--timeout S] [--qos command|sensor|latched]
-//   cgda_dds_peer receive TOPIC --domain D [--count N] [--timeout S] [--qos ...]
+//   cgda_dds_peer publish TOPIC --domain D [--duration S] [--qos command|sensor|latched]
+//   cgda_dds_peer receive TOPIC --domain D [--count N] [--duration S] [--qos ...]
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("topic", topic, "topic name")->required();
   app.add_option("--domain", domain, "domain id")->required();
   app.add_option("--count", count, "samples to receive (receive) / readers to wait for is 1 (publish)");
-  app.add_option("--timeout", timeout_s, "seconds before giving up");
+  app.add_option("--duration", timeout_s, "seconds before giving up");
   app.add_option("--qos", qos_name, "command, sensor or latched")->check(CLI::IsMember({"command", "sensor", "latched"}));
   CLI11_PARSE(app, argc, argv);
 

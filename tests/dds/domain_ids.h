@@ -24,6 +24,9 @@ inline constexpr int kEchoSamples = 130;
 inline constexpr int kEchoList = 131;
 inline constexpr int kEchoLatched = 132;
 inline constexpr int kEchoNobody = 133;
+inline constexpr int kEchoNoWriterYet = 134;
+inline constexpr int kEchoDomainFlag = 135;
+inline constexpr int kEchoDomainEnv = 136;
 inline constexpr int kProgress = 140;
 inline constexpr int kProgressChecks = 141;
 // world_test.cc: cgda-world, cgda-host over DDS, cgda-record.
@@ -35,5 +38,8 @@ inline constexpr int kWorldIron = 173;
 inline constexpr int kWorldServerFollows = 174;
 inline constexpr int kWorldServerTicks = 175;
 inline constexpr int kWorldServerErrors = 176;
+// world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
+inline constexpr int kDomainEnv = 177;
+inline constexpr int kDomainFlag = 178;
 
 }  // namespace cgda::dds::test_domain

@@ -1,6 +1,8 @@
 // cgda-echo against publishers in this process (host loopback): samples as
 // JSON lines, the topic list, a late join to latched progress, errors.
 #include <atomic>
+#include <chrono>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -70,7 +72,7 @@ TEST(CgdaEcho, HelpNamesTheModes) {
   EXPECT_EQ(result.exit_code, 0);
   EXPECT_THAT(result.output, HasSubstr("--list"));
   EXPECT_THAT(result.output, HasSubstr("--count"));
-  EXPECT_THAT(result.output, HasSubstr("--timeout"));
+  EXPECT_THAT(result.output, HasSubstr("--duration"));
   const auto neither = test::run(kEcho, 10);
   EXPECT_EQ(neither.exit_code, 2);
   EXPECT_THAT(neither.output, HasSubstr("either --list or a TOPIC"));
@@ -83,7 +85,7 @@ TEST(CgdaEcho, PrintsSamplesOfOneTopic) {
   wrench.fz(-29.5);
   Stream<msg::Wrench> stream(p, topics::wrench("teo", "jr3"), wrench);
   const auto result =
-      test::run(kEcho + " teo/jr3/wrench --count 3 --timeout 10 --domain " + std::to_string(test_domain::kEchoSamples));
+      test::run(kEcho + " teo/jr3/wrench --count 3 --duration 10 --domain " + std::to_string(test_domain::kEchoSamples));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto lines = json_lines(result.output);
   ASSERT_EQ(lines.size(), 3u);
@@ -104,11 +106,12 @@ TEST(CgdaEcho, ListsTopicsWithTheirTypes) {
   Stream<msg::Image> camera(p, topics::image("teo", "camera"), image);
   Stream<msg::JointState> arm(p, topics::joint_state("teo", "rightArm"), msg::JointState{});
   const auto result =
-      test::run(kEcho + " --list --count 2 --timeout 10 --domain " + std::to_string(test_domain::kEchoList));
+      test::run(kEcho + " --list --count 2 --duration 10 --domain " + std::to_string(test_domain::kEchoList));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("teo/camera/rgb\tcgda::msg::Image\t1 writer(s)"));
   EXPECT_THAT(result.output, HasSubstr("teo/rightArm/state\tcgda::msg::JointState\t1 writer(s)"));
   EXPECT_THAT(result.output, HasSubstr("best-effort volatile"));
+  EXPECT_THAT(result.output, HasSubstr("2 topic(s) on DDS domain " + std::to_string(test_domain::kEchoList)));
 }
 
 TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
@@ -127,7 +130,7 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
     progress.publish_step(step);
   }
   progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.01});
-  const std::string d = " --timeout 10 --domain " + std::to_string(test_domain::kEchoLatched);
+  const std::string d = " --duration 10 --domain " + std::to_string(test_domain::kEchoLatched);
 
   const auto steps = test::run(kEcho + " cgda/progress --count 3" + d);
   ASSERT_EQ(steps.exit_code, 0) << steps.output;
@@ -158,10 +161,53 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
 }
 
 TEST(CgdaEcho, NoWriterIsAnErrorNamingTheTopic) {
-  const auto result = test::run(kEcho + " teo/nobody/state --count 1 --timeout 1 --domain " +
+  const auto result = test::run(kEcho + " teo/nobody/state --count 1 --duration 1 --domain " +
                                 std::to_string(test_domain::kEchoNobody));
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_THAT(result.output, HasSubstr("no writer of 'teo/nobody/state'"));
+  EXPECT_THAT(result.output, HasSubstr("no writer of 'teo/nobody/state' discovered on DDS domain " +
+                                       std::to_string(test_domain::kEchoNobody)));
+}
+
+// A misspelt topic: a warning within a few seconds that names the domain and
+// the topics there are, instead of a silent wait.
+TEST(CgdaEcho, WarnsSoonWhenNoWriterOfTheTopicIsDiscovered) {
+  auto p = make(test_domain::kEchoNoWriterYet);
+  Stream<msg::Wrench> stream(p, topics::wrench("teo", "jr3"), msg::Wrench{});
+  const auto start = std::chrono::steady_clock::now();
+  const auto result = test::run(kEcho + " teo/jr3/wrenc --duration 6 --domain " +
+                                    std::to_string(test_domain::kEchoNoWriterYet),
+                                20);
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("no writer of 'teo/jr3/wrenc' on DDS domain " +
+                                       std::to_string(test_domain::kEchoNoWriterYet) +
+                                       " yet; known topics: teo/jr3/wrench\n"));
+  EXPECT_LT(took_s, 12.0);
+}
+
+// The domain: --domain, else the --config [dds] domain, else CGDA_DOMAIN, else 0.
+TEST(CgdaEcho, DomainFlagBeatsTheConfigWhichBeatsTheEnvironment) {
+  const int here = test_domain::kEchoDomainFlag, elsewhere = test_domain::kEchoDomainEnv;
+  auto p = make(here);
+  Stream<msg::Wrench> stream(p, topics::wrench("teo", "jr3"), msg::Wrench{});
+  const std::string dir = ::testing::TempDir();
+  const std::string here_toml = dir + "/echo_domain_here.toml", elsewhere_toml = dir + "/echo_domain_elsewhere.toml";
+  std::ofstream(here_toml) << "[dds]\ndomain = " << here << "\n";
+  std::ofstream(elsewhere_toml) << "[dds]\ndomain = " << elsewhere << "\n";
+  const std::string echo = kEcho + " teo/jr3/wrench --count 1 --duration 10";
+  const auto env = [](int d) { return "CGDA_DOMAIN=" + std::to_string(d) + " "; };
+  const auto flag = test::run(env(elsewhere) + echo + " --domain " + std::to_string(here));
+  EXPECT_EQ(flag.exit_code, 0) << flag.output;
+  const auto from_env = test::run(env(here) + echo);
+  EXPECT_EQ(from_env.exit_code, 0) << from_env.output;
+  const auto config = test::run(env(elsewhere) + echo + " --config " + here_toml);
+  EXPECT_EQ(config.exit_code, 0) << config.output;
+  const auto flag_over_config = test::run(env(elsewhere) + echo + " --config " + elsewhere_toml + " -d " +
+                                          std::to_string(here));
+  EXPECT_EQ(flag_over_config.exit_code, 0) << flag_over_config.output;
+  const auto bad = test::run(kEcho + " --list --domain 233");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("--domain"));
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ const std::string kPeer = CGDA_DDS_PEER;
 const std::string kEcho = CGDA_ECHO;
 
 std::string peers(int domain, const std::string& topic) {
-  const std::string d = " --domain " + std::to_string(domain) + " --timeout 10";
+  const std::string d = " --domain " + std::to_string(domain) + " --duration 10";
   // The receiver runs in the background; the publisher stops once it left.
   return kPeer + " receive " + topic + d + " --count 5 & r=$!; " + kPeer + " publish " + topic + d +
          " >/dev/null; wait $r";
@@ -57,8 +57,8 @@ TEST(DdsNetworkNamespace, EchoPrintsSamplesAsJsonLines) {
   if (auto why = test::why_no_network_namespace(); !why.empty()) GTEST_SKIP() << why;
   const std::string d = " --domain " + std::to_string(test_domain::kNamespaceEcho);
   const std::string inner = "ip link set lo up; " + kPeer + " publish teo/leftArm/state" + d +
-                            " --timeout 10 >/dev/null & p=$!; " + kEcho + " teo/leftArm/state" + d +
-                            " --count 3 --timeout 10; e=$?; wait $p; exit $e";
+                            " --duration 10 >/dev/null & p=$!; " + kEcho + " teo/leftArm/state" + d +
+                            " --count 3 --duration 10; e=$?; wait $p; exit $e";
   const auto result = test::run("unshare -n sh -c \"" + inner + "\"");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   std::istringstream lines(result.output);

@@ -321,9 +321,9 @@ TEST(CgdaWorld, PaintOverDdsPaintsAsMuchAsTheEmbeddedDefaultAndIsFollowedWithEch
       " --no-dds --quiet --report embedded.json || exit 11\n" +
       kWorld + " --config " + (kConfigs / "paint-world.toml").string() +
       " --set robot.max_velocity=4 --set robot.progress_period_s=0 > world.log 2>&1 & w=$!\n" +
-      kEcho + " cgda/progress --count 30 --timeout 50 > progress.jsonl 2> echo.log & p=$!\n" +
-      kEcho + " cgda/summary --count 1 --timeout 50 > summary.jsonl 2>> echo.log & s=$!\n" +
-      kEcho + " cgda/action_model --count 1 --timeout 50 > model.jsonl 2>> echo.log & m=$!\n" +
+      kEcho + " cgda/progress --count 30 --duration 50 > progress.jsonl 2> echo.log & p=$!\n" +
+      kEcho + " cgda/summary --count 1 --duration 50 > summary.jsonl 2>> echo.log & s=$!\n" +
+      kEcho + " cgda/action_model --count 1 --duration 50 > model.jsonl 2>> echo.log & m=$!\n" +
       kHost + " --config " + (kConfigs / "paint-teo.toml").string() +
       " --set robot.max_velocity=2 --report teo.json > host.log 2>&1; h=$?\n" +
       "wait $s; wait $m; sleep 1; kill $p 2>/dev/null; wait $p\n"
@@ -463,7 +463,7 @@ TEST(CgdaWorld, ARecordedDemonstrationGeneralizes) {
                                                 << read(dir / "generalize.log");
   EXPECT_THAT(read(dir / "record.log"), HasSubstr("columns: id time ee_x ee_y ee_z fz"));
 
-  // SPEC §1: id, timestamp [s], the values; ids and times increase.
+  // docs/algorithms.md §1: id, timestamp [s], the values; ids and times increase.
   const auto demo = lines_of(read(dir / "demo.csv"));
   ASSERT_GE(demo.size(), 30u);  // 4 s at 10 Hz
   double previous_t = 0;
@@ -508,6 +508,32 @@ TEST(CgdaWorld, ARecordedDemonstrationGeneralizes) {
   int fields = 0;
   for (double v; first >> v;) ++fields;
   EXPECT_EQ(fields, 8) << arm[0];  // id, time, six right-arm joints
+}
+
+// --domain beats CGDA_DOMAIN (and a config's [dds] domain) in every DDS tool:
+// the script's environment says kDomainEnv, the command lines kDomainFlag.
+TEST(DdsTools, DomainFlagTakesPrecedenceOverTheEnvironment) {
+  const fs::path dir = scratch("domain");
+  const std::string flag = std::to_string(test_domain::kDomainFlag);
+  const std::string script =
+      kWorld + " --config " + (kConfigs / "paint-world.toml").string() + " --domain " + flag +
+      " --duration 6 > world.log 2>&1 & w=$!\n" +
+      kRecord + " --topic teo/rightArm/state --count 3 --duration 5 -d " + flag + " > record.txt 2> record.log\n" +
+      "echo \"record exit $?\"\n" + kHost + " --config " + (kConfigs / "reach.toml").string() +
+      " --check --set dds.domain=5 --domain " + flag + " > host.log 2>&1; echo \"host exit $?\"\n" +
+      "wait $w; echo \"world exit $?\"\n" +
+      "CGDA_DOMAIN=abc " + kEcho + " --list --duration 0.5 --domain " + flag + " > /dev/null 2>&1; echo \"bad env exit $?\"\n" +
+      kEcho + " --list --domain 233 2>&1; echo \"bad flag exit $?\"\n";
+  const auto result = run_script(dir, test_domain::kDomainEnv, script, 50);
+  const std::string world_log = read(dir / "world.log");
+  EXPECT_THAT(world_log, HasSubstr("serving on DDS domain " + flag + ":")) << world_log;
+  EXPECT_THAT(result.output, HasSubstr("record exit 0")) << result.output << read(dir / "record.log");
+  EXPECT_THAT(result.output, HasSubstr("host exit 0")) << result.output << read(dir / "host.log");
+  EXPECT_THAT(read(dir / "host.log"), HasSubstr("  dds        domain " + flag + "\n"));
+  EXPECT_THAT(result.output, HasSubstr("world exit 0")) << result.output << world_log;
+  // --domain set: a bad CGDA_DOMAIN is not read (the list is empty: exit 1, not 2).
+  EXPECT_THAT(result.output, HasSubstr("bad env exit 1")) << result.output;
+  EXPECT_THAT(result.output, AllOf(HasSubstr("--domain"), HasSubstr("bad flag exit 2"))) << result.output;
 }
 
 TEST(CgdaWorld, ConfigErrorsNameTheFileAndTheKey) {

@@ -199,6 +199,32 @@ TEST_F(Tools, GeneralizeErrors) {
                "short/1.csv:2: expected at least 3 fields, found 2");
 }
 
+// --data-dir (else CGDA_DATA) is the folder the globs are relative to; a
+// missing one is an error naming it.
+TEST_F(Tools, GeneralizeReadsTheDataDir) {
+  const Result here = run("cgda-generalize", {"--tmin", "1", "a/*.txt:2"}, kDemos);
+  ASSERT_EQ(here.status, 0) << here.err;
+  const Result flag = run("cgda-generalize", {"--data-dir", kDemos.string(), "--tmin", "1", "a/*.txt:2"}, tmp_.path());
+  ASSERT_EQ(flag.status, 0) << flag.err;
+  EXPECT_EQ(flag.out, here.out);
+  const std::string exe = (kBin / "cgda-generalize").string();
+  const auto env = test::run_command("cd " + test::shell_quote(tmp_.path().string()) + " && CGDA_DATA=" +
+                                         test::shell_quote(kDemos.string()) + " " + test::shell_quote(exe) +
+                                         " --tmin 1 'a/*.txt:2'",
+                                     tmp_.path());
+  ASSERT_EQ(env.status, 0) << env.err;
+  EXPECT_EQ(env.out, here.out);
+  const Result missing = run("cgda-generalize", {"--data-dir", "no-such-folder", "--tmin", "1", "a/*.txt:2"}, tmp_.path());
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_THAT(missing.err, AllOf(HasSubstr("--data-dir 'no-such-folder': no such folder"), HasSubstr("algorithms.md")));
+  const auto missing_env = test::run_command("cd " + test::shell_quote(tmp_.path().string()) +
+                                                 " && CGDA_DATA=/no/such/folder " + test::shell_quote(exe) +
+                                                 " --tmin 1 'a/*.txt:2'",
+                                             tmp_.path());
+  EXPECT_EQ(missing_env.status, 1);
+  EXPECT_THAT(missing_env.err, HasSubstr("CGDA_DATA '/no/such/folder': no such folder"));
+}
+
 // ---------------------------------------------------------------- cgda-recognize
 
 TEST_F(Tools, RecognizeHelp) {

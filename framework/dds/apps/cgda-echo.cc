@@ -30,6 +30,8 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// How long cgda-echo TOPIC waits for a writer before it warns that there is none.
+constexpr std::chrono::duration<double> kWarnAfter{3.0};
 std::atomic<bool> interrupted{false};
 
 extern "C" void on_signal(int) { interrupted = true; }
@@ -166,7 +168,15 @@ std::string qos_text(const cgda::dds::DiscoveredEndpoint& e) {
   return fmt::format("{} {}", e.reliable ? "reliable" : "best-effort", e.transient_local ? "transient-local" : "volatile");
 }
 
-int list_topics(const cgda::dds::Participant&, const Discovery& discovery, long count, double timeout_s) {
+// The topics with a writer discovery has seen, comma-separated ("none").
+std::string known_topics(const Discovery& discovery) {
+  std::string names;
+  for (const auto& [name, info] : discovery.snapshot())
+    if (!info.writers.empty()) names += (names.empty() ? "" : ", ") + name;
+  return names.empty() ? "none" : names;
+}
+
+int list_topics(const cgda::dds::Participant& participant, const Discovery& discovery, long count, double timeout_s) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   discovery.wait(
       [&](const std::map<std::string, TopicInfo>& topics) {
@@ -188,9 +198,11 @@ int list_topics(const cgda::dds::Participant&, const Discovery& discovery, long 
   }
   std::cout << std::flush;
   if (listed == 0) {
-    std::cerr << fmt::format("cgda-echo: no topic discovered on domain within {} s\n", timeout_s);
+    std::cerr << fmt::format("cgda-echo: no topic discovered on DDS domain {} within {} s\n", participant.domain_id(),
+                             timeout_s);
     return 1;
   }
+  std::cerr << fmt::format("cgda-echo: {} topic(s) on DDS domain {}\n", listed, participant.domain_id());
   return count > 0 && listed < count ? 1 : 0;
 }
 
@@ -203,12 +215,22 @@ int echo_topic(const cgda::dds::Participant& participant, const Discovery& disco
   // Find a writer first: it tells the type (when not given) and the QoS to
   // ask for (a transient-local reader would not match a volatile writer,
   // and a reliable one not a best-effort writer).
-  const bool found = discovery.wait(
-      [&](const std::map<std::string, TopicInfo>& topics) {
-        auto it = topics.find(topic);
-        return it != topics.end() && !it->second.writers.empty();
-      },
-      deadline);
+  const auto has_writer = [&](const std::map<std::string, TopicInfo>& topics) {
+    auto it = topics.find(topic);
+    return it != topics.end() && !it->second.writers.empty();
+  };
+  // A misspelt topic or a wrong domain would otherwise wait silently: after
+  // kWarnAfter without a writer, say so (once) and go on waiting.
+  const auto warn_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(kWarnAfter);
+  bool found = false;
+  if (!deadline || *deadline > warn_at) {
+    found = discovery.wait(has_writer, warn_at);
+    if (!found && !interrupted)
+      std::cerr << fmt::format("cgda-echo: no writer of '{}' on DDS domain {} yet; known topics: {}\n", topic,
+                               participant.domain_id(), known_topics(discovery))
+                << std::flush;
+  }
+  if (!found && !interrupted) found = discovery.wait(has_writer, deadline);
   if (!found && interrupted) return 130;
   cgda::dds::Qos qos = cgda::dds::topics::qos_for(topic);
   if (found) {
@@ -225,7 +247,8 @@ int echo_topic(const cgda::dds::Participant& participant, const Discovery& disco
     qos.transient_local = all_transient;
     if (type.empty()) type = writer_type;
   } else {
-    std::cerr << fmt::format("cgda-echo: no writer of '{}' discovered within {} s\n", topic, timeout_s);
+    std::cerr << fmt::format("cgda-echo: no writer of '{}' discovered on DDS domain {} within {} s; known topics: {}\n",
+                             topic, participant.domain_id(), timeout_s, known_topics(discovery));
     return 1;
   }
   if (type.empty()) {
@@ -268,14 +291,19 @@ int main(int argc, char** argv) {
   std::optional<int> domain;
   std::string type;
   std::string config_file;
+  app.footer(
+      "Printing a topic, cgda-echo warns on stderr after 3 s when no writer of it has been discovered\n"
+      "(naming the domain and the topics it knows) and goes on waiting. The domain is --domain, else the\n"
+      "--config [dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 ok; 1 nothing (or fewer than\n"
+      "--count samples) within --duration; 2 the command line or config is wrong; 130 interrupted.");
   app.add_option("topic", topic, "Topic to print, e.g. teo/rightArm/state or cgda/progress");
   app.add_flag("--list,-l", list, "List the topics discovered (name, type, writers, readers, writer QoS)");
   app.add_option("--count,-n", count, "Stop after N samples (with --list: once N topics with writers are seen)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--timeout,-t", timeout_s,
+  app.add_option("--duration,-t", timeout_s,
                  "Give up after S seconds (default: 3 for --list, no limit when printing a topic)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--domain,-d", domain, "DDS domain id (default: env CGDA_DOMAIN, else 0)")
+  app.add_option("--domain,-d", domain, "DDS domain id (default: the --config [dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--type", type, "DDS type name, when discovery does not tell it (e.g. cgda::msg::JointState)");
   app.add_option("--config,-c", config_file, "TOML file whose [dds] table sets up the participant");

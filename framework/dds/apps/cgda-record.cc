@@ -1,4 +1,4 @@
-// cgda-record: a demonstration from DDS, in the file format of SPEC §1 (one
+// cgda-record: a demonstration from DDS, in the file format of docs/algorithms.md §1 (one
 // sample a line: a source id, a timestamp [s], the values), so that a
 // demonstration made on the robot (the arm moved by hand in gravity
 // compensation) becomes a dataset cgda-generalize reads. Two modes:
@@ -56,7 +56,7 @@ extern "C" void on_signal(int) { stop_requested = true; }
 constexpr int kFailed = 1;
 constexpr int kUsage = 2;
 
-// One demonstration line: id, timestamp, values (SPEC §1). %.9g keeps
+// One demonstration line: id, timestamp, values (docs/algorithms.md §1). %.9g keeps
 // sub-millimetre and sub-microsecond detail without noise digits.
 std::string line(long id, double time_s, const std::vector<double>& values) {
   std::string out = fmt::format("{} {:.6f}", id, time_s);
@@ -279,7 +279,7 @@ struct FeatureRecorder {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Records a demonstration from DDS in the file format of SPEC §1 (one sample a line: an id,\n"
+      "Records a demonstration from DDS in the file format of docs/algorithms.md §1 (one sample a line: an id,\n"
       "a timestamp [s], the values), e.g. while the robot's arm is moved by hand, so that\n"
       "cgda-generalize makes an action model of it. Either the values of one topic (--topic) or\n"
       "the features of a run config computed from the robot's streams (--features).",
@@ -296,21 +296,26 @@ int main(int argc, char** argv) {
                      "Record the features of this run config (its [[features]] plugins, e.g. ee_position\n"
                      "and wrench_axis of configs/iron-teo.toml) from the streams of its [robot] table");
   topic_opt->excludes(features_opt);
-  app.add_option("--out", out_file, "Write the demonstration to FILE (default: stdout)");
-  app.add_option("--duration", duration_s,
+  app.add_option("--out,-o", out_file, "Write the demonstration to FILE (default: stdout)");
+  app.add_option("--duration,-t", duration_s,
                  "Stop after S seconds (--features: from the first sample; default: at --count, or\n"
                  "SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--count", count, "Stop after N samples")->check(CLI::NonNegativeNumber);
+  app.add_option("--count,-n", count, "Stop after N samples")->check(CLI::NonNegativeNumber);
   app.add_option("--rate", rate_hz,
                  "Samples per second (--topic: default every sample; --features: default 10)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--startup-timeout", startup_timeout_s,
                  "--features: seconds to wait for the first sample of every stream (default 10)")
       ->check(CLI::PositiveNumber);
+  std::optional<int> domain;
+  app.add_option("--domain,-d", domain,
+                 "DDS domain id (default: --features: the config's [robot.dds] domain; else env CGDA_DOMAIN,\n"
+                 "else 0)")
+      ->check(CLI::Range(0, dds::kMaxDomainId));
   app.footer(
       "Column names go to stderr. The participant is the framework's localhost-only one, DDS domain\n"
-      "from CGDA_DOMAIN (--features: the config's [robot.dds] table first). Exit status: 0 done;\n"
+      "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 done;\n"
       "1 nothing arrived or a feature failed; 2 bad command line or config.\n"
       "Example: cgda-record --features configs/iron-teo.toml --duration 20 --out iron/demo-1.csv\n"
       "         cgda-generalize --tmin 3 --names ee_x,ee_y,ee_z,fz 'iron/demo-*.csv:2,3,4,5'");
@@ -340,6 +345,7 @@ int main(int argc, char** argv) {
       Sink sink(out_file);
       dds::ParticipantOptions options;
       options.name = "cgda_record";
+      options.domain_id = domain;
       const dds::Participant participant(options);
       const auto recorder = record_topic(participant, topic, sink, rate_hz > 0 ? 1.0 / rate_hz : 0.0, count);
       while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -360,6 +366,7 @@ int main(int argc, char** argv) {
     if (auto robot = config.optional_section("robot"))
       if (auto table = robot->optional_section("dds")) options = dds::ParticipantOptions::from_config(*table);
     if (options.name == "cgda") options.name = "cgda_record";
+    if (domain) options.domain_id = domain;
     recorder = std::make_unique<FeatureRecorder>(config, options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-record: error: " << e.what() << "\n";

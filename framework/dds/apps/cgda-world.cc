@@ -7,6 +7,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "cli.h"
 #include "cgda/config.h"
+#include "cgda/dds/participant.h"
 #include "cgda/dds/world_server.h"
 #include "cgda/error.h"
 
@@ -47,16 +49,19 @@ int main(int argc, char** argv) {
   std::string config_file;
   double duration_s = 0;
   std::vector<std::string> overrides;
-  app.add_option("--config", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
-  app.add_option("--duration", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
+  app.add_option("--config,-c", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
+  app.add_option("--duration,-t", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  std::optional<int> domain;
+  app.add_option("--domain,-d", domain, "DDS domain id (default: the config's [dds] domain, else env CGDA_DOMAIN, else 0)")
+      ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--set", overrides,
                  "KEY=VALUE: override or add a config key (VALUE in TOML syntax), e.g.\n"
                  "--set robot.max_velocity=3; repeatable")
       ->allow_extra_args(false);
   app.footer(
-      "Progress (rates, motor executions, interventions) goes to stderr. The DDS domain is the\n"
-      "config's [dds] domain, else CGDA_DOMAIN, else 0; the participant is localhost-only unless\n"
+      "Progress (rates, motor executions, interventions) goes to stderr. The DDS domain is --domain,\n"
+      "else the config's [dds] domain, else CGDA_DOMAIN, else 0; the participant is localhost-only unless\n"
       "[dds] says otherwise. Exit status: 0 stopped by --duration or a signal; 1 the world failed;\n"
       "2 the config or the command line is wrong.\n"
       "Example: cgda-world --config configs/paint-world.toml &\n"
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
     }
     cgda::dds::WorldServerOptions options;
     options.duration_s = duration_s;
+    options.domain_id = domain;
     world = std::make_unique<cgda::dds::WorldServer>(std::move(config), options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-world: error: " << e.what() << "\n";

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -175,18 +176,24 @@ void camera_stream(const dds::Participant& p, int width, int height, double seco
 int main(int argc, char** argv) {
   CLI::App app{"cgda-dds-bench: DDS round trip and camera stream on loopback, between two processes"};
   cgda::cli::setup(app, "cgda-dds-bench");
-  int domain = 200;
+  std::optional<int> domain_option;
   int samples = 1000;
   double seconds = 3;
   int width = 640;
   int height = 480;
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, dds::kMaxDomainId));
+  app.add_option("--domain,-d", domain_option, "DDS domain id (default: env CGDA_DOMAIN, else 0)")->check(CLI::Range(0, dds::kMaxDomainId));
   app.add_option("--samples", samples, "command round trips")->check(CLI::PositiveNumber);
-  app.add_option("--seconds", seconds, "camera stream duration [s]")->check(CLI::PositiveNumber);
+  app.add_option("--duration,-t", seconds, "camera stream duration [s]")->check(CLI::PositiveNumber);
   app.add_option("--width", width, "frame width [pixel]")->check(CLI::PositiveNumber);
   app.add_option("--height", height, "frame height [pixel]")->check(CLI::PositiveNumber);
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
+  int domain = 0;
+  try {
+    domain = dds::resolve_domain_id(domain_option);
+  } catch (const std::exception& e) {
+    return cgda::cli::usage_error(app, e.what());
+  }
   // Fork before any DDS thread exists.
   const pid_t child = fork();
   if (child < 0) {

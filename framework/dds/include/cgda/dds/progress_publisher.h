@@ -22,7 +22,7 @@ namespace cgda::dds {
 struct RunSummaryRecord {
   long evaluations = 0;
   double fitness = 0;          // final fitness the strategy achieved
-  double discrepancy = 0;      // DTW discrepancy of the achieved trajectory (SPEC §7)
+  double discrepancy = 0;      // DTW discrepancy of the achieved trajectory (docs/algorithms.md §7)
   int goals_reached = 0;
   // Every feature of the model, in order, or none (no motor execution).
   std::vector<FinalFeature> final_features;
