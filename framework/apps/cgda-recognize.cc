@@ -1,5 +1,5 @@
 // cgda-recognize: DTW discrepancy of an observed feature trajectory against an
-// action model (SPEC §3, paper eq. 3).
+// action model (docs/algorithms.md §3, paper eq. 3).
 #include <algorithm>
 #include <charconv>
 #include <iostream>
@@ -39,7 +39,7 @@ std::vector<double> parse_scales(const std::string& list) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Prints the discrepancy between an observed feature trajectory and an action model: DTW with\n"
-      "steps (i-1,j), (i,j-1), (i-1,j-1) and no window (SPEC §3, paper eq. 3). In independent mode\n"
+      "steps (i-1,j), (i,j-1), (i-1,j-1) and no window (docs/algorithms.md §3, paper eq. 3). In independent mode\n"
       "(the paper's) one scalar DTW a feature with cost |o - x| / s_i, summed over features; in\n"
       "multivariate mode one DTW with cost sqrt(sum_i ((o_i - x_i) / s_i)^2).",
       "cgda-recognize"};

@@ -1,4 +1,4 @@
-// Generalization of demonstrations into an action model (SPEC §2, paper
+// Generalization of demonstrations into an action model (docs/algorithms.md §2, paper
 // eq. 1–2): the number of intermediate goals and the pooled means. Reading
 // and writing files is in action_model_io.cc.
 #include "cgda/action_model.h"
@@ -28,7 +28,7 @@ std::string name_of(const fs::path& file) { return file.string(); }
 // boundary into the interval below (and could leave that interval empty). With
 // the 64-bit significand of long double, dt·n and j·D of recorded doubles are
 // exact for n < 2^11 (and off by one rounding at 2^-64 beyond). Returns n for
-// the final sample (t_norm = 1), which belongs to no interval (SPEC §2).
+// the final sample (t_norm = 1), which belongs to no interval (docs/algorithms.md §2).
 int interval_index(long double dt, long double duration, int n) {
   const long double scaled = dt * n;
   long double guess = std::floor(scaled / duration);
@@ -117,7 +117,7 @@ Eigen::MatrixXd generalize(const std::vector<Demonstration>& demos, int n) {
                                  " samples; expected a duration > 0 s to normalise time");
     for (std::size_t s = 0; s < demo.time_s.size(); ++s) {
       const int j = interval_index(static_cast<long double>(demo.time_s[s]) - t0, duration, n);
-      if (j >= n) continue;  // t_norm = 1: the final sample is in no interval (SPEC §2)
+      if (j >= n) continue;  // t_norm = 1: the final sample is in no interval (docs/algorithms.md §2)
       ++counts[static_cast<std::size_t>(j)];
       for (Eigen::Index i = 0; i < m; ++i) {
         sums[static_cast<std::size_t>(j) * static_cast<std::size_t>(m) + static_cast<std::size_t>(i)].add(

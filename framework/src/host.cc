@@ -91,7 +91,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
   const PluginLoader loader(host.plugin_paths_);
 
   // The action model: a file written by cgda-generalize, or demonstrations
-  // generalized here (SPEC §2).
+  // generalized here (docs/algorithms.md §2).
   const Config action = config.section("action");
   std::error_code ec;
   const fs::path config_dir = fs::absolute(fs::path(config.source()), ec).parent_path();
@@ -111,6 +111,10 @@ Host Host::from_config(Config config, const HostOptions& options) {
       action.fail("t_min_s", "missing required key (T_min [s], the time between intermediate goals, used with 'sources')");
     const double t_min_s = action.get_number("t_min_s", 1.0, 1e-6, 1e6);
     const fs::path data_dir = action.has("data_dir") ? action.get_path("data_dir") : config_dir;
+    if (std::error_code dir_ec; !fs::is_directory(data_dir, dir_ec))
+      action.fail("data_dir", fmt::format("'{}': no such folder; it should hold the demonstrations of 'sources' (e.g. "
+                                          "the icra2018 dataset, docs/algorithms.md §1)",
+                                          data_dir.string()));
     std::vector<DemonstrationSource> sources;
     const auto specs = action.get_strings("sources");
     if (specs.empty()) action.fail("sources", "expected at least one 'GLOB:FIELDS', found an empty list");
@@ -412,7 +416,7 @@ RunReport Host::run() {
     for (std::size_t k = 0; k < robot_index_.size(); ++k)
       robot_target[k] = move.joints_rad[static_cast<std::size_t>(robot_index_[k])];
     robot_->execute(robot_target);
-    // RIT (SPEC §7): from the end of one motor execution to the start of the
+    // RIT (docs/algorithms.md §7): from the end of one motor execution to the start of the
     // next; the motion itself is excluded, perception and planning are not.
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
     last_motor_end = Clock::now();

@@ -1,4 +1,4 @@
-// Recognition (SPEC §3, paper eq. 3) and localization (paper eq. 5). The DTW
+// Recognition (docs/algorithms.md §3, paper eq. 3) and localization (paper eq. 5). The DTW
 // runs inside every fitness evaluation of FTE and OET: it keeps one row of the
 // accumulated-cost matrix (O(n) memory) and validates its inputs cheaply.
 #include "cgda/recognition.h"

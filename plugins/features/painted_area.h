@@ -1,5 +1,5 @@
 // Feature "painted_area" -> {"painted_percent"}: the painted wall percentage
-// from a camera image of the wall (SPEC §6: the real robot counted painted
+// from a camera image of the wall (docs/algorithms.md §6: the real robot counted painted
 // cells in its camera image). Also leaves world["painted_cells"] = rows*cols
 // values of 0/1, row-major, row 0 = top row, column 0 = the image's left
 // end of a row (the robot's left), for syncing the mental simulator.

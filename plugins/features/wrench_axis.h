@@ -1,6 +1,6 @@
 // Feature "wrench_axis" -> {AXIS}: one component of the wrist wrench, named
 // by `axis` (fx fy fz [N], tx ty tz [N m]); e.g. axis = "fz" -> {"fz"}, the
-// iron's vertical force (SPEC §1: jr3 field 4).
+// iron's vertical force (docs/algorithms.md §1: jr3 field 4).
 #pragma once
 
 #include <span>

@@ -1,4 +1,4 @@
-// Full Trajectory Evolution (FTE, paper Alg. 1, SPEC §4): one individual is
+// Full Trajectory Evolution (FTE, paper Alg. 1, docs/algorithms.md §4): one individual is
 // the whole trajectory U (DoF * n genes); its fitness is the DTW discrepancy
 // (eq. 3) between the features observed after each U_j, executed in order
 // from the initial state in the mental simulator, and the goals X. Offline:

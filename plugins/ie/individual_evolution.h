@@ -1,4 +1,4 @@
-// Individual Evolution (IE, paper Alg. 2, SPEC §4): for each intermediate
+// Individual Evolution (IE, paper Alg. 2, docs/algorithms.md §4): for each intermediate
 // goal j, evolve DoF genes U_j; every candidate runs in the mental simulator
 // from the initial state, and its fitness is the point distance between the
 // features O_j it reaches and X_j. Offline, like the paper's pseudocode and

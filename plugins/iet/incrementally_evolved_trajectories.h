@@ -1,4 +1,4 @@
-// Incrementally Evolved Trajectories (IET, paper Alg. 3, SPEC §4): for each
+// Incrementally Evolved Trajectories (IET, paper Alg. 3, docs/algorithms.md §4): for each
 // intermediate goal j, evolve DoF genes U_j; every candidate runs in the
 // mental simulator after the chosen U_0 .. U_{j-1}, and its fitness is the
 // point distance between the features O_j it reaches and X_j. Offline:

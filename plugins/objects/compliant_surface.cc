@@ -1,4 +1,4 @@
-// Object type "compliant_surface": the iron world's board (SPEC §6), its
+// Object type "compliant_surface": the iron world's board (docs/algorithms.md §6), its
 // padded top modelled as a half-space (the board is larger than the arm's
 // reach at that height): the solid below the object's xy plane, +z up out
 // of it. What presses on it meets compliant contact (Hertz with

@@ -1,4 +1,4 @@
-// Object type "paintable_surface": the paint world's wall (SPEC §6), a
+// Object type "paintable_surface": the paint world's wall (docs/algorithms.md §6), a
 // vertical grid of rows x cols cells. A cell is painted when the brush tip
 // touches it: the tip lies inside the cell's box, from `touch_m` in front of
 // the wall plane to `depth_m` behind it. Painting follows the tip's path,
@@ -199,7 +199,7 @@ class PaintableSurface final : public WorldObject {
   void features(std::span<const double> state, std::span<double> out) const override {
     int count = 0;
     for (double v : state) count += v > 0.5;
-    out[0] = 100.0 * count / cells();  // SPEC §6: painted cells / all cells * 100
+    out[0] = 100.0 * count / cells();  // docs/algorithms.md §6: painted cells / all cells * 100
   }
 
   std::vector<std::string> interventions() const override { return {"paint_cells", "clean_cells"}; }

@@ -1,4 +1,4 @@
-// Online Evolved Trajectories (OET, paper Alg. 7, SPEC §4), the paper's
+// Online Evolved Trajectories (OET, paper Alg. 7, docs/algorithms.md §4), the paper's
 // contribution: motor execution inside the planning loop. Each step t:
 //   1. sensor perception P_t (eq. 4), from the robot; the first one before
 //      any move, later ones returned by the previous motor execution;
@@ -37,7 +37,7 @@
 //
 // Config keys ([strategy], or [strategy.oet] for OET's own, which no other
 // strategy takes): otc (30, >= 1), tc (300), tcf (75): per step tc / otc and
-// tcf / otc generations (rounded up, at least 1; paper §V, SPEC §4),
+// tcf / otc generations (rounded up, at least 1; paper §V, docs/algorithms.md §4),
 // target_fitness (0), reinitialise (false), window (optional, >= 1),
 // skip_futile_moves (false), reinitialise_on_retry (false), max_move_deg
 // (optional, > 0), persist_to_goal (false).

@@ -1,5 +1,5 @@
 // The "simbody" simulator plugin: TEO's mental model of itself and of a
-// world of objects (SPEC §4, §6). The robot is a Simbody multibody system
+// world of objects (docs/algorithms.md §4, §6). The robot is a Simbody multibody system
 // built from the URDF (a Pin mobilizer per revolute joint, a linear stop at
 // each joint's limits); the world's objects are plugins
 // (cgda/world_object.h) that give it contact shapes, which meet through

@@ -1,4 +1,4 @@
-// A virtual RGB camera looking at the world, for perception (SPEC §6: the
+// A virtual RGB camera looking at the world, for perception (docs/algorithms.md §6: the
 // real robot counted painted cells in an RGB-D camera image). Pinhole
 // model, OpenCV axis convention (x right, y down, z forward), configurable
 // resolution, field of view, pose, mounting error and Gaussian pixel noise.

@@ -46,7 +46,7 @@ struct ForceSensor {
 
 // Joint ranges the tool must reach every part of the objects that follow it
 // within (checked when the world is loaded): the joints the genes drive and
-// the ranges the gene bounds map to (SPEC §5), the other joints at their
+// the ranges the gene bounds map to (docs/algorithms.md §5), the other joints at their
 // initial values.
 struct ReachCheck {
   std::vector<std::string> joints;

@@ -1,4 +1,4 @@
-# Optimizer plugin "sst": the Steady State Tournament (SPEC §5).
+# Optimizer plugin "sst": the Steady State Tournament (docs/algorithms.md §5).
 # The algorithm is a static library so that its tests reach the operators
 # directly; the plugin module adds only the registration.
 add_library(cgda_sst_core STATIC crossover.cc steady_state_tournament.cc)

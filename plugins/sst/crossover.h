@@ -1,4 +1,4 @@
-// The crossover operators of the Steady State Tournament (SPEC §5): the set
+// The crossover operators of the Steady State Tournament (docs/algorithms.md §5): the set
 // the reference back-end (ECF, floating point genotype) offers, written anew.
 // Every operator makes one child from two parents and keeps each gene inside
 // [lower, upper], gene 0 included (the reference skips gene 0 in some
@@ -38,8 +38,8 @@ bool parse_crossover(const std::string& name, Crossover* op);
 std::vector<Crossover> all_crossovers();
 
 struct CrossoverParameters {
-  double sbx_eta = 1.0;         // SPEC §5: eta = 1
-  double blx_alpha = 0.5;       // SPEC §5: alpha = 0.5
+  double sbx_eta = 1.0;         // docs/algorithms.md §5: eta = 1
+  double blx_alpha = 0.5;       // docs/algorithms.md §5: alpha = 0.5
   double blx_ab_alpha = 0.75;   // BLX-alpha-beta: extension beyond the better parent
   double blx_ab_beta = 0.25;    // ... and beyond the worse one
 };

@@ -73,7 +73,7 @@ Parameters read(const Config& config) {
 SteadyStateTournament::SteadyStateTournament(const Config& config) : parameters_(read(config)) {}
 
 PluginDescription SteadyStateTournament::describe() {
-  return {"Steady State Tournament (SPEC §5): the best of a random tournament breed a child that replaces its worst",
+  return {"Steady State Tournament (docs/algorithms.md §5): the best of a random tournament breed a child that replaces its worst",
           {
               {"population", "integer", "10", "", "individuals (the paper's 10), at least 2", false},
               {"tournament", "integer", "3", "",

@@ -1,4 +1,4 @@
-// Steady State Tournament (SST), the paper's back-end optimizer (SPEC §5),
+// Steady State Tournament (SST), the paper's back-end optimizer (docs/algorithms.md §5),
 // behind the ask/tell Optimizer interface.
 //
 // Config keys ([optimizer] table):

@@ -1,7 +1,7 @@
 // The joint-space path a motor execution streams to the robot: a straight
 // line from the start to the target, timed so that the joint with the
 // longest way moves at max_velocity and every other one slower (they all
-// arrive together). A move is a path, not a jump (SPEC §4).
+// arrive together). A move is a path, not a jump (docs/algorithms.md §4).
 #pragma once
 
 #include <vector>

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -460,6 +461,49 @@ TEST(CliReference, NamesEveryOptionOfEveryTool) {
       EXPECT_NE(section.find(o), std::string::npos) << "docs/cli.md's section on " << tool << " lacks " << o;
   }
   fs::remove_all(tmp);
+}
+
+}  // namespace
+
+namespace {
+
+// The algorithms the code, configs and docs cite are in docs/algorithms.md:
+// every "algorithms.md §N" names one of its sections, every link to it one
+// of its headings, and nothing cites a document outside the repository.
+TEST(Algorithms, EveryCitationNamesASectionOfDocsAlgorithms) {
+  const std::string page = cgda::test::read_file(kRepo / "docs" / "algorithms.md");
+  std::set<std::string> sections, anchors;
+  const std::regex heading(R"(^## (([0-9]+)\. .*)$)");
+  std::istringstream lines(page);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (!std::regex_match(line, m, heading)) continue;
+    sections.insert(m[2].str());
+    std::string slug;  // GitHub's: lower case, punctuation dropped, spaces to '-'
+    for (char c : m[1].str()) {
+      if (std::isalnum(static_cast<unsigned char>(c))) slug += static_cast<char>(std::tolower(c));
+      else if (c == ' ' || c == '-') slug += '-';
+    }
+    anchors.insert(slug);
+  }
+  ASSERT_GE(sections.size(), 7u) << page;
+  const std::regex cite(R"(algorithms\.md §([0-9]+))"), link(R"(algorithms\.md#([a-z0-9-]+))");
+  int citations = 0;
+  for (const char* dir : {"framework", "plugins", "configs", "docs", "tests", "idl", "scripts"}) {
+    for (const auto& e : fs::recursive_directory_iterator(kRepo / dir)) {
+      if (!e.is_regular_file()) continue;
+      const std::string ext = e.path().extension().string();
+      if (ext != ".cc" && ext != ".h" && ext != ".md" && ext != ".toml" && ext != ".txt" && ext != ".sh") continue;
+      const std::string text = cgda::test::read_file(e.path());
+      const std::string spec = std::string("SPEC") + " §";  // not itself a citation
+      EXPECT_EQ(text.find(spec), std::string::npos) << e.path() << " cites a document outside the repository";
+      for (std::sregex_iterator it(text.begin(), text.end(), cite), stop; it != stop; ++it, ++citations)
+        EXPECT_TRUE(sections.count((*it)[1].str())) << e.path() << ": no section " << (*it)[1] << " in docs/algorithms.md";
+      for (std::sregex_iterator it(text.begin(), text.end(), link), stop; it != stop; ++it)
+        EXPECT_TRUE(anchors.count((*it)[1].str())) << e.path() << ": no heading #" << (*it)[1] << " in docs/algorithms.md";
+    }
+  }
+  EXPECT_GT(citations, 50);
 }
 
 }  // namespace

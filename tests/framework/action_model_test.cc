@@ -1,4 +1,4 @@
-// Demonstrations, generalization (SPEC §2) and the model file format.
+// Demonstrations, generalization (docs/algorithms.md §2) and the model file format.
 #include "cgda/action_model.h"
 
 #include <algorithm>
@@ -369,7 +369,7 @@ TEST(GeneralizeAction, ShorterThanTminNamesTheFiles) {
 
 // ---------------------------------------------------------------- real data
 
-// A straightforward second implementation of SPEC §2, used to check the
+// A straightforward second implementation of docs/algorithms.md §2, used to check the
 // library on the real demonstrations: stream parsing, a linear scan of
 // the intervals with double comparisons, plain sums.
 struct Reference {

@@ -156,7 +156,7 @@ namespace {
 
 TEST(Termination, DividedByRoundsUpAndKeepsAtLeastOneGeneration) {
   const Termination paper{300, 75, 0};
-  const auto oet = paper.divided_by(30);  // SPEC §4: 10 generations, 3 without improvement
+  const auto oet = paper.divided_by(30);  // docs/algorithms.md §4: 10 generations, 3 without improvement
   EXPECT_EQ(oet.max_generations, 10);
   EXPECT_EQ(oet.max_stagnation, 3);
   const auto iet = paper.divided_by(13);

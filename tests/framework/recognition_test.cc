@@ -1,4 +1,4 @@
-// Recognition by DTW (SPEC §3, paper eq. 3), point distance and localization (eq. 5).
+// Recognition by DTW (docs/algorithms.md §3, paper eq. 3), point distance and localization (eq. 5).
 #include "cgda/recognition.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The action model: demonstrations, their generalization into a trajectory
-// of intermediate goals in feature space (SPEC §1–2, paper eq. 1–2), and the
+// of intermediate goals in feature space (docs/algorithms.md §1–2, paper eq. 1–2), and the
 // model file format.
 #pragma once
 
@@ -40,7 +40,7 @@ Demonstration read_demonstration(const std::filesystem::path& file, const std::v
 // A glob matching nothing is an error naming the glob.
 std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source);
 
-// n = floor(mean_k(ceil(duration_k)) / T_min)  (SPEC §2).
+// n = floor(mean_k(ceil(duration_k)) / T_min)  (docs/algorithms.md §2).
 int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s);
 
 // x_ij = mean of all samples, pooled over demonstrations, whose normalised

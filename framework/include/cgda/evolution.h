@@ -19,7 +19,7 @@ struct Termination {
 
   // The budget of one of `parts` sub-problems (IET: n goals, OET: otc
   // steps): tc and tcf divided by parts, rounded up and at least 1, so that
-  // the paper's tcf = 75 over otc = 30 gives 3 generations (SPEC §4).
+  // the paper's tcf = 75 over otc = 30 gives 3 generations (docs/algorithms.md §4).
   Termination divided_by(int parts) const;
 };
 

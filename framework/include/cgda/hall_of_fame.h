@@ -1,7 +1,7 @@
 // The hall-of-fame and stagnation bookkeeping of a generational optimizer
 // (SST, DE): what Optimizer::generation(), stagnation(), best_fitness() and
 // best() report, kept once here so that every such optimizer updates them
-// the same way, at generation ends on strict improvement (SPEC §5), which
+// the same way, at generation ends on strict improvement (docs/algorithms.md §5), which
 // is what minimize()'s tcf counts.
 //
 // An optimizer derives from HallOfFameOptimizer instead of Optimizer, counts

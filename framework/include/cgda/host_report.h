@@ -16,7 +16,7 @@
 namespace cgda {
 
 // One feature at the end of a run: what was perceived after the last motor
-// execution, and the action model's last goal X_n for it (SPEC §2), so that
+// execution, and the action model's last goal X_n for it (docs/algorithms.md §2), so that
 // a reader sees how close the run came without knowing what the feature is.
 struct FinalFeature {
   std::string name;

@@ -1,4 +1,4 @@
-// Offline plans (SPEC §4): FTE, IE and IET choose all of U = [U_0 .. U_{n-1}]
+// Offline plans (docs/algorithms.md §4): FTE, IE and IET choose all of U = [U_0 .. U_{n-1}]
 // by mental execution first, then hand it to motor execution goal by goal.
 // The pieces they share live here, so that the strategies differ only in
 // how they plan: IE and IET evolve one goal at a time (Alg. 2 and 3) and

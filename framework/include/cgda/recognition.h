@@ -1,4 +1,4 @@
-// Recognition (SPEC §3, paper eq. 3) and localization (paper eq. 5).
+// Recognition (docs/algorithms.md §3, paper eq. 3) and localization (paper eq. 5).
 #pragma once
 
 #include <optional>

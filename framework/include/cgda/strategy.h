@@ -1,4 +1,4 @@
-// Strategy plugin: FTE, IE, IET, OET (SPEC §4). A strategy orchestrates the
+// Strategy plugin: FTE, IE, IET, OET (docs/algorithms.md §4). A strategy orchestrates the
 // others through a Context the host builds: the action model, mental
 // execution (in-process simulator), the optimizer, and motor execution /
 // sensor perception on the robot.

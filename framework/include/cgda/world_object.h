@@ -72,7 +72,7 @@ class WorldObject {
   // link cannot: they move with the arm).
   virtual bool follows_tool() const { return false; }
   // The tool point went along the straight segment a -> b (object frame),
-  // one sub-step of a move (SPEC §6: paint marks every cell the brush
+  // one sub-step of a move (docs/algorithms.md §6: paint marks every cell the brush
   // crosses). a == b when the arm did not move.
   virtual void tool_moved(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::span<double> state) const {
     (void)a, (void)b, (void)state;

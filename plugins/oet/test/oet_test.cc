@@ -58,7 +58,7 @@ TEST(OnlineEvolvedTrajectories, BadValuesNameTheKey) {
 
 TEST(OnlineEvolvedTrajectories, TerminationIsScaledByOtc) {
   EXPECT_EQ(make().termination().max_generations, 10);  // paper §V: 300 / 30
-  EXPECT_EQ(make().termination().max_stagnation, 3);    // 75 / 30 rounded up: SPEC §4
+  EXPECT_EQ(make().termination().max_stagnation, 3);    // 75 / 30 rounded up: docs/algorithms.md §4
   EXPECT_EQ(make("otc = 500").termination().max_generations, 1);  // at least one
   EXPECT_EQ(make("otc = 500").termination().max_stagnation, 1);
 }

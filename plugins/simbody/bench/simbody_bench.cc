@@ -1,4 +1,4 @@
-// Mental evaluations per second (SPEC §4: one evaluation = reset/sync + one
+// Mental evaluations per second (docs/algorithms.md §4: one evaluation = reset/sync + one
 // move + features): the figure the strategies' speed rests on. Targets on
 // the 2-core CI machine (Release): paint >= 20,000/s, iron >= 5,000/s per
 // core. Random gene-like targets inside the reach ranges, seeded.

@@ -25,7 +25,7 @@ struct LinkFrame {
 
 struct WorldRobot {
   // Positions are reported in the demonstrations' root frame:
-  // p_demo = p_model_root + root_offset (SPEC §1 data were recorded so).
+  // p_demo = p_model_root + root_offset (docs/algorithms.md §1 data were recorded so).
   Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();
   LinkFrame tool;  // brush tip / iron TCP: what ee_x, ee_y, ee_z report
 
