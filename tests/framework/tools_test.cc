@@ -96,6 +96,8 @@ TEST_F(Tools, EveryToolSharesTheCommandLine) {
     EXPECT_EQ(help.status, 0) << help.err;
     EXPECT_THAT(help.out, AllOf(HasSubstr("Usage: " + tool + " "), HasSubstr("--version"), Not(HasSubstr("bin/"))));
   }
+  // The DDS tests' peer process is a test helper, not a tool: not in bin/.
+  EXPECT_FALSE(fs::exists(kBin / "cgda_dds_peer"));
 }
 
 // ---------------------------------------------------------------- cgda-generalize
