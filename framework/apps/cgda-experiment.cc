@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/atomic_file.h"
 #include "cgda/config.h"
 #include "cgda/error.h"
@@ -51,7 +52,7 @@ struct Stat {
   }
 };
 
-// RIT of one run: the mean of its planning gaps (SPEC §7). A gap is the time
+// RIT of one run: the mean of its planning gaps (docs/algorithms.md §7). A gap is the time
 // before a motor execution that evaluations were spent on; an offline
 // strategy has one (its whole plan), OET one per move.
 double run_rit(const cgda::RunReport& report) {
@@ -185,18 +186,19 @@ std::vector<int> intervention_moments(const std::string& file) {
 int main(int argc, char** argv) {
   CLI::App app{"cgda-experiment: run strategies repeatedly on one action and tabulate them (the paper's "
                "Tables I and II, Fig. 4)"};
+  cgda::cli::setup(app, "cgda-experiment");
   std::string config_file, strategies_arg = "fte,iet,oet", out_dir, intervention_file, features_arg;
   int repetitions = 3;
   std::uint64_t first_seed = 1;
   std::vector<std::string> overrides;
   bool quiet = false;
-  app.add_option("--config", config_file, "run config (e.g. configs/paint.toml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--config,-c", config_file, "run config (e.g. configs/paint.toml)")->required()->check(CLI::ExistingFile);
   app.add_option("--strategies", strategies_arg, "comma-separated strategy plugins")->capture_default_str();
   app.add_option("--repetitions,-r", repetitions, "runs per strategy, seeds first-seed, first-seed+1, ...")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--first-seed", first_seed, "seed of the first repetition")->capture_default_str();
-  app.add_option("--out", out_dir, "output folder (created)")->required();
+  app.add_option("--out,-o", out_dir, "output folder (created)")->required();
   app.add_option("--set", overrides, "override a config key for every run: KEY=VALUE (repeatable)");
   app.add_option("--intervention", intervention_file,
                  "a config whose robot is disturbed mid-run (e.g. configs/paint-intervention.toml): run its "
@@ -206,7 +208,7 @@ int main(int argc, char** argv) {
                  "comma-separated features of the action to tabulate (final value, one column each) and to "
                  "plot with --intervention; default: all");
   app.add_flag("--quiet,-q", quiet, "no progress lines, only the table");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
     const auto strategies = split(strategies_arg, ',');

@@ -1,4 +1,4 @@
-// Position inverse kinematics of the tool frame over the genes (SPEC §5):
+// Position inverse kinematics of the tool frame over the genes (docs/algorithms.md §5):
 // damped least squares on the URDF chain (cgda::KinematicChain), the
 // Jacobian by central differences of forward kinematics, every step clamped
 // to the genes' bounds. The genes drive a few joints; the others hold their

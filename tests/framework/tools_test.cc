@@ -1,6 +1,7 @@
 // cgda-generalize, cgda-recognize and cgda-experiment run as processes, as a
 // user runs them.
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -58,6 +59,47 @@ double parse_output(const std::string& out) {
   EXPECT_EQ(ec, std::errc{}) << out;
   EXPECT_EQ(std::string(ptr), "\n") << out;
   return v;
+}
+
+// ---------------------------------------------------------------- every tool
+
+// The tools: one a source file of the framework's apps, DDS apps and benchmarks.
+std::vector<std::string> all_tools() {
+  std::vector<std::string> out;
+  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench"}) {
+    if (!fs::is_directory(kRepo / dir)) continue;
+    for (const auto& e : fs::directory_iterator(kRepo / dir))
+      if (e.path().extension() == ".cc") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every tool: a usage error exits 2 and names the option; --version prints
+// the project's version; usage lines name the tool, not its path.
+TEST_F(Tools, EveryToolSharesTheCommandLine) {
+  const auto tools = all_tools();
+  ASSERT_GE(tools.size(), 8u);
+  for (const std::string& tool : tools) {
+    SCOPED_TRACE(tool);
+    if (!fs::exists(kBin / tool) && tool == "cgda-dds-bench") continue;  // built with the benchmarks only
+    const Result bad = run(tool, {"--no-such-option"}, tmp_.path());
+    EXPECT_EQ(bad.status, 2) << bad.err;
+    EXPECT_EQ(bad.out, "");
+    EXPECT_THAT(bad.err, AllOf(StartsWith(tool + ": error: "), HasSubstr("unknown option '--no-such-option'"),
+                               HasSubstr("run " + tool + " --help")));
+    const Result bad_value = run(tool, {"--no-such-option=3"}, tmp_.path());
+    EXPECT_EQ(bad_value.status, 2) << bad_value.err;
+    EXPECT_THAT(bad_value.err, HasSubstr("'--no-such-option"));
+    const Result version = run(tool, {"--version"}, tmp_.path());
+    EXPECT_EQ(version.status, 0) << version.err;
+    EXPECT_EQ(version.out, tool + " " + CGDA_VERSION + "\n");
+    const Result help = run(tool, {"--help"}, tmp_.path());
+    EXPECT_EQ(help.status, 0) << help.err;
+    EXPECT_THAT(help.out, AllOf(HasSubstr("Usage: " + tool + " "), HasSubstr("--version"), Not(HasSubstr("bin/"))));
+  }
+  // The DDS tests' peer process is a test helper, not a tool: not in bin/.
+  EXPECT_FALSE(fs::exists(kBin / "cgda_dds_peer"));
 }
 
 // ---------------------------------------------------------------- cgda-generalize
@@ -159,6 +201,32 @@ TEST_F(Tools, GeneralizeErrors) {
   write("short/1.csv", "0 0 1\n0 1\n");
   expect_error({"--tmin", "1", "short/*.csv:2"}, tmp_.path(),
                "short/1.csv:2: expected at least 3 fields, found 2");
+}
+
+// --data-dir (else CGDA_DATA) is the folder the globs are relative to; a
+// missing one is an error naming it.
+TEST_F(Tools, GeneralizeReadsTheDataDir) {
+  const Result here = run("cgda-generalize", {"--tmin", "1", "a/*.txt:2"}, kDemos);
+  ASSERT_EQ(here.status, 0) << here.err;
+  const Result flag = run("cgda-generalize", {"--data-dir", kDemos.string(), "--tmin", "1", "a/*.txt:2"}, tmp_.path());
+  ASSERT_EQ(flag.status, 0) << flag.err;
+  EXPECT_EQ(flag.out, here.out);
+  const std::string exe = (kBin / "cgda-generalize").string();
+  const auto env = test::run_command("cd " + test::shell_quote(tmp_.path().string()) + " && CGDA_DATA=" +
+                                         test::shell_quote(kDemos.string()) + " " + test::shell_quote(exe) +
+                                         " --tmin 1 'a/*.txt:2'",
+                                     tmp_.path());
+  ASSERT_EQ(env.status, 0) << env.err;
+  EXPECT_EQ(env.out, here.out);
+  const Result missing = run("cgda-generalize", {"--data-dir", "no-such-folder", "--tmin", "1", "a/*.txt:2"}, tmp_.path());
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_THAT(missing.err, AllOf(HasSubstr("--data-dir 'no-such-folder': no such folder"), HasSubstr("algorithms.md")));
+  const auto missing_env = test::run_command("cd " + test::shell_quote(tmp_.path().string()) +
+                                                 " && CGDA_DATA=/no/such/folder " + test::shell_quote(exe) +
+                                                 " --tmin 1 'a/*.txt:2'",
+                                             tmp_.path());
+  EXPECT_EQ(missing_env.status, 1);
+  EXPECT_THAT(missing_env.err, HasSubstr("CGDA_DATA '/no/such/folder': no such folder"));
 }
 
 // ---------------------------------------------------------------- cgda-recognize

@@ -7,13 +7,16 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli.h"
 #include "cgda/config.h"
+#include "cgda/dds/participant.h"
 #include "cgda/dds/world_server.h"
 #include "cgda/error.h"
 
@@ -42,31 +45,28 @@ int main(int argc, char** argv) {
       "interventions ([[interventions]]) change the world mid-run, as a person would.\n"
       "Run the host against it with a config whose [robot] plugin is \"teo\".",
       "cgda-world"};
+  cgda::cli::setup(app, "cgda-world");
   std::string config_file;
   double duration_s = 0;
   std::vector<std::string> overrides;
-  app.add_option("--config", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
-  app.add_option("--duration", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
+  app.add_option("--config,-c", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
+  app.add_option("--duration,-t", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  std::optional<int> domain;
+  app.add_option("--domain,-d", domain, "DDS domain id (default: the config's [dds] domain, else env CGDA_DOMAIN, else 0)")
+      ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--set", overrides,
                  "KEY=VALUE: override or add a config key (VALUE in TOML syntax), e.g.\n"
                  "--set robot.max_velocity=3; repeatable")
       ->allow_extra_args(false);
   app.footer(
-      "Progress (rates, motor executions, interventions) goes to stderr. The DDS domain is the\n"
-      "config's [dds] domain, else CGDA_DOMAIN, else 0; the participant is localhost-only unless\n"
+      "Progress (rates, motor executions, interventions) goes to stderr. The DDS domain is --domain,\n"
+      "else the config's [dds] domain, else CGDA_DOMAIN, else 0; the participant is localhost-only unless\n"
       "[dds] says otherwise. Exit status: 0 stopped by --duration or a signal; 1 the world failed;\n"
       "2 the config or the command line is wrong.\n"
       "Example: cgda-world --config configs/paint-world.toml &\n"
       "         cgda-host --config configs/paint-teo.toml");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cgda-world: error: " << e.what() << " (run with --help for usage)\n";
-    return kConfigError;
-  }
+  if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   std::unique_ptr<cgda::dds::WorldServer> world;
   try {
@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     }
     cgda::dds::WorldServerOptions options;
     options.duration_s = duration_s;
+    options.domain_id = domain;
     world = std::make_unique<cgda::dds::WorldServer>(std::move(config), options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-world: error: " << e.what() << "\n";
