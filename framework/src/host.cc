@@ -366,10 +366,10 @@ Perception Host::perceive() {
   return p;
 }
 
-std::string Host::progress_line(const StepRecord& step, long total_evaluations) const {
-  std::string line = fmt::format("[{}] goal {}/{}  evals {}  fitness {:.3g}  RIT {:.1f} ms", strategy_name_,
-                                 step.move.goal + 1, model_.n(), total_evaluations, step.move.fitness,
-                                 step.rit_s * 1e3);
+std::string Host::progress_line(const StepRecord& step, long total_evaluations, bool retry) const {
+  std::string line = fmt::format("[{}] goal {}/{}{}  evals {}  fitness {:.3g}  RIT {:.1f} ms", strategy_name_,
+                                 step.move.goal + 1, model_.n(), retry ? " (retry)" : "", total_evaluations,
+                                 step.move.fitness, step.rit_s * 1e3);
   // The features the config asked for ([run] progress; all by default), by
   // name, against the goal this move aimed at.
   for (const int j : progress_features_)
@@ -437,7 +437,8 @@ RunReport Host::run() {
     total_evaluations += move.evaluations;
     report.rit_s.push_back(step.rit_s);
     report.steps.push_back(step);
-    if (progress_) *progress_ << progress_line(step, total_evaluations) << std::endl;
+    const bool retry = report.steps.size() >= 2 && report.steps[report.steps.size() - 2].move.goal == move.goal;
+    if (progress_) *progress_ << progress_line(step, total_evaluations, retry) << std::endl;
     for (const auto& observer : observers_) observer(step);
     return perception;
   };
@@ -461,20 +462,30 @@ RunReport Host::run() {
   }
 
   if (progress_) {
-    double mean_rit = 0;
+    // RIT as cgda-experiment's table gives it: the mean and the median of
+    // the planning gaps.
+    double mean_rit = 0, median_rit = 0;
     for (double r : report.rit_s) mean_rit += r;
-    if (!report.rit_s.empty()) mean_rit /= static_cast<double>(report.rit_s.size());
-    std::string line =
-        fmt::format("[{}] done: {} motor executions, {} intermediate goals ({} reached), {} evaluations, fitness {:.3g}",
-                    strategy_name_, report.steps.size(), report.n_goals, report.goals_reached, report.evaluations,
-                    report.fitness);
+    if (!report.rit_s.empty()) {
+      mean_rit /= static_cast<double>(report.rit_s.size());
+      std::vector<double> sorted = report.rit_s;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t h = sorted.size() / 2;
+      median_rit = sorted.size() % 2 ? sorted[h] : (sorted[h - 1] + sorted[h]) / 2;
+    }
+    std::string line = fmt::format("[{}] done: {} motor executions, {} intermediate goals ({} reached), {} evaluations",
+                                   strategy_name_, report.steps.size(), report.n_goals, report.goals_reached,
+                                   report.evaluations);
+    // A strategy whose fitness is the run's discrepancy (OET) prints one number, not two names for it.
+    if (!report.discrepancy || *report.discrepancy != report.fitness) line += fmt::format(", fitness {:.3g}", report.fitness);
     if (report.discrepancy) line += fmt::format(", discrepancy {:.4g}", *report.discrepancy);
     if (!report.final_features.empty())
       for (const int j : progress_features_) {
         const FinalFeature& f = report.final_features[static_cast<std::size_t>(j)];
         line += fmt::format(", {} {:.4g} (goal {:.4g})", f.name, f.value, f.goal);
       }
-    line += fmt::format(", mean RIT {:.1f} ms, {:.2f} s", mean_rit * 1e3, report.wall_time_s);
+    line += fmt::format(", RIT mean {:.1f} ms, median {:.1f} ms, {:.2f} s", mean_rit * 1e3, median_rit * 1e3,
+                        report.wall_time_s);
     *progress_ << line << std::endl;
   }
   return report;

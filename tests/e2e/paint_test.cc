@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -141,6 +142,33 @@ TEST(Paint, OfflineStrategiesRunTheSameConfig) {
     EXPECT_GT(report.steps.front().move.evaluations, 0) << strategy;
     EXPECT_TRUE(report.discrepancy.has_value());
   }
+}
+
+// The console's progress: a move that aims at the goal the previous one
+// aimed at says "(retry)", exactly as often as the report shows it; OET's
+// fitness is its discrepancy, printed once; RIT as mean and median.
+TEST(PaintOet, TheProgressLinesMarkEveryRetryAndNameRitOnce) {
+  std::ostringstream progress;
+  HostOptions options;
+  options.progress = &progress;
+  const RunReport r = Host::from_config(kConfigs / "paint.toml", options).run();
+  int retries = 0;
+  for (std::size_t i = 1; i < r.steps.size(); ++i) retries += r.steps[i].move.goal == r.steps[i - 1].move.goal;
+  ASSERT_GT(retries, 0) << "seed 1 of paint.toml retries a goal; the check needs one";
+  int marked = 0;
+  std::string line, done;
+  std::istringstream lines(progress.str());
+  while (std::getline(lines, line)) {
+    marked += line.find(" (retry)  evals ") != std::string::npos;
+    if (line.rfind("[oet] done:", 0) == 0) done = line;
+  }
+  EXPECT_EQ(marked, retries) << progress.str();
+  ASSERT_TRUE(r.discrepancy.has_value());
+  EXPECT_EQ(r.fitness, *r.discrepancy);
+  EXPECT_EQ(done.find(", fitness "), std::string::npos) << done;
+  EXPECT_NE(done.find(", discrepancy "), std::string::npos) << done;
+  EXPECT_NE(done.find(", RIT mean "), std::string::npos) << done;
+  EXPECT_NE(done.find(" ms, median "), std::string::npos) << done;
 }
 
 }  // namespace

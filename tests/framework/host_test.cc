@@ -139,7 +139,10 @@ TEST_F(HostTest, RunRecordsEveryMotorExecution) {
   // Each line names the feature with its value and the goal it aimed at.
   EXPECT_THAT(text, HasSubstr(fmt::format("  reach {:.4g} (goal 0.2)\n", r.steps[0].features[0])));
   EXPECT_THAT(text, HasSubstr(fmt::format("  reach {:.4g} (goal 0.8)\n", r.steps[3].features[0])));
-  EXPECT_THAT(text, HasSubstr(fmt::format(", reach {:.4g} (goal 0.8), mean RIT", r.final_features[0].value)));
+  EXPECT_THAT(text, HasSubstr(fmt::format(", reach {:.4g} (goal 0.8), RIT mean ", r.final_features[0].value)));
+  EXPECT_THAT(text, HasSubstr(" ms, median "));
+  // Each move here aims at a goal of its own: none is a retry.
+  EXPECT_THAT(text, Not(HasSubstr("(retry)")));
   EXPECT_THAT(text, HasSubstr("[teststrategy] done: 4 motor executions, 4 intermediate goals (4 reached)"));
 }
 

@@ -95,7 +95,8 @@ class Host {
  private:
   Host() = default;
   Perception perceive();
-  std::string progress_line(const StepRecord& step, long total_evaluations) const;
+  // `retry`: the move aims at the goal the previous one aimed at.
+  std::string progress_line(const StepRecord& step, long total_evaluations, bool retry) const;
 
   Config config_;
   std::string action_;
