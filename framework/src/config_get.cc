@@ -230,7 +230,7 @@ std::string Config::get_choice(std::string_view key, const std::string& def,
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "'" : ", '") + c + "'";
   std::string hint;
-  if (auto near = closest(v, choices)) hint = fmt::format(" (did you mean '{}'?)", *near);
+  if (auto near = internal::closest(v, choices)) hint = fmt::format(" (did you mean '{}'?)", *near);
   fail(key, fmt::format("expected one of {}, found \"{}\"{}", list, v, hint));
 }
 

@@ -62,8 +62,6 @@ std::optional<std::vector<Segment>> split_path(std::string_view path);
 std::string describe(const toml::node& node);
 // "FILE:LINE:COL" of a node (its own file when merged from an extended one).
 std::string position(const std::string& source, const toml::source_region& region);
-// The candidate nearest `word`, when near enough for a "did you mean".
-std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates);
 // Keys of a table in file order (keys created by --set come last).
 std::vector<std::pair<std::string, const toml::node*>> ordered(const toml::table& table);
 // The table a dotted prefix names below the root (nullptr if gone).

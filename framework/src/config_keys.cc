@@ -216,7 +216,7 @@ std::optional<std::pair<std::string, std::string>> first_unused(const Config::St
       std::vector<std::string> known;
       if (auto it = s.known.find(prefix); it != s.known.end()) known = it->second;
       std::string msg = "unknown key";
-      if (auto near = closest(key, known)) msg += fmt::format(" (did you mean '{}'?)", *near);
+      if (auto near = internal::closest(key, known)) msg += fmt::format(" (did you mean '{}'?)", *near);
       const std::string level = prefix.empty() ? "at the top level" : fmt::format("in '{}'", prefix);
       if (known.empty()) {
         msg += fmt::format("; nothing reads keys {}", level);

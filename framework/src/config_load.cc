@@ -115,21 +115,6 @@ std::string position(const std::string& source, const toml::source_region& regio
   return fmt::format("{}:{}:{}", file, region.begin.line, region.begin.column);
 }
 
-std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::optional<std::string> best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = internal::edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best ? best->size() : 0) / 3);
-  if (best && best_d > 0 && best_d <= limit) return best;
-  return std::nullopt;
-}
-
 // Keys of a table in file order (keys created by --set, which have no
 // position, come last in name order).
 std::vector<std::pair<std::string, const toml::node*>> ordered(const toml::table& table) {

@@ -79,21 +79,6 @@ bool declares_below(const PluginDescription& d, const std::string& prefix) {
                      [&](const KeySpec& k) { return k.name.rfind(prefix + ".", 0) == 0; });
 }
 
-std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::optional<std::string> best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = internal::edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best ? best->size() : 0) / 3);
-  if (best && best_d > 0 && best_d <= limit) return best;
-  return std::nullopt;
-}
-
 // Where a key of plugin `plugin` goes: its sub-table of `table`, or for an
 // element of an array of tables ([[features]]), a table of its own.
 std::string home_of(const Config& table, const std::string& plugin) {
@@ -124,7 +109,7 @@ void check_key(const Config& table, const std::string& rel, const std::string& k
   std::string msg = fmt::format("{} '{}' takes no key '{}'", kind, plugin.name, key);
   std::vector<std::string> names;
   for (const auto& k : d.keys) names.push_back(k.name);
-  if (auto near = closest(key, names)) msg += fmt::format(" (did you mean '{}'?)", *near);
+  if (auto near = internal::closest(key, names)) msg += fmt::format(" (did you mean '{}'?)", *near);
   msg += fmt::format(" ({})", keys_of(plugin));
   std::vector<std::string> takers;
   for (const auto& p : catalog.all())
@@ -194,7 +179,7 @@ Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& t
       std::vector<std::string> candidates = catalog.names();
       const auto own_keys = top_level_keys(own.description);
       candidates.insert(candidates.end(), own_keys.begin(), own_keys.end());
-      if (auto near = closest(key, candidates)) msg += fmt::format("; did you mean '{}'?", *near);
+      if (auto near = internal::closest(key, candidates)) msg += fmt::format("; did you mean '{}'?", *near);
       table.fail(key, msg);
     }
     check_key(table, key, key, own, catalog);

@@ -1,3 +1,5 @@
+#include <limits>
+#include <optional>
 #include "text.h"
 
 #include <algorithm>
@@ -79,6 +81,21 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     }
   }
   return row[b.size()];
+}
+
+std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = internal::edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best ? best->size() : 0) / 3);
+  if (best && best_d > 0 && best_d <= limit) return best;
+  return std::nullopt;
 }
 
 }  // namespace cgda::internal

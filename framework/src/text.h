@@ -2,6 +2,7 @@
 // need, locale-independent and exact (std::from_chars / std::to_chars).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,5 +28,10 @@ std::string format_double(double value);
 
 // Levenshtein distance, for "did you mean" in config and plugin errors.
 std::size_t edit_distance(std::string_view a, std::string_view b);
+
+// The candidate nearest `word` by edit_distance, when it is near enough to
+// be a misspelling (at most a third of the shorter word's letters, at least
+// one) and not `word` itself; none otherwise.
+std::optional<std::string> closest(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace cgda::internal
