@@ -26,13 +26,19 @@
 #include "cgda/intervention.h"
 #include "cgda/plugin.h"
 #include "cgda/simulator.h"
+#include "world_commands.h"
 
 namespace cgda::dds {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using Seconds = std::chrono::duration<double>;
+using world::Clock;
+using world::CommandEvent;
+using world::Inbox;
+using world::MotorExecutions;
+using world::PublishedPositions;
+using world::Seconds;
+using world::check_command;
 
 std::string join(const std::vector<std::string>& items) {
   std::string out;
@@ -89,124 +95,6 @@ WorldOptions read_options(const Config& robot, const Simulator& world) {
   }
   return o;
 }
-
-// ---------------------------------------------------------------- commands
-
-// One accepted command, for telling motor executions apart: its stamp [s]
-// and whether it stands still next to the part's previous command.
-struct CommandEvent {
-  double stamp_s = 0;
-  bool still = false;
-};
-
-// The latest command of one body part, as the DDS thread left it.
-struct Inbox {
-  std::mutex mutex;
-  bool fresh = false;
-  unsigned long long id = 0;
-  std::vector<std::pair<int, double>> targets;  // (simulator joint, position [rad])
-  double max_velocity = 0;
-  std::vector<CommandEvent> events;             // since the main loop last looked
-  long accepted = 0;
-  long refused = 0;
-  std::string last_refusal;  // printed by the main loop
-};
-
-// Counts motor executions in the command stream (after_step interventions
-// need them). The teo driver streams each move as a path that starts where
-// the arm is: its first setpoint (every part commanded with one stamp) is,
-// to a few microseconds of motion, a position the world published; the
-// later ones lead the arm. So a setpoint "at a published position" starts a
-// motor execution and ends the one before; the last one of a run ends when
-// the arm has been at its command for rest_s. "At" means within
-// max_velocity times kStillFor, a few hundred times less than a path's step
-// per command (a path's final, shorter step is rarely that short).
-class MotorExecutions {
- public:
-  static constexpr double kStillFor = 50e-6;  // [s]
-
-  void command(const CommandEvent& e, Clock::time_point arrival) {
-    auto& s = setpoints_[e.stamp_s];
-    s.still = s.commands == 0 ? e.still : s.still && e.still;
-    ++s.commands;
-    s.arrival = arrival;
-    last_command_ = arrival;
-  }
-
-  // Motor executions that ended by `now` (cumulative).
-  int update(Clock::time_point now, bool at_goal, double rest_s) {
-    // A setpoint is complete once a newer one came, or a few ms after its
-    // last command (the parts of one setpoint arrive back to back).
-    while (!setpoints_.empty()) {
-      const auto first = setpoints_.begin();
-      const bool newer = setpoints_.size() > 1;
-      if (!newer && now - first->second.arrival < std::chrono::milliseconds(10)) break;
-      if (first->second.still && in_progress_) ++ended_;
-      in_progress_ = true;
-      setpoints_.erase(first);
-    }
-    if (in_progress_ && setpoints_.empty() && at_goal && Seconds(now - last_command_).count() >= rest_s) {
-      ++ended_;
-      in_progress_ = false;
-    }
-    return ended_;
-  }
-
- private:
-  struct Setpoint {
-    bool still = true;
-    int commands = 0;
-    Clock::time_point arrival;
-  };
-  std::map<double, Setpoint> setpoints_;  // by stamp, not yet complete
-  bool in_progress_ = false;
-  int ended_ = 0;
-  Clock::time_point last_command_;
-};
-
-// Checks one command against its part; the refusal reason, or empty.
-std::string check_command(const RobotPart& part, const msg::JointCommand& c) {
-  if (c.names().size() != c.positions().size())
-    return fmt::format("{} names but {} positions", c.names().size(), c.positions().size());
-  if (c.names().empty()) return "no joints";
-  if (!(std::isfinite(c.max_velocity()) && c.max_velocity() > 0))
-    return fmt::format("max_velocity must be > 0 [rad/s], found {}", c.max_velocity());
-  for (std::size_t k = 0; k < c.names().size(); ++k) {
-    if (std::find(part.joints.begin(), part.joints.end(), c.names()[k]) == part.joints.end())
-      return fmt::format("joint '{}' is not in body part '{}' ({})", c.names()[k], part.name, join(part.joints));
-    if (!std::isfinite(c.positions()[k])) return fmt::format("joint '{}': position is not finite", c.names()[k]);
-  }
-  return {};
-}
-
-// The joint positions the world published lately, for MotorExecutions.
-class PublishedPositions {
- public:
-  void add(Clock::time_point t, const std::vector<double>& q) {
-    std::lock_guard lock(mutex_);
-    recent_.emplace_back(t, q);
-    while (!recent_.empty() && t - recent_.front().first > std::chrono::seconds(1)) recent_.pop_front();
-  }
-  // Whether every (joint, position) is within `tolerance` of one published state.
-  bool contains(const std::vector<std::pair<int, double>>& targets, double tolerance) const {
-    std::lock_guard lock(mutex_);
-    if (recent_.empty()) return true;  // nothing published yet: a first command starts a motion
-    for (const auto& [t, q] : recent_) {
-      bool all = true;
-      for (const auto& [i, position] : targets)
-        if (!(std::abs(position - q[static_cast<std::size_t>(i)]) <= tolerance)) {
-          all = false;
-          break;
-        }
-      if (all) return true;
-    }
-    return false;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::deque<std::pair<Clock::time_point, std::vector<double>>> recent_;
-};
 
 struct Counters {
   std::int64_t states = 0, images = 0, wrenches = 0;
