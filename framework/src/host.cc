@@ -235,7 +235,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
     // paths compute the feature in two probe states (the initial one, and
     // after a move to the middle of the gene bounds); where they disagree
     // the plugin serves the mind ("auto") or the user is warned ("simulator").
-    if (path.mind_by_simulator && host.simulator_->provides().covers(path.needs)) {
+    if (path.mind_by_simulator && mind_gives.covers(path.needs)) {
       const auto mismatch = at_key(table, "plugin", [&] {
         auto probe = adopt<Simulator>(host.simulator_, host.simulator_->clone());
         probe->reset();
