@@ -52,22 +52,6 @@ struct Stat {
   }
 };
 
-// RIT of one run: the mean of its planning gaps (docs/algorithms.md §7). A gap is the time
-// before a motor execution that evaluations were spent on; an offline
-// strategy has one (its whole plan), OET one per move.
-double run_rit(const cgda::RunReport& report) {
-  Stat gaps;
-  for (const auto& step : report.steps)
-    if (step.move.evaluations > 0) gaps.values.push_back(step.rit_s);
-  return gaps.values.empty() ? 0.0 : gaps.mean();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -272,14 +256,12 @@ int main(int argc, char** argv) {
     for (const auto& strategy : strategies) {
       std::map<std::string, Stat> stats;
       for (const auto& report : runs[strategy]) {
-        std::vector<double> gaps;
-        for (const auto& step : report.steps)
-          if (step.move.evaluations > 0) gaps.push_back(step.rit_s);
+        const cgda::RitStats rit = cgda::rit_stats(report);
         stats["evaluations"].values.push_back(static_cast<double>(report.evaluations));
         stats["fitness"].values.push_back(report.fitness);
         stats["discrepancy"].add(report.discrepancy);
-        stats["rit_s"].values.push_back(run_rit(report));
-        stats["rit_median_s"].values.push_back(median(gaps));
+        stats["rit_s"].values.push_back(rit.mean_s);
+        stats["rit_median_s"].values.push_back(rit.median_s);
         stats["goals_reached"].values.push_back(report.goals_reached);
         for (const auto& name : features) {
           const cgda::FinalFeature* f = report.final_feature(name);
@@ -380,17 +362,28 @@ int main(int argc, char** argv) {
     cgda::plot::write_svg(charts, fs::path(out_dir) / "goals.svg");
 
     if (!intervention_file.empty()) {
-      cgda::HostOptions options;
-      options.overrides = overrides;
-      options.seed = first_seed;
-      options.progress = quiet ? nullptr : &std::cerr;
-      auto disturbed_host = cgda::Host::from_config(intervention_file, options);
-      std::cerr << fmt::format("== {} {} with interventions (seed {})\n", disturbed_host.action_name(),
-                               disturbed_host.strategy_name(), first_seed);
-      const auto disturbed = disturbed_host.run();
-      cgda::write_report(disturbed, fs::path(out_dir) / "runs" / "intervention.json");
+      // The disturbed config, once per seed of the table's runs, so that
+      // the chart shows the spread, as Fig. 4's bands do.
+      std::vector<cgda::RunReport> disturbed_runs;
+      for (int r = 0; r < repetitions; ++r) {
+        cgda::HostOptions options;
+        options.overrides = overrides;
+        options.seed = first_seed + static_cast<std::uint64_t>(r);
+        options.progress = quiet ? nullptr : &std::cerr;
+        auto disturbed_host = cgda::Host::from_config(intervention_file, options);
+        std::cerr << fmt::format("== {} {} with interventions (seed {}, {}/{})\n", disturbed_host.action_name(),
+                                 disturbed_host.strategy_name(), *options.seed, r + 1, repetitions);
+        disturbed_runs.push_back(disturbed_host.run());
+        // The first seed's as intervention.json, as before; the others beside it.
+        cgda::write_report(disturbed_runs.back(),
+                           fs::path(out_dir) / "runs" /
+                               (r == 0 ? std::string("intervention.json") : fmt::format("intervention-{}.json", r + 1)));
+      }
+      const cgda::RunReport& disturbed = disturbed_runs.front();
       // One chart per shown feature: its value after each move, disturbed
-      // against undisturbed (nothing is assumed of it before the first move).
+      // against undisturbed (nothing is assumed of it before the first move):
+      // mean ± sd over the runs that made that many moves, and the first
+      // seed's run as a line.
       const auto plotted = shown_features(asked_features, disturbed.feature_names, intervention_file);
       const auto undisturbed_it = runs.find(disturbed.strategy);
       const auto moments = intervention_moments(intervention_file);
@@ -401,31 +394,45 @@ int main(int argc, char** argv) {
             feature_units(intervention_file, overrides, static_cast<int>(disturbed.feature_names.size()));
         const std::string unit = u >= 0 ? disturbed_units[static_cast<std::size_t>(u)] : "";
         cgda::plot::Chart chart{fmt::format("{} over the run", name), "motor execution", labelled(name, unit), {}};
-        const auto add = [&](const cgda::RunReport& r, const std::string& label, int c) {
-          cgda::plot::Series s{label, {}, {}, cgda::plot::color(c), true, false};
+        const auto add = [&](const std::vector<cgda::RunReport>& reports, const std::string& label, int c) {
+          const cgda::RunReport& r = reports.front();
           const int g = feature_index(r.feature_names, name);
           if (g < 0) return;
+          cgda::plot::Series band{label + " mean ± sd", {}, {}, cgda::plot::color(c), false, false};
+          band.line = false;
+          std::size_t longest = 0;
+          for (const auto& report : reports) longest = std::max(longest, report.steps.size());
+          for (std::size_t i = 0; i < longest; ++i) {
+            Stat at;
+            for (const auto& report : reports)
+              if (i < report.steps.size()) at.values.push_back(report.steps[i].features[g]);
+            band.x.push_back(static_cast<double>(i + 1)), band.y.push_back(at.mean());
+            band.band_low.push_back(at.mean() - at.sd()), band.band_high.push_back(at.mean() + at.sd());
+          }
+          chart.series.push_back(band);
+          cgda::plot::Series s{fmt::format("{} seed {}", label, r.seed), {}, {}, cgda::plot::color(c), true, false};
           for (std::size_t i = 0; i < r.steps.size(); ++i)
             s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[g]);
           chart.series.push_back(s);
           cgda::plot::Series rings =
               retries(r, g, [](std::size_t i, const cgda::StepRecord&) { return static_cast<double>(i + 1); });
           if (!rings.x.empty()) {
-            rings.name = chart.series.size() < 3 ? "retries" : "";  // one legend entry for the rings
+            rings.name = label + " retries";
             rings.rgb = cgda::plot::color(c);
             chart.series.push_back(rings);
           }
         };
         if (undisturbed_it != runs.end())
-          add(undisturbed_it->second.front(), display_name(disturbed.strategy) + " undisturbed", 2);
-        add(disturbed, display_name(disturbed.strategy) + " with interventions", 1);
+          add(undisturbed_it->second, display_name(disturbed.strategy) + " undisturbed", 2);
+        add(disturbed_runs, display_name(disturbed.strategy) + " with interventions", 1);
         // The simulated robot applies it after that motor execution, before
         // the perception that follows: that move's point already shows it.
         for (int after : moments)
           chart.marks.push_back({static_cast<double>(after), fmt::format("intervention after move {}", after)});
-        chart.note = fmt::format("Seed {}, one run each; rings: retries (moves after which the next one aimed at "
+        chart.note = fmt::format("Bands: mean ± sd over {} (after the k-th move, over the runs that made k moves); "
+                                 "lines: seed {}; rings: its retries (moves after which the next one aimed at "
                                  "the same goal).",
-                                 first_seed);
+                                 seeds, first_seed);
         intervention_charts.push_back(chart);
       }
       cgda::plot::write_png(intervention_charts, fs::path(out_dir) / "intervention.png");

@@ -199,12 +199,9 @@ cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
   out.discrepancy = report.discrepancy.value_or(0.0);
   out.goals_reached = report.goals_reached;
   out.final_features = report.final_features;
-  std::vector<double> rit = report.rit_s;
-  if (!rit.empty()) {
-    std::sort(rit.begin(), rit.end());
-    const std::size_t k = rit.size() / 2;
-    out.median_rit_s = rit.size() % 2 ? rit[k] : 0.5 * (rit[k - 1] + rit[k]);
-  }
+  const cgda::RitStats rit = cgda::rit_stats(report);
+  out.mean_rit_s = rit.mean_s;
+  out.median_rit_s = rit.median_s;
   return out;
 }
 

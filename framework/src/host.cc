@@ -462,17 +462,9 @@ RunReport Host::run() {
   }
 
   if (progress_) {
-    // RIT as cgda-experiment's table gives it: the mean and the median of
-    // the planning gaps.
-    double mean_rit = 0, median_rit = 0;
-    for (double r : report.rit_s) mean_rit += r;
-    if (!report.rit_s.empty()) {
-      mean_rit /= static_cast<double>(report.rit_s.size());
-      std::vector<double> sorted = report.rit_s;
-      std::sort(sorted.begin(), sorted.end());
-      const std::size_t h = sorted.size() / 2;
-      median_rit = sorted.size() % 2 ? sorted[h] : (sorted[h - 1] + sorted[h]) / 2;
-    }
+    // One RIT (host_report.h): the same mean and median as the report,
+    // cgda-experiment's table and the summary topic.
+    const RitStats rit = rit_stats(report);
     std::string line = fmt::format("[{}] done: {} motor executions, {} intermediate goals ({} reached), {} evaluations",
                                    strategy_name_, report.steps.size(), report.n_goals, report.goals_reached,
                                    report.evaluations);
@@ -484,7 +476,7 @@ RunReport Host::run() {
         const FinalFeature& f = report.final_features[static_cast<std::size_t>(j)];
         line += fmt::format(", {} {:.4g} (goal {:.4g})", f.name, f.value, f.goal);
       }
-    line += fmt::format(", RIT mean {:.1f} ms, median {:.1f} ms, {:.2f} s", mean_rit * 1e3, median_rit * 1e3,
+    line += fmt::format(", RIT mean {:.1f} ms, median {:.1f} ms, {:.2f} s", rit.mean_s * 1e3, rit.median_s * 1e3,
                         report.wall_time_s);
     *progress_ << line << std::endl;
   }

@@ -1,5 +1,6 @@
 #include "cgda/host_report.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -53,6 +54,21 @@ const FinalFeature* RunReport::final_feature(std::string_view name) const {
   return nullptr;
 }
 
+RitStats rit_stats(const RunReport& report) {
+  std::vector<double> gaps;
+  for (const StepRecord& step : report.steps)
+    if (step.move.evaluations > 0) gaps.push_back(step.rit_s);
+  RitStats out;
+  out.gaps = static_cast<int>(gaps.size());
+  if (gaps.empty()) return out;
+  for (const double g : gaps) out.mean_s += g;
+  out.mean_s /= static_cast<double>(gaps.size());
+  std::sort(gaps.begin(), gaps.end());
+  const std::size_t h = gaps.size() / 2;
+  out.median_s = gaps.size() % 2 ? gaps[h] : 0.5 * (gaps[h - 1] + gaps[h]);
+  return out;
+}
+
 std::string to_json(const RunReport& r) {
   auto num = [](double v) { return number(v); };
   std::string out = "{\n";
@@ -72,6 +88,8 @@ std::string to_json(const RunReport& r) {
                      }));
   out += fmt::format("  \"wall_time_s\": {},\n", number(r.wall_time_s));
   out += fmt::format("  \"rit_s\": {},\n", array(r.rit_s, num));
+  const RitStats rit = rit_stats(r);
+  out += fmt::format("  \"rit_mean_s\": {},\n  \"rit_median_s\": {},\n", number(rit.mean_s), number(rit.median_s));
   out += "  \"steps\": [";
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     const StepRecord& s = r.steps[i];
@@ -79,7 +97,7 @@ std::string to_json(const RunReport& r) {
     out += fmt::format(
         "{}\n    {{\"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"evaluations\": {}, \"fitness\": {}, "
         "\"rit_s\": {}}}",
-        i == 0 ? "" : ",", s.move.goal, array(s.move.joints_rad, num), array(features, num), s.move.evaluations,
+        i == 0 ? "" : ",", s.move.goal + 1, array(s.move.joints_rad, num), array(features, num), s.move.evaluations,
         number(s.move.fitness), number(s.rit_s));
   }
   out += r.steps.empty() ? "]\n" : "\n  ]\n";

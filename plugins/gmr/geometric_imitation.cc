@@ -202,7 +202,7 @@ PluginDescription GeometricImitation::describe() {
       {"ik_tolerance_m", "number", "0.001", "m", "IK: done this close to a path point", false},
       {"ik_max_iterations", "integer", "100", "", "IK: most damped least-squares steps per path point", false},
       {"ik_damping", "number", "0.05", "m", "IK: damping lambda of J^T (J J^T + lambda^2 I)^-1", false},
-      {"plot", "path", "", "", "PNG written at the run: the demonstrations, the regressed path, what IK reached, the wall",
+      {"plot", "path", "", "", "Plot written at the run (PNG, and SVG beside it with the extension .svg): the demonstrations, the regressed path, what IK reached, the wall",
        false},
   };
   keys.insert(keys.end(), own.begin(), own.end());
@@ -295,8 +295,15 @@ void GeometricImitation::write_plot(const Eigen::MatrixXd& reached) const {
     depth.series.push_back({"wall plane", {0.0, 1.0}, {mapping_.wall_x, mapping_.wall_x}, grey, false, false});
   }
   if (plot_->has_parent_path()) fs::create_directories(plot_->parent_path());  // out/ on a fresh clone
-  plot::write_png({front, depth, height}, *plot_);
-  std::cerr << fmt::format("[gmr] plot written to {}\n", plot_->string());
+  // The SVG to print (vector, real fonts), the PNG to preview.
+  fs::path png = *plot_, svg = *plot_;
+  if (plot_->extension() == ".svg")
+    png.replace_extension(".png");
+  else
+    svg.replace_extension(".svg");
+  plot::write_png({front, depth, height}, png);
+  plot::write_svg({front, depth, height}, svg);
+  std::cerr << fmt::format("[gmr] plot written to {} and {}\n", png.string(), svg.string());
 }
 
 }  // namespace cgda::gmr

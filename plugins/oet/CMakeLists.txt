@@ -19,4 +19,6 @@ if(CGDA_BUILD_BENCHMARKS)
   target_compile_definitions(oet_bench PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                CGDA_PLUGIN_DIR="${CGDA_BUILD_PLUGIN_DIR}")
   add_dependencies(oet_bench cgda_plugin_simbody)
+  # Benchmarks are for developers, not tools: build/bench/, not bin/.
+  set_target_properties(oet_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()

@@ -129,7 +129,7 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
     step.rit_s = 0.01;
     progress.publish_step(step);
   }
-  progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.01});
+  progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.02, 0.01});
   const std::string d = " --duration 10 --domain " + std::to_string(test_domain::kEchoLatched);
 
   const auto steps = test::run(kEcho + " cgda/progress --count 3" + d);
@@ -137,7 +137,7 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
   const auto lines = json_lines(steps.output);
   ASSERT_EQ(lines.size(), 3u);
   for (int j = 0; j < 3; ++j) {
-    EXPECT_EQ(lines[static_cast<std::size_t>(j)].at("goal"), j);
+    EXPECT_EQ(lines[static_cast<std::size_t>(j)].at("goal"), j + 1);  // goals are numbered 1..n
     EXPECT_EQ(lines[static_cast<std::size_t>(j)].at("evaluations"), 10 * (j + 1));
     EXPECT_EQ(lines[static_cast<std::size_t>(j)].at("features")[0], 10.0 * (j + 1));
   }
@@ -151,6 +151,8 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
   EXPECT_EQ(s.at("final_features")[0].at("value"), 30.0);
   EXPECT_EQ(s.at("final_features")[0].at("goal"), 3.0);
   EXPECT_EQ(s.at("n_goals"), 3);
+  EXPECT_EQ(s.at("mean_rit_s"), 0.02);
+  EXPECT_EQ(s.at("median_rit_s"), 0.01);
 
   const auto action = test::run(kEcho + " cgda/action_model --count 1" + d);
   ASSERT_EQ(action.exit_code, 0) << action.output;

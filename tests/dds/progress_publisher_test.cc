@@ -61,6 +61,7 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   summary.fitness = 0.25;
   summary.discrepancy = 0.3;
   summary.goals_reached = 2;
+  summary.mean_rit_s = 0.005;
   summary.median_rit_s = 0.004;
   summary.final_features = {{"x", 0.4, 0.4}, {"y", 0.5, 0.5}, {"z", 0.6, 0.6}, {"fz", -29.5, -30.0}};
   publisher.publish_summary(summary);
@@ -82,7 +83,7 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   ASSERT_EQ(seen, 2u);
   const auto last = progress.latest();
   EXPECT_EQ(last->data.step(), 2u);
-  EXPECT_EQ(last->data.goal(), 1);
+  EXPECT_EQ(last->data.goal(), 2);  // the second goal, numbered 1..n as the console and the report
   EXPECT_EQ(last->data.n_goals(), 2);
   EXPECT_EQ(last->data.evaluations(), 40);
   EXPECT_EQ(last->data.step_evaluations(), 30);
@@ -103,6 +104,8 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   EXPECT_DOUBLE_EQ(final_features[0].value(), 0.4);
   EXPECT_DOUBLE_EQ(s->data.discrepancy(), 0.3);
   EXPECT_EQ(s->data.goals_reached(), 2);
+  EXPECT_DOUBLE_EQ(s->data.mean_rit_s(), 0.005);
+  EXPECT_DOUBLE_EQ(s->data.median_rit_s(), 0.004);
 }
 
 TEST(ProgressPublisher, RefusesNaNAndWrongSizes) {

@@ -9,6 +9,8 @@
 //   contents of tables a plugin declares as a whole, e.g. [robot.simulator])
 //   are listed in docs/config.md's other tables, with their types and
 //   defaults;
+// - the keys cgda-world asks for (cgda-world --check --list-keys on the
+//   shipped world configs) are the "## cgda-world" section's, and no other;
 // - docs/cli.md names every option of every tool's --help.
 #include <unistd.h>
 
@@ -101,7 +103,7 @@ std::string without_tables(const std::string& toml, const std::set<std::string>&
 
 // One key as the code asks for it (from --list-keys) or as the doc lists it.
 struct Key {
-  std::string space;  // "run" (a run config) or "world" (a simbody world file)
+  std::string space;  // "run" (a run config), "world" (a simbody world file) or "cgda-world" (its config)
   std::string key, type;
   std::optional<std::string> default_value;
   bool operator<(const Key& o) const {
@@ -110,7 +112,7 @@ struct Key {
 };
 
 std::string show(const Key& k) {
-  return (k.space == "world" ? "world file: " : "") + k.key + "  (" + k.type + ", default " +
+  return (k.space == "world" ? "world file: " : k.space == "cgda-world" ? "cgda-world: " : "") + k.key + "  (" + k.type + ", default " +
          k.default_value.value_or("none") + ")";
 }
 
@@ -208,7 +210,10 @@ std::vector<Key> documented_keys(const std::string& doc, std::vector<std::string
     if (line.rfind(kBlockStart, 0) == 0) in_block = true;
     if (line.rfind(kBlockEnd, 0) == 0) in_block = false;
     if (in_block) continue;
-    if (line.rfind("## ", 0) == 0) space = line.find("World file") != std::string::npos ? "world" : "run";
+    if (line.rfind("## ", 0) == 0)
+      space = line.find("World file") != std::string::npos ? "world"
+              : line.find("cgda-world") != std::string::npos ? "cgda-world"
+                                                              : "run";
     if (line.rfind("| `", 0) != 0) continue;
     auto cells = split(line.substr(1), '|');
     for (auto& c : cells) c = trim(c);
@@ -374,6 +379,7 @@ TEST(ConfigReference, ListsEveryKeyTheCodeAsksForAndNoOther) {
     }
   }
   for (const auto& doc : documented) {
+    if (doc.space == "cgda-world") continue;  // the next test's
     bool found = false;
     for (const auto& code : asked) found = found || same(code, doc);
     if (!found) errors.push_back("in docs/config.md, never asked by the code: " + show(doc));
@@ -510,3 +516,70 @@ TEST(Algorithms, EveryCitationNamesASectionOfDocsAlgorithms) {
 }
 
 }  // namespace
+
+// cgda-world's own keys ([robot], [[robot.parts]], [[interventions]], [dds],
+// [plugins]) against the "## cgda-world" section. The [simulator] table is
+// the simulator plugin's (its block above, tested by the test before) and
+// the world files' keys are the "## World files" section's.
+TEST(ConfigReference, ListsEveryKeyCgdaWorldAsksForAndNoOther) {
+  const fs::path tmp = fs::path(::testing::TempDir()) / ("cgda_docs_world_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  fs::copy(kRepo / "configs", tmp / "configs", fs::copy_options::recursive);
+  // The shipped worlds, and variants with an intervention of every kind
+  // (their keys are asked only when present).
+  {
+    std::ofstream(tmp / "configs" / "paint-world-interventions.toml")
+        << "extends = \"paint-world.toml\"\n"
+           "[[interventions]]\nafter_step = 3\nwhat = \"paint_cells\"\ncells = [0, 1]\n"
+           "[[interventions]]\nat_time_s = 2\nwhat = \"clean_cells\"\nobject = \"wall\"\ncells = [0]\n"
+           "[[interventions]]\nafter_step = 1\nwhat = \"push_joint\"\njoint = \"r_elbow_pitch\"\ndelta_deg = 5\n";
+    std::ofstream(tmp / "configs" / "iron-world-interventions.toml")
+        << "extends = \"iron-world.toml\"\n"
+           "[[interventions]]\nafter_step = 2\nwhat = \"move_board\"\ndz = 0.01\n";
+  }
+  std::set<Key> asked;
+  for (const char* config :
+       {"paint-world.toml", "iron-world.toml", "paint-world-interventions.toml", "iron-world-interventions.toml"}) {
+    const Result r = run({(kBin / "cgda-world").string(), "--config", (tmp / "configs" / config).string(),
+                          "--domain", "162", "--check", "--list-keys"},
+                         tmp);
+    ASSERT_EQ(r.status, 0) << config << ":\n" << r.err;
+    int rows = 0;
+    for (const auto& line : split(r.out, '\n')) {
+      const auto cells = split(line, '\t');
+      if (cells.size() != 4) continue;
+      ++rows;
+      if (cells[2] == "table") continue;
+      if (fs::path(cells[0]).parent_path().filename() == "worlds") continue;
+      if (cells[1].rfind("simulator.", 0) == 0) continue;
+      asked.insert({"cgda-world", fold(cells[1]), cells[2],
+                    cells[3] == "(required)" ? std::nullopt : std::optional<std::string>(cells[3])});
+    }
+    EXPECT_GT(rows, 10) << config << ": --list-keys printed almost nothing:\n" << r.out;
+  }
+  fs::remove_all(tmp);
+  std::vector<std::string> errors;
+  std::vector<Key> documented;
+  for (const auto& k : documented_keys(cgda::test::read_file(kRepo / "docs" / "config.md"), &errors))
+    if (k.space == "cgda-world") documented.push_back(k);
+  EXPECT_GT(documented.size(), 5u) << "docs/config.md has no \"## cgda-world\" section with its keys";
+  auto same = [](const Key& code, const Key& doc) {
+    return code.key == doc.key && code.type == doc.type &&
+           (!doc.default_value || doc.default_value == code.default_value) &&
+           (code.default_value || !doc.default_value);
+  };
+  for (const auto& code : asked) {
+    bool found = false;
+    for (const auto& doc : documented) found = found || same(code, doc);
+    if (!found) errors.push_back("asked by cgda-world, missing from docs/config.md: " + show(code));
+  }
+  for (const auto& doc : documented) {
+    bool found = false;
+    for (const auto& code : asked) found = found || same(code, doc);
+    if (!found) errors.push_back("in docs/config.md's cgda-world section, never asked by cgda-world: " + show(doc));
+  }
+  std::string all;
+  for (const auto& e : errors) all += e + "\n";
+  EXPECT_TRUE(errors.empty()) << errors.size() << " differences between docs/config.md and cgda-world:\n" << all;
+}

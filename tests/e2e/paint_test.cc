@@ -82,7 +82,10 @@ TEST(Paint, TheReportHasEveryField) {
   ASSERT_EQ(json["steps"].size(), report.steps.size());
   ASSERT_EQ(json["rit_s"].size(), report.steps.size());
   long evaluations = 0;
-  for (const auto& step : json["steps"]) {
+  for (std::size_t i = 0; i < report.steps.size(); ++i) {
+    const auto& step = json["steps"][i];
+    // Goals are numbered 1..n in the report, as on the console and cgda/progress.
+    EXPECT_EQ(step["goal"].get<int>(), report.steps[i].move.goal + 1);
     for (const char* key : {"goal", "joints_rad", "features", "evaluations", "fitness", "rit_s"})
       EXPECT_TRUE(step.contains(key)) << key;
     EXPECT_EQ(step["features"].size(), 1u);
@@ -90,6 +93,10 @@ TEST(Paint, TheReportHasEveryField) {
     evaluations += step["evaluations"].get<long>();
   }
   EXPECT_EQ(json["evaluations"].get<long>(), evaluations);
+  const RitStats rit = rit_stats(report);
+  EXPECT_GT(rit.gaps, 0);
+  EXPECT_DOUBLE_EQ(json["rit_mean_s"].get<double>(), rit.mean_s);
+  EXPECT_DOUBLE_EQ(json["rit_median_s"].get<double>(), rit.median_s);
   // The final features: one object per feature, the last perceived value
   // against the model's last goal.
   ASSERT_EQ(json["final_features"].size(), 1u);

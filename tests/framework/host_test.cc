@@ -491,5 +491,30 @@ INSTANTIATE_TEST_SUITE_P(Configs, RealConfigTest,
                            return name;
                          });
 
+// One RIT for every tool: the mean and median of the planning gaps only (the
+// steps that spent evaluations), computed by hand here.
+TEST(RitStats, MeanAndMedianOfThePlanningGapsOnly) {
+  RunReport r;
+  auto add = [&r](long evaluations, double rit) {
+    StepRecord s;
+    s.move.evaluations = evaluations;
+    s.rit_s = rit;
+    r.steps.push_back(s);
+  };
+  EXPECT_EQ(rit_stats(r).gaps, 0);
+  EXPECT_EQ(rit_stats(r).mean_s, 0.0);
+  add(100, 4.0);  // an offline plan
+  add(0, 0.001);  // executing the plan: no planning, not a gap
+  add(10, 0.002);
+  add(10, 0.003);
+  add(0, 0.5);
+  const RitStats s = rit_stats(r);
+  EXPECT_EQ(s.gaps, 3);
+  EXPECT_DOUBLE_EQ(s.mean_s, (4.0 + 0.002 + 0.003) / 3);
+  EXPECT_DOUBLE_EQ(s.median_s, 0.003);
+  add(10, 0.004);
+  EXPECT_DOUBLE_EQ(rit_stats(r).median_s, (0.003 + 0.004) / 2);
+}
+
 }  // namespace
 }  // namespace cgda

@@ -100,6 +100,9 @@ TEST_F(Tools, EveryToolSharesTheCommandLine) {
   }
   // The DDS tests' peer process is a test helper, not a tool: not in bin/.
   EXPECT_FALSE(fs::exists(kBin / "cgda_dds_peer"));
+  // Nor are the benchmarks (build/bench/).
+  EXPECT_FALSE(fs::exists(kBin / "oet_bench"));
+  EXPECT_FALSE(fs::exists(kBin / "simbody_bench"));
 }
 
 // ---------------------------------------------------------------- cgda-generalize

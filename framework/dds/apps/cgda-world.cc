@@ -59,6 +59,15 @@ int main(int argc, char** argv) {
                  "KEY=VALUE: override or add a config key (VALUE in TOML syntax), e.g.\n"
                  "--set robot.max_velocity=3; repeatable")
       ->allow_extra_args(false);
+  bool check = false;
+  bool list_keys = false;
+  app.add_flag("--check", check,
+               "Load the config, make the world (simulator, objects, parts, interventions tried on a copy)\n"
+               "and its participant, print what it serves and exit (0 when all is well)");
+  app.add_flag("--list-keys", list_keys,
+               "With --check: also print every config key cgda-world and its plugins asked for, present or\n"
+               "not (file, key, type, default, else (required) or (optional)), tab-separated; the config\n"
+               "reference (docs/config.md) is tested against it");
   app.footer(
       "Progress (rates, motor executions, interventions) goes to stderr. The DDS domain is --domain,\n"
       "else the config's [dds] domain, else CGDA_DOMAIN, else 0; the participant is localhost-only unless\n"
@@ -67,6 +76,17 @@ int main(int argc, char** argv) {
       "Example: cgda-world --config configs/paint-world.toml &\n"
       "         cgda-host --config configs/paint-teo.toml");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
+  if (list_keys && !check) {
+    std::cerr << "cgda-world: error: --list-keys goes with --check\n";
+    return kConfigError;
+  }
+  // What was asked, also when loading stopped at an error (so far as it got).
+  const auto print_keys = [list_keys] {
+    if (!list_keys) return;
+    for (const auto& q : cgda::Config::queries())
+      std::cout << fmt::format("{}\t{}\t{}\t{}\n", q.source, q.key, q.type,
+                               q.required ? "(required)" : q.default_value.value_or("(optional)"));
+  };
 
   std::unique_ptr<cgda::dds::WorldServer> world;
   try {
@@ -84,7 +104,13 @@ int main(int argc, char** argv) {
     world = std::make_unique<cgda::dds::WorldServer>(std::move(config), options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-world: error: " << e.what() << "\n";
+    if (check) print_keys();
     return kConfigError;
+  }
+  if (check) {
+    std::cout << "cgda-world: config ok: " << world->describe() << "\n";
+    print_keys();
+    return 0;
   }
 
   running_world = world.get();

@@ -74,6 +74,7 @@ void to_json(nlohmann::json& j, const RunSummary& v) {
        {"goals_reached", v.goals_reached()},
        {"n_goals", v.n_goals()},
        {"final_features", v.final_features()},
+       {"mean_rit_s", number(v.mean_rit_s())},
        {"median_rit_s", number(v.median_rit_s())}};
 }
 

@@ -92,7 +92,7 @@ void ProgressPublisher::publish_step(const StepRecord& step) {
   sample.action(impl_->action);
   sample.strategy(impl_->strategy);
   sample.step(static_cast<uint32_t>(impl_->steps));
-  sample.goal(step.move.goal);
+  sample.goal(step.move.goal + 1);  // 1..n, as the console and the report number goals
   sample.n_goals(impl_->n_goals);
   sample.evaluations(impl_->evaluations);
   sample.step_evaluations(step.move.evaluations);
@@ -107,6 +107,7 @@ void ProgressPublisher::publish_step(const StepRecord& step) {
 void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   require_finite(summary.fitness, "summary fitness");
   require_finite(summary.discrepancy, "summary discrepancy");
+  require_finite(summary.mean_rit_s, "summary mean RIT");
   require_finite(summary.median_rit_s, "summary median RIT");
   const auto& names = impl_->feature_names;
   require(summary.final_features.empty() || summary.final_features.size() == names.size(),
@@ -135,6 +136,7 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.goals_reached(summary.goals_reached);
   sample.n_goals(impl_->n_goals);
   sample.final_features(std::move(final_features));
+  sample.mean_rit_s(summary.mean_rit_s);
   sample.median_rit_s(summary.median_rit_s);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");

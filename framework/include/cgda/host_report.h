@@ -48,9 +48,22 @@ struct RunReport {
   const FinalFeature* final_feature(std::string_view name) const;
 };
 
+// RIT of a run as every tool reports it (console, report, table.md, the
+// summary topic): the mean and the median of its planning gaps, the Real
+// Iteration Times before the motor executions that evaluations were spent on
+// (docs/algorithms.md §7). An offline strategy has one gap (its whole plan),
+// OET one per move. All zero when no gap was planned.
+struct RitStats {
+  double mean_s = 0;
+  double median_s = 0;
+  int gaps = 0;
+};
+RitStats rit_stats(const RunReport& report);
+
 // The report as JSON (UTF-8, one object; numbers finite, absent values null).
 // "final_features" is a list in feature order of {"name", "value", "goal"} objects;
-// steps[].features is a list in feature_names order.
+// steps[].features is a list in feature_names order; steps[].goal numbers the
+// goal 1..n, as the paper's X_1..X_n, the console and cgda/progress do.
 std::string to_json(const RunReport& report);
 // Writes to_json() with write_file_atomically() (cgda/atomic_file.h): a
 // reader never sees half a report; a path that is not a regular file (a

@@ -3,6 +3,7 @@
 // iron-gmr runs, and bad keys name the file, line and key.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -168,6 +169,13 @@ TEST(PaintGmr, ThePathMeetsTheWallAndEverySeedGivesTheSameRun) {
   EXPECT_EQ(evaluations, a.evaluations);
   EXPECT_GT(a.evaluations, 0);
   EXPECT_TRUE(fs::exists(plot));
+  // And the SVG beside it, a vector figure with its text.
+  const fs::path svg = fs::path(plot).replace_extension(".svg");
+  ASSERT_TRUE(fs::exists(svg));
+  std::ifstream svg_in(svg);
+  const std::string svg_text((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg_text.find("<svg"), std::string::npos);
+  EXPECT_NE(svg_text.find("GMR path"), std::string::npos);
   // No random number is drawn: another seed, the same run.
   const auto b = run("paint-gmr.toml", 2, {"strategy.gmr.plot=\"" + plot.string() + "\""});
   ASSERT_EQ(a.steps.size(), b.steps.size());

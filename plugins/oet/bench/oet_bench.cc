@@ -1,7 +1,7 @@
 // What one OET (and IET) evaluation costs with the real mental simulator:
 // each candidate runs on a clone of the synced state, against resetting one
 // simulator to its initial state (FTE, IE). Uses the simbody plugin and the
-// paint world of configs/paint.toml. Run: build/bin/oet_bench
+// paint world of configs/paint.toml. Run: build/bench/oet_bench
 #include <memory>
 #include <random>
 #include <vector>

@@ -26,6 +26,8 @@ struct RunSummaryRecord {
   int goals_reached = 0;
   // Every feature of the model, in order, or none (no motor execution).
   std::vector<FinalFeature> final_features;
+  // RIT as cgda::rit_stats() gives it: mean and median of the planning gaps [s].
+  double mean_rit_s = 0;
   double median_rit_s = 0;
 };
 
