@@ -398,7 +398,7 @@ int main(int argc, char** argv) {
           const cgda::RunReport& r = reports.front();
           const int g = feature_index(r.feature_names, name);
           if (g < 0) return;
-          cgda::plot::Series band{label + " mean ± sd", {}, {}, cgda::plot::color(c), false, false};
+          cgda::plot::Series band{label + " ± sd", {}, {}, cgda::plot::color(c), false, false};
           band.line = false;
           std::size_t longest = 0;
           for (const auto& report : reports) longest = std::max(longest, report.steps.size());
@@ -410,7 +410,7 @@ int main(int argc, char** argv) {
             band.band_low.push_back(at.mean() - at.sd()), band.band_high.push_back(at.mean() + at.sd());
           }
           chart.series.push_back(band);
-          cgda::plot::Series s{fmt::format("{} seed {}", label, r.seed), {}, {}, cgda::plot::color(c), true, false};
+          cgda::plot::Series s{fmt::format("{}, seed {}", label, r.seed), {}, {}, cgda::plot::color(c), true, false};
           for (std::size_t i = 0; i < r.steps.size(); ++i)
             s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[g]);
           chart.series.push_back(s);
@@ -424,14 +424,13 @@ int main(int argc, char** argv) {
         };
         if (undisturbed_it != runs.end())
           add(undisturbed_it->second, display_name(disturbed.strategy) + " undisturbed", 2);
-        add(disturbed_runs, display_name(disturbed.strategy) + " with interventions", 1);
+        add(disturbed_runs, display_name(disturbed.strategy) + " disturbed", 1);
         // The simulated robot applies it after that motor execution, before
         // the perception that follows: that move's point already shows it.
         for (int after : moments)
           chart.marks.push_back({static_cast<double>(after), fmt::format("intervention after move {}", after)});
-        chart.note = fmt::format("Bands: mean ± sd over {} (after the k-th move, over the runs that made k moves); "
-                                 "lines: seed {}; rings: its retries (moves after which the next one aimed at "
-                                 "the same goal).",
+        chart.note = fmt::format("Bands: mean ± sd over {} (after move k: the runs that made k moves); lines: "
+                                 "seed {}; rings: its retries.",
                                  seeds, first_seed);
         intervention_charts.push_back(chart);
       }
