@@ -10,6 +10,7 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
   cyclonedds-tools cyclonedds-dev
+  openssl
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -30,6 +30,16 @@ if(TARGET world_test)
     cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
 endif()
 
+# DDS Security on the robot link (security_test.cc): the secured cgda-world
+# and cgda-host with the certificates scripts/make-dds-security.sh makes (openssl).
+if(TARGET security_test)
+  target_compile_definitions(security_test PRIVATE
+    CGDA_WORLD="$<TARGET_FILE:cgda-world>"
+    CGDA_HOST="$<TARGET_FILE:cgda-host>")
+  add_dependencies(security_test cgda-world cgda-host
+    cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area cgda_plugin_sst cgda_plugin_oet)
+endif()
+
 # Standard IDL: Cyclone DDS's idlc (scripts/install-deps.sh installs it).
 find_program(CGDA_IDLC idlc)
 if(CGDA_IDLC)

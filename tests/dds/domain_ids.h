@@ -1,6 +1,6 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 80..89, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -41,5 +41,11 @@ inline constexpr int kWorldServerErrors = 176;
 // world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
 inline constexpr int kDomainEnv = 177;
 inline constexpr int kDomainFlag = 178;
+// security_test.cc: DDS Security on the robot link.
+inline constexpr int kSecurityConfig = 80;
+inline constexpr int kSecurityUnauthenticated = 81;
+inline constexpr int kSecurityRogue = 82;
+inline constexpr int kSecurityTool = 83;
+inline constexpr int kSecurityPaint = 84;
 
 }  // namespace cgda::dds::test_domain

@@ -125,6 +125,10 @@ struct Check {
 
 std::vector<Check> write_configs(const fs::path& configs) {
   const std::string paint = cgda::test::read_file(configs / "paint.toml");
+  // [dds.security] wants its files to exist (cgda-host --check makes no participant of [dds]).
+  fs::create_directories(configs / "security");
+  for (const char* f : {"ca.cert.pem", "host.cert.pem", "host.key.pem", "governance.p7s", "host.permissions.p7s"})
+    write(configs / "security" / f, "placeholder\n");
   write(configs / "worlds" / "paint-keys.toml", "extends = \"paint.toml\"\n[tool]\nrpy_deg = [0.0, 0.0, 0.0]\n");
   // A crate well away from the arm: the iron world with every object type.
   write(configs / "worlds" / "iron-keys.toml",
@@ -140,6 +144,10 @@ std::vector<Check> write_configs(const fs::path& configs) {
         "[plugins]\npaths = []\n"
         "[run]\nprogress = [\"painted_percent\"]\n"
         "[dds]\n" + dds_keys +
+        "[dds.security]\ndir = \"security\"\nidentity = \"host\"\nidentity_ca = \"security/ca.cert.pem\"\n"
+        "identity_certificate = \"security/host.cert.pem\"\nprivate_key = \"security/host.key.pem\"\n"
+        "permissions_ca = \"security/ca.cert.pem\"\ngovernance = \"security/governance.p7s\"\n"
+        "permissions = \"security/host.permissions.p7s\"\n"
         "[simulator]\nworld = \"worlds/paint-keys.toml\"\ncheck_reach = true\n"
         "[robot]\nplugin_paths = []\n"
         "[robot.simulator]\nworld = \"worlds/paint-keys.toml\"\n"

@@ -307,6 +307,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--type", type, "DDS type name, when discovery does not tell it (e.g. cgda::msg::JointState)");
   app.add_option("--config,-c", config_file, "TOML file whose [dds] table sets up the participant");
+  std::string security_dir, identity;
+  app.add_option("--security-dir", security_dir,
+                 "Join a DDS Security domain with the files scripts/make-dds-security.sh made in DIR\n"
+                 "(default: env CGDA_SECURITY_DIR when --identity is given); replaces --config's [dds.security]");
+  app.add_option("--identity", identity, "DDS Security identity in the security folder (default: tool, read-only)");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   if (list == !topic.empty()) {
@@ -325,6 +330,8 @@ int main(int argc, char** argv) {
       }
     }
     if (domain) options.domain_id = domain;
+    if (auto security = cgda::dds::SecurityFiles::from_options(security_dir, identity, "tool"))
+      options.security = security;
     options.name = "cgda-echo";
     Discovery discovery;
     options.on_endpoint = [&discovery](const cgda::dds::DiscoveredEndpoint& e) { discovery.on_endpoint(e); };

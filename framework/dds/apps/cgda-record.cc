@@ -313,6 +313,11 @@ int main(int argc, char** argv) {
                  "DDS domain id (default: --features: the config's [robot.dds] domain; else env CGDA_DOMAIN,\n"
                  "else 0)")
       ->check(CLI::Range(0, dds::kMaxDomainId));
+  std::string security_dir, identity;
+  app.add_option("--security-dir", security_dir,
+                 "Join a DDS Security domain with the files scripts/make-dds-security.sh made in DIR\n"
+                 "(default: env CGDA_SECURITY_DIR when --identity is given); replaces [robot.dds.security]");
+  app.add_option("--identity", identity, "DDS Security identity in the security folder (default: tool, read-only)");
   app.footer(
       "Column names go to stderr. The participant is the framework's localhost-only one, DDS domain\n"
       "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 done;\n"
@@ -346,6 +351,7 @@ int main(int argc, char** argv) {
       dds::ParticipantOptions options;
       options.name = "cgda_record";
       options.domain_id = domain;
+      options.security = dds::SecurityFiles::from_options(security_dir, identity, "tool");
       const dds::Participant participant(options);
       const auto recorder = record_topic(participant, topic, sink, rate_hz > 0 ? 1.0 / rate_hz : 0.0, count);
       while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -367,6 +373,7 @@ int main(int argc, char** argv) {
       if (auto table = robot->optional_section("dds")) options = dds::ParticipantOptions::from_config(*table);
     if (options.name == "cgda") options.name = "cgda_record";
     if (domain) options.domain_id = domain;
+    if (auto security = dds::SecurityFiles::from_options(security_dir, identity, "tool")) options.security = security;
     recorder = std::make_unique<FeatureRecorder>(config, options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-record: error: " << e.what() << "\n";

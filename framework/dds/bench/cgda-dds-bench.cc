@@ -6,6 +6,9 @@
 //     p50 / p99 / max of the time until the host sees that state.
 //  2. camera stream: the robot writes 640x480 rgb8 frames as fast as it
 //     can (sensor QoS); frames/s written and received, MB/s, latency.
+// With --security-dir the two participants use DDS Security (the host side
+// identity `host`, the robot side `world`): the cost of authentication,
+// access control and encryption on the same figures.
 // Prints figures; asserts nothing about time.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -42,10 +45,11 @@ const std::string kState = dds::topics::joint_state("bench", "rightArm");
 const std::string kCamera = dds::topics::image("bench", "camera");
 const std::string kControl = dds::topics::joint_command("bench", "control");  // id 1: start camera, 2: stop
 
-dds::Participant participant(int domain, const std::string& name) {
+dds::Participant participant(int domain, const std::string& name, const std::optional<dds::SecurityFiles>& security) {
   dds::ParticipantOptions options;
   options.domain_id = domain;
   options.name = name;
+  options.security = security;
   return dds::Participant(options);
 }
 
@@ -57,8 +61,8 @@ double percentile(std::vector<double> v, double p) {
 }
 
 // The robot side: answers commands with states; streams frames on request.
-int robot(int domain, int width, int height) {
-  auto p = participant(domain, "bench_robot");
+int robot(int domain, int width, int height, const std::optional<dds::SecurityFiles>& security) {
+  auto p = participant(domain, "bench_robot", security);
   dds::Publisher<msg::JointState> states(p, kState, dds::Qos::sensor());
   dds::Publisher<msg::Image> camera(p, kCamera, dds::Qos::sensor());
   msg::JointState state;
@@ -186,11 +190,20 @@ int main(int argc, char** argv) {
   app.add_option("--duration,-t", seconds, "camera stream duration [s]")->check(CLI::PositiveNumber);
   app.add_option("--width", width, "frame width [pixel]")->check(CLI::PositiveNumber);
   app.add_option("--height", height, "frame height [pixel]")->check(CLI::PositiveNumber);
+  std::string security_dir;
+  app.add_option("--security-dir", security_dir,
+                 "DDS Security with the files scripts/make-dds-security.sh made in DIR (identities host and\n"
+                 "world); default: off");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   int domain = 0;
+  std::optional<dds::SecurityFiles> host_security, world_security;
   try {
     domain = dds::resolve_domain_id(domain_option);
+    if (!security_dir.empty()) {
+      host_security = dds::SecurityFiles::from_options(security_dir, "host", "host");
+      world_security = dds::SecurityFiles::from_options(security_dir, "world", "world");
+    }
   } catch (const std::exception& e) {
     return cgda::cli::usage_error(app, e.what());
   }
@@ -200,10 +213,11 @@ int main(int argc, char** argv) {
     std::perror("fork");
     return 1;
   }
-  if (child == 0) _exit(robot(domain, width, height));
+  if (child == 0) _exit(robot(domain, width, height, world_security));
   int rc = 0;
   {
-    auto p = participant(domain, "bench_host");
+    std::printf("DDS Security: %s\n", host_security ? ("on, " + security_dir).c_str() : "off");
+    auto p = participant(domain, "bench_host", host_security);
     round_trip(p, samples);
     camera_stream(p, width, height, seconds);
     dds::Publisher<msg::JointCommand> control(p, kControl, dds::Qos::command());

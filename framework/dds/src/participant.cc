@@ -87,6 +87,7 @@ ParticipantOptions ParticipantOptions::from_config(const Config& dds) {
   options.announcement_period_s =
       dds.get_number("announcement_period_s", options.announcement_period_s, 0.01, 60.0);
   options.profile = dds.get_string("profile", options.profile);
+  if (auto security = dds.optional_section("security")) options.security = SecurityFiles::from_config(*security);
   for (const auto& address : options.interfaces) {
     try {
       require_ipv4(address, "interfaces");
@@ -151,6 +152,7 @@ fdds::DomainParticipantQos localhost_participant_qos(const ParticipantOptions& o
   // 3 s), so announce often; on loopback that is a few datagrams a second.
   builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(options.announcement_period_s);
+  if (options.security) add_security_properties(*options.security, qos);
   return qos;
 }
 
@@ -194,6 +196,8 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Im
     require(factory->load_profiles() == ReturnCode_t::RETCODE_OK,
             "DDS: could not load the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE");
     if (!options.profile.empty()) {
+      require(!options.security, "DDS: a [dds.security] table and the XML profile '" + options.profile +
+                                     "' together: give the dds.sec.* properties in the profile instead");
       impl_->participant = factory->create_participant_with_profile(impl_->domain_id, options.profile,
                                                                     impl_->listener.get(), mask);
       require(impl_->participant != nullptr,
@@ -204,15 +208,22 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Im
       // The XML file's default participant profile decides everything.
       fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
       if (qos.name().to_string().empty() || qos.name().to_string() == "RTPSParticipant") qos.name(options.name);
+      if (options.security) add_security_properties(*options.security, qos);
       impl_->participant = factory->create_participant(impl_->domain_id, qos, impl_->listener.get(), mask);
     }
   } else {
     impl_->participant = factory->create_participant(impl_->domain_id, localhost_participant_qos(options),
                                                      impl_->listener.get(), mask);
   }
-  require(impl_->participant != nullptr, "DDS: could not create a participant on domain " +
-                                             std::to_string(impl_->domain_id) + " (name '" + options.name +
-                                             "'; Fast DDS logged why above)");
+  require(impl_->participant != nullptr,
+          "DDS: could not create a participant on domain " + std::to_string(impl_->domain_id) + " (name '" +
+              options.name + "'" +
+              (options.security ? "; DDS Security with identity '" + options.security->identity + "', certificate '" +
+                                      options.security->identity_certificate.string() +
+                                      "': a certificate or document not signed by its CA, a permissions "
+                                      "subject that is not the certificate's, an expired grant?"
+                                : std::string()) +
+              "; Fast DDS logged why above)");
 }
 
 int Participant::domain_id() const { return impl_->domain_id; }

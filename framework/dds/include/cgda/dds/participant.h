@@ -10,6 +10,8 @@
 //    others at once.
 // When FASTRTPS_DEFAULT_PROFILES_FILE is set (or a `profile` is named) the
 // XML profile decides instead: reaching other hosts is an explicit choice.
+// With `security` (a [dds.security] table), DDS Security authenticates,
+// checks permissions and encrypts (cgda/dds/security.h).
 #pragma once
 
 #include <functional>
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "cgda/config.h"
+#include "cgda/dds/security.h"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -57,11 +60,15 @@ struct ParticipantOptions {
   int shm_segment_bytes = 8 * 1024 * 1024;
   // Name of a participant profile in the XML file of FASTRTPS_DEFAULT_PROFILES_FILE.
   std::string profile;
+  // DDS Security on (authentication, access control, encryption) with
+  // these files; unset: off, the participant talks to anyone on the domain.
+  std::optional<SecurityFiles> security;
   // Called (from a DDS thread) for every remote writer/reader discovered or lost.
   std::function<void(const DiscoveredEndpoint&)> on_endpoint;
 
   // Reads a [dds] table: domain, name, interfaces, peers,
-  // max_initial_peers_range, announcement_period_s, shm_segment_bytes, profile. Unknown keys are
+  // max_initial_peers_range, announcement_period_s, shm_segment_bytes, profile,
+  // and the [security] sub-table (SecurityFiles::from_config). Unknown keys are
   // left for Config::check_all_used(); bad values throw naming the key.
   static ParticipantOptions from_config(const Config& dds);
 };
