@@ -176,17 +176,18 @@ ParticipantOptions secured(const fs::path& certs, const std::string& identity, i
   return o;
 }
 
-// Every topic this participant's discovery saw a writer or reader of.
+// Every writer this participant's discovery saw (Fast DDS also reports the
+// participant's own readers: readers say nothing of the link).
 struct Seen {
   std::mutex mutex;
   std::set<std::string> topics;
   std::function<void(const DiscoveredEndpoint&)> callback() {
     return [this](const DiscoveredEndpoint& e) {
       std::lock_guard lock(mutex);
-      topics.insert(e.topic);
+      if (e.kind == DiscoveredEndpoint::Kind::writer) topics.insert(e.topic + " (writer " + e.guid + ")");
     };
   }
-  std::string robot_topics() {
+  std::string robot_writers() {
     std::lock_guard lock(mutex);
     std::string out;
     for (const auto& t : topics)
@@ -353,8 +354,11 @@ TEST(DdsSecurityLink, AnUnauthenticatedParticipantDiscoversAndReadsNothing) {
   const auto listed = test::run(kEcho + " --list --duration 2 --domain " + std::to_string(domain), 20);
   EXPECT_EQ(plain_states.received(), 0u);
   EXPECT_EQ(plain_images.received(), 0u);
-  EXPECT_EQ(plain_seen.robot_topics(), "") << "the unauthenticated participant discovered these";
-  EXPECT_THAT(listed.output, Not(HasSubstr("teo/"))) << listed.output;
+  EXPECT_EQ(plain_seen.robot_writers(), "") << "the unauthenticated participant discovered these";
+  // cgda-echo, unauthenticated too, sees the plain participant's readers
+  // (it is one of them), never a writer of the world's.
+  for (const std::string topic : {"teo/rightArm/state", "teo/trunk/state", "teo/camera/rgb"})
+    EXPECT_THAT(listed.output, Not(testing::ContainsRegex(topic + "\t[^\t]*\t[1-9][0-9]* writer"))) << listed.output;
   EXPECT_GT(tool_states.received(), 10u);
   EXPECT_EQ(world->stop(), 0) << read(dir / "world.log");
 }
@@ -447,8 +451,8 @@ TEST(DdsSecurityLink, TheSecuredPaintRunCompletes) {
   const fs::path certs = make_certs(dir);
   if (rerun_in_namespace()) return;
   const std::string script =
-      "cd " + dir.string() + " && export CGDA_SECURITY_DIR=" + certs.string() + " CGDA_DOMAIN=" +
-      std::to_string(test_domain::kSecurityPaint) + " && " + kWorld + " --config " +
+      "cd " + dir.string() + " || exit 1; export CGDA_SECURITY_DIR=" + certs.string() + " CGDA_DOMAIN=" +
+      std::to_string(test_domain::kSecurityPaint) + "; " + kWorld + " --config " +
       (kConfigs / "paint-world-secure.toml").string() +
       " --set robot.max_velocity=4 --set robot.progress_period_s=0 > world.log 2>&1 & w=$!; " + kEcho +
       " cgda/summary --identity tool --count 1 --duration 80 > summary.jsonl 2> echo.log & s=$!; " + kEcho +

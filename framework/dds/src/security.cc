@@ -105,7 +105,7 @@ SecurityFiles SecurityFiles::from_config(const Config& table) {
   std::string dir_origin;
   if (table.has("dir")) {
     dir = table.get_path("dir", false);
-    dir_origin = table.where("dir");
+    dir_origin = "key '" + table.prefix() + ".dir'";
   } else if (auto env = security_dir_from_env()) {
     dir = *env;
     dir_origin = "the environment variable CGDA_SECURITY_DIR";
@@ -132,10 +132,11 @@ SecurityFiles SecurityFiles::from_config(const Config& table) {
       if (const std::string why = unusable(file); !why.empty())
         table.fail(k.key, "the " + std::string(k.what) + " '" + file.string() + "' " + why);
     } else if (const std::string why = unusable(file); !why.empty()) {
-      table.fail(table.has("dir") ? "dir" : "identity",
-                 "the " + std::string(k.what) + " '" + file.string() + "' (key '" + k.key + "', from identity '" +
-                     identity + "' in the folder of " + dir_origin + ") " + why + " (" + kScript + " " +
-                     dir->string() + " makes it)");
+      // The identity picks the file in the folder (or the key names another).
+      table.fail("identity", "the " + std::string(k.what) + " '" + file.string() + "' of identity '" + identity +
+                                 "' " + why + " (the folder is from " + dir_origin + "; " + kScript + " " +
+                                 dir->string() + " makes the files of host, world and tool; key '" + k.key +
+                                 "' names another file)");
     }
   }
   return files;
