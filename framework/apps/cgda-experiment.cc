@@ -214,6 +214,20 @@ int main(int argc, char** argv) {
     const auto strategies = split(strategies_arg, ',');
     const auto asked_features = split(features_arg, ',');
     if (strategies.empty()) throw cgda::Error("--strategies: expected at least one strategy, found none");
+    // No output may be one of the inputs (the config, the intervention
+    // config): every file this run writes, checked before the first run.
+    {
+      std::vector<fs::path> inputs = {config_file};
+      if (!intervention_file.empty()) inputs.push_back(intervention_file);
+      std::vector<fs::path> outputs;
+      for (const char* name : {"table.md", "table.csv", "goals.png", "goals.svg", "intervention.png", "intervention.svg"})
+        outputs.push_back(fs::path(out_dir) / name);
+      outputs.push_back(fs::path(out_dir) / "runs" / "intervention.json");
+      for (const auto& strategy : strategies)
+        for (int r = 0; r < repetitions; ++r)
+          outputs.push_back(fs::path(out_dir) / "runs" / fmt::format("{}-{}.json", strategy, r + 1));
+      for (const auto& output : outputs) cgda::check_not_an_input(output, inputs, "an experiment output");
+    }
     fs::create_directories(fs::path(out_dir) / "runs");
 
     std::map<std::string, std::vector<cgda::RunReport>> runs;

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "cgda/action_model.h"
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 
 namespace {
@@ -98,6 +99,13 @@ int main(int argc, char** argv) {
       if (!data_dir.empty() && std::filesystem::path(source.glob).is_relative())
         source.glob = (std::filesystem::path(data_dir) / source.glob).string();
       sources.push_back(std::move(source));
+    }
+    // An output that is one of the inputs would destroy a demonstration.
+    if (!out_file.empty()) {
+      std::vector<std::filesystem::path> inputs;
+      for (const auto& source : sources)
+        for (auto& file : source.files()) inputs.push_back(std::move(file));
+      cgda::check_not_an_input(out_file, inputs, "the action model");
     }
     const std::vector<std::string> names = split_names(names_list);
     int n = 0;

@@ -12,10 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 
 #include "cli.h"
+#include "signal_stop.h"
+#include "cgda/atomic_file.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/progress_publisher.h"
@@ -25,9 +30,10 @@
 
 namespace {
 
-// Exit status: 0 ok, 1 the run failed, 2 the config (or command line) is wrong.
+// Exit status: 0 ok, 1 the run failed, 2 the config (or command line) is
+// wrong, 128 + N stopped by signal N (130 SIGINT, 143 SIGTERM).
 constexpr int kRunFailed = 1;
-constexpr int kConfigError = 2;
+constexpr int kConfigError = cgda::cli::kUsageError;
 
 int error(int status, const std::string& message) {
   std::cerr << "cgda-host: error: " << message << "\n";
@@ -194,6 +200,8 @@ Eigen::VectorXd model_scales(const cgda::Config& config, const cgda::Host& host)
 
 cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
   cgda::dds::RunSummaryRecord out;
+  out.complete = report.complete;
+  out.error = report.error;
   out.evaluations = report.evaluations;
   out.fitness = report.fitness;
   out.discrepancy = report.discrepancy.value_or(0.0);
@@ -243,7 +251,14 @@ int main(int argc, char** argv) {
                  "e.g. --set optimizer.population=20 --set strategy.plugin=iet; repeatable")
       ->allow_extra_args(false);
   auto* seed_option = app.add_option("--seed", seed, "Random seed (replaces run.seed)");
-  app.add_option("--report", report_file, "Write the run report (JSON) to FILE, atomically");
+  app.add_option("--report", report_file,
+                 "Write the run report (JSON) to FILE, atomically; also when the run is stopped (SIGINT,\n"
+                 "SIGTERM) or fails after it started, then marked \"complete\": false. FILE's folder is\n"
+                 "checked before anything runs");
+  std::string log_file;
+  app.add_option("--log", log_file,
+                 "Append one JSON line per motor execution to FILE as it happens, each on disk before the\n"
+                 "next move (JSON Lines, docs/cli.md): a crash loses at most the step in progress");
   app.add_flag("--quiet,-q", quiet, "No progress lines or summary (errors still go to stderr)");
   bool list_keys = false;
   app.add_flag("--list-keys", list_keys,
@@ -260,7 +275,8 @@ int main(int argc, char** argv) {
                  "(default: the config's [dds] / [robot.dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.footer(
-      "Exit status: 0 ok; 1 the run failed (e.g. the robot); 2 the config or the command line is wrong.\n"
+      "Exit status: 0 ok; 1 the run failed (e.g. the robot); 2 the config or the command line is wrong;\n"
+      "130 / 143 stopped by SIGINT / SIGTERM (the robot held, the report written, marked incomplete).\n"
       "Plugins are searched in the config's [plugins] paths, then CGDA_PLUGIN_PATH (':'-separated),\n"
       "then the build tree and the install prefix.\n"
       "Example: cgda-host --config configs/paint.toml --report paint.json");
@@ -276,6 +292,32 @@ int main(int argc, char** argv) {
   if (config_file.empty())
     return error(kConfigError, "--config FILE is required (or use --list-plugins or --describe PLUGIN)");
   if (list_keys && !check) return error(kConfigError, "--list-keys goes with --check");
+
+  // The outputs first: a run whose record cannot be written is not started.
+  try {
+    const std::filesystem::path inputs[] = {config_file};
+    if (!report_file.empty()) {
+      cgda::check_not_an_input(report_file, inputs, "the run report");
+      cgda::check_writable(report_file, "the run report");
+    }
+    if (!log_file.empty()) {
+      cgda::check_not_an_input(log_file, inputs, "the step log");
+      cgda::check_writable(log_file, "the step log");
+    }
+    if (!report_file.empty() && !log_file.empty()) {
+      std::error_code ec;
+      if (std::filesystem::absolute(report_file, ec).lexically_normal() ==
+          std::filesystem::absolute(log_file, ec).lexically_normal())
+        return error(kConfigError, fmt::format("--report and --log name the same file '{}'", report_file));
+    }
+  } catch (const std::exception& e) {
+    return error(kConfigError, e.what());
+  }
+  // SIGINT and SIGTERM: blocked from here, before any thread (the plugins',
+  // DDS's) is made, and taken by a thread of their own (signal_stop.h). One
+  // that comes while loading stops the run before it starts.
+  std::optional<cgda::cli::SignalStop> signals;
+  if (!check) signals.emplace();
 
   cgda::HostOptions options;
   options.overrides = overrides;
@@ -336,6 +378,28 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  // From here on the run is stopped in order: the robot holds at once, the
+  // run ends at its next check, the record is written.
+  signals->on_stop([&host](const std::string& reason) { host->request_stop(reason); });
+  std::optional<cgda::AppendFile> log;
+  std::string run_name;
+  if (!log_file.empty()) {
+    try {
+      log.emplace(log_file, "the step log");
+    } catch (const std::exception& e) {
+      signals->on_stop(nullptr);
+      return error(kConfigError, e.what());
+    }
+    const auto now = std::chrono::system_clock::now();
+    run_name = fmt::format("{:%Y-%m-%dT%H:%M:%S}Z pid {}", std::chrono::floor<std::chrono::milliseconds>(now),
+                           ::getpid());
+    const auto started = std::chrono::steady_clock::now();
+    host->observers().push_back([&log, &host, &run_name, started](const cgda::StepRecord&) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      log->append_line(cgda::to_json_line(host->report(), run_name, host->report().steps.size(), t));
+    });
+  }
+
   DdsProgress dds;
   if (!no_dds) {
     try {
@@ -343,6 +407,7 @@ int main(int argc, char** argv) {
       dds.publisher = std::make_unique<cgda::dds::ProgressPublisher>(
           *dds.participant, host->action_name(), host->strategy_name(), host->model(), model_scales(config, *host));
     } catch (const std::exception& e) {
+      signals->on_stop(nullptr);
       return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
     }
     host->observers().push_back([&dds](const cgda::StepRecord& step) {
@@ -356,22 +421,44 @@ int main(int argc, char** argv) {
     });
   }
 
+  // The run, then its record whatever happened: the report (complete or
+  // not), the summary on DDS, and only then the status.
+  int status = 0;
+  std::string failure;
   try {
-    const cgda::RunReport report = host->run();
-    if (dds.publisher && !dds.failed) {
+    host->run();
+  } catch (const std::exception& e) {
+    failure = e.what();
+  } catch (...) {
+    failure = "the run failed with an unknown exception";
+  }
+  // No stop may reach the host once it is being torn down.
+  signals->on_stop(nullptr);
+  const cgda::RunReport& report = host->report();
+  if (!failure.empty()) {
+    status = signals->signal() != 0 && host->stop_requested() ? 128 + signals->signal() : kRunFailed;
+    if (status == kRunFailed) error(kRunFailed, failure);
+  }
+  if (dds.publisher && !dds.failed) {
+    try {
       dds.publisher->publish_summary(summary_of(report));
       // A follower (cgda-echo) gets the summary before this process goes.
       if (!dds.publisher->flush(std::chrono::seconds(2)) && !quiet)
         std::cerr << "cgda-host: warning: a DDS reader did not acknowledge the run summary within 2 s\n";
+    } catch (const std::exception& e) {
+      std::cerr << "cgda-host: warning: the DDS run summary: " << e.what() << "\n";
     }
-    if (!report_file.empty()) {
-      cgda::write_report(report, report_file);
-      if (!quiet) std::cout << "report: " << report_file << "\n";
-    }
-  } catch (const std::exception& e) {
-    return error(kRunFailed, e.what());
-  } catch (...) {
-    return error(kRunFailed, "the run failed with an unknown exception");
   }
-  return 0;
+  if (!report_file.empty()) {
+    try {
+      cgda::write_report(report, report_file);
+      if (!quiet) std::cout << "report: " << report_file << (report.complete ? "" : " (incomplete)") << "\n";
+    } catch (const std::exception& e) {
+      error(kRunFailed, e.what());
+      if (status == 0) status = kRunFailed;
+    }
+  }
+  // Returning (not exit()) destroys the DDS participants, the host's and
+  // the robot driver's, which removes their shared-memory files.
+  return status;
 }

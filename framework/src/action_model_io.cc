@@ -191,7 +191,8 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
   return demo;
 }
 
-std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source) {
+std::vector<fs::path> DemonstrationSource::files() const {
+  const DemonstrationSource& source = *this;
   require(!source.glob.empty(), "demonstration source: empty glob");
   std::vector<fs::path> files;
   if (source.glob.find_first_of("*?[") == std::string::npos) {
@@ -206,6 +207,11 @@ std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source
                                      ? " (relative to the current directory " + cwd.string() + ")"
                                      : std::string()));
   }
+  return files;
+}
+
+std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source) {
+  const std::vector<fs::path> files = source.files();
   std::vector<Demonstration> demos;
   demos.reserve(files.size());
   for (const fs::path& file : files) demos.push_back(read_demonstration(file, source.fields));

@@ -60,6 +60,8 @@ std::string to_json(const RunReport& r) {
   out += fmt::format("  \"strategy\": {},\n", quote(r.strategy));
   out += fmt::format("  \"config\": {},\n", quote(r.config));
   out += fmt::format("  \"seed\": {},\n", r.seed);
+  out += fmt::format("  \"complete\": {},\n", r.complete ? "true" : "false");
+  out += fmt::format("  \"error\": {},\n", r.complete ? "null" : quote(r.error));
   out += fmt::format("  \"feature_names\": {},\n", array(r.feature_names, quote));
   out += fmt::format("  \"n_goals\": {},\n", r.n_goals);
   out += fmt::format("  \"goals_reached\": {},\n", r.goals_reached);
@@ -85,6 +87,23 @@ std::string to_json(const RunReport& r) {
   out += r.steps.empty() ? "]\n" : "\n  ]\n";
   out += "}\n";
   return out;
+}
+
+std::string to_json_line(const RunReport& r, const std::string& run, std::size_t index, double time_s) {
+  const StepRecord& s = r.steps.at(index - 1);
+  std::string features = "{";
+  for (Eigen::Index j = 0; j < s.features.size(); ++j) {
+    const std::size_t k = static_cast<std::size_t>(j);
+    features += fmt::format("{}{}: {}", j == 0 ? "" : ", ",
+                            quote(k < r.feature_names.size() ? r.feature_names[k] : fmt::format("feature_{}", j)),
+                            number(s.features[j]));
+  }
+  features += "}";
+  return fmt::format(
+      "{{\"run\": {}, \"step\": {}, \"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"evaluations\": {}, "
+      "\"fitness\": {}, \"rit_s\": {}, \"time_s\": {}}}",
+      quote(run), index, s.move.goal, array(s.move.joints_rad, [](double v) { return number(v); }), features,
+      s.move.evaluations, number(s.move.fitness), number(s.rit_s), number(time_s));
 }
 
 void write_report(const RunReport& report, const std::filesystem::path& file) {

@@ -89,6 +89,7 @@ void SimulatedRobot::execute(std::span<const double> target) {
           fmt::format("simulated robot: expected {} joint targets, found {}", names.size(), target.size()));
   for (std::size_t i = 0; i < target.size(); ++i)
     require(std::isfinite(target[i]), fmt::format("simulated robot: target of joint '{}' is not finite", names[i]));
+  require(!held_.load(), "simulated robot: motor execution stopped: the robot was told to hold; nothing was moved");
   apply_due_by_time();
   world_->move(target);
   ++steps_;

@@ -23,6 +23,7 @@
 //       when it happens.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -46,6 +47,10 @@ class SimulatedRobot final : public Robot {
 
   const std::vector<std::string>& joint_names() const override { return world_->joint_names(); }
   void execute(std::span<const double> target) override;
+  // A simulated move is one Simulator::move, which has no motion in wall
+  // time to cut short: an execute() in progress finishes its move; every
+  // execute() after hold() throws, and the world stays where it is.
+  void hold() noexcept override { held_.store(true); }
   SensorData perceive() override;
   // The world's sensors (its world estimates are the mind's, not perception's).
   SensorRequest provides() const override {
@@ -66,6 +71,7 @@ class SimulatedRobot final : public Robot {
   std::vector<Intervention> interventions_;
   std::chrono::steady_clock::time_point start_;
   int steps_ = 0;
+  std::atomic<bool> held_{false};
 };
 
 }  // namespace cgda::simulated

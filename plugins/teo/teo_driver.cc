@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <atomic>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -257,7 +259,19 @@ struct TeoDriver::Impl {
     return out;
   }
 
+  // A setpoint of execute()'s path; none once hold() was called, whose
+  // command (the measured position) stays the last one sent.
   void send(const std::vector<double>& setpoint) {
+    std::lock_guard lock(send_mutex);
+    if (held.load()) throw Error(stopped_message());
+    send_locked(setpoint);
+  }
+
+  static std::string stopped_message() {
+    return "teo: motor execution stopped: the robot was told to hold (its last command is where it was)";
+  }
+
+  void send_locked(const std::vector<double>& setpoint) {
     const auto stamp = dds::now_stamp();
     for (auto& link : parts) {
       msg::JointCommand command;
@@ -287,8 +301,12 @@ struct TeoDriver::Impl {
   std::string image_topic;
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
-  unsigned long long next_id = 1;
-  bool connected = false;  // the robot side answered (connect())
+  unsigned long long next_id = 1;  // guarded by send_mutex
+  std::atomic<bool> connected{false};  // the robot side answered (connect())
+  // hold(): from another thread than execute()'s; send_mutex orders its
+  // command after any setpoint of the path.
+  std::atomic<bool> held{false};
+  std::mutex send_mutex;
 };
 
 TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
@@ -420,6 +438,7 @@ void TeoDriver::execute(std::span<const double> target_span) {
       if (!there && waiting == nullptr) waiting = &link;
     }
     if (waiting == nullptr) return;
+    if (d.held.load()) throw Error(Impl::stopped_message());
     const auto now = Clock::now();
     if (now >= deadline) {
       throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}",
@@ -428,6 +447,24 @@ void TeoDriver::execute(std::span<const double> target_span) {
     }
     const auto wait = std::min(Seconds(deadline - now), Seconds(o.stale_after_s / 4));
     waiting->states->wait_for_sample(waiting->states->received(), wait);
+  }
+}
+
+// Stop where the robot is: its measured position (inside the limits) as
+// the command, after which execute() sends nothing more. With no fresh
+// state (a stream gone quiet) no stale position is commanded: the robot
+// side then holds on its own (docs/topics.md).
+void TeoDriver::hold() noexcept {
+  auto& d = *impl_;
+  d.held.store(true);
+  if (!d.connected.load()) return;  // nothing was ever commanded
+  try {
+    std::lock_guard lock(d.send_mutex);
+    auto here = d.current_positions();
+    for (std::size_t i = 0; i < here.size(); ++i) here[i] = std::clamp(here[i], d.lower[i], d.upper[i]);
+    d.send_locked(here);
+  } catch (...) {
+    // No fresh state, or DDS refused the write: nothing better to send.
   }
 }
 

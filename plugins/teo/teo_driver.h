@@ -62,6 +62,10 @@ class TeoDriver : public Robot {
   // Every part's joints, parts in config order.
   const std::vector<std::string>& joint_names() const override;
   void execute(std::span<const double> target) override;
+  // Commands the measured position (a motion in progress stops there) and
+  // sends no more: a pending execute() throws within one command period
+  // (streaming) or a quarter of stale_after_s (settling); later ones throw.
+  void hold() noexcept override;
   SensorData perceive() override;
   // The streams the config names: a wrench with `wrench`, an image with `camera`.
   SensorRequest provides() const override {

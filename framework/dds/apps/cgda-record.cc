@@ -14,9 +14,11 @@
 //                       the action model's column order.
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -38,6 +40,7 @@
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/feature.h"
 #include "cgda/host.h"
@@ -70,8 +73,13 @@ class Sink {
  public:
   explicit Sink(const std::string& file) {
     if (!file.empty()) {
+      // A folder, a link, a device: refused with what it is, not truncated.
+      cgda::check_writable(file, "the recording");
       file_.open(file);
-      cgda::require(file_.good(), fmt::format("--out {}: cannot write the file", file));
+      if (!file_.good()) {
+        const int error = errno;
+        throw cgda::Error(fmt::format("--out {}: cannot write the recording: {}", file, std::strerror(error)));
+      }
     }
   }
   void write(const std::string& text) {

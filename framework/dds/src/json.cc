@@ -74,7 +74,9 @@ void to_json(nlohmann::json& j, const RunSummary& v) {
        {"goals_reached", v.goals_reached()},
        {"n_goals", v.n_goals()},
        {"final_features", v.final_features()},
-       {"median_rit_s", number(v.median_rit_s())}};
+       {"median_rit_s", number(v.median_rit_s())},
+       {"complete", v.complete()},
+       {"error", v.error()}};
 }
 
 void to_json(nlohmann::json& j, const ActionModel& v) {

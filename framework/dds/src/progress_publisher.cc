@@ -136,6 +136,8 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.n_goals(impl_->n_goals);
   sample.final_features(std::move(final_features));
   sample.median_rit_s(summary.median_rit_s);
+  sample.complete(summary.complete);
+  sample.error(summary.error);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");
 }

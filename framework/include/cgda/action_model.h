@@ -22,6 +22,9 @@ struct DemonstrationSource {
   static DemonstrationSource parse(const std::string& spec);
   // "GLOB:FIELDS", as parse() reads it (for messages).
   std::string spec() const;
+  // The files it names, sorted (a plain path as it is, existing or not); a
+  // glob matching nothing is an error naming the glob.
+  std::vector<std::filesystem::path> files() const;
 };
 
 // One recorded demonstration of one source: timestamps and a row per sample.

@@ -32,6 +32,8 @@
 
 namespace cgda {
 
+class CheckedOptimizer;
+
 struct HostOptions {
   std::vector<std::string> overrides;  // "a.b=VALUE", as given to --set
   std::optional<std::uint64_t> seed;   // --seed: replaces run.seed
@@ -71,8 +73,22 @@ class Host {
   static Host from_config(Config config, const HostOptions& options = {});
 
   // Runs the strategy once. Errors of the run (a robot that fails, a
-  // strategy that throws) propagate as exceptions.
+  // strategy that throws, a stop) propagate as exceptions, after the robot
+  // was told to hold() and report() was completed as far as the run got
+  // (complete = false, the error's message in it).
   RunReport run();
+  // The last run's report: after run() returned, what it returned; after
+  // it threw, the incomplete report (cgda-host writes it all the same).
+  const RunReport& report() const { return report_; }
+
+  // Asks a run in progress (or the next one) to stop: thread-safe, callable
+  // from a signal-handling thread at any time. Tells the robot to hold()
+  // at once; run() then throws a cgda::Error "stopped by REASON" at the
+  // next check: before every motor execution and before every optimizer
+  // ask() (one generation of candidates), so a long evolution stops within
+  // one generation. `reason` words it, e.g. "SIGINT".
+  void request_stop(const std::string& reason) noexcept;
+  bool stop_requested() const;
 
   // Called after every motor execution, in order (e.g. a DDS progress publisher).
   std::vector<std::function<void(const StepRecord&)>>& observers() { return observers_; }
@@ -95,6 +111,8 @@ class Host {
  private:
   Host() = default;
   Perception perceive();
+  void check_stop() const;  // throws "stopped by REASON" once request_stop() was called
+  void finish_report();  // report_'s summary figures (discrepancy, final features) from its steps
   // `retry`: the move aims at the goal the previous one aimed at.
   std::string progress_line(const StepRecord& step, long total_evaluations, bool retry) const;
 
@@ -122,6 +140,10 @@ class Host {
   std::vector<std::filesystem::path> plugin_paths_;
   std::vector<std::string> warnings_;
   std::vector<std::function<void(const StepRecord&)>> observers_;
+  RunReport report_;
+  struct StopState;  // shared with the thread that asks to stop (atomic flag, reason)
+  std::shared_ptr<StopState> stop_;
+  std::shared_ptr<CheckedOptimizer> checked_;  // the optimizer's contract check; counts evaluations
 };
 
 }  // namespace cgda

@@ -43,6 +43,13 @@ struct RunReport {
   std::vector<double> rit_s;             // Real Iteration Time before each step
   std::vector<StepRecord> steps;
   double wall_time_s = 0;
+  // Whether the strategy ran to its end. A run stopped (SIGINT, SIGTERM) or
+  // failed after it started (a robot stream gone quiet, a strategy that
+  // threw) is reported all the same, incomplete: the steps done so far, the
+  // evaluations made, and `error` saying why ("stopped by SIGINT", or the
+  // error's message); empty when complete.
+  bool complete = false;
+  std::string error;
 
   // The final feature named `name`, or nullptr (no such feature, or no step).
   const FinalFeature* final_feature(std::string_view name) const;
@@ -56,5 +63,11 @@ std::string to_json(const RunReport& report);
 // reader never sees half a report; a path that is not a regular file (a
 // folder, a symbolic link, a FIFO) is refused. Errors name the file.
 void write_report(const RunReport& report, const std::filesystem::path& file);
+
+// One line of cgda-host's --log (JSON Lines, docs/cli.md): step `index`
+// (1-based) of `report`'s run, as it was recorded, one JSON object without
+// a newline: {"run", "step", "goal", "joints_rad", "features" (an object by
+// feature name), "evaluations", "fitness", "rit_s", "time_s"}. `run` names the run (its start time).
+std::string to_json_line(const RunReport& report, const std::string& run, std::size_t index, double time_s);
 
 }  // namespace cgda

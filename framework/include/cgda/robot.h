@@ -18,6 +18,16 @@ class Robot {
   // Motor execution: sends `target` [rad] and returns once the robot is
   // there. Errors (timeout, limits, a stream gone quiet) throw cgda::Error.
   virtual void execute(std::span<const double> target) = 0;
+  // Stop where you are, for good: called from another thread than
+  // execute()'s (the host's signal thread on SIGINT/SIGTERM, or after the
+  // run failed), at any time, more than once. A motion in progress stops
+  // (the robot is told to stay at its measured position) and the pending
+  // execute() returns or throws a cgda::Error saying it was stopped; every
+  // later execute() throws so. Must be thread-safe and must not throw.
+  // The default does nothing: the robot finishes an execute() in progress
+  // and the host makes no further motor execution; a robot that can stop
+  // mid-motion overrides it.
+  virtual void hold() noexcept {}
   // Sensor perception: the latest joint positions, wrench and image.
   virtual SensorData perceive() = 0;
   // What perceive() gives besides the joints (never world estimates: those

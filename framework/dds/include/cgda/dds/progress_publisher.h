@@ -27,6 +27,8 @@ struct RunSummaryRecord {
   // Every feature of the model, in order, or none (no motor execution).
   std::vector<FinalFeature> final_features;
   double median_rit_s = 0;
+  bool complete = true;  // false: stopped or failed after the run started (the report's "complete")
+  std::string error;     // why it is incomplete; empty when complete
 };
 
 class ProgressPublisher {

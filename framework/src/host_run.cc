@@ -1,0 +1,226 @@
+// Host::run(): the strategy's Context (mental execution on clones of the
+// simulator, motor execution and sensor perception on the robot), Real
+// Iteration Time, progress lines, the run report complete or not, and the
+// stop token (Host::request_stop). Host::from_config() is in host.cc.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <ostream>
+
+#include <fmt/format.h>
+
+#include "cgda/checked_optimizer.h"
+#include "cgda/error.h"
+#include "cgda/host.h"
+#include "host_stop.h"
+
+namespace cgda {
+namespace {
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+Perception Host::perceive() {
+  Perception p;
+  p.sensors = robot_->perceive();
+  p.features.resize(model_.m());
+  // Feature plugins write in turn into their slice of the model's columns;
+  // their world estimates are gathered into sensors.world afterwards.
+  WorldEstimate world;
+  Eigen::Index offset = 0;
+  for (std::size_t i = 0; i < features_.size(); ++i) {
+    std::span<double> out(p.features.data() + offset, static_cast<std::size_t>(feature_width_[i]));
+    std::fill(out.begin(), out.end(), std::numeric_limits<double>::quiet_NaN());
+    features_[i]->extract(p.sensors, out, world);
+    offset += feature_width_[i];
+  }
+  for (Eigen::Index j = 0; j < p.features.size(); ++j)
+    if (!std::isfinite(p.features[j]))
+      throw Error(fmt::format("sensor perception: feature '{}' is not finite ({})",
+                              model_.feature_names[static_cast<std::size_t>(j)], p.features[j]));
+  for (auto& [key, value] : world) p.sensors.world[key] = std::move(value);
+  return p;
+}
+
+std::string Host::progress_line(const StepRecord& step, long total_evaluations, bool retry) const {
+  std::string line = fmt::format("[{}] goal {}/{}{}  evals {}  fitness {:.3g}  RIT {:.1f} ms", strategy_name_,
+                                 step.move.goal + 1, model_.n(), retry ? " (retry)" : "", total_evaluations,
+                                 step.move.fitness, step.rit_s * 1e3);
+  // The features the config asked for ([run] progress; all by default), by
+  // name, against the goal this move aimed at.
+  for (const int j : progress_features_)
+    line += fmt::format("  {} {:.4g} (goal {:.4g})", model_.feature_names[static_cast<std::size_t>(j)],
+                        step.features[j], model_.goals(step.move.goal, j));
+  return line;
+}
+
+void Host::request_stop(const std::string& reason) noexcept {
+  try {
+    {
+      std::lock_guard lock(stop_->mutex);
+      if (stop_->requested.load()) return;
+      stop_->reason = reason;
+    }
+    stop_->requested.store(true);
+  } catch (...) {
+    stop_->requested.store(true);  // no memory for the reason: stop all the same
+  }
+  robot_->hold();
+}
+
+bool Host::stop_requested() const { return stop_->requested.load(); }
+
+void Host::check_stop() const {
+  if (!stop_->requested.load()) return;
+  std::lock_guard lock(stop_->mutex);
+  throw Error("stopped by " + stop_->reason);
+}
+
+void Host::finish_report() {
+  RunReport& report = report_;
+  if (report.steps.empty()) return;
+  Eigen::MatrixXd achieved(static_cast<Eigen::Index>(report.steps.size()), model_.m());
+  for (std::size_t i = 0; i < report.steps.size(); ++i)
+    achieved.row(static_cast<Eigen::Index>(i)) = report.steps[i].features.transpose();
+  const double d = discrepancy(achieved, model_.goals, scales_, dtw_mode_);
+  if (std::isfinite(d)) report.discrepancy = d;
+  const Eigen::VectorXd& last = report.steps.back().features;
+  for (int j = 0; j < model_.m(); ++j)
+    report.final_features.push_back(
+        {model_.feature_names[static_cast<std::size_t>(j)], last[j], model_.goals(model_.n() - 1, j)});
+}
+
+RunReport Host::run() {
+  report_ = RunReport{};
+  RunReport& report = report_;
+  report.action = action_;
+  report.strategy = strategy_name_;
+  report.config = config_.source();
+  report.seed = seed_;
+  report.feature_names = model_.feature_names;
+  report.n_goals = model_.n();
+
+  const auto start = Clock::now();
+  auto last_motor_end = start;  // RIT of the first step counts from the run start
+  long total_evaluations = 0;
+  const long evaluations_before = checked_->evaluations();
+  std::mutex clone_mutex;
+
+  Context context;
+  context.model = &model_;
+  context.scales = scales_;
+  context.dtw_mode = dtw_mode_;
+  context.genes = &genes_;
+  context.optimizer = optimizer_.get();
+  context.seed = seed_;
+  context.mental = [this, &clone_mutex] {
+    std::shared_ptr<Simulator> copy;
+    {
+      std::lock_guard lock(clone_mutex);
+      copy = adopt<Simulator>(simulator_, simulator_->clone());
+    }
+    copy->reset();
+    return std::make_unique<MentalExecution>(std::move(copy), model_.feature_names, mind_features_);
+  };
+  context.perceive = [this] { return perceive(); };
+  std::vector<double> robot_target(robot_index_.size());
+  context.execute = [&](const Move& move) {
+    const auto now = Clock::now();
+    const std::size_t joints = genes_.joint_names().size();
+    if (move.joints_rad.size() != joints)
+      throw Error(fmt::format("motor execution for goal {}: expected {} joint targets, found {}", move.goal,
+                              joints, move.joints_rad.size()));
+    for (std::size_t i = 0; i < joints; ++i)
+      if (!std::isfinite(move.joints_rad[i]))
+        throw Error(fmt::format("motor execution for goal {}: joint '{}' target is not finite", move.goal,
+                                genes_.joint_names()[i]));
+    if (move.goal < 0 || move.goal >= model_.n())
+      throw Error(fmt::format("motor execution: goal {} outside the action model's 0..{}", move.goal, model_.n() - 1));
+    for (std::size_t k = 0; k < robot_index_.size(); ++k)
+      robot_target[k] = move.joints_rad[static_cast<std::size_t>(robot_index_[k])];
+    check_stop();  // no motion once a stop was asked for
+    robot_->execute(robot_target);
+    // RIT (docs/algorithms.md §7): from the end of one motor execution to the start of the
+    // next; the motion itself is excluded, perception and planning are not.
+    const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
+    last_motor_end = Clock::now();
+    Perception perception = perceive();
+    StepRecord step;
+    step.move = move;
+    step.features = perception.features;
+    step.rit_s = rit_s;
+    total_evaluations += move.evaluations;
+    report.rit_s.push_back(step.rit_s);
+    report.steps.push_back(step);
+    const bool retry = report.steps.size() >= 2 && report.steps[report.steps.size() - 2].move.goal == move.goal;
+    if (progress_) *progress_ << progress_line(step, total_evaluations, retry) << std::endl;
+    for (const auto& observer : observers_) observer(step);
+    return perception;
+  };
+
+  RunResult result;
+  try {
+    check_stop();  // asked before the run started (while the plugins loaded)
+    result = strategy_->run(context);
+  } catch (const std::exception& e) {
+    // The record of what was done: the steps so far, every evaluation the
+    // optimizer was told, the last move's fitness, the goals executed.
+    robot_->hold();
+    report.complete = false;
+    report.error = e.what();
+    report.evaluations = checked_->evaluations() - evaluations_before;
+    if (!report.steps.empty()) {
+      report.fitness = report.steps.back().move.fitness;
+      int furthest = -1;
+      for (const auto& s : report.steps) furthest = std::max(furthest, s.move.goal);
+      report.goals_reached = furthest + 1;
+    }
+    report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    finish_report();
+    if (progress_)
+      *progress_ << fmt::format("[{}] {}: {} motor executions, {} evaluations, {:.2f} s; the report is incomplete",
+                                strategy_name_, stop_requested() ? "stopped" : "failed", report.steps.size(),
+                                report.evaluations, report.wall_time_s)
+                 << std::endl;
+    throw;
+  }
+  report.complete = true;
+  report.evaluations = result.evaluations;
+  report.fitness = result.fitness;
+  report.goals_reached = result.goals_reached;
+  report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  finish_report();
+
+  if (progress_) {
+    // RIT as cgda-experiment's table gives it: the mean and the median of
+    // the planning gaps.
+    double mean_rit = 0, median_rit = 0;
+    for (double r : report.rit_s) mean_rit += r;
+    if (!report.rit_s.empty()) {
+      mean_rit /= static_cast<double>(report.rit_s.size());
+      std::vector<double> sorted = report.rit_s;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t h = sorted.size() / 2;
+      median_rit = sorted.size() % 2 ? sorted[h] : (sorted[h - 1] + sorted[h]) / 2;
+    }
+    std::string line = fmt::format("[{}] done: {} motor executions, {} intermediate goals ({} reached), {} evaluations",
+                                   strategy_name_, report.steps.size(), report.n_goals, report.goals_reached,
+                                   report.evaluations);
+    // A strategy whose fitness is the run's discrepancy (OET) prints one number, not two names for it.
+    if (!report.discrepancy || *report.discrepancy != report.fitness) line += fmt::format(", fitness {:.3g}", report.fitness);
+    if (report.discrepancy) line += fmt::format(", discrepancy {:.4g}", *report.discrepancy);
+    if (!report.final_features.empty())
+      for (const int j : progress_features_) {
+        const FinalFeature& f = report.final_features[static_cast<std::size_t>(j)];
+        line += fmt::format(", {} {:.4g} (goal {:.4g})", f.name, f.value, f.goal);
+      }
+    line += fmt::format(", RIT mean {:.1f} ms, median {:.1f} ms, {:.2f} s", mean_rit * 1e3, median_rit * 1e3,
+                        report.wall_time_s);
+    *progress_ << line << std::endl;
+  }
+  return report;
+}
+
+
+}  // namespace cgda
