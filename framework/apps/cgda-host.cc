@@ -391,8 +391,9 @@ int main(int argc, char** argv) {
       return error(kConfigError, e.what());
     }
     const auto now = std::chrono::system_clock::now();
-    run_name = fmt::format("{:%Y-%m-%dT%H:%M:%S}Z pid {}", std::chrono::floor<std::chrono::milliseconds>(now),
-                           ::getpid());
+    const auto seconds = std::chrono::floor<std::chrono::seconds>(now);
+    run_name = fmt::format("{:%Y-%m-%dT%H:%M:%S}.{:03d}Z pid {}", seconds,
+                           std::chrono::duration_cast<std::chrono::milliseconds>(now - seconds).count(), ::getpid());
     const auto started = std::chrono::steady_clock::now();
     host->observers().push_back([&log, &host, &run_name, started](const cgda::StepRecord&) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -30,6 +30,16 @@ if(TARGET world_test)
     cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
 endif()
 
+# Orderly stops over DDS (stop_test.cc): cgda-host against cgda-world,
+# stopped by SIGINT or by the world's death; cgda-echo reads the summary.
+if(TARGET stop_test)
+  target_compile_definitions(stop_test PRIVATE
+    CGDA_WORLD="$<TARGET_FILE:cgda-world>"
+    CGDA_HOST="$<TARGET_FILE:cgda-host>")
+  add_dependencies(stop_test cgda-world cgda-host
+    cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area cgda_plugin_sst cgda_plugin_oet)
+endif()
+
 # Standard IDL: Cyclone DDS's idlc (scripts/install-deps.sh installs it).
 find_program(CGDA_IDLC idlc)
 if(CGDA_IDLC)

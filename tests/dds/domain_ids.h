@@ -1,6 +1,6 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 40..49, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -41,5 +41,9 @@ inline constexpr int kWorldServerErrors = 176;
 // world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
 inline constexpr int kDomainEnv = 177;
 inline constexpr int kDomainFlag = 178;
+// stop_test.cc: cgda-host stopped by a signal, or by a dead world, over DDS.
+inline constexpr int kStopSigint = 40;
+inline constexpr int kStopDeadWorld = 41;
+inline constexpr int kStopReportBeforeMotion = 42;
 
 }  // namespace cgda::dds::test_domain

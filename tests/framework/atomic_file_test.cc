@@ -111,5 +111,61 @@ TEST(AtomicFile, SystemErrorsSayWhatWentWrong) {
               HasSubstr("cannot write the table: expected a file name"));
 }
 
+// check_writable: what write_file_atomically() would refuse, said before
+// any work is done, and nothing left behind.
+TEST(AtomicFile, CheckWritableSaysBeforehandWhatTheWriteWouldSay) {
+  test::TempDir dir;
+  check_writable(dir.path() / "new.json", "the run report");  // a missing file in a folder that exists
+  const fs::path existing = dir.write("old.json", "kept\n");
+  check_writable(existing, "the run report");
+  EXPECT_EQ(read_file(existing), "kept\n");
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"old.json"});
+  EXPECT_EQ(error_of([] { check_writable("/nonexistent/r.json", "the run report"); }),
+            "/nonexistent/r.json: cannot write the run report: its folder '/nonexistent': No such file or directory");
+  EXPECT_THAT(error_of([&] { check_writable(dir.path(), "the run report"); }), HasSubstr("it is a directory"));
+  EXPECT_THAT(error_of([] { check_writable("/dev/null", "the run report"); }), HasSubstr("it is a device"));
+  EXPECT_THAT(error_of([&] { check_writable(existing / "r.json", "the run report"); }),
+              HasSubstr("Not a directory"));
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"old.json"});
+}
+
+// An output that is an input, by any of its names, is refused; another
+// file, or a missing one, is not.
+TEST(AtomicFile, AnOutputThatIsAnInputIsRefused) {
+  test::TempDir dir;
+  const fs::path input = dir.write("demo.txt", "0 0 1\n");
+  fs::create_hard_link(input, dir.path() / "hard.txt");
+  const fs::path inputs[] = {dir.path() / "missing.txt", input};
+  for (const fs::path& out : {input, dir.path() / "." / "demo.txt", dir.path() / "hard.txt"})
+    EXPECT_EQ(error_of([&] { check_not_an_input(out, inputs, "the action model"); }),
+              out.string() + ": cannot write the action model: it is the input '" + input.string() +
+                  "'; choose another output file");
+  check_not_an_input(dir.path() / "model.txt", inputs, "the action model");
+  check_not_an_input(dir.write("other.txt", "x"), inputs, "the action model");
+  EXPECT_EQ(read_file(input), "0 0 1\n");
+}
+
+// AppendFile: lines appended, never truncated, each whole; a folder or a
+// device is refused with what it is; a missing folder with the system's reason.
+TEST(AtomicFile, AppendFileAddsWholeLinesAndNeverTruncates) {
+  test::TempDir dir;
+  const fs::path log = dir.write("steps.jsonl", "{\"earlier\": 1}\n");
+  {
+    AppendFile file(log, "the step log");
+    file.append_line("{\"step\": 1}");
+    EXPECT_EQ(read_file(log), "{\"earlier\": 1}\n{\"step\": 1}\n");  // on disk before the next line
+    file.append_line("{\"step\": 2}");
+  }
+  EXPECT_EQ(read_file(log), "{\"earlier\": 1}\n{\"step\": 1}\n{\"step\": 2}\n");
+  EXPECT_EQ(error_of([&] { AppendFile(dir.path(), "the step log"); }),
+            dir.path().string() + ": cannot write the step log: it is a directory; expected a regular file or none");
+  EXPECT_THAT(error_of([] { AppendFile("/dev/null", "the step log"); }), HasSubstr("it is a device"));
+  EXPECT_THAT(error_of([&] { AppendFile(dir.path() / "no" / "x.jsonl", "the step log"); }),
+              AllOf(HasSubstr("cannot write the step log: No such file or directory")));
+  const fs::path link = dir.path() / "link.jsonl";
+  fs::create_symlink(log, link);
+  EXPECT_THAT(error_of([&] { AppendFile(link, "the step log"); }), HasSubstr("it is a symbolic link"));
+}
+
 }  // namespace
 }  // namespace cgda

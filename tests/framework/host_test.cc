@@ -318,20 +318,23 @@ TEST_F(HostTest, GeneBoundsNarrowToTheJointLimits) {
 // ---- the command line ------------------------------------------------------
 
 TEST_F(HostTest, CliReportOntoAFolderSaysSoAndLeavesIt) {
+  // Checked before the run: a command-line error (exit 2), nothing ran.
   const fs::path folder = dir_.path() / "taken";
   fs::create_directories(folder);
-  const Outcome o = host("--config " + write_config().string() + " --no-dds --quiet --report " + folder.string());
-  EXPECT_EQ(o.status, 1);
+  const Outcome o = host("--config " + write_config().string() + " --no-dds --report " + folder.string());
+  EXPECT_EQ(o.status, 2);
   EXPECT_THAT(o.err, AllOf(HasSubstr(folder.string() + ": cannot write the run report: it is a directory"),
                            Not(HasSubstr("Success"))));
+  EXPECT_THAT(o.out, Not(HasSubstr("goal 1/")));
   EXPECT_TRUE(fs::is_directory(folder));
   // Into a folder that does not exist: the system's reason.
   const fs::path missing = dir_.path() / "no" / "r.json";
   const Outcome m = host("--config " + write_config().string() + " --no-dds --quiet --report " + missing.string());
-  EXPECT_EQ(m.status, 1);
-  EXPECT_THAT(m.err, AllOf(HasSubstr(missing.string() + ": cannot write the run report: cannot create a temporary "
-                                     "file in '" + missing.parent_path().string() + "': No such file or directory"),
+  EXPECT_EQ(m.status, 2);
+  EXPECT_THAT(m.err, AllOf(HasSubstr(missing.string() + ": cannot write the run report: its folder '" +
+                                     missing.parent_path().string() + "': No such file or directory"),
                            Not(HasSubstr("Success"))));
+  EXPECT_FALSE(fs::exists(missing.parent_path()));
 }
 
 TEST_F(HostTest, CliHelp) {
@@ -392,6 +395,39 @@ TEST_F(HostTest, CliRunFailureExitsOne) {
   EXPECT_EQ(o.status, 1);
   EXPECT_THAT(o.out, HasSubstr("goal 1/4"));
   EXPECT_THAT(o.err, HasSubstr("cgda-host: error: testrobot: motor execution 2 failed"));
+}
+
+// A run that fails after it started still writes its report: incomplete,
+// the error in it, the step done before the failure.
+TEST_F(HostTest, CliRunFailureWritesTheIncompleteReport) {
+  const fs::path report = dir_.path() / "failed.json";
+  const fs::path log = dir_.path() / "failed.jsonl";
+  const Outcome o = host("--config " + write_config({}, "fail_after = 1\n").string() + " --no-dds --report " +
+                         report.string() + " --log " + log.string());
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_THAT(o.out, AllOf(HasSubstr("[teststrategy] failed: 1 motor executions"), HasSubstr("(incomplete)")));
+  const std::string json = read_file(report);
+  EXPECT_THAT(json, AllOf(HasSubstr("\"complete\": false"),
+                          HasSubstr("\"error\": \"testrobot: motor execution 2 failed (fail_after = 1)\""),
+                          HasSubstr("\"goal\": 0")));
+  EXPECT_THAT(read_file(log), AllOf(HasSubstr("\"step\": 1,"), Not(HasSubstr("\"step\": 2,"))));
+}
+
+// request_stop() before run(): no motor execution, an incomplete report
+// saying why; a complete run says it is complete.
+TEST_F(HostTest, AStopAskedForBeforeTheRunStopsItBeforeTheFirstMove) {
+  Host complete = Host::from_config(write_config());
+  EXPECT_TRUE(complete.run().complete);
+  EXPECT_EQ(complete.report().error, "");
+  Host host = Host::from_config(write_config());
+  host.request_stop("the test");
+  host.request_stop("a second time");  // the first reason stays
+  EXPECT_TRUE(host.stop_requested());
+  EXPECT_EQ(error_of([&] { host.run(); }), "stopped by the test");
+  EXPECT_FALSE(host.report().complete);
+  EXPECT_EQ(host.report().error, "stopped by the test");
+  EXPECT_TRUE(host.report().steps.empty());
+  EXPECT_THAT(to_json(host.report()), AllOf(HasSubstr("\"complete\": false"), HasSubstr("\"steps\": []")));
 }
 
 TEST_F(HostTest, CliListPlugins) {

@@ -203,6 +203,59 @@ TEST_F(Tools, GeneralizeErrors) {
                "short/1.csv:2: expected at least 3 fields, found 2");
 }
 
+// An --out that is one of the demonstrations (by any name: the same path,
+// another spelling, a hard link) is refused before anything is read or
+// written, and the demonstration is left as it was.
+TEST_F(Tools, GeneralizeRefusesToWriteOverAnInput) {
+  const fs::path demo = write("in/demo-1.txt", test::read_file(kDemos / "a" / "demo-1.txt"));
+  write("in/demo-2.txt", test::read_file(kDemos / "a" / "demo-2.txt"));
+  const std::string before = test::read_file(demo);
+  fs::create_hard_link(demo, tmp_.path() / "linked.txt");
+  for (const std::string& out : {demo.string(), std::string("in/../in/demo-1.txt"), std::string("linked.txt")}) {
+    const Result r = run("cgda-generalize", {"--tmin", "1", "--out", out, "in/*.txt:2"}, tmp_.path());
+    EXPECT_EQ(r.status, 1) << out;
+    EXPECT_THAT(r.err, AllOf(HasSubstr(out + ": cannot write the action model: it is the input"),
+                             HasSubstr("demo-1.txt"), HasSubstr("choose another output file")))
+        << out;
+    EXPECT_EQ(test::read_file(demo), before) << out;
+  }
+  // Another file is written as before.
+  const Result ok = run("cgda-generalize", {"--tmin", "1", "--out", "model.txt", "in/*.txt:2"}, tmp_.path());
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp_.path() / "model.txt"));
+}
+
+// cgda-host checks its outputs before it loads or runs anything: a
+// missing folder, a folder, a device, the config itself are refused with
+// the system's reason and exit 2, and nothing is created.
+TEST_F(Tools, HostChecksItsOutputsBeforeTheRun) {
+  const std::string config = (kRepo / "configs" / "paint.toml").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"--report", "/nonexistent/r.json"},
+       "/nonexistent/r.json: cannot write the run report: its folder '/nonexistent': No such file or directory"},
+      {{"--report", tmp_.path().string()}, "cannot write the run report: it is a directory"},
+      {{"--report", "/dev/null"}, "/dev/null: cannot write the run report: it is a device"},
+      {{"--report", config}, "cannot write the run report: it is the input"},
+      {{"--log", "/nonexistent/steps.jsonl"}, "/nonexistent/steps.jsonl: cannot write the step log: its folder"},
+      {{"--log", "/dev/null"}, "cannot write the step log: it is a device"},
+      {{"--report", "same.json", "--log", "same.json"}, "--report and --log name the same file"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"--config", config, "--no-dds"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result r = run("cgda-host", args, tmp_.path());
+    EXPECT_EQ(r.status, 2) << c.message << "\n" << r.err;
+    EXPECT_THAT(r.err, AllOf(StartsWith("cgda-host: error: "), HasSubstr(c.message))) << r.err;
+    EXPECT_THAT(r.out, Not(HasSubstr("goal 1/"))) << "a motor execution ran: " << r.out;
+  }
+  EXPECT_TRUE(fs::is_regular_file(config));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "same.json"));
+}
+
 // --data-dir (else CGDA_DATA) is the folder the globs are relative to; a
 // missing one is an error naming it.
 TEST_F(Tools, GeneralizeReadsTheDataDir) {

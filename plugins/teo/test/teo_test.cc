@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -31,6 +32,7 @@ constexpr int kStale = 153;
 constexpr int kNoRobot = 154;
 constexpr int kPlugin = 155;
 constexpr int kPerceive = 156;
+constexpr int kHold = 43;  // the orderly stops' range, 40..49 (docs/topics.md)
 
 const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
 const std::vector<std::string> kLeftArm = {"l_shoulder_pitch"};
@@ -160,6 +162,49 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
   robot.set_quiet("leftArm", false);
   std::this_thread::sleep_for(50ms);
   EXPECT_NO_THROW(driver.perceive());  // the stream is back
+}
+
+// hold() from another thread mid-move: the pending execute() throws that it
+// was stopped, the last command is where the arm was (not the target), the
+// arm stays there, and later moves are refused without a command.
+TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
+  test::FakeTeo robot(kHold, fake_parts(), /*speed_rad_s=*/5.0);
+  TeoDriver driver(options(kHold));  // 1 rad/s: the 0.8 rad move takes 0.8 s
+  std::thread stopper([&] {
+    for (auto deadline = std::chrono::steady_clock::now() + 10s;
+         robot.commands().empty() && std::chrono::steady_clock::now() < deadline;)
+      std::this_thread::sleep_for(5ms);
+    std::this_thread::sleep_for(200ms);
+    driver.hold();
+  });
+  try {
+    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1});
+    stopper.join();
+    FAIL() << "expected hold() to stop the move";
+  } catch (const Error& e) {
+    stopper.join();
+    EXPECT_THAT(e.what(), HasSubstr("motor execution stopped"));
+  }
+  std::vector<double> last;
+  for (const auto& c : robot.commands())
+    if (c.part == "rightArm") last = c.positions;
+  ASSERT_EQ(last.size(), 3u);
+  EXPECT_GT(last[0], 0.05);  // the arm had moved...
+  EXPECT_LT(last[0], 0.7);   // ...and was stopped short of the 0.8 rad target
+  std::this_thread::sleep_for(300ms);
+  const double held = robot.positions("rightArm")[0];
+  EXPECT_NEAR(held, last[0], 0.02);
+  const std::size_t sent = robot.commands().size();
+  try {
+    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1});
+    FAIL() << "expected a held robot to refuse a move";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("motor execution stopped"));
+  }
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(robot.commands().size(), sent);
+  EXPECT_NEAR(robot.positions("rightArm")[0], held, 1e-9);
+  driver.hold();  // again: harmless
 }
 
 TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
