@@ -136,7 +136,8 @@ TEST(StopOverDds, SigintHoldsWritesTheRecordPublishesTheSummaryAndLeavesNoShared
                              "kill -INT $h; wait $h; echo \"host exit $?\"\n"
                              "ls -a /dev/shm > shm-after.txt\n"
                              "wait $s\n"
-                             "kill -TERM $w; wait $w; echo \"world exit $?\"\n";
+                             "kill -TERM $w; wait $w; echo \"world exit $?\"\n"
+                             "ls -a /dev/shm > shm-end.txt\n";
   bool isolated = false;
   const auto result = run_script(dir, test_domain::kStopSigint, script, 110, &isolated);
   const std::string host_log = read(dir / "host.log");
@@ -149,18 +150,30 @@ TEST(StopOverDds, SigintHoldsWritesTheRecordPublishesTheSummaryAndLeavesNoShared
     std::cout << "/dev/shm not checked: " << why_no_private_shm() << "\n";
     return;
   }
+  // Fast DDS's files: a data segment per participant (fastrtps_GUID, its
+  // lock fastrtps_GUID_el) and a port per listening locator
+  // (fastrtps_portN, its listener's lock fastrtps_portN_el, a semaphore).
+  // A port is shared: a peer that sent to the host keeps the file open
+  // until it goes, so the host's ports may stay while the world runs, but
+  // their listener's lock may not, and nothing of the host's may stay once
+  // the peers are gone too.
   const auto before = names_in(read(dir / "shm-before.txt"));
   const auto during = names_in(read(dir / "shm-during.txt"));
   const auto after = names_in(read(dir / "shm-after.txt"));
-  std::vector<std::string> hosts, left;
+  const auto end = names_in(read(dir / "shm-end.txt"));
+  std::vector<std::string> hosts, left, left_at_end;
   for (const auto& f : during)
     if (!before.count(f)) hosts.push_back(f);
-  for (const auto& f : hosts)
-    if (after.count(f)) left.push_back(f);
-  std::cout << hosts.size() << " /dev/shm files came with the host, " << left.size() << " stayed after it\n";
+  for (const auto& f : hosts) {
+    const bool shared_port = f.find("fastrtps_port") != std::string::npos && f.find("_el") == std::string::npos;
+    if (after.count(f) && !shared_port) left.push_back(f);
+    if (end.count(f)) left_at_end.push_back(f);
+  }
+  std::cout << hosts.size() << " /dev/shm files came with the host: " << testing::PrintToString(hosts) << "\n";
   // The check means something only if the host had files there.
   EXPECT_FALSE(hosts.empty()) << "before: " << read(dir / "shm-before.txt") << "during: " << read(dir / "shm-during.txt");
-  EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << testing::PrintToString(left);
+  EXPECT_TRUE(left.empty()) << "left in /dev/shm by the host: " << testing::PrintToString(left);
+  EXPECT_TRUE(left_at_end.empty()) << "left in /dev/shm after every process: " << testing::PrintToString(left_at_end);
 }
 
 // The world dies (SIGKILL) mid-run: the joint states go quiet, the run
