@@ -383,6 +383,7 @@ int main(int argc, char** argv) {
   signals->on_stop([&host](const std::string& reason) { host->request_stop(reason); });
   std::optional<cgda::AppendFile> log;
   std::string run_name;
+  auto started = std::chrono::steady_clock::now();  // set again when the run starts
   if (!log_file.empty()) {
     try {
       log.emplace(log_file, "the step log");
@@ -394,8 +395,7 @@ int main(int argc, char** argv) {
     const auto seconds = std::chrono::floor<std::chrono::seconds>(now);
     run_name = fmt::format("{:%Y-%m-%dT%H:%M:%S}.{:03d}Z pid {}", seconds,
                            std::chrono::duration_cast<std::chrono::milliseconds>(now - seconds).count(), ::getpid());
-    const auto started = std::chrono::steady_clock::now();
-    host->observers().push_back([&log, &host, &run_name, started](const cgda::StepRecord&) {
+    host->observers().push_back([&log, &host, &run_name, &started](const cgda::StepRecord&) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       log->append_line(cgda::to_json_line(host->report(), run_name, host->report().steps.size(), t));
     });
@@ -427,6 +427,7 @@ int main(int argc, char** argv) {
   int status = 0;
   std::string failure;
   try {
+    started = std::chrono::steady_clock::now();
     host->run();
   } catch (const std::exception& e) {
     failure = e.what();

@@ -129,7 +129,7 @@ TEST(CgdaEcho, LateJoinerSeesTheRunSoFar) {
     step.rit_s = 0.01;
     progress.publish_step(step);
   }
-  progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.01});
+  progress.publish_summary({30, 0.5, 12.25, 3, {{"painted_percent", 30.0, 3.0}}, 0.01, true, ""});
   const std::string d = " --duration 10 --domain " + std::to_string(test_domain::kEchoLatched);
 
   const auto steps = test::run(kEcho + " cgda/progress --count 3" + d);

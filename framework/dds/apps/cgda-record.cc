@@ -12,6 +12,9 @@
 //                       computed from the streams its [robot] table names
 //                       (joint states of every part, wrench, camera), in
 //                       the action model's column order.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -67,23 +70,36 @@ std::string line(long id, double time_s, const std::vector<double>& values) {
   return out;
 }
 
-// Lines go to a file (or stdout), flushed one by one so that an interrupted
-// recording keeps what it had.
+// Lines go to stdout, or to a file written as write_file_atomically()
+// writes one: a hidden temporary in the destination's folder, flushed line
+// by line, renamed over FILE by commit() once the recording is done (an
+// existing FILE stays whole until then; a recording that fails or has no
+// sample never replaces it). A stop by SIGINT/SIGTERM ends the recording
+// normally, so it keeps what it had.
 class Sink {
  public:
-  explicit Sink(const std::string& file) {
+  explicit Sink(const std::string& file) : file_name_(file) {
     if (!file.empty()) {
-      // A folder, a link, a device: refused with what it is, not truncated.
+      // A folder, a link, a device: refused with what it is, never replaced.
       cgda::check_writable(file, "the recording");
-      file_.open(file);
+      const std::filesystem::path target(file);
+      temp_ = target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+      file_.open(temp_);
       if (!file_.good()) {
         const int error = errno;
         throw cgda::Error(fmt::format("--out {}: cannot write the recording: {}", file, std::strerror(error)));
       }
     }
   }
+  ~Sink() {
+    if (!temp_.empty()) {
+      file_.close();
+      ::unlink(temp_.c_str());
+    }
+  }
   void write(const std::string& text) {
     std::lock_guard lock(mutex_);
+    if (committed_) return;  // a sample that came after the end
     (file_.is_open() ? static_cast<std::ostream&>(file_) : std::cout) << text << '\n' << std::flush;
     ++lines_;
   }
@@ -91,11 +107,30 @@ class Sink {
     std::lock_guard lock(mutex_);
     return lines_;
   }
+  // The recording in place: synced to disk, renamed over the file.
+  void commit() {
+    std::lock_guard lock(mutex_);
+    if (temp_.empty()) return;
+    file_.close();
+    const auto fail = [&](int error) {
+      throw cgda::Error(fmt::format("--out {}: cannot write the recording: {}", file_name_, std::strerror(error)));
+    };
+    if (file_.fail()) fail(errno);
+    const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0 || ::fsync(fd) != 0) fail(errno);
+    ::close(fd);
+    if (::rename(temp_.c_str(), file_name_.c_str()) != 0) fail(errno);
+    temp_.clear();
+    committed_ = true;
+  }
 
  private:
   mutable std::mutex mutex_;
+  std::string file_name_;
+  std::filesystem::path temp_;
   std::ofstream file_;
   long lines_ = 0;
+  bool committed_ = false;
 };
 
 // ------------------------------------------------------------- topic mode
@@ -360,7 +395,9 @@ int main(int argc, char** argv) {
       if (!recorder->header().empty()) std::cerr << "cgda-record: columns: id time " << recorder->header() << "\n";
       std::cerr << fmt::format("cgda-record: {} samples of '{}'{}\n", sink.lines(), topic,
                                out_file.empty() ? "" : " in " + out_file);
-      return sink.lines() > 0 ? 0 : kFailed;
+      if (sink.lines() == 0) return kFailed;
+      sink.commit();
+      return 0;
     } catch (const std::exception& e) {
       std::cerr << "cgda-record: error: " << e.what() << "\n";
       return kFailed;
@@ -397,6 +434,7 @@ int main(int argc, char** argv) {
       sink.write(line(++id, t, values));
       std::this_thread::sleep_until(tick + period);
     }
+    sink.commit();
     std::cerr << fmt::format("cgda-record: {} samples of{}{}\n", sink.lines(), names,
                              out_file.empty() ? "" : " in " + out_file);
     return 0;

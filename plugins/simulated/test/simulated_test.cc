@@ -107,6 +107,24 @@ TEST(SimulatedRobot, BadInterventionsFailAtStartUp) {
   }
 }
 
+// hold(): the world stays where it is and every later move is refused,
+// saying why (the host's orderly stop).
+TEST(SimulatedRobot, AHeldRobotRefusesToMove) {
+  SimulatedRobot robot(robot_config());
+  const std::vector<double> first = {0.5, 1.0}, second = {0.2, 0.1};
+  robot.execute(first);
+  robot.hold();
+  robot.hold();  // again: harmless
+  try {
+    robot.execute(second);
+    FAIL() << "expected a held robot to refuse a move";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("motor execution stopped"));
+  }
+  EXPECT_THAT(robot.perceive().joint_positions, ::testing::ElementsAre(0.5, 1.0));
+  EXPECT_EQ(robot.motor_executions(), 1);
+}
+
 TEST(SimulatedRobot, RejectsBadTargetsAndAMissingSimulator) {
   SimulatedRobot robot(robot_config());
   EXPECT_THROW(robot.execute(std::vector<double>{1.0}), Error);
