@@ -169,6 +169,16 @@ RunReport Host::run() {
     robot_->hold();
     report.complete = false;
     report.error = e.what();
+    if (stop_requested()) {
+      // The stop, in the host's words, whatever the robot said when its
+      // motion was cut short ("motor execution stopped").
+      std::string stopped;
+      {
+        std::lock_guard lock(stop_->mutex);
+        stopped = "stopped by " + stop_->reason;
+      }
+      if (report.error != stopped) report.error = stopped + " (" + report.error + ")";
+    }
     report.evaluations = checked_->evaluations() - evaluations_before;
     if (!report.steps.empty()) {
       report.fitness = report.steps.back().move.fitness;
