@@ -1,6 +1,6 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 80..89, 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 40..49, 80..89, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -47,5 +47,9 @@ inline constexpr int kSecurityUnauthenticated = 81;
 inline constexpr int kSecurityRogue = 82;
 inline constexpr int kSecurityTool = 83;
 inline constexpr int kSecurityPaint = 84;
+// stop_test.cc: cgda-host stopped by a signal, or by a dead world, over DDS.
+inline constexpr int kStopSigint = 40;
+inline constexpr int kStopDeadWorld = 41;
+inline constexpr int kStopReportBeforeMotion = 42;
 
 }  // namespace cgda::dds::test_domain

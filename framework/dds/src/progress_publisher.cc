@@ -138,6 +138,8 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.final_features(std::move(final_features));
   sample.mean_rit_s(summary.mean_rit_s);
   sample.median_rit_s(summary.median_rit_s);
+  sample.complete(summary.complete);
+  sample.error(summary.error);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");
 }

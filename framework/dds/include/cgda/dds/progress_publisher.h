@@ -29,6 +29,8 @@ struct RunSummaryRecord {
   // RIT as cgda::rit_stats() gives it: mean and median of the planning gaps [s].
   double mean_rit_s = 0;
   double median_rit_s = 0;
+  bool complete = true;  // false: stopped or failed after the run started (the report's "complete")
+  std::string error;     // why it is incomplete; empty when complete
 };
 
 class ProgressPublisher {
