@@ -7,7 +7,7 @@ find_program(CGDA_FASTDDSGEN fastddsgen REQUIRED)
 
 set(CGDA_IDL_NAMES
   stamp joint_state joint_command wrench image feature_vector
-  execution_progress run_summary action_model)
+  execution_progress run_summary action_model emergency_stop)
 
 set(_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_gen_dir ${_gen_root}/cgda/msg)

@@ -12,6 +12,7 @@ target_link_libraries(cgda_plugin_teo PRIVATE cgda_teo_core)
 target_link_options(cgda_plugin_teo PRIVATE -Wl,-z,nodelete)
 
 if(CGDA_BUILD_TESTS)
-  cgda_add_test(teo_test SOURCES test/teo_test.cc test/velocity_limited_path_test.cc LIBS cgda_teo_core)
+  cgda_add_test(teo_test SOURCES test/teo_test.cc test/teo_one_writer_test.cc test/velocity_limited_path_test.cc
+    LIBS cgda_teo_core)
   add_dependencies(teo_test cgda_plugin_teo)
 endif()

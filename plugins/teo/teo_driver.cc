@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -75,6 +76,7 @@ void check_options(const TeoOptions& o) {
     require(std::isfinite(v) && v > 0, fmt::format("teo: '{}' must be > 0, found {}", key, v));
   };
   positive(o.max_velocity, "max_velocity");
+  positive(o.max_acceleration, "max_acceleration");
   positive(o.command_period_s, "command_period_s");
   positive(o.tolerance, "tolerance");
   positive(o.settle_timeout_s, "settle_timeout_s");
@@ -98,6 +100,37 @@ void check_options(const TeoOptions& o) {
   }
 }
 
+// Why a sample of a stream is malformed (empty: it is fine). A malformed
+// sample is dropped and counted by the subscriber, with a warning here; the
+// stream goes stale only if no valid one arrives within stale_after_s.
+std::string check_state(const BodyPart& part, const msg::JointState& s) {
+  if (s.names().size() != s.positions().size())
+    return fmt::format("a state with {} names but {} positions", s.names().size(), s.positions().size());
+  if (!s.velocities().empty() && s.velocities().size() != s.names().size())
+    return fmt::format("a state with {} names but {} velocities", s.names().size(), s.velocities().size());
+  for (const auto& joint : part.joints) {
+    const auto it = std::find(s.names().begin(), s.names().end(), joint);
+    if (it == s.names().end()) return fmt::format("a state without joint '{}' ({} joints)", joint, s.names().size());
+    if (!std::isfinite(s.positions()[static_cast<std::size_t>(it - s.names().begin())]))
+      return fmt::format("a state where joint '{}' position is not finite", joint);
+  }
+  return {};
+}
+
+std::string check_wrench(const msg::Wrench& w) {
+  for (double x : {w.fx(), w.fy(), w.fz(), w.tx(), w.ty(), w.tz()})
+    if (!std::isfinite(x)) return "a wrench value is not finite";
+  return {};
+}
+
+std::string check_image(const msg::Image& f) {
+  if (f.encoding() != "rgb8") return fmt::format("expected encoding 'rgb8', found '{:.20}'", f.encoding());
+  const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
+  if (f.width() == 0 || f.height() == 0 || f.data().size() != bytes)
+    return fmt::format("a {}x{} rgb8 frame needs {} bytes, found {}", f.width(), f.height(), bytes, f.data().size());
+  return {};
+}
+
 }  // namespace
 
 PluginDescription TeoDriver::describe() {
@@ -110,6 +143,10 @@ PluginDescription TeoDriver::describe() {
                "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false},
               {"max_velocity", "number", number(d.max_velocity), "rad/s",
                "the fastest any joint is commanded to move, 1e-06 to 10", false},
+              {"max_acceleration", "number", number(d.max_acceleration), "rad/s^2",
+               "the fastest any joint's commanded speed changes (the path speeds up and slows down), 1e-03 to "
+               "1000",
+               false},
               {"command_period_s", "number", number(d.command_period_s), "s",
                "between two setpoints of the streamed path, 0.001 to 1", false},
               {"tolerance", "number", number(d.tolerance), "rad",
@@ -136,6 +173,7 @@ PluginDescription TeoDriver::describe() {
 TeoOptions TeoOptions::from_config(const Config& config) {
   TeoOptions o;
   o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
+  o.max_acceleration = config.get_number("max_acceleration", o.max_acceleration, 1e-3, 1000.0);
   o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
   o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
   o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
@@ -206,15 +244,29 @@ struct TeoDriver::Impl {
   // The latest sample of a stream, checked for presence and freshness:
   // `what` names a sample ("joint state"), `stream` and `sample` word the
   // message ("camera", "frame").
+  // A second writer on the stream stops the run (cgda::Error naming the
+  // topic and both writers); malformed samples are warned about.
   template <typename T>
   dds::Received<T> fresh(const dds::Subscriber<T>& subscriber, const std::string& topic, const char* what,
                          const char* stream, const char* sample) const {
+    subscriber.require_one_writer();
+    const std::uint64_t malformed = subscriber.rejected();
+    std::string dropped;
+    if (malformed > 0) {
+      dropped = fmt::format("; {} malformed sample(s) dropped, the last: {}", malformed, subscriber.last_rejection());
+      auto& warned = warned_[topic];
+      // One warning a malformed sample, at most a few, then every hundredth.
+      for (; warned < malformed; ++warned)
+        if (warned < 5 || (warned + 1) % 100 == 0)
+          std::cerr << fmt::format("teo: warning: '{}': dropped malformed sample {} ({})\n", topic, warned + 1,
+                                   subscriber.last_rejection());
+    }
     auto latest = subscriber.latest();
-    require(latest.has_value(), fmt::format("teo: no {} received on '{}'", what, topic));
+    require(latest.has_value(), fmt::format("teo: no {} received on '{}'{}", what, topic, dropped));
     const double age = latest->age().count();
     require(age <= options.stale_after_s,
-            fmt::format("teo: the {} stream '{}' went quiet: last {} {:.3f} s ago (stale_after_s = {})", stream,
-                        topic, sample, age, options.stale_after_s));
+            fmt::format("teo: the {} stream '{}' went quiet: last valid {} {:.3f} s ago (stale_after_s = {}){}",
+                        stream, topic, sample, age, options.stale_after_s, dropped));
     return *latest;
   }
 
@@ -289,6 +341,7 @@ struct TeoDriver::Impl {
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
   unsigned long long next_id = 1;
   bool connected = false;  // the robot side answered (connect())
+  mutable std::map<std::string, std::uint64_t> warned_;  // malformed samples warned about, by topic
 };
 
 TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
@@ -303,8 +356,12 @@ TeoDriver::TeoDriver(TeoOptions options) {
     link.state_topic = dds::topics::joint_state(o.robot, part.name);
     link.command_topic = dds::topics::joint_command(o.robot, part.name);
     link.offset = impl_->joint_names.size();
-    link.states = std::make_unique<dds::Subscriber<msg::JointState>>(impl_->participant, link.state_topic,
-                                                                      dds::Qos::sensor());
+    // Each stream from one writer (pinned: any robot side's writer will do,
+    // see cgda::dds::Qos::one_writer), malformed samples dropped.
+    link.states = std::make_unique<dds::Subscriber<msg::JointState>>(
+        impl_->participant, link.state_topic, dds::Qos::sensor().from_one_writer(),
+        dds::Subscriber<msg::JointState>::Callback{},
+        [part](const msg::JointState& s) { return check_state(part, s); });
     link.commands = std::make_unique<dds::Publisher<msg::JointCommand>>(impl_->participant, link.command_topic,
                                                                          dds::Qos::command());
     impl_->joint_names.insert(impl_->joint_names.end(), part.joints.begin(), part.joints.end());
@@ -314,13 +371,15 @@ TeoDriver::TeoDriver(TeoOptions options) {
   }
   if (!o.wrench_sensor.empty()) {
     impl_->wrench_topic = dds::topics::wrench(o.robot, o.wrench_sensor);
-    impl_->wrench = std::make_unique<dds::Subscriber<msg::Wrench>>(impl_->participant, impl_->wrench_topic,
-                                                                    dds::Qos::sensor());
+    impl_->wrench = std::make_unique<dds::Subscriber<msg::Wrench>>(
+        impl_->participant, impl_->wrench_topic, dds::Qos::sensor().from_one_writer(),
+        dds::Subscriber<msg::Wrench>::Callback{}, check_wrench);
   }
   if (!o.camera.empty()) {
     impl_->image_topic = dds::topics::image(o.robot, o.camera);
-    impl_->image =
-        std::make_unique<dds::Subscriber<msg::Image>>(impl_->participant, impl_->image_topic, dds::Qos::sensor());
+    impl_->image = std::make_unique<dds::Subscriber<msg::Image>>(impl_->participant, impl_->image_topic,
+                                                                  dds::Qos::sensor().from_one_writer(),
+                                                                  dds::Subscriber<msg::Image>::Callback{}, check_image);
   }
 
 }
@@ -382,10 +441,10 @@ void TeoDriver::execute(std::span<const double> target_span) {
   // leaves them even if the robot rests slightly beyond one).
   auto start = d.current_positions();
   for (std::size_t i = 0; i < start.size(); ++i) start[i] = std::clamp(start[i], d.lower[i], d.upper[i]);
-  const VelocityLimitedPath path(start, target, o.max_velocity);
+  const VelocityLimitedPath path(start, target, o.max_velocity, o.max_acceleration);
 
   // Stream the path in real time: the setpoint sent at t is the path's at t,
-  // so the commanded motion never exceeds max_velocity. The first is the
+  // so the commanded motion never exceeds max_velocity nor max_acceleration. The first is the
   // start itself, where the robot is: a robot side that tells moves apart by
   // it (cgda-world) must not depend on how soon this thread ran again.
   const auto t0 = Clock::now();
@@ -440,19 +499,11 @@ SensorData TeoDriver::perceive() {
   if (d.wrench) {
     const auto w = d.fresh(*d.wrench, d.wrench_topic, "wrench", "wrench", "sample");
     const auto& v = w.data;
-    out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
-    for (double x : *out.wrench) {
-      require(std::isfinite(x), fmt::format("teo: '{}': a wrench value is not finite", d.wrench_topic));
-    }
+    out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};  // finite: check_wrench()
   }
   if (d.image) {
     const auto frame = d.fresh(*d.image, d.image_topic, "image", "camera", "frame");
-    const auto& f = frame.data;
-    require(f.encoding() == "rgb8",
-            fmt::format("teo: '{}': expected encoding 'rgb8', found '{}'", d.image_topic, f.encoding()));
-    const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
-    require(f.data().size() == bytes, fmt::format("teo: '{}': a {}x{} rgb8 frame needs {} bytes, found {}",
-                                                  d.image_topic, f.width(), f.height(), bytes, f.data().size()));
+    const auto& f = frame.data;  // rgb8 of the right size: check_image()
     Image image;
     image.width = static_cast<int>(f.width());
     image.height = static_cast<int>(f.height());

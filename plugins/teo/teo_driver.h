@@ -33,6 +33,7 @@ struct TeoOptions {
   std::string wrench_sensor;       // e.g. "jr3"; empty: no wrench in perception
   std::string camera;              // e.g. "camera"; empty: no image in perception
   double max_velocity = 0.5;       // [rad/s], fastest any joint is commanded to move
+  double max_acceleration = 10;    // [rad/s^2], fastest any joint's commanded speed changes
   double command_period_s = 0.02;  // between two setpoints of the path
   double tolerance = 0.01;         // [rad], |state - target| for "there"
   double settle_timeout_s = 5;     // after the path ends, to get there
@@ -42,7 +43,7 @@ struct TeoOptions {
 
   // The [robot] table: name, wrench, camera and [[parts]] {name, joints}
   // as every DDS tool reads them (cgda::dds::RobotLink), and the driver's
-  // own max_velocity, command_period_s, tolerance, settle_timeout_s,
+  // own max_velocity, max_acceleration, command_period_s, tolerance, settle_timeout_s,
   // stale_after_s, startup_timeout_s, limits_csv, [dds], [[parts]]
   // {lower, upper}. Limits come
   // from the part (lower/upper [rad]) or else from limits_csv (columns

@@ -30,6 +30,14 @@ if(TARGET world_test)
     cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
 endif()
 
+# The robot side that holds (hold_test.cc): the peer as a controller to
+# kill, cgda-host with the teo driver over the world in the test's process.
+if(TARGET hold_test)
+  target_compile_definitions(hold_test PRIVATE CGDA_HOST="$<TARGET_FILE:cgda-host>")
+  add_dependencies(hold_test cgda-host cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area
+    cgda_plugin_sst cgda_plugin_oet)
+endif()
+
 # Standard IDL: Cyclone DDS's idlc (scripts/install-deps.sh installs it).
 find_program(CGDA_IDLC idlc)
 if(CGDA_IDLC)

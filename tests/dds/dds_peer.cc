@@ -1,8 +1,11 @@
 // A DDS peer process for the multi-process tests: publishes or receives
 // msg::JointState samples on one topic with the framework's default
-// (localhost-only) participant. Exit code 0 when the exchange happened.
+// (localhost-only) participant, or acts as a robot's controller that sends
+// one msg::JointCommand and then only stays alive (the liveliness tests
+// kill it). Exit code 0 when the exchange happened.
 //   cgda_dds_peer publish TOPIC --domain D [--duration S] [--qos command|sensor|latched]
 //   cgda_dds_peer receive TOPIC --domain D [--count N] [--duration S] [--qos ...]
+//   cgda_dds_peer command TOPIC --domain D --joint J --position RAD --max-velocity RAD_S [--duration S]
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -23,7 +26,14 @@ int main(int argc, char** argv) {
   long count = 5;
   double timeout_s = 10;
   std::string qos_name = "command";
-  app.add_option("role", role, "publish or receive")->required()->check(CLI::IsMember({"publish", "receive"}));
+  std::string joint;
+  double position = 0, max_velocity = 0.5;
+  app.add_option("role", role, "publish, receive or command")
+      ->required()
+      ->check(CLI::IsMember({"publish", "receive", "command"}));
+  app.add_option("--joint", joint, "command: the joint commanded");
+  app.add_option("--position", position, "command: its target [rad]");
+  app.add_option("--max-velocity", max_velocity, "command: its max_velocity [rad/s]");
   app.add_option("topic", topic, "topic name")->required();
   app.add_option("--domain", domain, "domain id")->required();
   app.add_option("--count", count, "samples to receive (receive) / readers to wait for is 1 (publish)");
@@ -41,6 +51,26 @@ int main(int argc, char** argv) {
     options.domain_id = domain;
     options.name = "cgda_dds_peer_" + role;
     cgda::dds::Participant participant(options);
+    if (role == "command") {
+      // One command, then nothing but the participant's own liveliness
+      // assertions until the deadline (or SIGKILL).
+      cgda::dds::Publisher<cgda::msg::JointCommand> publisher(participant, topic, cgda::dds::Qos::command());
+      if (!publisher.wait_for_matched(1, deadline - steady_clock::now())) {
+        std::cerr << "peer command: no reader matched on '" << topic << "' within " << timeout_s << " s\n";
+        return 1;
+      }
+      cgda::msg::JointCommand command;
+      command.stamp(cgda::dds::now_stamp());
+      command.part("rightArm");
+      command.id(1);
+      command.names({joint});
+      command.positions({position});
+      command.max_velocity(max_velocity);
+      if (!publisher.write(command) || !publisher.wait_for_acknowledgments(deadline - steady_clock::now())) return 1;
+      std::cout << "sent 1" << std::endl;
+      std::this_thread::sleep_until(deadline);
+      return 0;
+    }
     if (role == "publish") {
       // Reliable: every sample reaches the matched reader; keep publishing
       // until the deadline or until the reader went away after matching.

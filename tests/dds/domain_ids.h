@@ -1,6 +1,7 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md),
+// and 50..59 for one writer per stream and the robot side that holds.
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -41,5 +42,14 @@ inline constexpr int kWorldServerErrors = 176;
 // world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
 inline constexpr int kDomainEnv = 177;
 inline constexpr int kDomainFlag = 178;
+// one_writer_test.cc: a reader that takes a stream from one writer.
+inline constexpr int kOneWriterReader = 50;
+// hold_test.cc: one controller, increasing ids, e-stop, liveliness.
+inline constexpr int kWorldOneController = 51;
+inline constexpr int kWorldEstop = 52;
+inline constexpr int kWorldLivelinessHold = 53;
+inline constexpr int kWorldHostKilled = 54;
+// plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
+// state writer), 56 (malformed samples).
 
 }  // namespace cgda::dds::test_domain

@@ -233,6 +233,8 @@ int echo_topic(const cgda::dds::Participant& participant, const Discovery& disco
   if (!found && !interrupted) found = discovery.wait(has_writer, deadline);
   if (!found && interrupted) return 130;
   cgda::dds::Qos qos = cgda::dds::topics::qos_for(topic);
+  // A watcher requests no liveliness lease: it matches every writer, whatever lease that offers.
+  qos.liveliness_lease_s = 0;
   if (found) {
     const auto info = discovery.snapshot().at(topic);
     bool all_reliable = true;

@@ -4,7 +4,10 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <sstream>
 
+#include <fmt/format.h>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -16,6 +19,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include "cgda/error.h"
 #include "participant_impl.h"
@@ -28,6 +32,9 @@ namespace {
 
 void check_qos(const Qos& qos, const std::string& topic) {
   require(qos.depth >= 1, "DDS topic '" + topic + "': QoS depth must be >= 1, found " + std::to_string(qos.depth));
+  require(qos.liveliness_lease_s == 0 || (qos.liveliness_lease_s >= 0.01 && qos.liveliness_lease_s <= 3600),
+          "DDS topic '" + topic + "': liveliness lease must be 0 (infinite) or 0.01..3600 s, found " +
+              std::to_string(qos.liveliness_lease_s));
 }
 
 template <class EntityQos>
@@ -38,6 +45,26 @@ void apply(const Qos& qos, EntityQos& out) {
   out.history().depth = qos.depth;
   // Unbounded types (sequences): samples are sized as they come.
   out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (qos.liveliness_lease_s > 0) {
+    // AUTOMATIC: the participant asserts it (every third of the lease, well
+    // under the 0.7 of the lease Fast DDS advises), independent of writes.
+    out.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    out.liveliness().lease_duration = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s);
+    out.liveliness().announcement_period = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s / 3);
+  }
+}
+
+WriterId writer_id(const fdds::InstanceHandle_t& handle) {
+  WriterId out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = handle.value[i];
+  return out;
+}
+
+std::string guid_text(const WriterId& id) {
+  std::string out;
+  for (std::size_t i = 0; i < id.size(); ++i) out += fmt::format("{}{:02x}", i == 0 || i == 12 ? "" : ".", id[i]);
+  // As Fast DDS prints a GUID: prefix|entity id.
+  return out.substr(0, 35) + "|" + out.substr(35);
 }
 
 // Matched-count bookkeeping shared by both endpoint kinds.
@@ -130,6 +157,23 @@ bool WriterBase::write_erased(const void* sample) {
 struct ReaderBase::Impl : fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
     matching.update(info.current_count);
+    if (!qos.one_writer) return;
+    const WriterId writer = writer_id(info.last_publication_handle);
+    std::lock_guard lock(pin_mutex);
+    if (info.current_count_change > 0) {
+      if (!pinned) pinned = writer;
+      else if (*pinned != writer) conflict(writer, "matched");
+    } else if (info.current_count_change < 0 && pinned == writer) {
+      lost(writer, "went away");
+    }
+  }
+
+  void on_liveliness_changed(fdds::DataReader*, const eprosima::fastrtps::LivelinessChangedStatus& status) override {
+    if (!qos.one_writer || status.not_alive_count_change <= 0) return;
+    const WriterId writer = writer_id(status.last_publication_handle);
+    std::lock_guard lock(pin_mutex);
+    if (pinned == writer)
+      lost(writer, fmt::format("lost its liveliness (lease {} s)", qos.liveliness_lease_s));
   }
 
   void on_data_available(fdds::DataReader* from) override {
@@ -138,13 +182,43 @@ struct ReaderBase::Impl : fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (from->take_next_sample(scratch, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // disposal / unregistration notices carry no data
-      deliver(scratch, Clock::now());
+      const WriterId writer = writer_id(info.publication_handle);
+      if (qos.one_writer) {
+        std::lock_guard lock(pin_mutex);
+        if (!pinned) pinned = writer;
+        if (*pinned != writer) {
+          ++foreign;
+          if (writer != last_foreign) conflict(writer, "sent a sample");
+          continue;
+        }
+      }
+      const bool accepted = deliver(scratch, Clock::now(), writer);
       {
         std::lock_guard lock(count_mutex);
-        ++count;
+        ++(accepted ? count : refused);
       }
-      arrived.notify_all();
+      if (accepted) arrived.notify_all();
     }
+  }
+
+  // Under pin_mutex.
+  void conflict(const WriterId& other, const char* how) {
+    last_foreign = other;
+    ++conflicts;
+    conflict_text = fmt::format("DDS topic '{}': a second writer {} {} while the stream is taken from {}; "
+                                "one writer per stream (its samples are dropped)",
+                                topic_name, describe(other), how, describe(*pinned));
+  }
+  void lost(const WriterId& writer, const std::string& how) {
+    ++losses;
+    lost_text = fmt::format("DDS topic '{}': writer {} {}", topic_name, describe(writer), how);
+    pinned.reset();
+  }
+  std::string describe(const WriterId& writer) const {
+    ParticipantNames::Prefix prefix{};
+    std::copy(writer.begin(), writer.begin() + prefix.size(), prefix.begin());
+    const std::string name = participant->names.find(prefix);
+    return name.empty() ? guid_text(writer) : fmt::format("{} (participant '{}')", guid_text(writer), name);
   }
 
   std::shared_ptr<Participant::Impl> participant;
@@ -164,6 +238,13 @@ struct ReaderBase::Impl : fdds::DataReaderListener {
   mutable std::mutex count_mutex;
   mutable std::condition_variable arrived;
   std::uint64_t count = 0;
+  std::uint64_t refused = 0;
+
+  mutable std::mutex pin_mutex;  // the one-writer state (DDS threads and queries)
+  std::optional<WriterId> pinned;
+  std::optional<WriterId> last_foreign;  // one conflict per foreign writer in a row, not one per sample
+  std::uint64_t conflicts = 0, foreign = 0, losses = 0;
+  std::string conflict_text, lost_text;
 };
 
 ReaderBase::ReaderBase(const Participant& participant, const TopicSpec& spec, const Qos& qos)
@@ -185,7 +266,8 @@ void ReaderBase::start(void* scratch, Deliver deliver) {
   apply(impl_->qos, reader_qos);
   impl_->reader = impl_->subscriber->create_datareader(
       impl_->topic, reader_qos, impl_.get(),
-      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                                         << fdds::StatusMask::liveliness_changed());
   if (impl_->reader == nullptr) {
     impl_->participant->participant->delete_subscriber(impl_->subscriber);
     impl_->subscriber = nullptr;
@@ -228,5 +310,40 @@ std::uint64_t ReaderBase::wait_for_sample(std::uint64_t seen, std::chrono::durat
   impl_->arrived.wait_for(lock, timeout, [&] { return impl_->count > seen; });
   return impl_->count;
 }
+
+std::uint64_t ReaderBase::rejected() const {
+  std::lock_guard lock(impl_->count_mutex);
+  return impl_->refused;
+}
+
+std::optional<WriterId> ReaderBase::pinned_writer() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->pinned;
+}
+std::uint64_t ReaderBase::writer_conflicts() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->conflicts;
+}
+std::string ReaderBase::writer_conflict() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->conflict_text;
+}
+void ReaderBase::require_one_writer() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  if (impl_->conflicts > 0) throw Error(impl_->conflict_text);
+}
+std::uint64_t ReaderBase::foreign_samples() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->foreign;
+}
+std::uint64_t ReaderBase::writers_lost() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->losses;
+}
+std::string ReaderBase::writer_lost() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->lost_text;
+}
+std::string ReaderBase::describe_writer(const WriterId& writer) const { return impl_->describe(writer); }
 
 }  // namespace cgda::dds::detail

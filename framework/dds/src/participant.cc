@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 
@@ -154,6 +155,16 @@ fdds::DomainParticipantQos localhost_participant_qos(const ParticipantOptions& o
   return qos;
 }
 
+void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) {
+  if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT &&
+      info.status != rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT)
+    return;
+  ParticipantNames::Prefix prefix{};
+  std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
+            prefix.begin());
+  names_->set(prefix, info.info.m_participantName.to_string());
+}
+
 void DiscoveryListener::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
   if (!on_endpoint_) return;
   DiscoveredEndpoint endpoint;
@@ -189,7 +200,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Im
   // Discovery callbacks only: data and matching statuses stay with the
   // endpoints' own listeners (an empty mask does not silence discovery).
   const fdds::StatusMask mask = fdds::StatusMask::none();
-  if (options.on_endpoint) impl_->listener = std::make_unique<DiscoveryListener>(options.on_endpoint);
+  impl_->listener = std::make_unique<DiscoveryListener>(options.on_endpoint, &impl_->names);
   if (impl_->xml) {
     require(factory->load_profiles() == ReturnCode_t::RETCODE_OK,
             "DDS: could not load the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE");

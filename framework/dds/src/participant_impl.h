@@ -1,6 +1,8 @@
 // Private: the state every copy of a Participant and every endpoint shares.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -15,10 +17,33 @@
 
 namespace cgda::dds {
 
+// The names of the participants discovered, by GUID prefix (12 bytes): a
+// reader that meets a second writer names both writers' participants.
+// Kept after a participant goes away, so that a lost writer is named too.
+class ParticipantNames {
+ public:
+  using Prefix = std::array<std::uint8_t, 12>;
+  void set(const Prefix& prefix, std::string name) {
+    std::lock_guard lock(mutex_);
+    names_[prefix] = std::move(name);
+  }
+  std::string find(const Prefix& prefix) const {
+    std::lock_guard lock(mutex_);
+    const auto it = names_.find(prefix);
+    return it == names_.end() ? std::string() : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<Prefix, std::string> names_;
+};
+
 class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
-  explicit DiscoveryListener(std::function<void(const DiscoveredEndpoint&)> on_endpoint)
-      : on_endpoint_(std::move(on_endpoint)) {}
+  DiscoveryListener(std::function<void(const DiscoveredEndpoint&)> on_endpoint, ParticipantNames* names)
+      : on_endpoint_(std::move(on_endpoint)), names_(names) {}
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
@@ -26,6 +51,7 @@ class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListen
 
  private:
   std::function<void(const DiscoveredEndpoint&)> on_endpoint_;
+  ParticipantNames* names_;
 };
 
 struct Participant::Impl {
@@ -36,6 +62,7 @@ struct Participant::Impl {
   int domain_id = 0;
   std::string name;
   bool xml = false;
+  ParticipantNames names;  // before the listener, which fills it
   std::unique_ptr<DiscoveryListener> listener;
   eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
   std::mutex mutex;

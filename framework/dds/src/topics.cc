@@ -38,10 +38,16 @@ std::string image(std::string_view robot, std::string_view camera) {
   return join(robot, camera, "the camera name", "rgb");
 }
 
+std::string estop(std::string_view robot) {
+  check_segment(robot, "the robot name");
+  return std::string(robot) + "/estop";
+}
+
 Qos qos_for(std::string_view topic) {
   const auto slash = topic.rfind('/');
   const std::string_view last = slash == std::string_view::npos ? topic : topic.substr(slash + 1);
   if (last == "command") return Qos::command();
+  if (last == "estop") return Qos::estop();
   if (topic == kProgress) return Qos::latched(kProgressDepth);
   if (topic == kSummary || topic == kActionModel) return Qos::latched(1);
   return Qos::sensor();

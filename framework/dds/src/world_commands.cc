@@ -24,4 +24,23 @@ std::string check_command(const RobotPart& part, const msg::JointCommand& c) {
   return {};
 }
 
+std::string check_command_id(unsigned long long id, unsigned long long last) {
+  if (id == 0) return "id 0 is not a command id (ids start at 1 and increase)";
+  if (id == last) return fmt::format("id {} repeats the last accepted id", id);
+  if (id < last) return fmt::format("id {} goes back (the last accepted id is {})", id, last);
+  return {};
+}
+
+std::pair<double, double> follow(double q, double v, double goal, double speed, double a, double dt) {
+  if (dt <= 0) return {q, v};
+  const double d = goal - q;
+  const double want = std::copysign(std::min(speed, std::sqrt(2 * a * std::abs(d))), d);
+  const double next_v = v + std::clamp(want - v, -a * dt, a * dt);
+  const double next_q = q + next_v * dt;
+  // Arrived (or would pass the goal this period): stop there. The braking
+  // curve keeps the speed at that moment within about 2 a dt.
+  if ((d >= 0 && next_v >= 0 && next_q >= goal) || (d <= 0 && next_v <= 0 && next_q <= goal)) return {goal, 0.0};
+  return {next_q, next_v};
+}
+
 }  // namespace cgda::dds::world

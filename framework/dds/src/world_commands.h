@@ -8,10 +8,12 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "cgda/dds/detail/endpoint.h"
 #include "cgda/dds/robot_table.h"
 #include "cgda/msg/joint_command.h"
 
@@ -32,6 +34,10 @@ struct Inbox {
   std::mutex mutex;
   bool fresh = false;
   unsigned long long id = 0;
+  // The controller (the one writer the reader takes commands from) and the
+  // last id accepted from it: ids increase per controller; a new one (after
+  // the last went away or lost its liveliness) starts its own sequence.
+  std::optional<detail::WriterId> writer;
   std::vector<std::pair<int, double>> targets;  // (simulator joint, position [rad])
   double max_velocity = 0;
   std::vector<CommandEvent> events;             // since the main loop last looked
@@ -94,6 +100,22 @@ class MotorExecutions {
 
 // Checks one command against its part; the refusal reason, or empty.
 std::string check_command(const RobotPart& part, const msg::JointCommand& c);
+// Ids strictly increase per controller: 0, the last accepted id again or
+// one below it is refused (the reason), `last` is 0 before the first.
+std::string check_command_id(unsigned long long id, unsigned long long last);
+
+// The stopping point of a joint at `position` moving at `velocity` that
+// slows down at `acceleration` from now on [rad].
+inline double stopping_point(double position, double velocity, double acceleration) {
+  return position + velocity * std::abs(velocity) / (2 * acceleration);
+}
+
+// One period `dt` of a joint that follows `goal` at up to `speed` and
+// `acceleration`: it slows down in time to stop at the goal (the braking
+// curve v = sqrt(2 a |d|)) and stops exactly there. The new position and
+// velocity.
+std::pair<double, double> follow(double position, double velocity, double goal, double speed, double acceleration,
+                                 double dt);
 
 // The joint positions the world published lately, for MotorExecutions.
 class PublishedPositions {

@@ -39,6 +39,7 @@ using world::MotorExecutions;
 using world::PublishedPositions;
 using world::Seconds;
 using world::check_command;
+using world::check_command_id;
 
 std::string join(const std::vector<std::string>& items) {
   std::string out;
@@ -58,6 +59,9 @@ struct WorldOptions {
   RobotLink link;
   std::vector<Part> parts;
   double max_velocity = 2.0;   // [rad/s]: the fastest any joint follows a command
+  // [rad/s^2]: the fastest any joint's speed changes, also when it holds
+  // (from 2 rad/s: stopped in 0.1 s, 0.1 rad on).
+  double max_acceleration = 20.0;
   double state_rate_hz = 200;  // joint states (and wrench)
   double image_rate_hz = 15;   // camera frames when nothing moves
   // The last motor execution of a run is over once the arm has been at its
@@ -69,6 +73,7 @@ struct WorldOptions {
 WorldOptions read_options(const Config& robot, const Simulator& world) {
   WorldOptions o;
   o.max_velocity = robot.get_number("max_velocity", o.max_velocity, 1e-3, 100.0);
+  o.max_acceleration = robot.get_number("max_acceleration", o.max_acceleration, 1e-2, 10000.0);
   o.state_rate_hz = robot.get_number("state_rate_hz", o.state_rate_hz, 1.0, 2000.0);
   o.image_rate_hz = robot.get_number("image_rate_hz", o.image_rate_hz, 0.1, 200.0);
   o.rest_s = robot.get_number("rest_s", o.rest_s, 1e-3, 60.0);
@@ -133,12 +138,22 @@ struct WorldServer::Impl {
                                                                             Qos::sensor()));
       Inbox& inbox = inboxes_[p];
       const auto& names = sim_->joint_names();
+      // Commands from one controller (the reader pins its writer; another
+      // writer's commands are dropped and counted as refused), with a
+      // liveliness lease: a controller that dies is noticed (tick() holds).
       command_readers_.push_back(std::make_unique<Subscriber<msg::JointCommand>>(
-          participant_, part.command_topic, Qos::command(),
+          participant_, part.command_topic, Qos::command().from_one_writer(),
           [this, &part, &inbox, &names](const Received<msg::JointCommand>& sample) {
             const auto& c = sample.data;
-            const std::string refusal = check_command(part, c);
+            std::string refusal = check_command(part, c);
             std::lock_guard lock(inbox.mutex);
+            if (inbox.writer != sample.writer) {
+              inbox.writer = sample.writer;  // a new controller: its own id sequence
+              inbox.id = 0;
+            }
+            if (refusal.empty()) refusal = check_command_id(c.id(), inbox.id);
+            if (refusal.empty() && estop_engaged_.load())
+              refusal = "the e-stop is engaged (" + o_.link.robot + "/estop); a release (engaged = false) ends it";
             if (!refusal.empty()) {
               ++inbox.refused;
               inbox.last_refusal = fmt::format("command {} on '{}' refused: {}", c.id(), part.command_topic, refusal);
@@ -157,6 +172,62 @@ struct WorldServer::Impl {
             ++inbox.accepted;
           }));
     }
+    listen_for_estop();
+  }
+
+  // Any writer may send the e-stop (a permitted one, with DDS Security).
+  void listen_for_estop() {
+    estop_reader_ = std::make_unique<Subscriber<msg::EmergencyStop>>(
+        participant_, topics::estop(o_.link.robot), Qos::estop(), [this](const Received<msg::EmergencyStop>& e) {
+          estop_engaged_.store(e.data.engaged());
+          std::lock_guard lock(estop_mutex_);
+          estop_events_.push_back({e.data.engaged(), e.data.source().substr(0, 64), e.writer});
+        });
+  }
+
+  // Stops every joint as fast as max_acceleration allows and keeps it there
+  // until a new command is accepted.
+  void hold(Clock::time_point now, const std::string& why) {
+    for (std::size_t i = 0; i < q_.size(); ++i) {
+      const auto& [lo, hi] = limits_[i];
+      goal_[i] = std::clamp(world::stopping_point(q_[i], velocity_[i], o_.max_acceleration), lo, hi);
+    }
+    log_ << fmt::format("[cgda-world] holding at {:.3f} s: {}; until a new command{}\n", Seconds(now - start_).count(),
+                        why, estop_engaged_ ? " after the e-stop's release" : " from a live controller");
+    if (!holding_) ++holds_;
+    holding_ = true;
+    hold_since_ = now;
+    hold_stopped_ = false;
+  }
+
+  // Before the commands: a controller lost (went away or lost its
+  // liveliness), a second controller, the e-stop.
+  void watch_controllers(Clock::time_point now) {
+    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
+      const auto& reader = *command_readers_[p];
+      if (const auto lost = reader.writers_lost(); lost != lost_seen_[p]) {
+        lost_seen_[p] = lost;
+        hold(now, reader.writer_lost());
+      }
+      if (const auto conflicts = reader.writer_conflicts(); conflicts != conflicts_seen_[p]) {
+        conflicts_seen_[p] = conflicts;
+        log_ << fmt::format("[cgda-world] warning: {}: its commands are refused\n", reader.writer_conflict());
+      }
+    }
+    std::vector<EstopEvent> events;
+    {
+      std::lock_guard lock(estop_mutex_);
+      events.swap(estop_events_);
+    }
+    for (const auto& e : events) {
+      const bool engaged = e.engaged;
+      const std::string from = fmt::format("'{}' from {}", e.source, estop_reader_->describe_writer(e.writer));
+      if (engaged) hold(now, "e-stop " + from);
+      else
+        log_ << fmt::format("[cgda-world] e-stop released by {} at {:.3f} s; {}\n", from,
+                            Seconds(now - start_).count(),
+                            holding_ ? "holding until a new command" : "commands are followed again");
+    }
   }
 
   std::string describe() const {
@@ -168,7 +239,8 @@ struct WorldServer::Impl {
         fmt::format("serving on DDS domain {}: {} at {} Hz", participant_.domain_id(), states, o_.state_rate_hz);
     if (wrench_writer_) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
     if (image_writer_) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
-    out += fmt::format("; following {} at up to {} rad/s", commands, o_.max_velocity);
+    out += fmt::format("; following {} at up to {} rad/s, {} rad/s^2; holding on {} or a lost controller", commands,
+                       o_.max_velocity, o_.max_acceleration, estop_reader_->topic());
     if (!interventions_.empty()) out += fmt::format("; {} scripted intervention(s)", interventions_.size());
     return out;
   }
@@ -183,6 +255,8 @@ struct WorldServer::Impl {
     next_.assign(q_.size(), 0.0);
     velocity_.assign(q_.size(), 0.0);
     command_id_.assign(o_.parts.size(), 0);
+    lost_seen_.assign(o_.parts.size(), 0);
+    conflicts_seen_.assign(o_.parts.size(), 0);
     last_tick_ = now;
     last_image_ = now - std::chrono::hours(1);
     last_progress_ = now;
@@ -200,9 +274,12 @@ struct WorldServer::Impl {
     const double dt = std::min(Seconds(now - last_tick_).count(), 4.0 / o_.state_rate_hz);
     last_tick_ = now;
 
+    watch_controllers(now);
+
     // The latest command of each part sets where its joints go and how fast.
     for (std::size_t p = 0; p < o_.parts.size(); ++p) {
       Inbox& inbox = inboxes_[p];
+      const auto controller = command_readers_[p]->pinned_writer();
       std::lock_guard lock(inbox.mutex);
       if (!inbox.last_refusal.empty()) {
         if (inbox.refused <= 5 || inbox.refused % 100 == 0)
@@ -213,6 +290,13 @@ struct WorldServer::Impl {
       inbox.events.clear();
       if (!inbox.fresh) continue;
       inbox.fresh = false;
+      // From the live controller only: a command its writer sent just
+      // before it was lost (this tick) is not obeyed.
+      if (!controller || inbox.writer != controller || estop_engaged_) continue;
+      if (holding_)
+        log_ << fmt::format("[cgda-world] command {} on '{}': moving again at {:.3f} s\n", inbox.id,
+                            o_.parts[p].link.command_topic, elapsed);
+      holding_ = false;
       for (const auto& [i, target] : inbox.targets) {
         const auto& [lo, hi] = limits_[static_cast<std::size_t>(i)];
         goal_[static_cast<std::size_t>(i)] = std::clamp(target, lo, hi);
@@ -238,17 +322,21 @@ struct WorldServer::Impl {
       // A push moved the arm: it stays where it was pushed until the next command.
       q_ = sim_->joint_positions();
       goal_ = q_;
+      std::fill(velocity_.begin(), velocity_.end(), 0.0);
     }
 
-    // One small move toward the goal at finite joint speed; the simulator
-    // paints (or presses) along it.
+    // One small move toward the goal at finite joint speed and
+    // acceleration; the simulator paints (or presses) along it.
     bool moved = false, at_goal = true;
     for (std::size_t i = 0; i < q_.size(); ++i) {
-      const double d = goal_[i] - q_[i];
-      const double step = speed_[i] * dt;
-      next_[i] = std::abs(d) <= step ? goal_[i] : q_[i] + std::copysign(step, d);
+      next_[i] = world::follow(q_[i], velocity_[i], goal_[i], speed_[i], o_.max_acceleration, dt).first;
       if (next_[i] != goal_[i]) at_goal = false;
       if (next_[i] != q_[i]) moved = true;
+    }
+    if (holding_ && !moved && !hold_stopped_) {
+      hold_stopped_ = true;
+      log_ << fmt::format("[cgda-world] held: the arm stopped {:.0f} ms after the hold began\n",
+                          1e3 * Seconds(now - hold_since_).count());
     }
     if (moved) {
       sim_->move(next_);
@@ -343,6 +431,8 @@ struct WorldServer::Impl {
     std::lock_guard sim_lock(sim_mutex_);
     const Counters all = totals();
     WorldStats s;
+    s.holds = holds_;
+    s.holding = holding_;
     s.ticks = ticks_;
     s.images = all.images;
     s.wrenches = all.wrenches;
@@ -366,12 +456,14 @@ struct WorldServer::Impl {
   }
 
   // Commands accepted and refused so far, over every part.
+  // (A second controller's commands count as refused.)
   std::pair<std::int64_t, std::int64_t> commands() {
     std::pair<std::int64_t, std::int64_t> n{0, 0};
-    for (auto& inbox : inboxes_) {
+    for (std::size_t p = 0; p < inboxes_.size(); ++p) {
+      auto& inbox = inboxes_[p];
       std::lock_guard lock(inbox.mutex);
       n.first += inbox.accepted;
-      n.second += inbox.refused;
+      n.second += inbox.refused + static_cast<std::int64_t>(command_readers_[p]->foreign_samples());
     }
     return n;
   }
@@ -402,10 +494,20 @@ struct WorldServer::Impl {
   std::vector<std::pair<double, double>> limits_;
   std::vector<Inbox> inboxes_;
   PublishedPositions published_;  // before the readers, which use it
+  // The e-stop, as its reader's DDS thread leaves it (before the readers).
+  struct EstopEvent {
+    bool engaged = false;
+    std::string source;
+    detail::WriterId writer{};
+  };
+  std::atomic<bool> estop_engaged_{false};
+  std::mutex estop_mutex_;
+  std::vector<EstopEvent> estop_events_;  // since the last tick
   std::vector<std::unique_ptr<Publisher<msg::JointState>>> state_writers_;
   std::vector<std::unique_ptr<Subscriber<msg::JointCommand>>> command_readers_;
   std::unique_ptr<Publisher<msg::Image>> image_writer_;
   std::unique_ptr<Publisher<msg::Wrench>> wrench_writer_;
+  std::unique_ptr<Subscriber<msg::EmergencyStop>> estop_reader_;
   msg::Image image_;  // reused: a frame's buffer is not reallocated each time
 
   // The loop (tick()), guarded by sim_mutex_ with the simulator: the
@@ -415,6 +517,10 @@ struct WorldServer::Impl {
   Clock::time_point start_, last_tick_, last_image_, last_progress_;
   std::vector<double> q_, goal_, speed_, next_, velocity_;
   std::vector<unsigned long long> command_id_;
+  std::vector<std::uint64_t> lost_seen_, conflicts_seen_;  // of each command reader, as last looked
+  bool holding_ = false, hold_stopped_ = false;
+  Clock::time_point hold_since_;
+  int holds_ = 0;
   MotorExecutions executions_;
   Counters window_;  // since the last progress line
   Counters total_;   // before it

@@ -2,7 +2,8 @@
 // the joint commands of its body parts at a limited speed, publishes joint
 // states, a wrench and a small camera image every `period`, and records
 // every command it receives. Knobs: stuck (ignores commands), quiet (stops
-// publishing a part's states).
+// publishing a part's states); inject_*() writes one sample as it is given
+// (a malformed one) from the fake's own writer.
 #pragma once
 
 #include <atomic>
@@ -71,6 +72,15 @@ class FakeTeo {
     std::lock_guard lock(mutex_);
     if (quiet) quiet_.insert(part);
     else quiet_.erase(part);
+  }
+  void inject_state(const std::string& part, const msg::JointState& s) {
+    std::lock_guard lock(mutex_);
+    for (auto& l : links_)
+      if (l->part.name == part) l->states->write(s);
+  }
+  void inject_image(const msg::Image& image) {
+    std::lock_guard lock(mutex_);
+    camera_->write(image);
   }
   std::vector<ReceivedCommand> commands() const {
     std::lock_guard lock(mutex_);
@@ -143,7 +153,10 @@ class FakeTeo {
       w.fz(-12.5);
       wrench_->write(w);
       image.stamp(dds::now_stamp());
-      camera_->write(image);
+      {
+        std::lock_guard lock(mutex_);
+        camera_->write(image);
+      }
       tick += period_;
       std::this_thread::sleep_until(tick);
     }

@@ -3,6 +3,7 @@
 //   ROBOT/PART/command   msg::JointCommand   command QoS
 //   ROBOT/SENSOR/wrench  msg::Wrench         sensor QoS
 //   ROBOT/CAMERA/rgb     msg::Image          sensor QoS
+//   ROBOT/estop          msg::EmergencyStop  e-stop QoS
 //   cgda/features        msg::FeatureVector  sensor QoS
 //   cgda/progress        msg::ExecutionProgress  latched, depth 100
 //   cgda/summary         msg::RunSummary     latched, depth 1
@@ -28,9 +29,10 @@ std::string joint_state(std::string_view robot, std::string_view part);
 std::string joint_command(std::string_view robot, std::string_view part);
 std::string wrench(std::string_view robot, std::string_view sensor);  // teo/jr3/wrench
 std::string image(std::string_view robot, std::string_view camera);   // teo/camera/rgb
+std::string estop(std::string_view robot);                            // teo/estop
 
 // The QoS the project uses for a topic of the scheme above: command QoS for
-// ".../command", latched for cgda/progress, cgda/summary, cgda/action_model,
+// ".../command", e-stop QoS for ".../estop", latched for cgda/progress, cgda/summary, cgda/action_model,
 // sensor QoS for everything else.
 Qos qos_for(std::string_view topic);
 

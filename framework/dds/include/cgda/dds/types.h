@@ -4,6 +4,8 @@
 
 #include <cgda/msg/action_model.h>
 #include <cgda/msg/action_modelPubSubTypes.h>
+#include <cgda/msg/emergency_stop.h>
+#include <cgda/msg/emergency_stopPubSubTypes.h>
 #include <cgda/msg/execution_progress.h>
 #include <cgda/msg/execution_progressPubSubTypes.h>
 #include <cgda/msg/feature_vector.h>
@@ -37,6 +39,7 @@ CGDA_DDS_PUBSUB(FeatureVector);
 CGDA_DDS_PUBSUB(ExecutionProgress);
 CGDA_DDS_PUBSUB(RunSummary);
 CGDA_DDS_PUBSUB(ActionModel);
+CGDA_DDS_PUBSUB(EmergencyStop);
 #undef CGDA_DDS_PUBSUB
 
 template <class T>

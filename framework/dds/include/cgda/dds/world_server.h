@@ -7,9 +7,17 @@
 //   ROBOT/CAMERA/rgb    the camera image, at image_rate_hz and whenever the
 //                       arm arrives at a commanded position (worlds with a camera)
 //   ROBOT/PART/command  read: the arm moves toward the latest command at a
-//                       finite joint speed, in small Simulator::move() steps,
-//                       so that the world follows the path (the brush paints
-//                       every cell it sweeps, contact changes on the way).
+//                       finite joint speed and acceleration, in small
+//                       Simulator::move() steps, so that the world follows
+//                       the path (the brush paints every cell it sweeps,
+//                       contact changes on the way). Commands come from one
+//                       controller (the first writer; another's are
+//                       refused), with ids that strictly increase.
+//   ROBOT/estop         read: engaged, every joint stops and holds.
+// The world holds (stops at max_acceleration and stays) when its controller
+// goes away or loses its liveliness (the command writers' lease,
+// cgda::dds::kCommandLease_s) and on the e-stop, until a new command
+// (docs/dds.md "The robot-side contract").
 // Scripted interventions (a person painting cells, moving the board,
 // pushing the arm) are those of the simulated robot: [[interventions]] with
 // after_step or at_time_s, what, and the intervention's keys.
@@ -50,13 +58,15 @@ struct WorldStats {
   std::int64_t commands_refused = 0;
   int motor_executions = 0;  // ended, as counted from the command stream
   int interventions = 0;     // applied
+  int holds = 0;             // times the world began to hold (a lost controller, the e-stop)
+  bool holding = false;      // holding now (until a new command)
   double elapsed_s = 0;      // since the first tick
 };
 
 class WorldServer {
  public:
   // Loads the [simulator] plugin, reads [robot] (cgda::dds::RobotLink plus
-  // max_velocity, state_rate_hz, image_rate_hz, rest_s, progress_period_s;
+  // max_velocity, max_acceleration, state_rate_hz, image_rate_hz, rest_s, progress_period_s;
   // every part's joints must be the world's), [[interventions]] (each tried
   // on a clone of the world, so that a misspelt one fails now), [dds] and
   // [plugins], checks that no key is unknown, and creates the DDS writers

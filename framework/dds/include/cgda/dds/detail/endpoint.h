@@ -3,8 +3,10 @@
 // only add the sample type.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <functional>
 #include <memory>
 #include <string>
@@ -19,6 +21,8 @@ class TopicDataType;
 namespace cgda::dds::detail {
 
 using Clock = std::chrono::steady_clock;
+// A writer's GUID (16 bytes), as a reader sees it on each sample.
+using WriterId = std::array<std::uint8_t, 16>;
 using MakeType = eprosima::fastdds::dds::TopicDataType* (*)();
 
 // Registers the type (once per participant) and finds or creates the topic;
@@ -69,12 +73,39 @@ class ReaderBase {
   // Waits until more than `seen` samples were received; returns the count
   // (== seen on timeout).
   std::uint64_t wait_for_sample(std::uint64_t seen, std::chrono::duration<double> timeout) const;
+  // Samples the typed reader refused as malformed (not counted by received()).
+  std::uint64_t rejected() const;
+
+  // One writer (Qos::one_writer). The reader pins the first writer matched
+  // (or, when none is pinned, the first that sends) and takes samples from
+  // it alone. Pinning, not EXCLUSIVE_OWNERSHIP: it works with any peer (a
+  // writer of another tool or vendor with the default SHARED ownership
+  // would not even match an exclusive reader, and no error could name it).
+  // Another writer that matches or sends while the pinned one is there is a
+  // writer conflict; its samples are dropped. The pin is released when the
+  // pinned writer goes away (unmatched) or loses its liveliness (its lease,
+  // Qos::liveliness_lease_s), so that a restarted peer is taken again.
+  std::optional<WriterId> pinned_writer() const;
+  std::uint64_t writer_conflicts() const;  // cumulative
+  // The latest conflict, worded: the topic and both writers (GUID and
+  // participant name from discovery); empty when none.
+  std::string writer_conflict() const;
+  // Throws a cgda::Error with writer_conflict() once there was a conflict.
+  void require_one_writer() const;
+  std::uint64_t foreign_samples() const;  // samples of other writers dropped
+  // Times the pinned writer went away or lost its liveliness (cumulative),
+  // and the latest one, worded (the topic, the writer, how).
+  std::uint64_t writers_lost() const;
+  std::string writer_lost() const;
+  // "GUID (participant 'NAME')", the name when discovery gave one.
+  std::string describe_writer(const WriterId& writer) const;
 
  protected:
   // `scratch` is a T the listener takes samples into; `deliver` is called
   // for each valid sample, one at a time, from a DDS thread, with the
-  // arrival time (steady clock).
-  using Deliver = std::function<void(const void* scratch, Clock::time_point arrival)>;
+  // arrival time (steady clock) and the writer; it returns false for a
+  // sample it refused (malformed), which received() does not count.
+  using Deliver = std::function<bool(const void* scratch, Clock::time_point arrival, const WriterId& writer)>;
   ReaderBase(const Participant& participant, const TopicSpec& spec, const Qos& qos);
   ~ReaderBase();
   // Creates the DataReader: call at the end of the derived constructor, so
