@@ -298,21 +298,27 @@ TEST(WorldHolds, WhenTheHostIsKilledMidMove) {
   ASSERT_EQ(kill(host, SIGKILL), 0);
   int status = 0;
   waitpid(host, &status, 0);
-  // Any joint: the whole arm stops.
+  // Any joint: the whole arm stops. The world follows only the setpoints
+  // it has, so motion stops once it reaches the last one; the hold (the
+  // host's liveliness lost) comes within the lease and keeps it there.
   std::vector<double> last = world.server->joint_positions();
   auto changed = Clock::now();
-  double stopped_s = -1;
+  double stopped_s = -1, hold_s = -1;
   for (auto deadline = killed + 5s; Clock::now() < deadline; std::this_thread::sleep_for(1ms)) {
     const auto q = world.server->joint_positions();
+    if (hold_s < 0 && world.server->stats().holding) hold_s = seconds_since(killed);
     if (q != last) {
       last = q;
       changed = Clock::now();
-    } else if (Clock::now() - changed >= 300ms) {
+    } else if (Clock::now() - changed >= 300ms && hold_s >= 0) {
       stopped_s = std::chrono::duration<double>(changed - killed).count();
       break;
     }
   }
-  std::cout << "cgda-host SIGKILL to motion stopped: " << stopped_s * 1e3 << " ms\n";
+  std::cout << "cgda-host SIGKILL to motion stopped: " << stopped_s * 1e3 << " ms; to holding: " << hold_s * 1e3
+            << " ms\n";
+  EXPECT_GE(hold_s, 0);
+  EXPECT_LT(hold_s, 1.0);
   world.server->stop();
   const std::string log = world.log.str();
   ASSERT_GE(stopped_s, 0) << log;
