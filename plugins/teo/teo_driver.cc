@@ -450,7 +450,11 @@ void TeoDriver::execute(std::span<const double> target_span) {
   const auto t0 = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(o.command_period_s));
   for (auto tick = t0;; tick += period) {
-    const double t = tick == t0 ? 0.0 : Seconds(Clock::now() - t0).count();
+    double t = tick == t0 ? 0.0 : Seconds(Clock::now() - t0).count();
+    // No setpoint a hair before the target: the path slows down at its end,
+    // and a robot side that tells moves apart by a setpoint at a position it
+    // already reached (cgda-world) would take the target for a new move.
+    if (t > 0 && path.duration_s() - t < 0.5 * o.command_period_s) t = path.duration_s();
     d.send(path.at(t));
     d.check_streams();
     if (t >= path.duration_s()) break;

@@ -54,7 +54,9 @@ struct Inbox {
 // motor execution and ends the one before; the last one of a run ends when
 // the arm has been at its command for rest_s. "At" means within
 // max_velocity times kStillFor, a few hundred times less than a path's step
-// per command (a path's final, shorter step is rarely that short).
+// per command (the driver's path slows down at both ends, and it sends no
+// setpoint less than half a period before the target, so that its final
+// step is not that short either).
 class MotorExecutions {
  public:
   static constexpr double kStillFor = 50e-6;  // [s]
