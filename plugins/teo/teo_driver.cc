@@ -150,7 +150,9 @@ PluginDescription TeoDriver::describe() {
               {"command_period_s", "number", number(d.command_period_s), "s",
                "between two setpoints of the streamed path, 0.001 to 1", false},
               {"tolerance", "number", number(d.tolerance), "rad",
-               "|state - target| that counts as \"there\", 1e-06 to 1", false},
+               "|state - target| that counts as \"there\" (and |velocity| [rad/s], when the robot reports "
+               "velocities), 1e-06 to 1",
+               false},
               {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
                "how long after the path's end the joints may take to get there", false},
               {"stale_after_s", "number", number(d.stale_after_s), "s",
@@ -478,6 +480,16 @@ void TeoDriver::execute(std::span<const double> target_span) {
           there = false;
           off += fmt::format("{}{} at {:.4f} rad (target {:.4f}, on '{}')", off.empty() ? "" : "; ",
                              link.part.joints[i], p[i], want, link.state_topic);
+        }
+      }
+      // And at rest, when the robot reports velocities: an arm that slows
+      // down (acceleration-limited) into its target is not there until it
+      // stopped, so perception sees where it stays.
+      for (std::size_t k = 0; k < state.data.velocities().size(); ++k) {
+        if (std::abs(state.data.velocities()[k]) > o.tolerance) {
+          there = false;
+          off += fmt::format("{}{} moving at {:.4f} rad/s (on '{}')", off.empty() ? "" : "; ",
+                             state.data.names()[k], state.data.velocities()[k], link.state_topic);
         }
       }
       if (!there && waiting == nullptr) waiting = &link;

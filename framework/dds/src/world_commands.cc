@@ -40,6 +40,9 @@ std::pair<double, double> follow(double q, double v, double goal, double speed, 
   // Arrived (or would pass the goal this period): stop there. The braking
   // curve keeps the speed at that moment within about 2 a dt.
   if ((d >= 0 && next_v >= 0 && next_q >= goal) || (d <= 0 && next_v <= 0 && next_q <= goal)) return {goal, 0.0};
+  // Within what one period at full acceleration covers, and slow (on the
+  // braking curve): there, rather than creeping closer for several periods.
+  if (std::abs(d) <= 0.5 * a * dt * dt && std::abs(next_v) <= a * dt) return {goal, 0.0};
   return {next_q, next_v};
 }
 
