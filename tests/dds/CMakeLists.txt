@@ -33,8 +33,9 @@ endif()
 # The robot side that holds (hold_test.cc): the peer as a controller to
 # kill, cgda-host with the teo driver over the world in the test's process.
 if(TARGET hold_test)
-  target_compile_definitions(hold_test PRIVATE CGDA_HOST="$<TARGET_FILE:cgda-host>")
-  add_dependencies(hold_test cgda-host cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area
+  target_compile_definitions(hold_test PRIVATE CGDA_HOST="$<TARGET_FILE:cgda-host>"
+    CGDA_ESTOP="$<TARGET_FILE:cgda-estop>")
+  add_dependencies(hold_test cgda-host cgda-estop cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area
     cgda_plugin_sst cgda_plugin_oet)
 endif()
 

@@ -49,6 +49,7 @@ inline constexpr int kWorldOneController = 51;
 inline constexpr int kWorldEstop = 52;
 inline constexpr int kWorldLivelinessHold = 53;
 inline constexpr int kWorldHostKilled = 54;
+inline constexpr int kWorldEstopTool = 57;
 // plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
 // state writer), 56 (malformed samples).
 

@@ -30,6 +30,7 @@
 #include "cgda/dds/topics.h"
 #include "cgda/dds/world_server.h"
 #include "domain_ids.h"
+#include "process_helpers.h"
 
 extern char** environ;
 
@@ -325,6 +326,30 @@ TEST(WorldHolds, WhenTheHostIsKilledMidMove) {
   EXPECT_LT(stopped_s, 1.0) << log;
   EXPECT_TRUE(world.server->stats().holding);
   EXPECT_THAT(log, AllOf(HasSubstr("(participant 'cgda_teo_driver')"), HasSubstr("held: the arm stopped"))) << log;
+}
+
+// cgda-estop engages and releases the e-stop from the command line; with no
+// reader of the topic it says so and exits 1.
+TEST(WorldHolds, CgdaEstopEngagesAndReleases) {
+  const int domain = test_domain::kWorldEstopTool;
+  World world(domain, {{"robot.progress_period_s", "0"}});
+  world.server->start();
+  const std::string tool = std::string(CGDA_ESTOP) + " --domain " + std::to_string(domain);
+  const auto engaged = test::run(tool + " --source tool_test", 20);
+  EXPECT_EQ(engaged.exit_code, 0) << engaged.output;
+  EXPECT_THAT(engaged.output, HasSubstr("teo/estop engaged"));
+  EXPECT_TRUE(world.wait([](const WorldStats& s) { return s.holding; }, 5s)) << world.log.str();
+  const auto released = test::run(tool + " --release", 20);
+  EXPECT_EQ(released.exit_code, 0) << released.output;
+  const auto nobody = test::run(tool + " --robot nobody --timeout 0.5", 20);
+  EXPECT_EQ(nobody.exit_code, 1) << nobody.output;
+  EXPECT_THAT(nobody.output, HasSubstr("nobody reads 'nobody/estop'"));
+  const auto ticks = world.server->stats().ticks;
+  world.wait([&](const WorldStats& s) { return s.ticks >= ticks + 2; });
+  world.server->stop();
+  EXPECT_THAT(world.log.str(), AllOf(HasSubstr("e-stop 'tool_test' from"), HasSubstr("(participant 'cgda_estop')"),
+                                     HasSubstr("e-stop released by 'cgda-estop'")))
+      << world.log.str();
 }
 
 }  // namespace
