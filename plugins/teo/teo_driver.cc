@@ -28,6 +28,10 @@ using Seconds = std::chrono::duration<double>;
 
 namespace {
 
+// While the driver waits for the robot to get there, it sends the target
+// again this often.
+constexpr auto kResendAfter = std::chrono::milliseconds(250);
+
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream in(line);
@@ -463,6 +467,7 @@ void TeoDriver::execute(std::span<const double> target_span) {
     std::this_thread::sleep_until(tick + period);
   }
   const auto sent = Clock::now();
+  auto last_sent = sent;
 
   // Wait until every part reports, after the final command, being within
   // the tolerance of the target.
@@ -500,6 +505,14 @@ void TeoDriver::execute(std::span<const double> target_span) {
       throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}",
                               o.settle_timeout_s,
                               off.empty() ? std::string("no state arrived after the final command") : off));
+    }
+    // Not there yet: the final setpoint again, now and then, with a new id.
+    // A robot side that held (a liveliness lapse under load, a released
+    // e-stop) waits for a new command; one that is merely slow gets the
+    // same target again (never a position it already reached: no new move).
+    if (now - last_sent >= kResendAfter) {
+      d.send(target);
+      last_sent = now;
     }
     const auto wait = std::min(Seconds(deadline - now), Seconds(o.stale_after_s / 4));
     waiting->states->wait_for_sample(waiting->states->received(), wait);

@@ -51,6 +51,6 @@ inline constexpr int kWorldLivelinessHold = 53;
 inline constexpr int kWorldHostKilled = 54;
 inline constexpr int kWorldEstopTool = 57;
 // plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
-// state writer), 56 (malformed samples).
+// state writer), 56 (malformed samples), 58 (the target sent again).
 
 }  // namespace cgda::dds::test_domain

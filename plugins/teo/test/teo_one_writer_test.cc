@@ -31,6 +31,7 @@ using Clock = std::chrono::steady_clock;
 // Domains of tests/dds/domain_ids.h's 50..59 range (docs/topics.md).
 constexpr int kSecondStateWriter = 55;
 constexpr int kMalformedSamples = 56;
+constexpr int kResends = 58;
 
 const std::vector<std::string> kArm = {"r_shoulder_pitch", "r_elbow_pitch"};
 
@@ -138,6 +139,34 @@ TEST(TeoDriver, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFail
   EXPECT_THAT(error, AllOf(HasSubstr("'teo/rightArm/state' went quiet: last valid sample"),
                            HasSubstr("malformed sample(s) dropped, the last: a state without joint 'r_elbow_pitch'")))
       << error;
+}
+
+// A robot that held (here: ignored every command for a while, as a robot
+// side holding after a liveliness lapse or an e-stop does) gets the target
+// again while the driver waits, and the move completes.
+TEST(TeoDriver, SendsTheTargetAgainWhileItWaitsForTheRobot) {
+  test::FakeTeo robot(kResends, fake_parts());
+  auto o = options(kResends);
+  o.camera.clear();
+  o.settle_timeout_s = 3;
+  TeoDriver driver(o);
+  driver.perceive();
+  robot.set_stuck(true);
+  std::thread unstick([&] {
+    std::this_thread::sleep_for(600ms);
+    robot.set_stuck(false);
+  });
+  EXPECT_NO_THROW(driver.execute(std::vector<double>{0.1, -0.1}));
+  unstick.join();
+  const auto arm = robot.positions("rightArm");
+  EXPECT_NEAR(arm[0], 0.1, 0.01);
+  EXPECT_NEAR(arm[1], -0.1, 0.01);
+  // The target went out again (ids still increasing), no other position.
+  const auto commands = robot.commands();
+  ASSERT_GE(commands.size(), 3u);
+  EXPECT_EQ(commands.back().positions, (std::vector<double>{0.1, -0.1}));
+  EXPECT_EQ(commands[commands.size() - 2].positions, (std::vector<double>{0.1, -0.1}));
+  for (std::size_t k = 1; k < commands.size(); ++k) EXPECT_GT(commands[k].id, commands[k - 1].id);
 }
 
 }  // namespace
