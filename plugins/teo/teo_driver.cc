@@ -474,6 +474,7 @@ void TeoDriver::execute(std::span<const double> target_span) {
   const auto deadline = sent + std::chrono::duration_cast<Clock::duration>(Seconds(o.settle_timeout_s));
   for (;;) {
     std::string off;
+    bool far = false;  // a joint beyond the tolerance (not merely still moving or no fresh state)
     const PartLink* waiting = nullptr;
     for (const auto& link : d.parts) {
       const auto state = d.fresh_state(link);
@@ -483,6 +484,7 @@ void TeoDriver::execute(std::span<const double> target_span) {
         const double want = target[link.offset + i];
         if (std::abs(p[i] - want) > o.tolerance) {
           there = false;
+          far = true;
           off += fmt::format("{}{} at {:.4f} rad (target {:.4f}, on '{}')", off.empty() ? "" : "; ",
                              link.part.joints[i], p[i], want, link.state_topic);
         }
@@ -509,8 +511,9 @@ void TeoDriver::execute(std::span<const double> target_span) {
     // Not there yet: the final setpoint again, now and then, with a new id.
     // A robot side that held (a liveliness lapse under load, a released
     // e-stop) waits for a new command; one that is merely slow gets the
-    // same target again (never a position it already reached: no new move).
-    if (now - last_sent >= kResendAfter) {
+    // same target again; never one that is there already (within the
+    // tolerance), which cgda-world would count as a new move.
+    if (far && now - last_sent >= kResendAfter) {
       d.send(target);
       last_sent = now;
     }
