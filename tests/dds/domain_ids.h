@@ -1,6 +1,7 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 40..49, 80..89, 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 40..49, 50..59 (one writer per stream and
+// the robot side that holds), 80..89, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -51,5 +52,15 @@ inline constexpr int kSecurityPaint = 84;
 inline constexpr int kStopSigint = 40;
 inline constexpr int kStopDeadWorld = 41;
 inline constexpr int kStopReportBeforeMotion = 42;
+// one_writer_test.cc: a reader that takes a stream from one writer.
+inline constexpr int kOneWriterReader = 50;
+// hold_test.cc: one controller, increasing ids, e-stop, liveliness.
+inline constexpr int kWorldOneController = 51;
+inline constexpr int kWorldEstop = 52;
+inline constexpr int kWorldLivelinessHold = 53;
+inline constexpr int kWorldHostKilled = 54;
+inline constexpr int kWorldEstopTool = 57;
+// plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
+// state writer), 56 (malformed samples), 58 (the target sent again).
 
 }  // namespace cgda::dds::test_domain
