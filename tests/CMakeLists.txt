@@ -7,7 +7,7 @@ foreach(_src IN LISTS _tests)
 endforeach()
 # tools_test runs every tool (framework/apps, framework/dds/apps, the DDS benchmark) and checks --version.
 target_compile_definitions(tools_test PRIVATE CGDA_VERSION="${PROJECT_VERSION}")
-foreach(_sub plugins toy e2e sdk docs)
+foreach(_sub plugins toy e2e sdk docs robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
     add_subdirectory(${_sub})
   endif()

@@ -177,7 +177,7 @@ std::vector<int> intervention_moments(const std::string& file) {
   const cgda::Config robot = config.section("robot");
   if (!robot.has("interventions")) return out;
   for (const auto& table : robot.get_tables("interventions"))
-    if (table.has("after_step")) out.push_back(static_cast<int>(table.get_int("after_step")));
+    if (table.has("after_step")) out.push_back(table.get_int_as<int>("after_step", 1, 1, 1000000));
   return out;
 }
 

@@ -26,8 +26,8 @@ std::vector<double> parse_scales(const std::string& list) {
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     cgda::require(!token.empty() && ec == std::errc{} && ptr == token.data() + token.size(),
-                  "--scales '" + list + "': scale " + std::to_string(scales.size() + 1) +
-                      ": expected a number, found '" + token + "'");
+                  "--scales '" + cgda::cli::excerpt(list) + "': scale " + std::to_string(scales.size() + 1) +
+                      ": expected a number, found '" + cgda::cli::excerpt(token) + "'");
     scales.push_back(v);
     if (comma == list.size()) return scales;
     start = comma + 1;

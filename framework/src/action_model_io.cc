@@ -106,7 +106,7 @@ std::string model_text(const ActionModel& model, const std::string& comment) {
 }  // namespace
 
 DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
-  const std::string what = "demonstration source '" + spec + "': ";
+  const std::string what = "demonstration source '" + internal::excerpt(spec) + "': ";
   const std::size_t colon = spec.rfind(':');
   require(colon != std::string::npos,
           what + "expected GLOB:FIELDS (e.g. 'iron/teo/rightArm/*.csv:2,3,4'), found no ':'");
@@ -122,7 +122,7 @@ DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
     int field = -1;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), field);
     require(!t.empty() && ec == std::errc{} && ptr == t.data() + t.size(),
-            what + "expected a field number (0-based), found '" + std::string(token) + "'");
+            what + "expected a field number (0-based), found '" + internal::excerpt(token) + "'");
     require(field >= 2, what + "field " + std::to_string(field) +
                             ": expected a value field >= 2 (field 0 is the source id, 1 the time)");
     require(seen.insert(field).second, what + "field " + std::to_string(field) + " is listed twice");
@@ -164,12 +164,12 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
           return v;
         case internal::ParseResult::not_finite:
           throw Error(where + "field " + std::to_string(field) + ": expected a finite number, found '" +
-                      std::string(tokens[static_cast<std::size_t>(field)]) + "'");
+                      internal::excerpt(tokens[static_cast<std::size_t>(field)]) + "'");
         case internal::ParseResult::not_a_number:
           break;
       }
       throw Error(where + "field " + std::to_string(field) + ": expected a number, found '" +
-                  std::string(tokens[static_cast<std::size_t>(field)]) + "'");
+                  internal::excerpt(tokens[static_cast<std::size_t>(field)]) + "'");
     };
     const double t = number(1);
     if (!demo.time_s.empty() && t < demo.time_s.back()) {
@@ -200,7 +200,7 @@ std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source
     files = internal::expand_glob(source.glob);
     std::error_code ec;
     const fs::path cwd = fs::current_path(ec);
-    require(!files.empty(), "demonstration source '" + source.spec() + "': glob '" + source.glob +
+    require(!files.empty(), "demonstration source '" + internal::excerpt(source.spec()) + "': glob '" + internal::excerpt(source.glob) +
                                 "' matches no file" +
                                 (fs::path(source.glob).is_relative() && !ec
                                      ? " (relative to the current directory " + cwd.string() + ")"
@@ -262,12 +262,11 @@ ActionModel read_action_model(const fs::path& file) {
     for (std::size_t c = 0; c < tokens.size(); ++c) {
       double v = 0.0;
       const internal::ParseResult r = internal::parse_double(tokens[c], &v);
-      require(r != internal::ParseResult::not_a_number, where + "column " + std::to_string(c + 1) +
-                                                            ": expected a number, found '" +
-                                                            std::string(tokens[c]) + "'");
-      require(r == internal::ParseResult::ok, where + "column " + std::to_string(c + 1) +
-                                                  ": expected a finite number, found '" +
-                                                  std::string(tokens[c]) + "'");
+      if (r != internal::ParseResult::ok)  // the message only when it is needed
+        throw Error(where + "column " + std::to_string(c + 1) +
+                    (r == internal::ParseResult::not_finite ? ": expected a finite number, found '"
+                                                            : ": expected a number, found '") +
+                    internal::excerpt(tokens[c]) + "'");
       values.push_back(v);
     }
   }

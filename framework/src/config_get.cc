@@ -139,12 +139,20 @@ std::int64_t Config::get_int(std::string_view key, std::int64_t def) const {
 
 std::int64_t Config::get_int(std::string_view key, std::int64_t def, std::int64_t lo, std::int64_t hi) const {
   note_query(*state_, scope(key), key, fmt::format("integer in [{}, {}]", lo, hi), fmt::format("{}", def));
-  const std::int64_t v = get_int(key, def);
-  if (v < lo || v > hi) {
-    if (has(key)) fail(key, fmt::format("expected an integer in [{}, {}], found {}", lo, hi, v));
-    fail(key, fmt::format("default {} outside [{}, {}]", v, lo, hi));
+  // Checked here, in 64 bits, before any caller narrows it: 4294967306 for
+  // an int is refused, not read as 10. The message quotes the value as the
+  // config wrote it (0x10 stays 0x10).
+  if (!has(key)) {
+    if (def < lo || def > hi) fail(key, fmt::format("default {} outside [{}, {}]", def, lo, hi));
+    return def;
   }
-  return v;
+  return with_node(*state_, scope(key), key, [&](const toml::node* n) {
+    if (!n->is_integer()) fail(key, fmt::format("expected an integer in [{}, {}], found {}", lo, hi, describe(*n)));
+    const std::int64_t v = n->as_integer()->get();
+    if (v < lo || v > hi)
+      fail(key, fmt::format("expected an integer in [{}, {}], found {}", lo, hi, as_written(*n->as_integer())));
+    return v;
+  });
 }
 
 bool Config::get_bool(std::string_view key) const {
@@ -231,7 +239,7 @@ std::string Config::get_choice(std::string_view key, const std::string& def,
   for (const auto& c : choices) list += (list.empty() ? "'" : ", '") + c + "'";
   std::string hint;
   if (auto near = internal::closest(v, choices)) hint = fmt::format(" (did you mean '{}'?)", *near);
-  fail(key, fmt::format("expected one of {}, found \"{}\"{}", list, v, hint));
+  fail(key, fmt::format("expected one of {}, found \"{}\"{}", list, internal::excerpt(v), hint));
 }
 
 std::filesystem::path Config::get_path(std::string_view key, bool must_exist) const {

@@ -4,6 +4,7 @@
 // messages, the unread-key check). Not installed.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -58,7 +59,10 @@ struct Lookup {
 std::string join(const std::string& prefix, std::string_view key);
 // Splits "a.b[2].c" into segments; malformed paths yield nullopt.
 std::optional<std::vector<Segment>> split_path(std::string_view path);
-// "integer 3", "string \"x\"", "table", ...: what a node is, for messages.
+// An integer as the config wrote it: decimal, or 0x / 0o / 0b as in the file.
+std::string as_written(const toml::value<std::int64_t>& value);
+// "integer 3", "string \"x\"", "table", ...: what a node is, for messages
+// (a long string cut to an excerpt).
 std::string describe(const toml::node& node);
 // "FILE:LINE:COL" of a node (its own file when merged from an extended one).
 std::string position(const std::string& source, const toml::source_region& region);

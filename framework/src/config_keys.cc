@@ -75,7 +75,7 @@ void note_name_table(const Config::State& s, const std::string& prefix) {
   log.name_tables.insert({s.source, fold_indexes(prefix)});
 }
 
-std::string quoted(const std::string& text) { return fmt::format("\"{}\"", text); }
+std::string quoted(const std::string& text) { return fmt::format("\"{}\"", internal::excerpt(text)); }
 
 // Resolution of `key` (which may itself be dotted) below this view. Records
 // the key as known at its level; does not mark it used.
@@ -134,8 +134,8 @@ std::string Config::where(std::string_view key) const {
   State& s = *state_;
   std::lock_guard lock(s.mutex);
   if (auto o = override_of(s, full)) {
-    if (*o == full) return fmt::format("--set {}", full);
-    return fmt::format("--set {}: key '{}'", *o, full);
+    if (*o == full) return fmt::format("--set {}", internal::excerpt(full));
+    return fmt::format("--set {}: key '{}'", internal::excerpt(*o), internal::excerpt(full));
   }
   // Point at the key itself if present, else at the deepest table on its way.
   std::string at = s.source;
@@ -159,7 +159,7 @@ std::string Config::where(std::string_view key) const {
     }
   }
   if (full.empty()) return at;
-  return fmt::format("{}: {} '{}'", at, key.empty() ? "table" : "key", full);
+  return fmt::format("{}: {} '{}'", at, key.empty() ? "table" : "key", internal::excerpt(full));
 }
 
 void Config::fail(std::string_view key, const std::string& what) const {

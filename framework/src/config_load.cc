@@ -83,12 +83,27 @@ std::optional<std::vector<Segment>> split_path(std::string_view path) {
   return out;
 }
 
+std::string as_written(const toml::value<std::int64_t>& value) {
+  const std::int64_t v = value.get();
+  const auto flags = value.flags();
+  // The magnitude as unsigned, so that the most negative value prints too.
+  const std::uint64_t mag = v < 0 ? 0 - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
+  const char* sign = v < 0 ? "-" : "";
+  if ((flags & toml::value_flags::format_as_hexadecimal) != toml::value_flags::none)
+    return fmt::format("{}0x{:X}", sign, mag);
+  if ((flags & toml::value_flags::format_as_octal) != toml::value_flags::none)
+    return fmt::format("{}0o{:o}", sign, mag);
+  if ((flags & toml::value_flags::format_as_binary) != toml::value_flags::none)
+    return fmt::format("{}0b{:b}", sign, mag);
+  return fmt::format("{}", v);
+}
+
 std::string describe(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::string:
-      return fmt::format("string \"{}\"", node.as_string()->get());
+      return fmt::format("string \"{}\"", internal::excerpt(node.as_string()->get()));
     case toml::node_type::integer:
-      return fmt::format("integer {}", node.as_integer()->get());
+      return fmt::format("integer {}", as_written(*node.as_integer()));
     case toml::node_type::floating_point:
       return fmt::format("float {}", node.as_floating_point()->get());
     case toml::node_type::boolean:
@@ -190,7 +205,7 @@ Config Config::load(const std::filesystem::path& file) {
     const std::filesystem::path base_name(ext->as_string()->get());
     if (base_name.has_parent_path() || base_name.empty())
       throw Error(fmt::format("{}: key 'extends': expected a file in the same folder, found '{}'", where,
-                              base_name.string()));
+                              internal::excerpt(base_name.string())));
     static thread_local int depth = 0;
     if (depth >= 8) throw Error(fmt::format("{}: key 'extends': more than 8 levels (a cycle?)", where));
     ++depth;
@@ -218,7 +233,8 @@ Config Config::parse(std::string_view toml_text, const std::string& source) {
   try {
     state->root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}: TOML syntax error: {}", position(source, e.source()), e.description()));
+    throw Error(fmt::format("{}: TOML syntax error: {}", position(source, e.source()),
+                            internal::excerpt(e.description(), 2 * internal::kExcerptBytes)));
   }
   return Config(std::move(state), "");
 }

@@ -49,14 +49,23 @@ GeneMap::GeneMap(const Config& config, const std::vector<std::string>& joint_nam
     genes.push_back(g);
   }
   std::vector<double> hold(joint_names.size(), 0.0);
+  std::vector<std::string> where(joint_names.size());
   if (const auto held = config.optional_section("hold_deg")) {
     for (const auto& name : held->keys()) {
       const int j = index_of(joint_names, name);
       if (j < 0) held->fail(name, fmt::format("no joint named '{}' in the model; joints: {}", name, joined(joint_names)));
+      // A gene sets this joint every move: a hold would be silently ignored.
+      for (std::size_t i = 0; i < genes.size(); ++i)
+        if (genes[i].joint == name)
+          held->fail(name, fmt::format("joint '{}' is driven by gene {} (genes.joints[{}]); hold_deg is for the "
+                                       "joints no gene drives",
+                                       name, i, i));
       hold[static_cast<std::size_t>(j)] = held->get_number(name, 0.0, -360.0, 360.0) * kDegToRad;
+      where[static_cast<std::size_t>(j)] = held->where(name);
     }
   }
   *this = GeneMap(std::move(genes), joint_names, std::move(hold));
+  hold_where_ = std::move(where);
 }
 
 GeneMap::GeneMap(std::vector<GeneJoint> genes, std::vector<std::string> joint_names,
@@ -77,6 +86,21 @@ GeneMap::GeneMap(std::vector<GeneJoint> genes, std::vector<std::string> joint_na
 std::vector<std::string> GeneMap::clamp_to(const std::vector<std::pair<double, double>>& limits_rad) {
   require(limits_rad.size() == joint_names_.size(),
           fmt::format("gene map: {} joint limits for {} joints", limits_rad.size(), joint_names_.size()));
+  // Held joints first: a held value is commanded as it is, never clamped.
+  const double tol_rad = kLimitToleranceDeg * kDegToRad;
+  for (std::size_t j = 0; j < joint_names_.size(); ++j) {
+    if (std::find(index_.begin(), index_.end(), static_cast<int>(j)) != index_.end()) continue;  // a gene's
+    const auto [lo_rad, hi_rad] = limits_rad[j];
+    if (hold_rad_[j] >= lo_rad - tol_rad && hold_rad_[j] <= hi_rad + tol_rad) continue;
+    const std::string limits =
+        fmt::format("outside joint '{}''s limits [{:.3f}, {:.3f}] deg", joint_names_[j], lo_rad / kDegToRad,
+                    hi_rad / kDegToRad);
+    if (j < hold_where_.size() && !hold_where_[j].empty())
+      throw Error(fmt::format("{}: held value {} deg is {}", hold_where_[j], hold_rad_[j] / kDegToRad, limits));
+    throw Error(fmt::format("joint '{}' is held at {} deg (no gene drives it, no hold_deg names it), {}; give it a "
+                            "genes.hold_deg within its limits",
+                            joint_names_[j], hold_rad_[j] / kDegToRad, limits));
+  }
   std::vector<std::string> warnings;
   for (std::size_t i = 0; i < genes_.size(); ++i) {
     auto& g = genes_[i];

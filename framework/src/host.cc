@@ -1,4 +1,5 @@
 #include "cgda/host.h"
+#include "text.h"
 
 #include <algorithm>
 #include <chrono>
@@ -81,7 +82,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
       throw Error(fmt::format("--set {}: expected KEY=VALUE (e.g. --set optimizer.population=20), found no '='",
-                              assignment));
+                              internal::excerpt(assignment)));
     config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
   }
   if (options.seed) config.set("run.seed", std::to_string(*options.seed));

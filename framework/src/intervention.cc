@@ -15,7 +15,7 @@ std::vector<Intervention> read_interventions(const Config& config) {
       t.fail(by_step ? "at_time_s" : "",
              by_step ? "expected either after_step or at_time_s, found both"
                      : "expected after_step = k (after the k-th motor execution) or at_time_s = t, found neither");
-    if (by_step) iv.after_step = static_cast<int>(t.get_int("after_step", 1, 1, 1000000));
+    if (by_step) iv.after_step = t.get_int_as<int>("after_step", 1, 1, 1000000);
     if (by_time) iv.at_time_s = t.get_number("at_time_s", 0.0, 0.0, 1e9);
     iv.params = t;
     out.push_back(std::move(iv));

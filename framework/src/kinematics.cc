@@ -1,5 +1,6 @@
 #include "cgda/kinematics.h"
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -73,14 +74,19 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
       mj.parent_link = j->parent_link_name;
       mj.child_link = j->child_link_name;
       mj.origin = to_isometry(j->parent_to_joint_origin_transform);
+      // urdfdom reads "nan" and "inf" as numbers: no such pose goes on.
+      require(mj.origin.matrix().allFinite(),
+              fmt::format("{}: joint '{}': <origin> is not finite", urdf_file.string(), j->name));
       switch (j->type) {
         case urdf::Joint::REVOLUTE: {
           mj.movable = true;
           const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-          require(axis.norm() > 1e-9, fmt::format("{}: joint '{}' has a zero axis", urdf_file.string(), j->name));
+          require(axis.allFinite() && axis.norm() > 1e-9,
+                  fmt::format("{}: joint '{}' has a zero or non-finite axis", urdf_file.string(), j->name));
           mj.axis = axis.normalized();
-          require(j->limits != nullptr && j->limits->lower <= j->limits->upper,
-                  fmt::format("{}: revolute joint '{}' needs <limit lower upper> with lower <= upper",
+          require(j->limits != nullptr && std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
+                      j->limits->lower <= j->limits->upper,
+                  fmt::format("{}: revolute joint '{}' needs <limit lower upper> with finite lower <= upper",
                               urdf_file.string(), j->name));
           mj.lower = j->limits->lower;
           mj.upper = j->limits->upper;

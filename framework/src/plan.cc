@@ -10,7 +10,7 @@ namespace cgda {
 GoalByGoalOptions GoalByGoalOptions::read(const Config& config) {
   GoalByGoalOptions o;
   o.termination = read_termination(config);
-  if (config.has("scale_by")) o.scale_by = static_cast<int>(config.get_int("scale_by", 1, 1, 1000000));
+  if (config.has("scale_by")) o.scale_by = config.get_int_as<int>("scale_by", 1, 1, 1000000);
   o.reinitialise = config.get_bool("reinitialise", false);
   return o;
 }

@@ -310,6 +310,11 @@ Entry locate(const std::vector<fs::path>& paths, PluginKind kind, const std::str
     for (const auto& e : s.found) {
       if (e.plugin.info.kind != kind) continue;
       list += fmt::format("{}{} ({})", list.empty() ? "" : ", ", e.plugin.name, e.plugin.library.string());
+      // The distance is at least the length difference: a name far from
+      // this one in length (a megabyte of it) is no misspelling of it.
+      const std::size_t gap = name.size() > e.plugin.name.size() ? name.size() - e.plugin.name.size()
+                                                                  : e.plugin.name.size() - name.size();
+      if (gap > std::max<std::size_t>(2, name.size() / 3)) continue;
       const std::size_t d = internal::edit_distance(name, e.plugin.name);
       if (d < best_d) {
         best_d = d;
@@ -319,7 +324,8 @@ Entry locate(const std::vector<fs::path>& paths, PluginKind kind, const std::str
     const std::string hint = !best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)
                                  ? fmt::format(" (did you mean '{}'?)", best)
                                  : "";
-    throw Error(fmt::format("no {} plugin named '{}'{}; {} plugins found: {}; searched: {}", kind_name, name, hint,
+    throw Error(fmt::format("no {} plugin named '{}'{}; {} plugins found: {}; searched: {}", kind_name,
+                            internal::excerpt(name), hint,
                             kind_name, list.empty() ? "none" : list, join_paths(paths)));
   }
   return *match;

@@ -106,7 +106,7 @@ void check_key(const Config& table, const std::string& rel, const std::string& k
     return;
   }
   const char* kind = to_string(plugin.info.kind);
-  std::string msg = fmt::format("{} '{}' takes no key '{}'", kind, plugin.name, key);
+  std::string msg = fmt::format("{} '{}' takes no key '{}'", kind, plugin.name, internal::excerpt(key));
   std::vector<std::string> names;
   for (const auto& k : d.keys) names.push_back(k.name);
   if (auto near = internal::closest(key, names)) msg += fmt::format(" (did you mean '{}'?)", *near);
@@ -175,7 +175,7 @@ Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& t
                           to_string(elsewhere->info.kind), article(kind_name), kind_name);
       else
         msg = fmt::format("names no {} plugin ({} plugins: {})", kind_name, kind_name, join(catalog.names()));
-      msg += fmt::format(", and {} '{}' takes no table '{}' ({})", kind_name, name, key, keys_of(own));
+      msg += fmt::format(", and {} '{}' takes no table '{}' ({})", kind_name, name, internal::excerpt(key), keys_of(own));
       std::vector<std::string> candidates = catalog.names();
       const auto own_keys = top_level_keys(own.description);
       candidates.insert(candidates.end(), own_keys.begin(), own_keys.end());

@@ -7,8 +7,8 @@ namespace cgda {
 
 Termination read_termination(const Config& config) {
   Termination t;
-  t.max_generations = static_cast<int>(config.get_int("tc", 300, 0, 1000000));
-  t.max_stagnation = static_cast<int>(config.get_int("tcf", 75, 1, 1000000));
+  t.max_generations = config.get_int_as<int>("tc", 300, 0, 1000000);
+  t.max_stagnation = config.get_int_as<int>("tcf", 75, 1, 1000000);
   t.target_fitness = config.get_number("target_fitness", 0.0);
   return t;
 }

@@ -26,6 +26,12 @@ ParseResult parse_double(std::string_view token, double* value);
 // Shortest text that reads back as the same double, bit for bit.
 std::string format_double(double value);
 
+// At most `max` bytes of `text` for an error message: longer text is cut
+// (not inside a UTF-8 sequence) and marked "…(N bytes)", N its whole size,
+// so that a message never echoes megabytes of bad input.
+inline constexpr std::size_t kExcerptBytes = 80;
+std::string excerpt(std::string_view text, std::size_t max = kExcerptBytes);
+
 // Levenshtein distance, for "did you mean" in config and plugin errors.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 

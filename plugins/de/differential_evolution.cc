@@ -14,12 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 DifferentialEvolution::DifferentialEvolution(const Config& config) {
-  const auto population = config.get_int("population", 20);
-  if (population < 4)
-    config.fail("population",
-                fmt::format("expected an integer >= 4 (a target and three distinct donors), found {}", population));
-  if (population > 1000000) config.fail("population", fmt::format("expected at most 1000000, found {}", population));
-  population_size_ = static_cast<int>(population);
+  // At least a target and three distinct donors; range-checked before narrowing.
+  population_size_ = config.get_int_as<int>("population", 20, 4, 1000000);
   weight_ = config.get_number("differential_weight", 0.5);
   if (!(weight_ > 0 && weight_ <= 2))
     config.fail("differential_weight", fmt::format("expected F in (0, 2], found {}", weight_));

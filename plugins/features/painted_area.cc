@@ -10,8 +10,8 @@
 namespace cgda::features {
 
 PaintedArea::PaintedArea(const Config& c) {
-  options_.rows = static_cast<int>(c.get_int("rows", 8, 1, 256));
-  options_.cols = static_cast<int>(c.get_int("cols", 8, 1, 256));
+  options_.rows = c.get_int_as<int>("rows", 8, 1, 256);
+  options_.cols = c.get_int_as<int>("cols", 8, 1, 256);
   options_.brightness_threshold = c.get_number("brightness_threshold", 130, 1, 254);
   options_.saturation_threshold = c.get_number("saturation_threshold", 60, 1, 254);
   options_.min_wall_fraction = c.get_number("min_wall_fraction", 0.01, 1e-6, 1);

@@ -84,9 +84,9 @@ Alignment map_demonstrations(std::vector<Demonstration>& demos, const Mapping& m
 
 GeometricImitation::GeometricImitation(const Config& c) {
   (void)read_termination(c);  // every strategy's keys; nothing here evolves
-  k_ = static_cast<int>(c.get_int("K", 7, 1, 100));
-  t_ = static_cast<int>(c.get_int("T", 600, 2, 100000));
-  moves_ = static_cast<int>(c.get_int("moves", 0, 0, 100000));
+  k_ = c.get_int_as<int>("K", 7, 1, 100);
+  t_ = c.get_int_as<int>("T", 600, 2, 100000);
+  moves_ = c.get_int_as<int>("moves", 0, 0, 100000);
 
   const fs::path data_dir = c.has("data_dir") ? c.get_path("data_dir") : fs::path(c.source()).parent_path();
   const auto specs = c.get_strings("sources");
@@ -164,7 +164,7 @@ GeometricImitation::GeometricImitation(const Config& c) {
   model_.link_index(world.tool.link, c.where("world"));
   chain_ = model_.chain(world.tool.link, world.tool.offset, Eigen::Isometry3d(Eigen::Translation3d(world.root_offset)));
   ik_.tolerance_m = c.get_number("ik_tolerance_m", 1e-3, 1e-9, 1.0);
-  ik_.max_iterations = static_cast<int>(c.get_int("ik_max_iterations", 100, 1, 100000));
+  ik_.max_iterations = c.get_int_as<int>("ik_max_iterations", 100, 1, 100000);
   ik_.damping = c.get_number("ik_damping", 0.05, 0.0, 10.0);
   if (c.has("plot")) plot_ = c.get_path("plot", false);
 }

@@ -38,8 +38,8 @@ constexpr double kGridLine = 0.04;  // line half-width, fraction of a cell side
 class PaintableSurface final : public WorldObject {
  public:
   explicit PaintableSurface(const Config& c)
-      : rows_(static_cast<int>(c.get_int("rows", 8, 1, 256))),
-        cols_(static_cast<int>(c.get_int("cols", 8, 1, 256))),
+      : rows_(c.get_int_as<int>("rows", 8, 1, 256)),
+        cols_(c.get_int_as<int>("cols", 8, 1, 256)),
         cell_width_(c.get_number("cell_width_m", 0.09, 1e-3, 10)),
         cell_height_(c.get_number("cell_height_m", 0.065, 1e-3, 10)),
         touch_(c.get_number("touch_m", 0.005, 0, 1)),

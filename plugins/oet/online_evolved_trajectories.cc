@@ -41,10 +41,10 @@ Bounds move_bounds(const GeneMap& genes, const SensorData& sensors, double max_m
 
 OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
   termination_ = read_termination(config);
-  otc_ = static_cast<int>(config.get_int("otc", 30));
-  if (otc_ < 1) config.fail("otc", fmt::format("expected an integer >= 1 (the most motor executions), found {}", otc_));
+  // Range-checked before narrowing (4294967297 is no otc of 1).
+  otc_ = config.get_int_as<int>("otc", 30, 1, 1000000);
   reinitialise_ = config.get_bool("reinitialise", false);
-  if (config.has("window")) window_ = static_cast<int>(config.get_int("window", 1, 1, 1000000));
+  if (config.has("window")) window_ = config.get_int_as<int>("window", 1, 1, 1000000);
   skip_futile_moves_ = config.get_bool("skip_futile_moves", false);
   reinitialise_on_retry_ = config.get_bool("reinitialise_on_retry", false);
   persist_to_goal_ = config.get_bool("persist_to_goal", false);
@@ -58,7 +58,7 @@ OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
 PluginDescription OnlineEvolvedTrajectories::describe() {
   auto keys = termination_keys();
   keys.insert(keys.end(), {
-      {"otc", "integer", "30", "", "most motor executions, at least 1; tc and tcf are divided by it per step, "
+      {"otc", "integer", "30", "", "most motor executions, 1 to 1000000; tc and tcf are divided by it per step, "
                                    "rounding up", false},
       {"reinitialise", "bool", "false", "", "a new random population per step, instead of carrying the last one over",
        false},

@@ -27,8 +27,8 @@ std::uint64_t next(std::uint64_t& s) {
 }  // namespace
 
 VirtualCamera VirtualCamera::from_config(const Config& c) {
-  const int w = static_cast<int>(c.get_int("width", 320, 16, 8192));
-  const int h = static_cast<int>(c.get_int("height", 240, 16, 8192));
+  const int w = c.get_int_as<int>("width", 320, 16, 8192);
+  const int h = c.get_int_as<int>("height", 240, 16, 8192);
   const double fov = c.get_number("fov_deg", 60, 1, 170);
   const Eigen::Vector3d pos = read_vec3(c, "position_xyz");
   const Eigen::Vector3d at = read_vec3(c, "look_at_xyz");

@@ -12,6 +12,7 @@ namespace cgda::sst {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxPopulation = 1000000;
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -44,8 +45,9 @@ void validate(const Parameters& p, Fail&& fail) {
 Parameters read(const Config& config) {
   Parameters p;
   const auto fail = [&](std::string_view key, const std::string& what) { config.fail(key, what); };
-  p.population = static_cast<int>(config.get_int("population", 10));
-  p.tournament = static_cast<int>(config.get_int("tournament", 3));
+  // Range-checked before narrowing (4294967306 is no population of 10).
+  p.population = config.get_int_as<int>("population", 10, 2, kMaxPopulation);
+  p.tournament = config.get_int_as<int>("tournament", 3, 3, kMaxPopulation);
   p.mutation_probability = config.get_number("mutation_probability", 0.6);
   if (config.has("crossovers")) {
     p.crossovers.clear();
@@ -75,7 +77,7 @@ SteadyStateTournament::SteadyStateTournament(const Config& config) : parameters_
 PluginDescription SteadyStateTournament::describe() {
   return {"Steady State Tournament (docs/algorithms.md §5): the best of a random tournament breed a child that replaces its worst",
           {
-              {"population", "integer", "10", "", "individuals (the paper's 10), at least 2", false},
+              {"population", "integer", "10", "", "individuals (the paper's 10), 2 to 1000000", false},
               {"tournament", "integer", "3", "",
                "tournament size, 3 to `population` (two parents and the one their child replaces)", false},
               {"mutation_probability", "number", "0.6", "", "probability that a child is mutated, in [0, 1]", false},

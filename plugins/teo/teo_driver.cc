@@ -17,6 +17,7 @@
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
+#include "cgda/kinematics.h"
 #include "velocity_limited_path.h"
 
 namespace cgda::teo {
@@ -67,6 +68,24 @@ std::map<std::string, std::pair<double, double>> read_limits_csv(const std::file
     }
   }
   return out;
+}
+
+// Limits this close beyond the URDF's [rad] are the URDF's (a config rounds
+// them outward to 6 decimals).
+constexpr double kUrdfTolerance = 1e-6;
+
+// The URDF's limits of `joint`; a joint the model does not have is an
+// error at the part's `joints`.
+std::pair<double, double> urdf_limits(const RobotModel& model, const Config& part, const std::string& joint) {
+  const auto& names = model.joint_names();
+  const auto it = std::find(names.begin(), names.end(), joint);
+  if (it == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    part.fail("joints", fmt::format("joint '{}' is not a movable joint of the URDF {}; its joints: {}", joint,
+                                    model.file().string(), list));
+  }
+  return model.joint_limits()[static_cast<std::size_t>(it - names.begin())];
 }
 
 void check_options(const TeoOptions& o) {
@@ -125,6 +144,10 @@ PluginDescription TeoDriver::describe() {
               {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
               {"limits_csv", "path", "", "",
                "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
+              {"model", "path", "", "",
+               "the robot's URDF: every limit must lie within its limits (1e-6 rad); its limits for parts "
+               "without lower/upper or limits_csv",
+               false},
               {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
               {"parts", "tables", "", "",
                "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics",
@@ -153,6 +176,17 @@ TeoOptions TeoOptions::from_config(const Config& config) {
 
   std::optional<std::map<std::string, std::pair<double, double>>> csv;
   if (config.has("limits_csv")) csv = read_limits_csv(config.get_path("limits_csv"));
+  // The robot's URDF (what the mental model moves): limits are checked
+  // against it, so that the driver never commands beyond the model.
+  std::optional<RobotModel> model;
+  if (config.has("model")) {
+    const auto file = config.get_path("model");
+    try {
+      model = RobotModel::load(file);
+    } catch (const Error& e) {
+      config.fail("model", e.what());
+    }
+  }
   for (const auto& linked : link.parts) {
     const Config& t = linked.table;
     BodyPart part;
@@ -176,8 +210,30 @@ TeoOptions TeoOptions::from_config(const Config& config) {
         part.lower.push_back(it->second.first);
         part.upper.push_back(it->second.second);
       }
+    } else if (model) {
+      for (const auto& joint : part.joints) {
+        const auto [lo, hi] = urdf_limits(*model, t, joint);
+        part.lower.push_back(lo);
+        part.upper.push_back(hi);
+      }
     } else {
-      t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv in the robot table");
+      t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv or model in the robot table");
+    }
+    if (model) {
+      const bool own = t.has("lower") || t.has("upper");
+      for (std::size_t i = 0; i < part.joints.size() && i < part.lower.size() && i < part.upper.size(); ++i) {
+        const auto [lo, hi] = urdf_limits(*model, t, part.joints[i]);
+        const auto refuse = [&](const char* key, const char* which, double v, double limit) {
+          const std::string what =
+              fmt::format("joint '{}': {} limit {} rad lies beyond the URDF's {} rad ({}, allowed [{}, {}] rad); a "
+                          "limit outside the model's is refused",
+                          part.joints[i], which, v, limit, model->file().string(), lo, hi);
+          if (own) t.fail(fmt::format("{}[{}]", key, i), what);
+          config.fail("limits_csv", what);
+        };
+        if (part.lower[i] < lo - kUrdfTolerance) refuse("lower", "lower", part.lower[i], lo);
+        if (part.upper[i] > hi + kUrdfTolerance) refuse("upper", "upper", part.upper[i], hi);
+      }
     }
     o.parts.push_back(std::move(part));
   }

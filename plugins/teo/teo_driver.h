@@ -46,7 +46,10 @@ struct TeoOptions {
   // stale_after_s, startup_timeout_s, limits_csv, [dds], [[parts]]
   // {lower, upper}. Limits come
   // from the part (lower/upper [rad]) or else from limits_csv (columns
-  // "Joint", "Soft Min", "Soft Max" [rad], e.g. TEO's joint_limits.csv).
+  // "Joint", "Soft Min", "Soft Max" [rad], e.g. TEO's joint_limits.csv),
+  // or else from `model`, the robot's URDF. With `model`, every joint must
+  // be one of the URDF's and every limit within the URDF's (1e-6 rad for
+  // rounding): a limit beyond what the model allows is an error.
   static TeoOptions from_config(const Config& config);
 };
 

@@ -1,6 +1,7 @@
 // Config: typed reads, positions in every message, unknown keys, --set.
 #include "cgda/config.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -135,6 +136,39 @@ TEST(ConfigTest, OutOfRangeNamesTheRange) {
   EXPECT_THAT(error_of([&] { o.get_int("n", 1, 1, 100); }),
               HasSubstr("key 'o.n': expected an integer in [1, 100], found -2"));
   EXPECT_THAT(error_of([&] { o.get_number("nan_value"); }), HasSubstr("expected a finite number, found float nan"));
+}
+
+// Integers are checked in 64 bits before a caller narrows them, and the
+// message quotes the value as written (hex stays hex).
+TEST(ConfigTest, IntegersAreRangeCheckedBeforeNarrowing) {
+  Config c = Config::parse("[o]\nbig = 4294967306\nhex = 0x10000000A\nmax = 9223372036854775807\nok = 12\n",
+                           "i.toml");
+  const Config o = c.section("o");
+  EXPECT_THAT(error_of([&] { o.get_int_as<int>("big", 10, 2, 1000); }),
+              HasSubstr("i.toml:2:1: key 'o.big': expected an integer in [2, 1000], found 4294967306"));
+  EXPECT_THAT(error_of([&] { o.get_int_as<int>("hex", 10, 2, 1000); }),
+              HasSubstr("expected an integer in [2, 1000], found 0x10000000A"));
+  // The whole of int by default: 2^63 - 1 is no int (it would narrow to -1).
+  EXPECT_THAT(error_of([&] { o.get_int_as<int>("max", 10); }),
+              HasSubstr("expected an integer in [-2147483648, 2147483647], found 9223372036854775807"));
+  EXPECT_THAT(error_of([&] { o.get_int_as<std::uint16_t>("big", 1); }), HasSubstr("in [0, 65535]"));
+  EXPECT_EQ(o.get_int_as<int>("ok", 1, 0, 20), 12);
+  EXPECT_EQ(o.get_int_as<int>("absent", 7, 0, 20), 7);
+  Config d;
+  EXPECT_THAT(error_of([&] { d.set("o.n", "99999999999999999999"); }),
+              HasSubstr("--set o.n: expected an integer in the 64-bit range [-9223372036854775808, "
+                        "9223372036854775807], found 99999999999999999999"));
+  d.set("o.word", "ten");  // a bare word that is no number is still a string
+  EXPECT_EQ(d.section("o").get_string("word"), "ten");
+}
+
+// A message quotes at most 80 bytes of a bad value.
+TEST(ConfigTest, MessagesQuoteAnExcerptOfALongValue) {
+  const std::string huge(100000, 'x');
+  Config c = Config::parse("[o]\ns = \"" + huge + "\"\n", "l.toml");
+  const std::string e = error_of([&] { c.section("o").get_int("s"); });
+  EXPECT_THAT(e, HasSubstr("found string \"" + std::string(80, 'x') + "\u2026(100000 bytes)\""));
+  EXPECT_LT(e.size(), 300u);
 }
 
 TEST(ConfigTest, MissingKeyPointsAtItsTable) {

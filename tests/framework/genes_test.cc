@@ -12,6 +12,7 @@
 namespace cgda {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -32,6 +33,41 @@ TEST(GeneMap, MapsGenesToJointsWithSignOffsetAndHeldValues) {
   EXPECT_DOUBLE_EQ(joints[0], (-20 + 10) * kDeg);  // a = -gene + 10
   EXPECT_DOUBLE_EQ(joints[1], (40 - 5) * kDeg);    // b = gene - 5
   EXPECT_DOUBLE_EQ(joints[3], 45 * kDeg);          // d held
+}
+
+// hold_deg is for the joints no gene drives, within their limits.
+TEST(GeneMap, RefusesAHoldOnAGeneJointOrBeyondTheLimits) {
+  const std::string genes = "[genes]\njoints = [{ joint = \"a\", lower_deg = -10.0, upper_deg = 10.0 }]\n";
+  Config on_gene = Config::parse(genes + "hold_deg = { a = 5.0 }\n", "g.toml");
+  try {
+    GeneMap(on_gene.section("genes"), kJoints);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("g.toml:3:"), HasSubstr("key 'genes.hold_deg.a': joint 'a' is driven by gene 0")));
+  }
+  const std::vector<std::pair<double, double>> limits(4, {-20 * kDeg, 20 * kDeg});
+  Config beyond = Config::parse(genes + "hold_deg = { c = 30.0 }\n", "g.toml");
+  GeneMap map(beyond.section("genes"), kJoints);
+  try {
+    map.clamp_to(limits);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("key 'genes.hold_deg.c': held value 30 deg is outside joint 'c''s limits "
+                                    "[-20.000, 20.000] deg"));
+  }
+  // An unlisted joint is held at 0: outside limits that exclude 0, an error too.
+  GeneMap zero(Config::parse(genes, "g.toml").section("genes"), kJoints);
+  std::vector<std::pair<double, double>> shifted = limits;
+  shifted[3] = {10 * kDeg, 20 * kDeg};
+  try {
+    zero.clamp_to(shifted);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("joint 'd' is held at 0 deg"));
+  }
+  Config inside = Config::parse(genes + "hold_deg = { c = 19.0 }\n", "g.toml");
+  GeneMap ok(inside.section("genes"), kJoints);
+  EXPECT_TRUE(ok.clamp_to(limits).empty());
 }
 
 TEST(GeneMap, FromJointsInvertsToJointsInAnyJointOrder) {

@@ -12,7 +12,7 @@ namespace {
 
 class TestOptimizer final : public Optimizer {
  public:
-  explicit TestOptimizer(const Config& config) : population_(static_cast<int>(config.get_int("population", 8, 1, 10000))) {}
+  explicit TestOptimizer(const Config& config) : population_(config.get_int_as<int>("population", 8, 1, 10000)) {}
 
   static PluginDescription describe() {
     return {"Seeded random search (test-only)",

@@ -12,8 +12,8 @@ namespace {
 class TestStrategy final : public Strategy {
  public:
   explicit TestStrategy(const Config& config) {
-    termination_.max_generations = static_cast<int>(config.get_int("tc", 20, 0, 100000));
-    termination_.max_stagnation = static_cast<int>(config.get_int("tcf", 5, 1, 100000));
+    termination_.max_generations = config.get_int_as<int>("tc", 20, 0, 100000);
+    termination_.max_stagnation = config.get_int_as<int>("tcf", 5, 1, 100000);
     termination_.target_fitness = config.get_number("target", 0.0);
   }
   static PluginDescription describe() {

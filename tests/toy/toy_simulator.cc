@@ -15,7 +15,7 @@ constexpr double kLimit = std::numbers::pi;  // both joints in [-180, 180] deg
 }  // namespace
 
 ToySimulator::ToySimulator(const Config& config) {
-  cells_ = static_cast<int>(config.get_int("cells", 10, 1, 1000));
+  cells_ = config.get_int_as<int>("cells", 10, 1, 1000);
   wall_lower_deg_ = config.get_number("wall_lower_deg", 0.0, -180, 180);
   wall_upper_deg_ = config.get_number("wall_upper_deg", 90.0, -180, 180);
   if (!(wall_lower_deg_ < wall_upper_deg_))

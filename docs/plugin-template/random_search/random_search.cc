@@ -14,7 +14,7 @@ class RandomSearch final : public cgda::Optimizer {
  public:
   // Read every key here: the host reports keys nobody read as unknown.
   explicit RandomSearch(const cgda::Config& config)
-      : samples_(static_cast<int>(config.get_int("samples", 10, 1, 100000))) {}
+      : samples_(config.get_int_as<int>("samples", 10, 1, 100000)) {}
 
   // Every key the constructor reads, declared: the host checks a config
   // against this before the plugin is made, and `cgda-host --describe

@@ -302,7 +302,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration,-t", timeout_s,
                  "Give up after S seconds (default: 3 for --list, no limit when printing a topic)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cgda::cli::kSeconds);
   app.add_option("--domain,-d", domain, "DDS domain id (default: the --config [dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--type", type, "DDS type name, when discovery does not tell it (e.g. cgda::msg::JointState)");

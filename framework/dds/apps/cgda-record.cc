@@ -300,14 +300,14 @@ int main(int argc, char** argv) {
   app.add_option("--duration,-t", duration_s,
                  "Stop after S seconds (--features: from the first sample; default: at --count, or\n"
                  "SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cgda::cli::kSeconds);
   app.add_option("--count,-n", count, "Stop after N samples")->check(CLI::NonNegativeNumber);
   app.add_option("--rate", rate_hz,
                  "Samples per second (--topic: default every sample; --features: default 10)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cgda::cli::kNonNegative);
   app.add_option("--startup-timeout", startup_timeout_s,
                  "--features: seconds to wait for the first sample of every stream (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(cgda::cli::kPositiveSeconds);
   std::optional<int> domain;
   app.add_option("--domain,-d", domain,
                  "DDS domain id (default: --features: the config's [robot.dds] domain; else env CGDA_DOMAIN,\n"

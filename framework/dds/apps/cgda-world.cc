@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--config,-c", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
   app.add_option("--duration,-t", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cgda::cli::kSeconds);
   std::optional<int> domain;
   app.add_option("--domain,-d", domain, "DDS domain id (default: the config's [dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       const std::size_t eq = assignment.find('=');
       if (eq == std::string::npos || eq == 0)
         throw cgda::Error(fmt::format("--set {}: expected KEY=VALUE (e.g. --set robot.max_velocity=3), found no '='",
-                                      assignment));
+                                      cgda::cli::excerpt(assignment)));
       config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
     }
     cgda::dds::WorldServerOptions options;

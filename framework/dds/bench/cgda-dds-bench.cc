@@ -182,10 +182,11 @@ int main(int argc, char** argv) {
   int width = 640;
   int height = 480;
   app.add_option("--domain,-d", domain_option, "DDS domain id (default: env CGDA_DOMAIN, else 0)")->check(CLI::Range(0, dds::kMaxDomainId));
-  app.add_option("--samples", samples, "command round trips")->check(CLI::PositiveNumber);
-  app.add_option("--duration,-t", seconds, "camera stream duration [s]")->check(CLI::PositiveNumber);
-  app.add_option("--width", width, "frame width [pixel]")->check(CLI::PositiveNumber);
-  app.add_option("--height", height, "frame height [pixel]")->check(CLI::PositiveNumber);
+  app.add_option("--samples", samples, "command round trips")->check(CLI::Range(1, 10000000));
+  app.add_option("--duration,-t", seconds, "camera stream duration [s]")->check(cgda::cli::kPositiveSeconds);
+  // Bounded so that width * height * 3 (a frame's bytes) fits an int.
+  app.add_option("--width", width, "frame width [pixel]")->check(CLI::Range(1, 8192));
+  app.add_option("--height", height, "frame height [pixel]")->check(CLI::Range(1, 8192));
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   int domain = 0;

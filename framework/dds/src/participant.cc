@@ -76,14 +76,13 @@ bool uses_xml_profile(const ParticipantOptions& options) {
 
 ParticipantOptions ParticipantOptions::from_config(const Config& dds) {
   ParticipantOptions options;
-  if (dds.has("domain")) options.domain_id = static_cast<int>(dds.get_int("domain", 0, 0, kMaxDomainId));
+  if (dds.has("domain")) options.domain_id = dds.get_int_as<int>("domain", 0, 0, kMaxDomainId);
   options.name = dds.get_string("name", options.name);
   if (dds.has("interfaces")) options.interfaces = dds.get_strings("interfaces");
   if (dds.has("peers")) options.peers = dds.get_strings("peers");
   options.max_initial_peers_range =
-      static_cast<int>(dds.get_int("max_initial_peers_range", options.max_initial_peers_range, 1, 120));
-  options.shm_segment_bytes = static_cast<int>(
-      dds.get_int("shm_segment_bytes", options.shm_segment_bytes, 64 * 1024, 1024 * 1024 * 1024));
+      dds.get_int_as<int>("max_initial_peers_range", options.max_initial_peers_range, 1, 120);
+  options.shm_segment_bytes = dds.get_int_as<int>("shm_segment_bytes", options.shm_segment_bytes, 64 * 1024, 1024 * 1024 * 1024);
   options.announcement_period_s =
       dds.get_number("announcement_period_s", options.announcement_period_s, 0.01, 60.0);
   options.profile = dds.get_string("profile", options.profile);

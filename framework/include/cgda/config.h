@@ -3,12 +3,15 @@
 // the file, line, column and dotted key, what was expected and what was found.
 #pragma once
 
+#include <concepts>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace cgda {
@@ -67,6 +70,19 @@ class Config {
   double get_number(std::string_view key, double def, double lo, double hi) const;
   std::int64_t get_int(std::string_view key, std::int64_t def, std::int64_t lo,
                        std::int64_t hi) const;
+  // An integer for a narrower type T (int, std::size_t, ...): range-checked
+  // in 64 bits against [lo, hi] (by default T's whole range) before it is
+  // narrowed, so that 4294967306 for an int is an error naming the range
+  // and the value as written, never 10. Read every integer a plugin keeps
+  // in anything but std::int64_t through this (or the ranged get_int).
+  template <std::integral T>
+  T get_int_as(std::string_view key, T def, T lo = std::numeric_limits<T>::min(),
+               T hi = std::numeric_limits<T>::max()) const {
+    static_assert(sizeof(T) < sizeof(std::int64_t) || std::is_signed_v<T>,
+                  "a 64-bit unsigned key: read it with get_int and a range within int64");
+    return static_cast<T>(get_int(key, static_cast<std::int64_t>(def), static_cast<std::int64_t>(lo),
+                                  static_cast<std::int64_t>(hi)));
+  }
   // One of a fixed set of strings.
   std::string get_choice(std::string_view key, const std::string& def,
                          const std::vector<std::string>& choices) const;

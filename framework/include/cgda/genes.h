@@ -40,7 +40,8 @@ class GeneMap {
   // paper's [-15, 100] deg exceeds some of TEO's joints) and returns one
   // warning per gene whose bounds move by more than 1e-6 deg; a bound within
   // 1e-6 deg of its limit is set to the limit silently. Bounds entirely
-  // outside the limits throw.
+  // outside the limits throw, and so does a held value outside its joint's
+  // limits (a hold_deg the robot could never reach).
   std::vector<std::string> clamp_to(const std::vector<std::pair<double, double>>& limits_rad);
   // Full joint vector [rad] for one DoF-sized slice of genes [deg].
   void to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const;
@@ -60,6 +61,9 @@ class GeneMap {
   std::vector<std::string> joint_names_;
   std::vector<int> index_;        // joint index of each gene
   std::vector<double> hold_rad_;  // full vector of held values
+  // Per joint, where its held value was configured ("FILE:LINE:COL: key
+  // 'genes.hold_deg.x'"); empty for a joint held at 0 by default.
+  std::vector<std::string> hold_where_;
 };
 
 }  // namespace cgda

@@ -21,6 +21,7 @@ namespace cgda::teo {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::AllOf;
 using testing::HasSubstr;
 
 // One DDS domain per test case (ctest runs them in parallel); plugins/teo owns 150..169.
@@ -224,6 +225,41 @@ upper = [0.5]
   EXPECT_NEAR(o.parts[0].lower[0], -0.856083998103219, 1e-15);  // Soft Min of r_shoulder_pitch
   EXPECT_NEAR(o.parts[0].upper[1], 0.85870199198121, 1e-15);    // Soft Max of r_elbow_pitch
   EXPECT_EQ(o.parts[1].lower, std::vector<double>{-0.5});
+}
+
+// With `model` (the URDF), no limit may lie beyond the URDF's; parts
+// without limits take the URDF's.
+TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
+  const std::string model = "model = \"" CGDA_SOURCE_DIR "/configs/teo/teo.urdf\"\n";
+  auto message = [&](const std::string& toml) {
+    try {
+      TeoOptions::from_config(Config::parse(model + toml, "robot.toml"));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // r_elbow_pitch: the URDF allows [-0.174532925199, 1.74532925199] rad.
+  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.1]\nupper = [2.0]\n"),
+              AllOf(HasSubstr("robot.toml:6:"), HasSubstr("key 'parts[0].upper[0]': joint 'r_elbow_pitch': upper limit 2 "
+                                                          "rad lies beyond the URDF's 1.74532925199 rad")));
+  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.2]\nupper = [1.0]\n"),
+              HasSubstr("key 'parts[0].lower[0]': joint 'r_elbow_pitch': lower limit -0.2 rad"));
+  // TEO's joint_limits.csv is in other axes: its r_shoulder_pitch exceeds the URDF's.
+  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
+                      "[[parts]]\nname = \"r\"\njoints = [\"r_shoulder_pitch\"]\n"),
+              AllOf(HasSubstr("key 'limits_csv'"), HasSubstr("lies beyond the URDF's")));
+  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
+              HasSubstr("joint 'r_nose_yaw' is not a movable joint of the URDF"));
+  // Rounded outward by less than 1e-6 rad: the URDF's limit.
+  const auto o = TeoOptions::from_config(Config::parse(
+      model + "[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\", \"r_wrist_yaw\"]\n"
+              "lower = [-0.174533, -1.570797]\nupper = [1.745330, 1.570797]\n"
+              "[[parts]]\nname = \"t\"\njoints = [\"waist_yaw\"]\n",
+      "robot.toml"));
+  ASSERT_EQ(o.parts.size(), 2u);
+  EXPECT_DOUBLE_EQ(o.parts[1].lower[0], -1.0349802464);  // from the URDF
+  EXPECT_DOUBLE_EQ(o.parts[1].upper[0], 0.8080874437);
 }
 
 TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
