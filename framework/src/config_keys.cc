@@ -117,13 +117,14 @@ void mark_used(Config::State& s, const std::string& full) {
 }
 
 std::optional<std::string> override_of(const Config::State& s, const std::string& full) {
-  // The key itself or a table above it was given with --set.
+  // The key itself or a table or array above it was given with --set
+  // ("action.scales" for "action.scales[0]").
   std::string path = full;
   while (true) {
     if (s.overrides.count(path)) return path;
-    const std::size_t dot = path.rfind('.');
-    if (dot == std::string::npos) return std::nullopt;
-    path.resize(dot);
+    const std::size_t cut = path.find_last_of(".[");
+    if (cut == std::string::npos) return std::nullopt;
+    path.resize(cut);
   }
 }
 

@@ -41,6 +41,9 @@ void merge_into(toml::table& base, toml::table& child) {
     } else if (existing && existing->is_array_of_tables() && node.is_array_of_tables()) {
       for (auto&& element : *node.as_array()) existing->as_array()->push_back(std::move(element));
     } else {
+      // The child's key replaces the base's too, so that a message about
+      // the value points into the file that gave it.
+      if (existing) base.erase(key);
       base.insert_or_assign(key, std::move(node));
     }
   }

@@ -96,8 +96,8 @@ std::vector<std::string> GeneMap::clamp_to(const std::vector<std::pair<double, d
         fmt::format("outside joint '{}''s limits [{:.3f}, {:.3f}] deg", joint_names_[j], lo_rad / kDegToRad,
                     hi_rad / kDegToRad);
     if (j < hold_where_.size() && !hold_where_[j].empty())
-      throw Error(fmt::format("{}: held value {} deg is {}", hold_where_[j], hold_rad_[j] / kDegToRad, limits));
-    throw Error(fmt::format("joint '{}' is held at {} deg (no gene drives it, no hold_deg names it), {}; give it a "
+      throw Error(fmt::format("{}: held value {:g} deg is {}", hold_where_[j], hold_rad_[j] / kDegToRad, limits));
+    throw Error(fmt::format("joint '{}' is held at {:g} deg (no gene drives it, no hold_deg names it), {}; give it a "
                             "genes.hold_deg within its limits",
                             joint_names_[j], hold_rad_[j] / kDegToRad, limits));
   }

@@ -13,6 +13,7 @@ namespace cgda::robustness {
 namespace fs = std::filesystem;
 
 inline constexpr int kFails = -1;
+inline constexpr int kAny = -2;  // any status but a timeout (the case's check() decides)
 
 struct Case {
   std::string name;               // the test's name: letters, digits and '_'
@@ -34,13 +35,14 @@ struct Case {
 // The repository's configs/ (the .toml files, models/, teo/, worlds/)
 // copied to DIR/configs, so that a case can --set or extend them.
 void with_configs(const fs::path& dir);
-// Writes `text` to DIR/name (folders made).
+// Writes `text` to DIR/name (folders made), each kHuge in it replaced by
+// 50 MiB of 'x': a token no message may echo whole (made only when the
+// case runs, so that the table itself stays small).
 void write(const fs::path& dir, const std::string& name, const std::string& text);
+inline const std::string kHuge = "@HUGE@";
 // A toy run config (the test plugins: fast) in DIR/toy.toml and its model.
 void toy_config(const fs::path& dir, const std::string& extra = {});
 
-// 50 MiB of one letter: a token no message may echo whole.
-std::string huge_token();
 inline constexpr std::size_t kHugeBytes = 50u << 20;
 
 std::vector<Case> config_cases();     // configs and --set: integers, NaN, genes, limits, parts

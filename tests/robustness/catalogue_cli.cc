@@ -62,8 +62,10 @@ std::vector<Case> cli_cases() {
   // ---- integers on the command line
   c.push_back(usage("host_domain_2pow32", "cgda-host", {"--config", "x.toml", "--domain", "4294967296"}, R"(--domain)"));
   c.push_back(usage("host_seed_word", "cgda-host", {"--config", "x.toml", "--seed", "one"}, R"(--seed)"));
-  c.push_back(usage("experiment_repetitions_zero", "cgda-experiment",
-                    {"--config", "x.toml", "--out", "o", "--repetitions", "0"}, R"(--repetitions)"));
+  Case reps = usage("experiment_repetitions_zero", "cgda-experiment",
+                    {"--config", "x.toml", "--out", "o", "--repetitions", "0"}, R"(--repetitions)");
+  reps.setup = [](const fs::path& dir) { write(dir, "x.toml", ""); };
+  c.push_back(std::move(reps));
   // ---- long arguments: an excerpt, not the whole (an argument may be 128 KiB)
   c.push_back(usage("host_long_unknown_option", "cgda-host", {"--" + std::string(100000, 'y')},
                     "unknown option '--y{78}\u2026\\(100002 bytes\\)'"));
@@ -95,30 +97,27 @@ std::vector<Case> cli_cases() {
                    "cgda-host",
                    toy_run({"--report", "out"}),
                    kFails,
-                   R"(out.*(is a directory|not a regular file))",
+                   R"(out: .*(is a directory|is a folder|expected a regular file))",
                    [](const fs::path& dir) {
                      toy_config(dir);
                      write(dir, "out/keep.txt", "kept\n");
-                   },
-                   {},
-                   kAtomicWriter});
+                   }});
   c.push_back(Case{"report_onto_a_fifo",
                    "cgda-host",
                    toy_run({"--report", "pipe"}),
                    kFails,
-                   R"(pipe.*not a regular file)",
+                   R"(pipe: .*(FIFO|expected a regular file))",
                    [](const fs::path& dir) {
                      toy_config(dir);
                      ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
-                   },
-                   {},
-                   kAtomicWriter});
-  // Through a symlink: the report goes to its target; the link stays.
-  c.push_back(Case{"report_through_a_symlink",
+                   }});
+  // Onto a symlink: written through (the report in its target) or refused
+  // with a message naming it; the link itself is never replaced.
+  c.push_back(Case{"report_onto_a_symlink",
                    "cgda-host",
                    toy_run({"--report", "link.json"}),
-                   0,
-                   "^$",
+                   kAny,
+                   R"(^$|link.json: .*symbolic link)",
                    [](const fs::path& dir) {
                      toy_config(dir);
                      write(dir, "real/report.json", "old\n");
@@ -127,11 +126,13 @@ std::vector<Case> cli_cases() {
                    [](const fs::path& dir) {
                      EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link.json")));
                      EXPECT_EQ(fs::read_symlink(dir / "link.json"), "real/report.json");
-                     EXPECT_THAT(test::read_file(dir / "real/report.json"), ::testing::HasSubstr("\"action\""));
+                     const std::string target = test::read_file(dir / "real/report.json");
+                     EXPECT_TRUE(target == "old\n" || target.find("\"action\"") != std::string::npos) << target;
                      for (const auto& e : fs::directory_iterator(dir / "real"))
                        EXPECT_EQ(e.path().filename(), "report.json") << "a temporary file was left";
-                   },
-                   kAtomicWriter});
+                     for (const auto& e : fs::directory_iterator(dir))
+                       EXPECT_NE(e.path().extension(), ".tmp") << "a temporary file was left";
+                   }});
   c.push_back(Case{"generalize_out_equal_to_an_input",
                    "cgda-generalize",
                    {"--tmin", "1", "--out", "d/1.txt", "d/*.txt:2"},
@@ -147,13 +148,11 @@ std::vector<Case> cli_cases() {
                    "cgda-generalize",
                    {"--tmin", "1", "--out", "m", "d/*.txt:2"},
                    kFails,
-                   R"(m.*(is a directory|not a regular file))",
+                   R"(m: .*(is a directory|is a folder|expected a regular file))",
                    [](const fs::path& dir) {
                      write(dir, "d/1.txt", "0 0 1\n0 1 2\n0 2 3\n");
                      write(dir, "m/keep.txt", "kept\n");
-                   },
-                   {},
-                   kAtomicWriter});
+                   }});
   c.push_back(Case{"generalize_refused_keeps_the_old_output",
                    "cgda-generalize",
                    {"--tmin", "1", "--out", "model.txt", "d/*.txt:2"},

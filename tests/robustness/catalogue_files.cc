@@ -1,6 +1,9 @@
 // Files read by the tools: action models, demonstrations, worlds, URDFs,
 // and 50 MiB tokens, which no message may echo whole.
+#include <gtest/gtest.h>
+
 #include "catalogue.h"
+#include "test_files.h"
 
 namespace cgda::robustness {
 namespace {
@@ -46,6 +49,20 @@ Case recognize(std::string name, std::string model, std::string observed, std::v
           }};
 }
 
+// cgda-host --check on the copied configs/paint.toml, its world
+// worlds/paint.toml with `from` replaced by `to`.
+Case edit_world(std::string name, std::string from, std::string to, std::string error) {
+  return {std::move(name), "cgda-host", {"--check", "--config", "configs/paint.toml"}, 2, std::move(error),
+          [from, to](const fs::path& dir) {
+            with_configs(dir);
+            const fs::path world = dir / "configs/worlds/paint.toml";
+            std::string text = test::read_file(world);
+            const std::size_t at = text.find(from);
+            ASSERT_NE(at, std::string::npos) << from;
+            write(dir, "configs/worlds/paint.toml", text.replace(at, from.size(), to));
+          }};
+}
+
 const std::string kModel = "# features: a b\n1 2\n3 4\n5 6\n";
 
 // A URDF of one revolute joint with `limit` as its <limit> element.
@@ -69,7 +86,7 @@ std::vector<Case> file_cases() {
   c.push_back(check_with("model_ragged", "models/paint.txt", "10 1\n20\n", {},
                          R"(models/paint.txt:2: expected 2 columns \(as on line 1\), found 1)"));
   c.push_back(check_with("model_empty", "models/paint.txt", "", {}, R"(models/paint.txt: no goal rows)"));
-  c.push_back(check_with("model_huge_token", "models/paint.txt", "# features: painted_percent\n10\n" + huge_token() + "\n",
+  c.push_back(check_with("model_huge_token", "models/paint.txt", "# features: painted_percent\n10\n" + kHuge + "\n",
                          {}, "models/paint.txt:3: column 1: expected a number, found 'x{80}\u2026\\(52428800 bytes\\)'"));
   c.push_back(check_with("model_two_features_lines", "models/paint.txt", "# features: a\n# features: b\n1\n", {},
                          R"(models/paint.txt:2: a second '# features:' line)"));
@@ -80,7 +97,7 @@ std::vector<Case> file_cases() {
   c.push_back(generalize("demo_time_backwards", "0 0 1\n0 2 2\n0 1 3\n",
                          R"(d/2.txt:3: timestamp 1 is earlier than 2 on line 2)"));
   c.push_back(generalize("demo_too_few_fields", "0 0 1\n0 1\n", R"(d/2.txt:2: expected at least 3 fields, found 2)"));
-  c.push_back(generalize("demo_huge_token", "0 0 1\n0 1 " + huge_token() + "\n",
+  c.push_back(generalize("demo_huge_token", "0 0 1\n0 1 " + kHuge + "\n",
                          "d/2.txt:2: field 2: expected a number, found 'x{80}\u2026\\(52428800 bytes\\)'"));
   c.push_back(generalize("demo_field_number_huge", "0 0 1\n", R"(expected a field number \(0-based\), found '99999999999')",
                          "99999999999"));
@@ -88,23 +105,27 @@ std::vector<Case> file_cases() {
   c.push_back(recognize("observed_nan", kModel, "1 2\nnan 4\n", {}, R"(o.txt:2: column 1: expected a finite number, found 'nan')"));
   c.push_back(recognize("observed_too_few_columns", kModel, "1 2\n3\n", {}, R"(o.txt:2: expected 2 columns)"));
   c.push_back(recognize("recognize_scales_nan", kModel, "1 2\n3 4\n", {"--scales", "1,nan"},
-                        R"(scale 1 is nan|expected a finite|scale 2)"));
-  c.push_back(recognize("recognize_scales_inf", kModel, "1 2\n3 4\n", {"--scales", "inf,1"}, R"(scale 0 is inf|finite)"));
-  c.push_back(recognize("recognize_bad_mode", kModel, "1 2\n3 4\n", {"--mode", "independant"},
-                        R"(--mode)"));
+                        R"(discrepancy: scale 1 is nan; expected a positive finite number)"));
+  c.push_back(recognize("recognize_scales_inf", kModel, "1 2\n3 4\n", {"--scales", "inf,1"}, R"(discrepancy: scale 0 is inf; expected a positive finite number)"));
+  Case mode = recognize("recognize_bad_mode", kModel, "1 2\n3 4\n", {"--mode", "independant"},
+                        R"(--mode: independant not in \{independent,multivariate\})");
+  mode.status = 2;  // a usage error
+  c.push_back(std::move(mode));
   // ---- worlds (simulator.world = worlds/paint.toml)
   c.push_back(check_with("world_object_nan", "worlds/bad.toml",
                          "[robot]\nmax_step_deg = 2.0\n[tool]\nlink = \"r_wrist_pitch_link\"\nxyz = [0.0, 0.0, nan]\n",
                          {"--set", "simulator.world=\"worlds/bad.toml\""},
                          R"(worlds/bad.toml:5:[0-9]+: key 'tool.xyz\[2\]': expected a finite number, found float nan)"));
-  c.push_back(check_with("world_unknown_object_type", "worlds/bad.toml",
-                         "[[objects]]\ntype = \"paintable_surfac\"\nname = \"wall\"\n",
-                         {"--set", "simulator.world=\"worlds/bad.toml\""}, R"(worlds/bad.toml:.*paintable_surfac)"));
+  c.push_back(edit_world("world_unknown_object_type", "type = \"paintable_surface\"", "type = \"paintable_surfac\"",
+                         R"(worlds/paint.toml:[0-9]+:[0-9]+: .*'paintable_surfac'.*did you mean 'paintable_surface')"));
+  c.push_back(edit_world("world_rows_2pow32", "rows = 8", "rows = 4294967304",
+                         R"(worlds/paint.toml:[0-9]+:[0-9]+: key 'objects\[0\].rows': expected an integer in \[1, 256\], found 4294967304)"));
+  c.push_back(edit_world("world_camera_noise_inf", "noise_sigma = 12.0", "noise_sigma = inf",
+                         R"(worlds/paint.toml:[0-9]+:[0-9]+: key 'camera.noise_sigma': expected a finite number, found float inf)"));
   c.push_back(check_with("world_syntax_error", "worlds/bad.toml", "[robot\n",
                          {"--set", "simulator.world=\"worlds/bad.toml\""}, R"(worlds/bad.toml:1:.*TOML syntax error)"));
-  c.push_back(check_with("world_initial_beyond_limit", "worlds/bad.toml",
-                         "[robot]\ninitial_deg = { r_wrist_yaw = 200.0 }\n",
-                         {"--set", "simulator.world=\"worlds/bad.toml\""}, R"(worlds/bad.toml:2:.*r_wrist_yaw)"));
+  c.push_back(edit_world("world_initial_beyond_limit", "r_wrist_yaw = 45.0 }", "r_wrist_yaw = 200.0 }",
+                         R"(worlds/paint.toml: key 'robot.initial_deg.r_wrist_yaw': expected a value within the joint's limits \[-90, 90\] deg, found 200)"));
   c.push_back(check("world_missing", {"--set", "simulator.world=\"worlds/none.toml\""},
                     R"(--set simulator.world: file not found: .*worlds/none.toml)"));
   // ---- URDFs (simulator.model = teo/teo.urdf)
@@ -126,14 +147,14 @@ std::vector<Case> file_cases() {
                     R"(--set simulator.model: file not found: .*teo/none.urdf)"));
   // ---- 50 MiB tokens in a config
   c.push_back(check_with("config_huge_string", "bad.toml",
-                         "extends = \"paint.toml\"\n[action]\ndtw = \"" + huge_token() + "\"\n",
+                         "extends = \"paint.toml\"\n[action]\ndtw = \"" + kHuge + "\"\n",
                          {},
                          "key 'action.dtw': expected one of 'independent', 'multivariate', found \"x{80}\u2026\\(52428800 bytes\\)\"",
                          "configs/bad.toml"));
-  c.push_back(check_with("config_huge_key", "bad.toml", "extends = \"paint.toml\"\n[run]\n" + huge_token() + " = 1\n",
+  c.push_back(check_with("config_huge_key", "bad.toml", "extends = \"paint.toml\"\n[run]\n" + kHuge + " = 1\n",
                          {}, "key 'run.x{76}\u2026\\(52428804 bytes\\)': unknown key",
                          "configs/bad.toml"));
-  c.push_back(check_with("config_huge_bare_word", "bad.toml", "[run]\nseed = " + huge_token() + "\n",
+  c.push_back(check_with("config_huge_bare_word", "bad.toml", "[run]\nseed = " + kHuge + "\n",
                          {}, R"(bad.toml:2:.*TOML syntax error)",
                          "configs/bad.toml"));
   return c;

@@ -10,7 +10,11 @@ namespace cgda::robustness {
 void write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path file = dir / name;
   fs::create_directories(file.parent_path());
-  std::ofstream(file, std::ios::binary) << text;
+  std::ofstream out(file, std::ios::binary);
+  std::size_t from = 0;
+  for (std::size_t at; (at = text.find(kHuge, from)) != std::string::npos; from = at + kHuge.size())
+    out << text.substr(from, at - from) << std::string(kHugeBytes, 'x');
+  out << text.substr(from);
 }
 
 void with_configs(const fs::path& dir) {
@@ -40,6 +44,5 @@ void toy_config(const fs::path& dir, const std::string& extra) {
             extra);
 }
 
-std::string huge_token() { return std::string(kHugeBytes, 'x'); }
 
 }  // namespace cgda::robustness

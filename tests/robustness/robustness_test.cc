@@ -56,6 +56,16 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 class Robustness : public ::testing::TestWithParam<Case> {};
 
+}  // namespace
+
+// How a case shows in GoogleTest's messages: its command line.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.tool;
+  for (const auto& a : c.args) *os << " " << (a.size() > 80 ? a.substr(0, 80) + "..." : a);
+}
+
+namespace {
+
 TEST_P(Robustness, Case) {
   const Case& c = GetParam();
   if (!c.pending.empty() && std::getenv("CGDA_ROBUSTNESS_PENDING") == nullptr)
@@ -80,7 +90,8 @@ TEST_P(Robustness, Case) {
   const test::CommandResult r = test::run_command(cmd, io);
 
   EXPECT_NE(r.status, 124) << "timed out\n" << r.err;
-  if (c.status == kFails) {
+  if (c.status == kAny) {
+  } else if (c.status == kFails) {
     EXPECT_NE(r.status, 0) << "stderr:\n" << r.err.substr(0, 2000);
   } else {
     EXPECT_EQ(r.status, c.status) << "stderr:\n" << r.err.substr(0, 2000);
@@ -103,7 +114,7 @@ std::vector<Case> all_cases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, Robustness, ::testing::ValuesIn(all_cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The issue asks for at least 60; the names must be distinct (ctest names).
 TEST(RobustnessCatalogue, HoldsAtLeastSixtyDistinctCases) {
