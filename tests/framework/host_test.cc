@@ -178,7 +178,7 @@ TEST_F(HostTest, ProgressShowsTheFeaturesTheConfigNames) {
   EXPECT_THAT(progress.str(), AllOf(HasSubstr("goal 1/2"), Not(HasSubstr("  reach ")), Not(HasSubstr("  first "))));
   options.overrides.back() = "run.progress=[\"reach\", \"reech\"]";
   EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
-              AllOf(HasSubstr("--set:1:"), HasSubstr("key 'run.progress[1]'"),
+              AllOf(HasSubstr("--set run.progress: key 'run.progress[1]'"),
                     HasSubstr("expected a feature of the action (reach, first), found 'reech'")));
   // In the file, the message gives its line.
   const std::string plain = read_file(write_config());
