@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cgda/dds/json.h"
 #include "cgda/dds/publisher.h"
+#include "cgda/dds/ros2_conventions.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
@@ -22,11 +24,23 @@ struct ProgressPublisher::Impl {
   Impl(const Participant& participant)
       : model_writer(participant, std::string(topics::kActionModel), topics::qos_for(topics::kActionModel)),
         progress_writer(participant, std::string(topics::kProgress), topics::qos_for(topics::kProgress)),
-        summary_writer(participant, std::string(topics::kSummary), topics::qos_for(topics::kSummary)) {}
+        summary_writer(participant, std::string(topics::kSummary), topics::qos_for(topics::kSummary)),
+        ros2_progress_writer(participant, std::string(topics::kRos2Progress), topics::qos_for(topics::kRos2Progress)),
+        ros2_summary_writer(participant, std::string(topics::kRos2Summary), topics::qos_for(topics::kRos2Summary)) {}
+
+  // The sample's JSON line (cgda-echo's) as a std_msgs/String, for ROS 2 tools.
+  template <class T>
+  void write_json(Publisher<ros2::String>& writer, const T& sample, std::string_view topic) {
+    ros2::String line;
+    line.data(nlohmann::json(sample).dump());
+    require(writer.write(line), "progress publisher: DDS refused the sample on '" + std::string(topic) + "'");
+  }
 
   Publisher<msg::ActionModel> model_writer;
   Publisher<msg::ExecutionProgress> progress_writer;
   Publisher<msg::RunSummary> summary_writer;
+  Publisher<ros2::String> ros2_progress_writer;
+  Publisher<ros2::String> ros2_summary_writer;
   std::string action;
   std::string strategy;
   std::vector<std::string> feature_names;
@@ -102,6 +116,7 @@ void ProgressPublisher::publish_step(const StepRecord& step) {
   sample.features(std::vector<double>(step.features.data(), step.features.data() + m));
   require(impl_->progress_writer.write(sample), "progress publisher: DDS refused the progress sample on '" +
                                                     std::string(topics::kProgress) + "'");
+  impl_->write_json(impl_->ros2_progress_writer, sample, topics::kRos2Progress);
 }
 
 void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
@@ -138,6 +153,7 @@ void ProgressPublisher::publish_summary(const RunSummaryRecord& summary) {
   sample.median_rit_s(summary.median_rit_s);
   require(impl_->summary_writer.write(sample), "progress publisher: DDS refused the summary sample on '" +
                                                    std::string(topics::kSummary) + "'");
+  impl_->write_json(impl_->ros2_summary_writer, sample, topics::kRos2Summary);
 }
 
 bool ProgressPublisher::flush(std::chrono::duration<double> timeout) {
@@ -146,7 +162,9 @@ bool ProgressPublisher::flush(std::chrono::duration<double> timeout) {
   const bool model = impl_->model_writer.wait_for_acknowledgments(left());
   const bool progress = impl_->progress_writer.wait_for_acknowledgments(left());
   const bool summary = impl_->summary_writer.wait_for_acknowledgments(left());
-  return model && progress && summary;
+  const bool ros2_progress = impl_->ros2_progress_writer.wait_for_acknowledgments(left());
+  const bool ros2_summary = impl_->ros2_summary_writer.wait_for_acknowledgments(left());
+  return model && progress && summary && ros2_progress && ros2_summary;
 }
 
 int ProgressPublisher::steps() const { return impl_->steps; }

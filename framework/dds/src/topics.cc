@@ -42,8 +42,8 @@ Qos qos_for(std::string_view topic) {
   const auto slash = topic.rfind('/');
   const std::string_view last = slash == std::string_view::npos ? topic : topic.substr(slash + 1);
   if (last == "command") return Qos::command();
-  if (topic == kProgress) return Qos::latched(kProgressDepth);
-  if (topic == kSummary || topic == kActionModel) return Qos::latched(1);
+  if (topic == kProgress || topic == kRos2Progress) return Qos::latched(kProgressDepth);
+  if (topic == kSummary || topic == kRos2Summary || topic == kActionModel) return Qos::latched(1);
   return Qos::sensor();
 }
 

@@ -26,6 +26,7 @@
 #include "cgda/intervention.h"
 #include "cgda/plugin.h"
 #include "cgda/simulator.h"
+#include "ros2_world.h"
 #include "world_commands.h"
 
 namespace cgda::dds {
@@ -169,6 +170,7 @@ struct WorldServer::Impl {
     if (wrench_writer_) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
     if (image_writer_) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
     out += fmt::format("; following {} at up to {} rad/s", commands, o_.max_velocity);
+    if (ros2_) out += ros2_->describe();
     if (!interventions_.empty()) out += fmt::format("; {} scripted intervention(s)", interventions_.size());
     return out;
   }
@@ -220,11 +222,14 @@ struct WorldServer::Impl {
       }
       command_id_[p] = inbox.id;
     }
+    if (ros2_) ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_);
 
     // Interventions: after the k-th motor execution, or at a time (before
     // the arm moves on, so that it applies where the execution ended).
     bool intervened = false;
-    for (const int ended = executions_.update(now, q_ == goal_, o_.rest_s); steps_ < ended;) {
+    for (const int ended = executions_.update(now, q_ == goal_, o_.rest_s) +
+                           (ros2_ ? ros2_->motor_executions(now, q_ == goal_, o_.rest_s) : 0);
+         steps_ < ended;) {
       ++steps_;
       log_ << fmt::format("[cgda-world] motor execution {} over at {:.3f} s{}\n", steps_, elapsed, features_text());
       for (auto& iv : interventions_)
@@ -274,6 +279,7 @@ struct WorldServer::Impl {
         image_.encoding("rgb8");
         image_.data(std::move(sensed.image->rgb));
         if (image_writer_->write(image_)) ++window_.images;
+        if (ros2_) ros2_->publish_image(image_);
         last_image_ = now;
       }
       if (wrench_writer_ && sensed.wrench) {
@@ -288,6 +294,7 @@ struct WorldServer::Impl {
         out.ty(w[4]);
         out.tz(w[5]);
         if (wrench_writer_->write(out)) ++window_.wrenches;
+        if (ros2_) ros2_->publish_wrench(out);
       }
     }
     const auto stamp = now_stamp();
@@ -307,6 +314,7 @@ struct WorldServer::Impl {
       state.command_id(command_id_[p]);
       state_writers_[p]->write(state);
     }
+    if (ros2_) ros2_->publish_joint_states(stamp, q_, velocity_);
     published_.add(now, q_);
     ++window_.states;
     ++ticks_;
@@ -373,6 +381,11 @@ struct WorldServer::Impl {
       n.first += inbox.accepted;
       n.second += inbox.refused;
     }
+    if (ros2_) {
+      const auto [accepted, refused] = ros2_->commands();
+      n.first += accepted;
+      n.second += refused;
+    }
     return n;
   }
 
@@ -425,6 +438,9 @@ struct WorldServer::Impl {
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be async-signal-safe");
   std::thread thread_;
   std::exception_ptr thread_error_;
+  // The ROS 2 side ([robot.ros2], ros2_world.h), when configured; made
+  // after the rest, gone first.
+  std::unique_ptr<world::Ros2World> ros2_;
 };
 
 WorldServer::WorldServer(Config config, WorldServerOptions options) {
@@ -434,6 +450,8 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
   if (plugin.empty()) sim_table.fail("plugin", "expected a simulator plugin name, found an empty string");
   std::shared_ptr<Simulator> sim = loader.create<Simulator>(plugin, sim_table);
   WorldOptions world = read_options(config.section("robot"), *sim);
+  std::optional<world::Ros2Options> ros2;
+  if (auto table = config.section("robot").optional_section("ros2")) ros2 = world::Ros2Options::from_config(*table);
   std::vector<Intervention> interventions = read_interventions(config);
   // A dry run of each intervention on a clone: a misspelt name or key
   // fails now, not mid-run (as the simulated robot does).
@@ -454,6 +472,10 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
   config.check_all_used();
   impl_ = std::make_unique<Impl>(std::move(sim), std::move(world), std::move(interventions), participant,
                                  options.log ? *options.log : std::cerr, options.duration_s);
+  if (ros2)
+    impl_->ros2_ = std::make_unique<world::Ros2World>(impl_->participant_, std::move(*ros2), impl_->sim_->joint_names(),
+                                                      impl_->limits_, impl_->wrench_writer_ != nullptr,
+                                                      impl_->image_writer_ != nullptr);
 }
 
 WorldServer::~WorldServer() {

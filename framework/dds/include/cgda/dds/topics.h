@@ -7,6 +7,9 @@
 //   cgda/progress        msg::ExecutionProgress  latched, depth 100
 //   cgda/summary         msg::RunSummary     latched, depth 1
 //   cgda/action_model    msg::ActionModel    latched, depth 1
+//   rt/cgda/progress     std_msgs/String (the JSON line)  latched, depth 100
+//   rt/cgda/summary      std_msgs/String (the JSON line)  latched, depth 1
+// (the last two for ROS 2 tools: `ros2 topic echo /cgda/progress`, docs/ros2.md)
 #pragma once
 
 #include <string>
@@ -20,6 +23,9 @@ inline constexpr std::string_view kProgress = "cgda/progress";
 inline constexpr std::string_view kSummary = "cgda/summary";
 inline constexpr std::string_view kActionModel = "cgda/action_model";
 inline constexpr std::string_view kFeatures = "cgda/features";
+// The same samples as JSON lines in std_msgs/String, on ROS 2's "rt/" topics.
+inline constexpr std::string_view kRos2Progress = "rt/cgda/progress";
+inline constexpr std::string_view kRos2Summary = "rt/cgda/summary";
 inline constexpr int kProgressDepth = 100;  // a late joiner sees the whole run (OET: otc <= 100 moves)
 
 // Names are path-like segments: letters, digits, '_' (a bad segment is a
@@ -30,8 +36,8 @@ std::string wrench(std::string_view robot, std::string_view sensor);  // teo/jr3
 std::string image(std::string_view robot, std::string_view camera);   // teo/camera/rgb
 
 // The QoS the project uses for a topic of the scheme above: command QoS for
-// ".../command", latched for cgda/progress, cgda/summary, cgda/action_model,
-// sensor QoS for everything else.
+// ".../command", latched for cgda/progress, cgda/summary, cgda/action_model
+// (and their rt/ twins), sensor QoS for everything else.
 Qos qos_for(std::string_view topic);
 
 }  // namespace cgda::dds::topics
