@@ -7,7 +7,10 @@ find_program(CGDA_FASTDDSGEN fastddsgen REQUIRED)
 
 set(CGDA_IDL_NAMES
   stamp joint_state joint_command wrench image feature_vector
-  execution_progress run_summary action_model)
+  execution_progress run_summary action_model
+  # ROS 2 standard messages (type names <package>::msg::dds_::<Type>_)
+  ros2_builtin_interfaces ros2_std_msgs ros2_geometry_msgs ros2_sensor_msgs
+  ros2_trajectory_msgs)
 
 set(_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_gen_dir ${_gen_root}/cgda/msg)
