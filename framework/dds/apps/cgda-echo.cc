@@ -1,6 +1,8 @@
 // cgda-echo: what is on the DDS bus. `--list` lists the topics (and their
 // types) that discovery finds; `cgda-echo TOPIC` prints the samples of one
-// topic as JSON lines. It joins with the framework's localhost-only
+// topic as JSON lines: cgda's own types and ROS 2's standard messages
+// (ros2_json.h), a ROS 2 topic named as ROS 2 users write it
+// ("/joint_states" is "rt/joint_states" on the wire). It joins with the framework's localhost-only
 // participant (or the [dds] table of --config, or an XML profile).
 #include <atomic>
 #include <chrono>
@@ -23,6 +25,8 @@
 #include "cgda/config.h"
 #include "cgda/dds/json.h"
 #include "cgda/dds/participant.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/ros2_json.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
@@ -94,10 +98,14 @@ std::pair<std::string, MakeEcho> entry() {
 // The types cgda-echo can print, by DDS type name.
 const std::map<std::string, MakeEcho>& printers() {
   namespace msg = cgda::msg;
+  namespace ros2_msg = cgda::dds::ros2_msg;
   static const std::map<std::string, MakeEcho> table = {
       entry<msg::JointState>(),        entry<msg::JointCommand>(), entry<msg::Wrench>(),
       entry<msg::Image>(),             entry<msg::FeatureVector>(), entry<msg::ExecutionProgress>(),
       entry<msg::RunSummary>(),        entry<msg::ActionModel>(),
+      // ROS 2's standard messages (idl/ros2_*.idl)
+      entry<ros2_msg::JointState>(),   entry<ros2_msg::Image>(),   entry<ros2_msg::WrenchStamped>(),
+      entry<ros2_msg::JointTrajectory>(), entry<ros2_msg::String>(),
   };
   return table;
 }
@@ -111,6 +119,7 @@ std::optional<std::string> type_by_topic_name(const std::string& topic) {
   if (topic == topics::kSummary) return type_name<msg::RunSummary>();
   if (topic == topics::kActionModel) return type_name<msg::ActionModel>();
   if (topic == topics::kFeatures) return type_name<msg::FeatureVector>();
+  if (topic == topics::kRos2Progress || topic == topics::kRos2Summary) return type_name<cgda::dds::ros2_msg::String>();
   const auto slash = topic.rfind('/');
   const std::string last = slash == std::string::npos ? topic : topic.substr(slash + 1);
   if (last == "state") return type_name<msg::JointState>();
@@ -164,6 +173,16 @@ class Discovery {
   std::map<std::string, TopicInfo> topics_;
 };
 
+// "sensor_msgs::msg::dds_::JointState_" -> "sensor_msgs/msg/JointState"; empty
+// for a type outside ROS 2's naming.
+std::string ros2_type_name(const std::string& dds_type) {
+  const std::string middle = "::msg::dds_::";
+  const auto at = dds_type.find(middle);
+  if (at == std::string::npos || dds_type.size() < at + middle.size() + 2 || dds_type.back() != '_') return {};
+  return dds_type.substr(0, at) + "/msg/" +
+         dds_type.substr(at + middle.size(), dds_type.size() - at - middle.size() - 1);
+}
+
 std::string qos_text(const cgda::dds::DiscoveredEndpoint& e) {
   return fmt::format("{} {}", e.reliable ? "reliable" : "best-effort", e.transient_local ? "transient-local" : "volatile");
 }
@@ -192,8 +211,15 @@ int list_topics(const cgda::dds::Participant& participant, const Discovery& disc
     std::string types;
     for (const auto& t : info.types) types += (types.empty() ? "" : ",") + t;
     std::string qos = info.writers.empty() ? std::string("-") : qos_text(info.writers.begin()->second);
-    std::cout << fmt::format("{}\t{}\t{} writer(s)\t{} reader(s)\t{}\n", name, types, info.writers.size(),
-                             info.readers.size(), qos);
+    // A ROS 2 topic also says how ROS 2 tools name it and its type.
+    std::string ros2;
+    if (const auto ros_name = cgda::dds::ros2::ros_topic(name)) {
+      ros2 = "\tROS 2: " + *ros_name;
+      for (const auto& t : info.types)
+        if (const auto ros_type = ros2_type_name(t); !ros_type.empty()) ros2 += " " + ros_type;
+    }
+    std::cout << fmt::format("{}\t{}\t{} writer(s)\t{} reader(s)\t{}{}\n", name, types, info.writers.size(),
+                             info.readers.size(), qos, ros2);
     ++listed;
   }
   std::cout << std::flush;
@@ -296,8 +322,12 @@ int main(int argc, char** argv) {
       "(naming the domain and the topics it knows) and goes on waiting. The domain is --domain, else the\n"
       "--config [dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 ok; 1 nothing (or fewer than\n"
       "--count samples) within --duration; 2 the command line or config is wrong; 130 interrupted.");
-  app.add_option("topic", topic, "Topic to print, e.g. teo/rightArm/state or cgda/progress");
-  app.add_flag("--list,-l", list, "List the topics discovered (name, type, writers, readers, writer QoS)");
+  app.add_option("topic", topic,
+                 "Topic to print, e.g. teo/rightArm/state or cgda/progress; a name starting with '/' is a\n"
+                 "ROS 2 topic (/joint_states is rt/joint_states on the wire)");
+  app.add_flag("--list,-l", list,
+               "List the topics discovered (name, type, writers, readers, writer QoS; for a ROS 2 topic\n"
+               "also its ROS 2 name and type, e.g. /joint_states sensor_msgs/msg/JointState)");
   app.add_option("--count,-n", count, "Stop after N samples (with --list: once N topics with writers are seen)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration,-t", timeout_s,
@@ -329,6 +359,7 @@ int main(int argc, char** argv) {
     Discovery discovery;
     options.on_endpoint = [&discovery](const cgda::dds::DiscoveredEndpoint& e) { discovery.on_endpoint(e); };
     cgda::dds::Participant participant(options);
+    if (!topic.empty() && topic.front() == '/') topic = cgda::dds::ros2::wire_topic(topic);
     if (list) return list_topics(participant, discovery, count, timeout_s < 0 ? 3.0 : timeout_s);
     return echo_topic(participant, discovery, topic, type, count, timeout_s < 0 ? 0.0 : timeout_s);
   } catch (const std::exception& e) {

@@ -5,7 +5,7 @@
 
 #include "cgda/dds/json.h"
 #include "cgda/dds/publisher.h"
-#include "cgda/dds/ros2_conventions.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
@@ -30,8 +30,8 @@ struct ProgressPublisher::Impl {
 
   // The sample's JSON line (cgda-echo's) as a std_msgs/String, for ROS 2 tools.
   template <class T>
-  void write_json(Publisher<ros2::String>& writer, const T& sample, std::string_view topic) {
-    ros2::String line;
+  void write_json(Publisher<ros2_msg::String>& writer, const T& sample, std::string_view topic) {
+    ros2_msg::String line;
     line.data(nlohmann::json(sample).dump());
     require(writer.write(line), "progress publisher: DDS refused the sample on '" + std::string(topic) + "'");
   }
@@ -39,8 +39,8 @@ struct ProgressPublisher::Impl {
   Publisher<msg::ActionModel> model_writer;
   Publisher<msg::ExecutionProgress> progress_writer;
   Publisher<msg::RunSummary> summary_writer;
-  Publisher<ros2::String> ros2_progress_writer;
-  Publisher<ros2::String> ros2_summary_writer;
+  Publisher<ros2_msg::String> ros2_progress_writer;
+  Publisher<ros2_msg::String> ros2_summary_writer;
   std::string action;
   std::string strategy;
   std::vector<std::string> feature_names;

@@ -33,8 +33,8 @@ std::string topic_key(const Config& table, const char* key, const std::string& d
   return name;
 }
 
-ros2::Time ros_time(const msg::Time& t) {
-  ros2::Time out;
+ros2_msg::Time ros_time(const msg::Time& t) {
+  ros2_msg::Time out;
   out.sec(t.sec());
   out.nanosec(t.nanosec());
   return out;
@@ -53,7 +53,7 @@ Ros2Options Ros2Options::from_config(const Config& table) {
   return o;
 }
 
-std::string check_trajectory(const ros2::JointTrajectory& t, const std::vector<std::string>& world_joints,
+std::string check_trajectory(const ros2_msg::JointTrajectory& t, const std::vector<std::string>& world_joints,
                              Trajectory& out) {
   out = {};
   if (t.joint_names().empty()) return "no joint_names";
@@ -93,15 +93,15 @@ Ros2World::Ros2World(const Participant& participant, Ros2Options options, std::v
     : o_(std::move(options)),
       joints_(std::move(joints)),
       limits_(std::move(limits)),
-      states_(participant, ros2::wire_topic(o_.joint_states), ros2::sensor_data()) {
+      states_(participant, ros2::wire_topic(o_.joint_states), ros2::sensor_data_qos()) {
   if (wrench && !o_.wrench.empty())
-    wrench_ = std::make_unique<Publisher<ros2::WrenchStamped>>(participant, ros2::wire_topic(o_.wrench),
-                                                               ros2::sensor_data());
+    wrench_ = std::make_unique<Publisher<ros2_msg::WrenchStamped>>(participant, ros2::wire_topic(o_.wrench),
+                                                               ros2::sensor_data_qos());
   if (image && !o_.image.empty())
-    image_ = std::make_unique<Publisher<ros2::Image>>(participant, ros2::wire_topic(o_.image), ros2::sensor_data());
-  trajectories_ = std::make_unique<Subscriber<ros2::JointTrajectory>>(
-      participant, ros2::wire_topic(o_.trajectory), ros2::default_profile(),
-      [this](const Received<ros2::JointTrajectory>& sample) {
+    image_ = std::make_unique<Publisher<ros2_msg::Image>>(participant, ros2::wire_topic(o_.image), ros2::sensor_data_qos());
+  trajectories_ = std::make_unique<Subscriber<ros2_msg::JointTrajectory>>(
+      participant, ros2::wire_topic(o_.trajectory), ros2::default_qos(),
+      [this](const Received<ros2_msg::JointTrajectory>& sample) {
         Trajectory checked;
         const std::string refusal = check_trajectory(sample.data, joints_, checked);
         std::lock_guard lock(mutex_);
@@ -193,7 +193,7 @@ int Ros2World::motor_executions(std::chrono::steady_clock::time_point now, bool 
 
 void Ros2World::publish_joint_states(const msg::Time& stamp, const std::vector<double>& q,
                                      const std::vector<double>& v) {
-  ros2::JointState s;
+  ros2_msg::JointState s;
   s.header().stamp(ros_time(stamp));
   s.name(joints_);
   s.position(q);
@@ -203,7 +203,7 @@ void Ros2World::publish_joint_states(const msg::Time& stamp, const std::vector<d
 
 void Ros2World::publish_wrench(const msg::Wrench& w) {
   if (!wrench_) return;
-  ros2::WrenchStamped out;
+  ros2_msg::WrenchStamped out;
   out.header().stamp(ros_time(w.stamp()));
   out.header().frame_id(o_.wrench_frame);
   out.wrench().force().x(w.fx());

@@ -21,7 +21,7 @@
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/publisher.h"
-#include "cgda/dds/ros2_conventions.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/types.h"
 
@@ -52,7 +52,7 @@ struct Trajectory {
 
 // Checks a JointTrajectory against the world's joints; the refusal reason
 // (empty when accepted, then `out` holds it).
-std::string check_trajectory(const ros2::JointTrajectory& t, const std::vector<std::string>& world_joints,
+std::string check_trajectory(const ros2_msg::JointTrajectory& t, const std::vector<std::string>& world_joints,
                              Trajectory& out);
 
 class Ros2World {
@@ -102,11 +102,11 @@ class Ros2World {
   bool finished_ = false;     // the last trajectory's last point was reached
   std::chrono::steady_clock::time_point finished_at_;
 
-  Publisher<ros2::JointState> states_;
-  std::unique_ptr<Publisher<ros2::WrenchStamped>> wrench_;
-  std::unique_ptr<Publisher<ros2::Image>> image_;
-  ros2::Image frame_;  // reused buffer
-  std::unique_ptr<Subscriber<ros2::JointTrajectory>> trajectories_;  // last: it fills fresh_
+  Publisher<ros2_msg::JointState> states_;
+  std::unique_ptr<Publisher<ros2_msg::WrenchStamped>> wrench_;
+  std::unique_ptr<Publisher<ros2_msg::Image>> image_;
+  ros2_msg::Image frame_;  // reused buffer
+  std::unique_ptr<Subscriber<ros2_msg::JointTrajectory>> trajectories_;  // last: it fills fresh_
 };
 
 }  // namespace cgda::dds::world

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "cgda/dds/publisher.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/dds/robot_table.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
@@ -469,6 +470,8 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
   if (options.participant) participant = *options.participant;
   if (options.domain_id) participant.domain_id = options.domain_id;
   if (participant.name == "cgda") participant.name = "cgda_world";
+  // Playing a ROS 2 robot, the world also honours ROS_DOMAIN_ID (after CGDA_DOMAIN).
+  if (ros2) participant.domain_id = ros2::resolve_domain_id(participant.domain_id);
   config.check_all_used();
   impl_ = std::make_unique<Impl>(std::move(sim), std::move(world), std::move(interventions), participant,
                                  options.log ? *options.log : std::cerr, options.duration_s);

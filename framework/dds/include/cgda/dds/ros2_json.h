@@ -1,4 +1,4 @@
-// The ROS 2 standard messages of ros2_conventions.h as JSON (found by ADL),
+// The ROS 2 standard messages of ros2.h as JSON (found by ADL),
 // one object per sample for cgda-echo: field names as in the .msg
 // definitions, non-finite numbers as null, images with their size and a
 // byte count instead of the pixels (as for cgda's own types, json.h).
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cgda/dds/ros2_conventions.h"
+#include "cgda/dds/ros2.h"
 
 namespace builtin_interfaces::msg::dds_ {
 void to_json(nlohmann::json& j, const Time_& v);
