@@ -44,10 +44,10 @@ ros2_msg::Time ros_time(const msg::Time& t) {
 
 Ros2Options Ros2Options::from_config(const Config& table) {
   Ros2Options o;
-  o.joint_states = topic_key(table, "joint_states", o.joint_states, false);
-  o.trajectory = topic_key(table, "trajectory", o.trajectory, false);
-  o.wrench = topic_key(table, "wrench", o.wrench, true);
-  o.image = topic_key(table, "image", o.image, true);
+  o.joint_states = topic_key(table, "joint_states_topic", o.joint_states, false);
+  o.trajectory = topic_key(table, "trajectory_topic", o.trajectory, false);
+  o.wrench = topic_key(table, "wrench_topic", o.wrench, true);
+  o.image = topic_key(table, "image_topic", o.image, true);
   o.wrench_frame = table.get_string("wrench_frame", o.wrench_frame);
   o.camera_frame = table.get_string("camera_frame", o.camera_frame);
   return o;

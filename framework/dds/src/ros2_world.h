@@ -27,7 +27,9 @@
 
 namespace cgda::dds::world {
 
-// The [robot.ros2] table. Topic names as ROS 2 users write them.
+// The [robot.ros2] table: keys joint_states_topic, trajectory_topic,
+// wrench_topic, image_topic (as the ros2 robot plugin names them; ROS 2
+// names, "rt" added on the wire), wrench_frame, camera_frame.
 struct Ros2Options {
   std::string joint_states = "/joint_states";
   std::string trajectory = "/joint_trajectory_controller/joint_trajectory";
