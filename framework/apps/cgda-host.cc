@@ -19,6 +19,7 @@
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/progress_publisher.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
 #include "cgda/plugin.h"
@@ -181,6 +182,10 @@ cgda::dds::ParticipantOptions dds_options(const cgda::Config& config) {
   cgda::dds::ParticipantOptions options;
   if (auto table = config.optional_section("dds")) options = cgda::dds::ParticipantOptions::from_config(*table);
   if (options.name == "cgda") options.name = "cgda_host";
+  // With a ROS 2 robot the run's topics share its domain: ROS_DOMAIN_ID
+  // after CGDA_DOMAIN, as the ros2 plugin reads it (docs/ros2.md).
+  if (auto robot = config.optional_section("robot"); robot && robot->get_string("plugin", "") == "ros2")
+    options.domain_id = cgda::dds::ros2::resolve_domain_id(options.domain_id);
   return options;
 }
 

@@ -30,6 +30,19 @@ if(TARGET world_test)
     cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
 endif()
 
+# cgda-world playing a ROS 2 robot (ros2_world_test.cc), with the ros2 robot
+# plugin on the host side.
+if(TARGET ros2_world_test)
+  target_compile_definitions(ros2_world_test PRIVATE
+    CGDA_WORLD="$<TARGET_FILE:cgda-world>"
+    CGDA_HOST="$<TARGET_FILE:cgda-host>"
+    CGDA_RECORD="$<TARGET_FILE:cgda-record>"
+    CGDA_GENERALIZE="$<TARGET_FILE:cgda-generalize>")
+  add_dependencies(ros2_world_test cgda-world cgda-host cgda-record cgda-generalize
+    cgda_plugin_simbody cgda_plugin_ros2 cgda_plugin_painted_area
+    cgda_plugin_ee_position cgda_plugin_wrench_axis cgda_plugin_sst cgda_plugin_oet)
+endif()
+
 # Standard IDL: Cyclone DDS's idlc (scripts/install-deps.sh installs it).
 find_program(CGDA_IDLC idlc)
 if(CGDA_IDLC)

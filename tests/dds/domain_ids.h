@@ -1,6 +1,6 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
-// another. tests/dds owns domains 100..149 and 170..199 (docs/topics.md).
+// another. tests/dds owns domains 70..79, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -41,5 +41,15 @@ inline constexpr int kWorldServerErrors = 176;
 // world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
 inline constexpr int kDomainEnv = 177;
 inline constexpr int kDomainFlag = 178;
+// ros2_world_test.cc: cgda-world playing a ROS 2 robot, the ROS 2 tools' view.
+inline constexpr int kRos2WorldFollows = 70;
+inline constexpr int kRos2WorldRefuses = 71;
+inline constexpr int kRos2PaintRun = 72;
+inline constexpr int kRos2IronRun = 73;
+inline constexpr int kRos2Record = 74;
+inline constexpr int kRos2RecordBadInput = 75;
+inline constexpr int kRos2WorldConfigErrors = 76;
+// progress_publisher_test.cc: progress and summary as std_msgs/String.
+inline constexpr int kRos2Progress = 77;
 
 }  // namespace cgda::dds::test_domain

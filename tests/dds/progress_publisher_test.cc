@@ -3,13 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cgda/dds/participant.h"
 #include "cgda/dds/progress_publisher.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
@@ -103,6 +106,63 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
   EXPECT_DOUBLE_EQ(final_features[0].value(), 0.4);
   EXPECT_DOUBLE_EQ(s->data.discrepancy(), 0.3);
   EXPECT_EQ(s->data.goals_reached(), 2);
+}
+
+// ROS 2 tools see the run with stock packages: std_msgs/String carrying the
+// JSON line on rt/cgda/progress and rt/cgda/summary (`ros2 topic echo
+// /cgda/summary`), transient-local so that a reader that joins after the
+// run's end gets the summary and the whole progress (as `ros2 topic echo
+// --qos-durability transient_local` would); a reader with ROS 2's default
+// QoS (reliable, volatile) matches too and gets what comes after it joined.
+TEST(ProgressPublisher, AlsoPublishesJsonLinesAsStdMsgsStringForRos2Tools) {
+  ParticipantOptions options;
+  options.domain_id = test_domain::kRos2Progress;
+  Participant host(options);
+  Participant tool(options);
+  // A ROS 2 node with default QoS, there from the start.
+  Subscriber<ros2_msg::String> live(tool, std::string(topics::kRos2Progress), ros2::default_qos());
+  ProgressPublisher publisher(host, "iron", "oet", iron_like(), Eigen::Vector4d(1, 1, 1, 300));
+  ASSERT_TRUE(live.wait_for_matched(1, 10s));
+  publisher.publish_step(step(0, 10, -5));
+  publisher.publish_step(step(1, 30, -29.5));
+  RunSummaryRecord summary;
+  summary.evaluations = 40;
+  summary.goals_reached = 2;
+  summary.final_features = {{"x", 0.4, 0.4}, {"y", 0.5, 0.5}, {"z", 0.6, 0.6}, {"fz", -29.5, -30.0}};
+  publisher.publish_summary(summary);
+
+  // Late joiners, transient-local.
+  Subscriber<ros2_msg::String> summaries(tool, std::string(topics::kRos2Summary), Qos{true, true, 1});
+  std::vector<std::string> lines;
+  std::mutex mutex;
+  Subscriber<ros2_msg::String> progress(tool, std::string(topics::kRos2Progress), Qos{true, true, 100},
+                                        [&](const Received<ros2_msg::String>& s) {
+                                          std::lock_guard lock(mutex);
+                                          lines.push_back(s.data.data());
+                                        });
+  EXPECT_EQ(type_name<ros2_msg::String>(), "std_msgs::msg::dds_::String_");
+  const auto s = summaries.wait_for_newer(0, 10s);
+  ASSERT_TRUE(s.has_value());
+  const auto j = nlohmann::json::parse(s->data.data());
+  EXPECT_EQ(j.at("evaluations").get<long>(), 40);
+  EXPECT_EQ(j.at("goals_reached").get<int>(), 2);
+  EXPECT_EQ(j.at("final_features")[3].at("name"), "fz");
+  EXPECT_DOUBLE_EQ(j.at("final_features")[3].at("value").get<double>(), -29.5);
+
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while ((progress.received() < 2 || live.received() < 2) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(progress.received(), 2u);
+  {
+    std::lock_guard lock(mutex);
+    ASSERT_EQ(lines.size(), 2u);
+    const auto second = nlohmann::json::parse(lines[1]);
+    EXPECT_EQ(second.at("step").get<int>(), 2);
+    EXPECT_EQ(second.at("evaluations").get<long>(), 40);
+    EXPECT_EQ(second.at("features")[3].get<double>(), -29.5);
+  }
+  ASSERT_EQ(live.received(), 2u);
+  EXPECT_EQ(nlohmann::json::parse(live.latest()->data.data()).at("step").get<int>(), 2);
 }
 
 TEST(ProgressPublisher, RefusesNaNAndWrongSizes) {

@@ -6,12 +6,18 @@
 //                       vector (cgda/features or any FeatureVector topic),
 //                       the joint positions of ROBOT/PART/state, or the
 //                       Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench (the
-//                       columns of the icra2018 jr3 files);
+//                       columns of the icra2018 jr3 files); or a ROS 2
+//                       topic (a name starting with '/'): the joints of a
+//                       sensor_msgs/JointState topic (/joint_states), the
+//                       Fx .. Tz of a geometry_msgs/WrenchStamped one;
 //   --features CONFIG   the features of a run config ([[features]] plugins,
 //                       e.g. ee_position + wrench_axis of iron-teo.toml)
 //                       computed from the streams its [robot] table names
 //                       (joint states of every part, wrench, camera), in
-//                       the action model's column order.
+//                       the action model's column order. A [robot] of
+//                       plugin "ros2" names ROS 2 topics (joint_states_topic,
+//                       wrench_topic, image_topic): e.g. the end effector's
+//                       x y z through the URDF (ee_position) from /joint_states.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -35,18 +41,22 @@
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/robot_table.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/ros2_samples.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
 #include "cgda/feature.h"
 #include "cgda/host.h"
+#include "cgda/kinematics.h"
 #include "cgda/plugin.h"
 
 namespace {
 
 namespace msg = cgda::msg;
 namespace dds = cgda::dds;
+namespace ros2_msg = cgda::dds::ros2_msg;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
@@ -122,6 +132,41 @@ class Thinner {
   std::optional<double> last_;
 };
 
+// A sample's stamp [s]: cgda's types carry one, ROS 2's in their header.
+template <class T>
+double stamp_of(const T& s) {
+  return dds::to_seconds(s.stamp());
+}
+template <>
+double stamp_of(const ros2_msg::JointState& s) {
+  return dds::ros2::to_seconds(s.header().stamp());
+}
+template <>
+double stamp_of(const ros2_msg::WrenchStamped& s) {
+  return dds::ros2::to_seconds(s.header().stamp());
+}
+
+// A malformed sample is left out and said on stderr (the first few, then
+// every 100th): a recording never holds a NaN or a shifted column.
+class Refusals {
+ public:
+  void add(const std::string& topic, const std::string& problem) {
+    std::lock_guard lock(mutex_);
+    ++count_;
+    if (count_ <= 5 || count_ % 100 == 0)
+      std::cerr << fmt::format("cgda-record: warning: '{}': left out {} ({} so far)\n", topic, problem, count_);
+  }
+  long count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  long count_ = 0;
+};
+Refusals refusals;
+
 struct TopicRecorder {
   virtual ~TopicRecorder() = default;
   virtual std::string header() const = 0;  // names of the value columns, when known
@@ -129,17 +174,19 @@ struct TopicRecorder {
 
 template <class T>
 struct TypedRecorder : TopicRecorder {
-  using Values = std::function<std::vector<double>(const T&, std::string& names)>;
+  // The values of a sample and their column names; a non-empty `problem` leaves the sample out.
+  using Values = std::function<std::vector<double>(const T&, std::string& names, std::string& problem)>;
   TypedRecorder(const dds::Participant& participant, const std::string& topic, Sink& sink, double period_s,
                 long count, Values values)
       : thinner(period_s),
-        subscriber(participant, topic, dds::Qos::sensor(), [this, &sink, count, values](const dds::Received<T>& s) {
+        subscriber(participant, topic, dds::Qos::sensor(), [this, &sink, count, values, topic](const dds::Received<T>& s) {
           if (count > 0 && sink.lines() >= count) return;
-          const double t = dds::to_seconds(s.data.stamp());
+          const double t = stamp_of(s.data);
           std::lock_guard lock(mutex);
+          std::string names, problem;
+          const auto v = values(s.data, names, problem);
+          if (!problem.empty()) return refusals.add(topic, problem);
           if (!thinner.keep(t)) return;
-          std::string names;
-          const auto v = values(s.data, names);
           if (columns.empty()) columns = names;
           sink.write(line(++id, t, v));
         }) {}
@@ -159,13 +206,13 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
   switch (kind_of(topic)) {
     case TopicKind::joint_state:
       return std::make_unique<TypedRecorder<msg::JointState>>(
-          participant, topic, sink, period_s, count, [](const msg::JointState& s, std::string& names) {
+          participant, topic, sink, period_s, count, [](const msg::JointState& s, std::string& names, std::string&) {
             for (const auto& n : s.names()) names += (names.empty() ? "" : " ") + n;
             return s.positions();
           });
     case TopicKind::wrench:
       return std::make_unique<TypedRecorder<msg::Wrench>>(
-          participant, topic, sink, period_s, count, [](const msg::Wrench& w, std::string& names) {
+          participant, topic, sink, period_s, count, [](const msg::Wrench& w, std::string& names, std::string&) {
             names = "fx fy fz tx ty tz";
             return std::vector<double>{w.fx(), w.fy(), w.fz(), w.tx(), w.ty(), w.tz()};
           });
@@ -173,13 +220,205 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
       break;
   }
   return std::make_unique<TypedRecorder<msg::FeatureVector>>(
-      participant, topic, sink, period_s, count, [](const msg::FeatureVector& f, std::string& names) {
+      participant, topic, sink, period_s, count, [](const msg::FeatureVector& f, std::string& names, std::string&) {
         for (const auto& n : f.names()) names += (names.empty() ? "" : " ") + n;
         return f.values();
       });
 }
 
+// ------------------------------------------------------ ROS 2 topic mode
+
+// The value columns of a JointState topic: every joint of the first
+// well-formed sample (later ones are read by name), or, with `chain`, the
+// x y z of its tool point through the URDF's kinematics.
+struct JointColumns {
+  std::vector<std::string> joints;
+  const cgda::RobotModel* model = nullptr;  // with chain
+  std::optional<cgda::KinematicChain> chain;
+
+  std::vector<double> values(const ros2_msg::JointState& s, std::string& names, std::string& problem) {
+    problem = dds::ros2::joint_state_problem(s);
+    if (!problem.empty()) return {};
+    auto position = [&](const std::string& joint) -> std::optional<double> {
+      const auto it = std::find(s.name().begin(), s.name().end(), joint);
+      if (it == s.name().end()) return std::nullopt;
+      return s.position()[static_cast<std::size_t>(it - s.name().begin())];
+    };
+    std::vector<double> out;
+    if (chain) {
+      std::vector<double> q(model->joint_names().size(), 0.0);
+      for (const auto& step : chain->steps()) {
+        if (step.index < 0) continue;
+        const auto& joint = model->joint_names()[static_cast<std::size_t>(step.index)];
+        const auto p = position(joint);
+        if (!p) {
+          problem = fmt::format("a JointState without joint '{}' (of the chain to the end effector)", joint);
+          return {};
+        }
+        q[static_cast<std::size_t>(step.index)] = *p;
+      }
+      const Eigen::Vector3d x = chain->position(q);
+      names = "ee_x ee_y ee_z";
+      return {x.x(), x.y(), x.z()};
+    }
+    if (joints.empty()) joints = s.name();
+    for (const auto& joint : joints) {
+      const auto p = position(joint);
+      if (!p) {
+        problem = fmt::format("a JointState without joint '{}' (the columns are the first sample's joints)", joint);
+        return {};
+      }
+      out.push_back(*p);
+      names += (names.empty() ? "" : " ") + joint;
+    }
+    return out;
+  }
+};
+
+// Records a ROS 2 topic by the type its writers registered. `ee`: the URDF
+// model and the link whose origin a JointState topic is recorded as.
+std::unique_ptr<TopicRecorder> record_ros2_topic(const dds::Participant& participant, const std::string& ros_name,
+                                                 const std::string& type, Sink& sink, double period_s, long count,
+                                                 const cgda::RobotModel* model, const std::string& link) {
+  const std::string wire = dds::ros2::wire_topic(ros_name);
+  if (type == dds::type_name<ros2_msg::JointState>()) {
+    auto columns = std::make_shared<JointColumns>();
+    if (model) {
+      columns->model = model;
+      columns->chain = model->chain(link, Eigen::Isometry3d::Identity());
+    }
+    return std::make_unique<TypedRecorder<ros2_msg::JointState>>(
+        participant, wire, sink, period_s, count,
+        [columns](const ros2_msg::JointState& s, std::string& names, std::string& problem) {
+          return columns->values(s, names, problem);
+        });
+  }
+  if (model) throw cgda::Error(fmt::format("--ee-link: '{}' is a {}, not a sensor_msgs/JointState topic", ros_name, type));
+  if (type == dds::type_name<ros2_msg::WrenchStamped>())
+    return std::make_unique<TypedRecorder<ros2_msg::WrenchStamped>>(
+        participant, wire, sink, period_s, count,
+        [](const ros2_msg::WrenchStamped& w, std::string& names, std::string& problem) {
+          problem = dds::ros2::wrench_problem(w);
+          names = "fx fy fz tx ty tz";
+          const cgda::Wrench v = dds::ros2::wrench_of(w);
+          return std::vector<double>(v.begin(), v.end());
+        });
+  throw cgda::Error(fmt::format("--topic {}: its type is {}; cgda-record records a sensor_msgs/JointState topic "
+                                "(the joints, or --ee-link) or a geometry_msgs/WrenchStamped one (Fx .. Tz)",
+                                ros_name, type));
+}
+
+// The type of the first writer of `wire` discovery reports.
+class WriterType {
+ public:
+  explicit WriterType(std::string wire) : wire_(std::move(wire)) {}
+  void on_endpoint(const dds::DiscoveredEndpoint& e) {
+    if (e.kind != dds::DiscoveredEndpoint::Kind::writer || !e.alive || e.topic != wire_) return;
+    std::lock_guard lock(mutex_);
+    if (type_.empty()) type_ = e.type;
+  }
+  std::string wait(Seconds timeout) const {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    while (Clock::now() < deadline && !stop_requested) {
+      {
+        std::lock_guard lock(mutex_);
+        if (!type_.empty()) return type_;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    std::lock_guard lock(mutex_);
+    return type_;
+  }
+
+ private:
+  std::string wire_;
+  mutable std::mutex mutex_;
+  std::string type_;
+};
+
 // ---------------------------------------------------------- features mode
+
+// The streams of a [robot] table of plugin "ros2" (as the ros2 robot plugin
+// reads them): JointState merged by joint name, optional WrenchStamped and
+// Image. Joints: `joints`, else the `urdf`'s movable ones, else every joint heard of.
+struct Ros2Streams {
+  Ros2Streams(const dds::Participant& participant, const cgda::Config& robot) {
+    auto topic = [&](const char* key, const std::string& def) {
+      const std::string name = robot.get_string(key, def);
+      try {
+        if (!name.empty() || !def.empty()) dds::ros2::wire_topic(name);
+      } catch (const cgda::Error& e) {
+        robot.fail(key, e.what());
+      }
+      return name;
+    };
+    states_topic = topic("joint_states_topic", "/joint_states");
+    wrench_topic = topic("wrench_topic", "");
+    image_topic = topic("image_topic", "");
+    if (robot.has("joints"))
+      joints = robot.get_strings("joints");
+    else if (robot.has("urdf"))
+      joints = cgda::RobotModel::load(robot.get_path("urdf")).joint_names();
+    states = std::make_unique<dds::Subscriber<ros2_msg::JointState>>(
+        participant, dds::ros2::wire_topic(states_topic), dds::Qos::sensor(),
+        [this](const dds::Received<ros2_msg::JointState>& r) {
+          std::string problem;
+          std::lock_guard lock(mutex);
+          if (!positions.take(r.data, problem)) refusals.add(states_topic, problem);
+        });
+    if (!wrench_topic.empty())
+      wrench = std::make_unique<dds::Subscriber<ros2_msg::WrenchStamped>>(
+          participant, dds::ros2::wire_topic(wrench_topic), dds::Qos::sensor());
+    if (!image_topic.empty())
+      image = std::make_unique<dds::Subscriber<ros2_msg::Image>>(participant, dds::ros2::wire_topic(image_topic),
+                                                                 dds::Qos::sensor());
+  }
+
+  std::string wait(Seconds timeout) const {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    auto left = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
+    if (!states->wait_for_newer(0, left())) return states_topic;
+    if (wrench && !wrench->wait_for_newer(0, left())) return wrench_topic;
+    if (image && !image->wait_for_newer(0, left())) return image_topic;
+    return {};
+  }
+
+  // The latest data; false (said on stderr) when a stream's latest sample is malformed.
+  bool fill(cgda::SensorData& data, double& time_s) const {
+    {
+      std::lock_guard lock(mutex);
+      for (const auto& joint : joints.empty() ? positions.names() : joints) {
+        const auto p = positions.position(joint);
+        cgda::require(p.has_value(), fmt::format("'{}' has no position of joint '{}'", states_topic, joint));
+        data.joint_names.push_back(joint);
+        data.joint_positions.push_back(*p);
+      }
+      time_s = positions.newest_stamp_s();
+    }
+    std::string problem;
+    if (wrench) {
+      const auto w = wrench->latest();
+      cgda::require(w.has_value(), fmt::format("no wrench on '{}'", wrench_topic));
+      if (problem = dds::ros2::wrench_problem(w->data); !problem.empty()) return refusals.add(wrench_topic, problem), false;
+      data.wrench = dds::ros2::wrench_of(w->data);
+    }
+    if (image) {
+      const auto f = image->latest();
+      cgda::require(f.has_value(), fmt::format("no image on '{}'", image_topic));
+      data.image = dds::ros2::image_of(f->data, problem);
+      if (!data.image) return refusals.add(image_topic, problem), false;
+    }
+    return true;
+  }
+
+  std::string states_topic, wrench_topic, image_topic;
+  std::vector<std::string> joints;
+  mutable std::mutex mutex;
+  dds::ros2::JointPositionsByName positions;
+  std::unique_ptr<dds::Subscriber<ros2_msg::JointState>> states;  // after what it fills
+  std::unique_ptr<dds::Subscriber<ros2_msg::WrenchStamped>> wrench;
+  std::unique_ptr<dds::Subscriber<ros2_msg::Image>> image;
+};
 
 // The streams a run config's [robot] table names (cgda::dds::RobotLink, as
 // the teo driver reads them), and the config's feature plugins.
@@ -193,6 +432,10 @@ struct FeatureRecorder {
       for (const auto& n : features.back()->names()) names.push_back(n);
     }
     if (features.empty()) config.fail("features", "expected [[features]] tables, found none");
+    if (const cgda::Config robot = config.section("robot"); robot.get_string("plugin", "") == "ros2") {
+      ros2 = std::make_unique<Ros2Streams>(participant, robot);
+      return;
+    }
     // The host's reading of [robot] (no wrench or camera unless named).
     const dds::RobotLink link = dds::RobotLink::from_config(config.section("robot"));
     for (const auto& part : link.parts) {
@@ -214,6 +457,7 @@ struct FeatureRecorder {
   // Waits (at most `timeout`) for a first sample of every stream; the topic
   // still silent, or empty.
   std::string wait_for_streams(Seconds timeout) const {
+    if (ros2) return ros2->wait(timeout);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
     auto left = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
     for (std::size_t p = 0; p < states.size(); ++p)
@@ -224,9 +468,11 @@ struct FeatureRecorder {
   }
 
   // One sample of the features from the latest data; its stamp [s] in `time_s`.
-  std::vector<double> sample(double& time_s) const {
+  // nullopt: a ROS 2 stream's latest sample was malformed (said on stderr).
+  std::optional<std::vector<double>> sample(double& time_s) const {
     cgda::SensorData data;
     time_s = 0;
+    if (ros2 && !ros2->fill(data, time_s)) return std::nullopt;
     for (std::size_t p = 0; p < states.size(); ++p) {
       const auto s = states[p]->latest();
       cgda::require(s.has_value(), fmt::format("no joint state on '{}'", state_topics[p]));
@@ -273,6 +519,7 @@ struct FeatureRecorder {
   std::string wrench_topic, image_topic;
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
+  std::unique_ptr<Ros2Streams> ros2;  // a [robot] of plugin "ros2": these streams instead
 };
 
 }  // namespace
@@ -290,12 +537,21 @@ int main(int argc, char** argv) {
   long count = 0;
   auto* topic_opt = app.add_option("--topic", topic,
                                    "Record this topic's values: a FeatureVector topic (e.g. cgda/features), the\n"
-                                   "joint positions of ROBOT/PART/state, or Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench");
+                                   "joint positions of ROBOT/PART/state, or Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench;\n"
+                                   "a ROS 2 topic (starting with '/'): the joints of a sensor_msgs/JointState topic\n"
+                                   "(e.g. /joint_states) or Fx .. Tz of a geometry_msgs/WrenchStamped one");
   auto* features_opt =
       app.add_option("--features", features_config,
                      "Record the features of this run config (its [[features]] plugins, e.g. ee_position\n"
                      "and wrench_axis of configs/iron-teo.toml) from the streams of its [robot] table");
   topic_opt->excludes(features_opt);
+  std::string urdf, ee_link;
+  auto* urdf_opt = app.add_option("--urdf", urdf, "With --ee-link: the robot's URDF")->check(CLI::ExistingFile);
+  app.add_option("--ee-link", ee_link,
+                 "Record a ROS 2 JointState --topic as the x y z [m] of this link's origin in the URDF's\n"
+                 "root frame (forward kinematics, columns ee_x ee_y ee_z), e.g. r_wrist_pitch_link")
+      ->needs(urdf_opt)
+      ->needs(topic_opt);
   app.add_option("--out,-o", out_file, "Write the demonstration to FILE (default: stdout)");
   app.add_option("--duration,-t", duration_s,
                  "Stop after S seconds (--features: from the first sample; default: at --count, or\n"
@@ -306,7 +562,8 @@ int main(int argc, char** argv) {
                  "Samples per second (--topic: default every sample; --features: default 10)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--startup-timeout", startup_timeout_s,
-                 "--features: seconds to wait for the first sample of every stream (default 10)")
+                 "--features and ROS 2 topics: seconds to wait for the first sample of every stream\n"
+                 "(a ROS 2 --topic: for its writer; default 10)")
       ->check(CLI::PositiveNumber);
   std::optional<int> domain;
   app.add_option("--domain,-d", domain,
@@ -315,7 +572,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, dds::kMaxDomainId));
   app.footer(
       "Column names go to stderr. The participant is the framework's localhost-only one, DDS domain\n"
-      "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 done;\n"
+      "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0 (a ROS 2 --topic:\n"
+      "else ROS_DOMAIN_ID). Exit status: 0 done;\n"
       "1 nothing arrived or a feature failed; 2 bad command line or config.\n"
       "Example: cgda-record --features configs/iron-teo.toml --duration 20 --out iron/demo-1.csv\n"
       "         cgda-generalize --tmin 3 --names ee_x,ee_y,ee_z,fz 'iron/demo-*.csv:2,3,4,5'");
@@ -333,6 +591,46 @@ int main(int argc, char** argv) {
     return duration_s > 0 && Seconds(Clock::now() - start).count() >= duration_s;
   };
 
+  const bool ros2_topic = !topic.empty() && (topic.front() == '/' || topic.rfind("rt/", 0) == 0);
+  if (ros2_topic) {
+    std::optional<cgda::RobotModel> model;
+    try {
+      if (topic.rfind("rt/", 0) == 0) topic = topic.substr(2);  // the ROS 2 name
+      dds::ros2::wire_topic(topic);
+      if (!ee_link.empty()) {
+        model = cgda::RobotModel::load(urdf);
+        model->link_index(ee_link, "--ee-link");
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "cgda-record: error: " << e.what() << "\n";
+      return kUsage;
+    }
+    try {
+      Sink sink(out_file);
+      WriterType writer(dds::ros2::wire_topic(topic));
+      dds::ParticipantOptions options;
+      options.name = "cgda_record";
+      options.domain_id = dds::ros2::resolve_domain_id(domain);  // ROS_DOMAIN_ID after CGDA_DOMAIN
+      options.on_endpoint = [&writer](const dds::DiscoveredEndpoint& e) { writer.on_endpoint(e); };
+      const dds::Participant participant(options);
+      const std::string type = writer.wait(Seconds(startup_timeout_s));
+      if (type.empty())
+        throw cgda::Error(fmt::format("no writer of '{}' (DDS topic {}) on DDS domain {} within {} s", topic,
+                                      dds::ros2::wire_topic(topic), participant.domain_id(), startup_timeout_s));
+      const auto recorder = record_ros2_topic(participant, topic, type, sink, rate_hz > 0 ? 1.0 / rate_hz : 0.0,
+                                              count, model ? &*model : nullptr, ee_link);
+      start = Clock::now();
+      while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (!recorder->header().empty()) std::cerr << "cgda-record: columns: id time " << recorder->header() << "\n";
+      std::cerr << fmt::format("cgda-record: {} samples of '{}'{}{}\n", sink.lines(), topic,
+                               refusals.count() ? fmt::format(" ({} malformed left out)", refusals.count()) : "",
+                               out_file.empty() ? "" : " in " + out_file);
+      return sink.lines() > 0 ? 0 : kFailed;
+    } catch (const std::exception& e) {
+      std::cerr << "cgda-record: error: " << e.what() << "\n";
+      return kFailed;
+    }
+  }
   if (!topic.empty()) {
     try {
       kind_of(topic);
@@ -367,6 +665,9 @@ int main(int argc, char** argv) {
       if (auto table = robot->optional_section("dds")) options = dds::ParticipantOptions::from_config(*table);
     if (options.name == "cgda") options.name = "cgda_record";
     if (domain) options.domain_id = domain;
+    // A ROS 2 robot's streams: ROS_DOMAIN_ID after CGDA_DOMAIN, as the ros2 plugin does.
+    if (config.section("robot").get_string("plugin", "") == "ros2")
+      options.domain_id = dds::ros2::resolve_domain_id(options.domain_id);
     recorder = std::make_unique<FeatureRecorder>(config, options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-record: error: " << e.what() << "\n";
@@ -385,8 +686,7 @@ int main(int argc, char** argv) {
     long id = 0;
     for (auto tick = Clock::now(); !finished(sink); tick += period) {
       double t = 0;
-      const auto values = recorder->sample(t);
-      sink.write(line(++id, t, values));
+      if (const auto values = recorder->sample(t)) sink.write(line(++id, t, *values));
       std::this_thread::sleep_until(tick + period);
     }
     std::cerr << fmt::format("cgda-record: {} samples of{}{}\n", sink.lines(), names,

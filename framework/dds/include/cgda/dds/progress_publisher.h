@@ -2,7 +2,9 @@
 // dashboards, another vendor's DDS): the action model once, one progress
 // sample per motor execution, and the run summary at the end, on
 // cgda/action_model, cgda/progress, cgda/summary (latched QoS, see
-// docs/topics.md). Plain C++ in, so the host never sees a DDS type.
+// docs/topics.md), and progress and summary again as std_msgs/String JSON
+// lines on rt/cgda/progress and rt/cgda/summary for ROS 2's tools
+// (docs/ros2.md). Plain C++ in, so the host never sees a DDS type.
 #pragma once
 
 #include <chrono>

@@ -10,6 +10,9 @@
 //                       finite joint speed, in small Simulator::move() steps,
 //                       so that the world follows the path (the brush paints
 //                       every cell it sweeps, contact changes on the way).
+// With a [robot.ros2] table the world also plays a ros2_control robot on
+// ROS 2's topics and types (docs/ros2.md): /joint_states, WrenchStamped,
+// Image, and JointTrajectory followed point by point.
 // Scripted interventions (a person painting cells, moving the board,
 // pushing the arm) are those of the simulated robot: [[interventions]] with
 // after_step or at_time_s, what, and the intervention's keys.

@@ -1,0 +1,481 @@
+// cgda-world playing a ros2_control robot ([robot.ros2], docs/ros2.md), seen
+// as ROS 2 sees it: peers written here from the standard message definitions
+// (idl/ros2_*.idl) with Fast DDS, no ROS 2 installed. In the test's process:
+// the wire names, registered types and QoS of every endpoint, a
+// JointTrajectory followed point by point at finite speed, malformed
+// trajectories refused, config errors. Then the real binaries in a private
+// network namespace: cgda-host with the ros2 robot plugin paints the wall
+// and irons over the ROS 2 link (configs/paint-ros2.toml, iron-ros2.toml),
+// cgda-echo prints the ROS 2 topics, cgda-record records demonstrations from
+// /joint_states and /wrench that cgda-generalize reads, and refuses
+// malformed ROS 2 samples.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cgda/config.h"
+#include "cgda/dds/participant.h"
+#include "cgda/dds/publisher.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/world_server.h"
+#include "cgda/error.h"
+#include "cgda/kinematics.h"
+#include "domain_ids.h"
+#include "process_helpers.h"
+
+namespace cgda::dds {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::AllOf;
+using testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+const std::string kWorld = CGDA_WORLD;
+const std::string kHost = CGDA_HOST;
+const std::string kEcho = CGDA_ECHO;
+const std::string kRecord = CGDA_RECORD;
+const std::string kGeneralize = CGDA_GENERALIZE;
+const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
+const std::string kTrajectoryTopic = "rt/joint_trajectory_controller/joint_trajectory";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(CGDA_BINARY_DIR) / "tests" / "dds" / "ros2_world_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+std::vector<double> numbers_of(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<double> out;
+  for (double v; in >> v;) out.push_back(v);
+  return out;
+}
+
+// A world config in `dir`: `extends` configs/WORLD-world-ros2.toml (copied
+// beside it, with the model and world folders linked), plus `extra` TOML.
+fs::path ros2_world(const fs::path& dir, const std::string& world, const std::string& extra) {
+  for (const std::string name : {world + "-world.toml", world + "-world-ros2.toml"})
+    fs::copy_file(kConfigs / name, dir / name, fs::copy_options::overwrite_existing);
+  for (const char* folder : {"teo", "worlds"})
+    if (!fs::exists(dir / folder)) fs::create_directory_symlink(kConfigs / folder, dir / folder);
+  const fs::path file = dir / "world.toml";
+  write(file, "extends = \"" + world + "-world-ros2.toml\"\n" + extra);
+  return file;
+}
+
+test::Run run_script(const fs::path& dir, int domain, const std::string& body, int timeout_s) {
+  const bool isolated = test::why_no_network_namespace().empty();
+  const fs::path script = dir / "run.sh";
+  write(script, std::string(isolated ? "ip link set lo up\n" : "") + "export CGDA_DOMAIN=" + std::to_string(domain) +
+                    "\ncd " + dir.string() + "\n" + body + "\n");
+  std::cout << (isolated ? "[ in a private network namespace ]\n" : "[ on the host's loopback ]\n");
+  return test::run(std::string(isolated ? "unshare -n " : "") + "sh " + script.string(), timeout_s);
+}
+
+WorldServerOptions in_process(int domain, std::ostream& log) {
+  WorldServerOptions o;
+  o.domain_id = domain;
+  o.log = &log;
+  return o;
+}
+
+ros2_msg::JointTrajectory trajectory(const std::vector<std::string>& joints,
+                                     const std::vector<std::pair<std::vector<double>, double>>& points) {
+  ros2_msg::JointTrajectory t;
+  t.joint_names(joints);
+  for (const auto& [positions, time_s] : points) {
+    ros2_msg::JointTrajectoryPoint p;
+    p.positions(positions);
+    p.time_from_start(ros2::to_duration(time_s));
+    t.points().push_back(p);
+  }
+  return t;
+}
+
+// Discovery's view of the world's endpoints.
+struct Seen {
+  std::mutex mutex;
+  std::vector<DiscoveredEndpoint> endpoints;
+  std::optional<DiscoveredEndpoint> find(const std::string& topic, DiscoveredEndpoint::Kind kind) {
+    std::lock_guard lock(mutex);
+    for (const auto& e : endpoints)
+      if (e.topic == topic && e.kind == kind && e.alive) return e;
+    return std::nullopt;
+  }
+};
+
+template <class Done>
+bool wait_until(Done done, std::chrono::duration<double> timeout) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  while (!done()) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+// The world as a ROS 2 node sees it: rt/ topics with the standard types and
+// QoS; /joint_states names every URDF joint; the camera frame is rgb8 with
+// the right step; a two-point trajectory is followed in order, at finite
+// speed, landing on each point; joints it does not name stay; the
+// trajectory counts as one motor execution.
+TEST(Ros2World, PlaysARos2ControlRobotInProcess) {
+  const fs::path dir = scratch("follows");
+  std::ostringstream log;
+  WorldServer world(Config::load(ros2_world(dir, "paint", "")), in_process(test_domain::kRos2WorldFollows, log));
+  EXPECT_THAT(world.describe(), AllOf(HasSubstr("ROS 2: /joint_states"), HasSubstr("/camera/image_raw"),
+                                      HasSubstr("/joint_trajectory_controller/joint_trajectory")));
+
+  Seen seen;
+  ParticipantOptions options;
+  options.domain_id = test_domain::kRos2WorldFollows;
+  options.on_endpoint = [&seen](const DiscoveredEndpoint& e) {
+    std::lock_guard lock(seen.mutex);
+    seen.endpoints.push_back(e);
+  };
+  Participant node(options);
+  std::mutex mutex;
+  std::vector<std::vector<double>> positions;  // every joint state received, in order
+  std::vector<std::string> names;
+  Subscriber<ros2_msg::JointState> states(node, "rt/joint_states", ros2::sensor_data_qos(),
+                                          [&](const Received<ros2_msg::JointState>& s) {
+                                            std::lock_guard lock(mutex);
+                                            names = s.data.name();
+                                            positions.push_back(s.data.position());
+                                          });
+  Subscriber<ros2_msg::Image> images(node, "rt/camera/image_raw", ros2::sensor_data_qos());
+  Publisher<ros2_msg::JointTrajectory> commands(node, kTrajectoryTopic, ros2::default_qos());
+  world.start();
+
+  // Wire names, types and QoS as ROS 2 has them.
+  using Kind = DiscoveredEndpoint::Kind;
+  ASSERT_TRUE(wait_until([&] { return seen.find(kTrajectoryTopic, Kind::reader) && seen.find("rt/joint_states", Kind::writer) &&
+                                      seen.find("rt/camera/image_raw", Kind::writer); },
+                         10s));
+  const auto js = *seen.find("rt/joint_states", Kind::writer);
+  EXPECT_EQ(js.type, "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_FALSE(js.reliable);
+  EXPECT_FALSE(js.transient_local);
+  const auto image_writer = *seen.find("rt/camera/image_raw", Kind::writer);
+  EXPECT_EQ(image_writer.type, "sensor_msgs::msg::dds_::Image_");
+  EXPECT_FALSE(image_writer.reliable);
+  const auto reader = *seen.find(kTrajectoryTopic, Kind::reader);
+  EXPECT_EQ(reader.type, "trajectory_msgs::msg::dds_::JointTrajectory_");
+  EXPECT_TRUE(reader.reliable);
+  EXPECT_FALSE(reader.transient_local);
+  EXPECT_FALSE(seen.find("rt/wrench", Kind::writer)) << "the paint world senses no wrench";
+
+  // /joint_states: every joint of the URDF, by its URDF name.
+  ASSERT_TRUE(states.wait_for_newer(0, 10s));
+  const auto urdf = RobotModel::load(kConfigs / "teo" / "teo.urdf").joint_names();
+  const auto first = states.latest()->data;
+  EXPECT_EQ(first.name(), urdf);
+  EXPECT_EQ(first.name(), world.joint_names());
+  EXPECT_EQ(first.position().size(), urdf.size());
+  EXPECT_EQ(first.velocity().size(), urdf.size());
+  EXPECT_GT(first.header().stamp().sec(), 1600000000);  // wall clock
+
+  const auto frame = images.wait_for_newer(0, 10s);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->data.encoding(), "rgb8");
+  EXPECT_EQ(frame->data.header().frame_id(), "camera");
+  EXPECT_EQ(frame->data.step(), frame->data.width() * 3);
+  EXPECT_EQ(frame->data.data().size(), static_cast<std::size_t>(frame->data.step()) * frame->data.height());
+  EXPECT_GT(frame->data.width(), 0u);
+
+  // A two-point trajectory of two joints.
+  const auto q0 = world.joint_positions();
+  const auto at = [&](const std::string& j) {
+    return static_cast<std::size_t>(std::find(urdf.begin(), urdf.end(), j) - urdf.begin());
+  };
+  const std::size_t shoulder = at("r_shoulder_pitch"), elbow = at("r_elbow_pitch"), waist = at("waist_yaw");
+  const std::vector<double> p1{q0[shoulder] + 0.2, q0[elbow] + 0.1};
+  const std::vector<double> p2{q0[shoulder] + 0.3, q0[elbow] + 0.3};
+  ASSERT_TRUE(commands.wait_for_matched(1, 10s));
+  ASSERT_TRUE(commands.write(trajectory({"r_shoulder_pitch", "r_elbow_pitch"}, {{p1, 0.2}, {p2, 0.5}})));
+  ASSERT_TRUE(wait_until([&] {
+    const auto q = world.joint_positions();
+    return q[shoulder] == p2[0] && q[elbow] == p2[1];
+  }, 20s)) << log.str();
+  ASSERT_TRUE(wait_until([&] { return world.stats().motor_executions == 1; }, 10s)) << log.str();
+  world.stop();
+  EXPECT_EQ(world.joint_positions()[waist], q0[waist]);
+  EXPECT_EQ(world.stats().commands_accepted, 1);
+
+  // In order: through p1 (exactly, both joints at once), then p2; on the
+  // way a state strictly between the start and p1 (finite speed).
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(names, urdf);
+  std::size_t at_p1 = positions.size(), between = positions.size(), at_p2 = positions.size();
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const double s = positions[k][shoulder], e = positions[k][elbow];
+    if (between == positions.size() && s > q0[shoulder] && s < p1[0]) between = k;
+    if (at_p1 == positions.size() && s == p1[0] && e == p1[1]) at_p1 = k;
+    if (at_p2 == positions.size() && s == p2[0] && e == p2[1]) at_p2 = k;
+  }
+  EXPECT_LT(between, at_p1);
+  EXPECT_LT(at_p1, at_p2) << "the arm did not stop at the first point";
+  EXPECT_LT(at_p2, positions.size());
+}
+
+// Malformed trajectories from the ROS 2 side are refused, each with a clear
+// warning, and the arm does not move; no NaN reaches the simulator.
+TEST(Ros2World, RefusesMalformedTrajectoriesInProcess) {
+  const fs::path dir = scratch("refuses");
+  std::ostringstream log;
+  WorldServer world(Config::load(ros2_world(dir, "paint", "")), in_process(test_domain::kRos2WorldRefuses, log));
+  ParticipantOptions options;
+  options.domain_id = test_domain::kRos2WorldRefuses;
+  Participant node(options);
+  Publisher<ros2_msg::JointTrajectory> commands(node, kTrajectoryTopic, ros2::default_qos());
+  world.start();
+  ASSERT_TRUE(commands.wait_for_matched(1, 10s));
+  const auto q0 = world.joint_positions();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  commands.write(trajectory({"elbow"}, {{{0.1}, 1.0}}));
+  commands.write(trajectory({"r_elbow_pitch", "r_shoulder_pitch"}, {{{0.1}, 1.0}}));
+  commands.write(trajectory({"r_elbow_pitch"}, {{{nan}, 1.0}}));
+  commands.write(trajectory({"r_elbow_pitch"}, {{{0.1}, 1.0}, {{0.2}, 0.5}}));
+  commands.write(trajectory({"r_elbow_pitch", "r_elbow_pitch"}, {{{0.1, 0.1}, 1.0}}));
+  ASSERT_TRUE(wait_until([&] { return world.stats().commands_refused == 5; }, 10s)) << log.str();
+  std::this_thread::sleep_for(100ms);
+  world.stop();
+  EXPECT_EQ(world.joint_positions(), q0);
+  EXPECT_EQ(world.stats().commands_accepted, 0);
+  EXPECT_EQ(world.stats().motor_executions, 0);
+  EXPECT_THAT(log.str(), AllOf(HasSubstr("refused: joint 'elbow' is not a joint of this robot"),
+                               HasSubstr("point 0 has 1 positions for 2 joint_names"),
+                               HasSubstr("point 0: the position of joint 'r_elbow_pitch' is not finite"),
+                               HasSubstr("point 1: time_from_start 0.5 s is before the previous point's 1 s"),
+                               HasSubstr("joint 'r_elbow_pitch' is named twice")))
+      << log.str();
+}
+
+TEST(Ros2World, ConfigErrorsNameTheFileAndTheKeyInProcess) {
+  const fs::path dir = scratch("config_errors");
+  std::ostringstream log;
+  const auto error_of = [&](const std::string& extra) {
+    try {
+      WorldServer world(Config::load(ros2_world(dir, "paint", extra)),
+                        in_process(test_domain::kRos2WorldConfigErrors, log));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error_of("[robot.ros2]\njoint_states_topic = \"/joint states\"\n"),
+              AllOf(HasSubstr("world.toml"), HasSubstr("robot.ros2.joint_states_topic"), HasSubstr("/joint states")));
+  EXPECT_THAT(error_of("[robot.ros2]\ntrajectory_topic = \"\"\n"),
+              AllOf(HasSubstr("robot.ros2.trajectory_topic"), HasSubstr("empty")));
+  EXPECT_THAT(error_of("[robot.ros2]\ntrajectory = \"/x\"\n"), HasSubstr("robot.ros2.trajectory"));
+}
+
+// configs/paint-world-ros2.toml + configs/paint-ros2.toml, the two-terminal
+// run of docs/ros2.md: OET paints the wall over the ROS 2 link to all goals
+// reached; cgda-echo sees the ROS 2 topics as a ROS 2 tool would, and the
+// run summary as a std_msgs/String JSON line on /cgda/summary.
+TEST(CgdaWorldRos2, PaintOverTheRos2LinkReachesEveryGoal) {
+  const fs::path dir = scratch("paint");
+  const std::string script =
+      kWorld + " --config " + (kConfigs / "paint-world-ros2.toml").string() +
+      " --set robot.max_velocity=4 --set robot.progress_period_s=0 > world.log 2>&1 & w=$!\n" +
+      kEcho + " /cgda/summary --count 1 --duration 80 > summary.jsonl 2> echo.log & s=$!\n" +
+      kEcho + " /joint_states --count 1 --duration 20 > joint_states.jsonl 2>> echo.log\n" +
+      kEcho + " --list --duration 2 > list.txt 2>> echo.log\n" +
+      kHost + " --config " + (kConfigs / "paint-ros2.toml").string() +
+      " --set robot.max_velocity=2 --report ros2.json > host.log 2>&1; h=$?\n"
+      "wait $s\nkill -TERM $w; wait $w; echo \"world exit $?\"\necho \"host exit $h\"\n";
+  const auto result = run_script(dir, test_domain::kRos2PaintRun, script, 90);
+  const std::string host_log = read(dir / "host.log"), world_log = read(dir / "world.log");
+  ASSERT_THAT(result.output, HasSubstr("host exit 0")) << result.output << host_log << world_log;
+  EXPECT_THAT(result.output, HasSubstr("world exit 0")) << world_log;
+  const json report = json::parse(read(dir / "ros2.json"));
+  double painted = 0;
+  for (const auto& f : report.at("final_features"))
+    if (f.at("name") == "painted_percent") painted = f.at("value").get<double>();
+  std::cout << "painted over ROS 2 " << painted << " %, " << report.at("steps").size() << " motor executions, "
+            << report.at("goals_reached") << " goals reached\n";
+  EXPECT_EQ(report.at("goals_reached").get<int>(), 13) << host_log;  // every goal of paint's model
+  EXPECT_GE(painted, 80.0) << host_log;
+  EXPECT_THAT(world_log, HasSubstr(std::to_string(report.at("steps").size()) + " motor executions")) << world_log;
+
+  const auto summary = lines_of(read(dir / "summary.jsonl"));
+  ASSERT_EQ(summary.size(), 1u) << read(dir / "echo.log");
+  const json line = json::parse(json::parse(summary[0]).at("data").get<std::string>());
+  EXPECT_EQ(line.at("goals_reached"), report.at("goals_reached"));
+  EXPECT_EQ(line.at("evaluations"), report.at("evaluations"));
+
+  const auto js = lines_of(read(dir / "joint_states.jsonl"));
+  ASSERT_EQ(js.size(), 1u) << read(dir / "echo.log");
+  const json state = json::parse(js[0]);
+  EXPECT_EQ(state.at("name").size(), 8u);
+  EXPECT_EQ(state.at("name")[0], "waist_yaw");
+  EXPECT_GT(state.at("header").at("stamp").at("sec").get<long>(), 1600000000);
+
+  const std::string list = read(dir / "list.txt");
+  EXPECT_THAT(list, AllOf(HasSubstr("rt/joint_states\tsensor_msgs::msg::dds_::JointState_"),
+                          HasSubstr("ROS 2: /joint_states sensor_msgs/msg/JointState"),
+                          HasSubstr("ROS 2: /camera/image_raw sensor_msgs/msg/Image")))
+      << list;
+}
+
+// Iron over the ROS 2 link: the wrench as geometry_msgs/WrenchStamped.
+TEST(CgdaWorldRos2, IronOverTheRos2LinkPressesAndReachesTheFinalGoal) {
+  const fs::path dir = scratch("iron");
+  const std::string script =
+      kWorld + " --config " + (kConfigs / "iron-world-ros2.toml").string() +
+      " --set robot.max_velocity=4 --set robot.progress_period_s=0 > world.log 2>&1 & w=$!\n" + kHost +
+      " --config " + (kConfigs / "iron-ros2.toml").string() +
+      " --set robot.max_velocity=2 --no-dds --report ros2.json > host.log 2>&1; h=$?\n"
+      "kill -TERM $w; wait $w\necho \"host exit $h\"\n";
+  const auto result = run_script(dir, test_domain::kRos2IronRun, script, 80);
+  const std::string host_log = read(dir / "host.log"), world_log = read(dir / "world.log");
+  ASSERT_THAT(result.output, HasSubstr("host exit 0")) << result.output << host_log << world_log;
+  const json report = json::parse(read(dir / "ros2.json"));
+  double fz_min = 1e9;
+  for (const auto& s : report.at("steps")) fz_min = std::min(fz_min, s.at("features")[3].get<double>());
+  std::cout << "iron over ROS 2: " << report.at("steps").size() << " motor executions, lowest Fz " << fz_min
+            << " N\n";
+  EXPECT_EQ(report.at("goals_reached"), 9) << host_log;
+  EXPECT_LE(fz_min, -15.0) << host_log;
+}
+
+// Demonstrations from ROS 2 topics: raw joints of /joint_states, the end
+// effector through the URDF (--ee-link, and a ros2 run config's
+// ee_position), the wrench of /wrench; cgda-generalize reads them.
+TEST(CgdaRecordRos2, RecordsJointStatesEndEffectorAndWrenchIntoDemonstrations) {
+  const fs::path dir = scratch("record");
+  const fs::path world = ros2_world(dir, "iron",
+                                    "\n[[interventions]]\nat_time_s = 2.0\nwhat = \"push_joint\"\n"
+                                    "joint = \"r_elbow_pitch\"\ndelta_deg = 40.0\n");
+  const std::string urdf = (kConfigs / "teo" / "teo.urdf").string();
+  const std::string script =
+      kWorld + " --config " + world.string() + " --set robot.progress_period_s=0 --duration 14 > world.log 2>&1 & w=$!\n" +
+      kRecord + " --features " + (kConfigs / "iron-ros2.toml").string() +
+      " --rate 10 --duration 4 --out demo.csv 2> record.log || exit 12\n" +
+      kRecord + " --topic /joint_states --count 5 --out joints.csv 2>> record.log || exit 13\n" +
+      kRecord + " --topic /joint_states --urdf " + urdf +
+      " --ee-link r_wrist_pitch_link --count 3 --out ee.csv 2>> record.log || exit 14\n" +
+      kRecord + " --topic /wrench --count 5 --out wrench.csv 2>> record.log || exit 15\n" +
+      kRecord + " --topic /camera/image_raw --count 1 2>> bad.log; echo \"no camera exit $?\"\n" +
+      "kill -TERM $w; wait $w\n" + kGeneralize +
+      " --tmin 1 --names ee_x,ee_y,ee_z,fz --out model.txt \"demo.csv:2,3,4,5\" 2> generalize.log || exit 16\n"
+      "echo done\n";
+  const auto result = run_script(dir, test_domain::kRos2Record, script, 60);
+  const std::string record_log = read(dir / "record.log");
+  ASSERT_THAT(result.output, HasSubstr("done")) << result.output << read(dir / "world.log") << record_log
+                                                << read(dir / "generalize.log");
+  EXPECT_THAT(record_log, AllOf(HasSubstr("columns: id time ee_x ee_y ee_z fz"),
+                                HasSubstr("columns: id time waist_yaw waist_pitch r_shoulder_pitch"),
+                                HasSubstr("columns: id time ee_x ee_y ee_z\n"),
+                                HasSubstr("columns: id time fx fy fz tx ty tz")));
+  // The iron world has no camera: no writer of /camera/image_raw, a clear error.
+  EXPECT_THAT(result.output, HasSubstr("no camera exit 1"));
+  EXPECT_THAT(read(dir / "bad.log"), HasSubstr("no writer of '/camera/image_raw' (DDS topic rt/camera/image_raw)"));
+
+  const auto demo = lines_of(read(dir / "demo.csv"));
+  ASSERT_GE(demo.size(), 30u);
+  for (const auto& line : demo) {
+    const auto f = numbers_of(line);
+    ASSERT_EQ(f.size(), 6u) << line;
+    EXPECT_GT(f[1], 1.6e9) << line;
+  }
+  std::vector<std::vector<double>> goals;
+  for (const auto& line : lines_of(read(dir / "model.txt")))
+    if (line[0] != '#') goals.push_back(numbers_of(line));
+  ASSERT_EQ(goals.size(), 4u) << read(dir / "model.txt");
+  const double moved = std::hypot(goals.back()[0] - goals.front()[0], goals.back()[1] - goals.front()[1],
+                                  goals.back()[2] - goals.front()[2]);
+  EXPECT_GT(moved, 0.05) << "the push moved the end effector: " << read(dir / "model.txt");
+
+  const auto joints = lines_of(read(dir / "joints.csv"));
+  ASSERT_EQ(joints.size(), 5u);
+  EXPECT_EQ(numbers_of(joints[0]).size(), 10u);  // id, time, 8 joints
+  const auto ee = lines_of(read(dir / "ee.csv"));
+  ASSERT_EQ(ee.size(), 3u);
+  const auto x = numbers_of(ee[0]);
+  ASSERT_EQ(x.size(), 5u);
+  EXPECT_GT(std::hypot(x[2], x[3], x[4]), 0.1);  // the wrist, away from the root
+  const auto wrench = lines_of(read(dir / "wrench.csv"));
+  ASSERT_EQ(wrench.size(), 5u);
+  EXPECT_EQ(numbers_of(wrench[0]).size(), 8u);
+}
+
+// Bad input from the ROS 2 side: a JointState whose name and position counts
+// differ, or with a NaN position, is left out with a warning naming the
+// topic; the good samples are recorded, no NaN reaches the file.
+TEST(CgdaRecordRos2, LeavesOutMalformedJointStates) {
+  const fs::path dir = scratch("record_bad");
+  ParticipantOptions options;
+  options.domain_id = test_domain::kRos2RecordBadInput;
+  Participant robot(options);
+  Publisher<ros2_msg::JointState> states(robot, "rt/joint_states", ros2::sensor_data_qos());
+  std::atomic<bool> done{false};
+  std::thread publisher([&] {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; !done; ++k) {
+      ros2_msg::JointState s;
+      s.header().stamp(ros2::now_time());
+      s.name({"a", "b"});
+      if (k % 3 == 0) s.position({0.1 * k, 0.2});
+      if (k % 3 == 1) s.position({0.1});
+      if (k % 3 == 2) s.position({nan, 0.2});
+      states.write(s);
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  const auto result = test::run("cd " + dir.string() + " && " + kRecord + " --topic /joint_states --count 4 --domain " +
+                                    std::to_string(test_domain::kRos2RecordBadInput) + " --out joints.csv",
+                                20);
+  done = true;
+  publisher.join();
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, AllOf(HasSubstr("'/joint_states': left out a JointState with 2 names but 1 positions"),
+                                   HasSubstr("left out a JointState whose position of joint 'a' is not finite"),
+                                   HasSubstr("columns: id time a b")));
+  const auto lines = lines_of(read(dir / "joints.csv"));
+  ASSERT_EQ(lines.size(), 4u);
+  for (const auto& line : lines) {
+    EXPECT_THAT(line, testing::Not(HasSubstr("nan"))) << line;
+    EXPECT_EQ(numbers_of(line).size(), 4u) << line;
+  }
+}
+
+}  // namespace
+}  // namespace cgda::dds
