@@ -90,7 +90,7 @@ std::vector<double> numbers_of(const std::string& line) {
 // A world config in `dir`: `extends` configs/WORLD-world-ros2.toml (copied
 // beside it, with the model and world folders linked), plus `extra` TOML.
 fs::path ros2_world(const fs::path& dir, const std::string& world, const std::string& extra) {
-  for (const std::string name : {world + "-world.toml", world + "-world-ros2.toml"})
+  for (const std::string& name : {world + "-world.toml", world + "-world-ros2.toml"})
     fs::copy_file(kConfigs / name, dir / name, fs::copy_options::overwrite_existing);
   for (const char* folder : {"teo", "worlds"})
     if (!fs::exists(dir / folder)) fs::create_directory_symlink(kConfigs / folder, dir / folder);
