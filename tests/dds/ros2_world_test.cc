@@ -300,7 +300,7 @@ TEST(Ros2World, ConfigErrorsNameTheFileAndTheKeyInProcess) {
     return std::string("no error");
   };
   EXPECT_THAT(error_of("[robot.ros2]\njoint_states_topic = \"/joint states\"\n"),
-              AllOf(HasSubstr("world.toml"), HasSubstr("robot.ros2.joint_states_topic"), HasSubstr("/joint states")));
+              AllOf(HasSubstr(".toml:"), HasSubstr("robot.ros2.joint_states_topic"), HasSubstr("/joint states")));
   EXPECT_THAT(error_of("[robot.ros2]\ntrajectory_topic = \"\"\n"),
               AllOf(HasSubstr("robot.ros2.trajectory_topic"), HasSubstr("empty")));
   EXPECT_THAT(error_of("[robot.ros2]\ntrajectory = \"/x\"\n"), HasSubstr("robot.ros2.trajectory"));

@@ -154,7 +154,8 @@ class Refusals {
     std::lock_guard lock(mutex_);
     ++count_;
     if (count_ <= 5 || count_ % 100 == 0)
-      std::cerr << fmt::format("cgda-record: warning: '{}': left out {} ({} so far)\n", topic, problem, count_);
+      std::cerr << fmt::format("cgda-record: warning: '{}': left out {} ({} so far)\n",
+                               dds::ros2::ros_topic(topic).value_or(topic), problem, count_);
   }
   long count() const {
     std::lock_guard lock(mutex_);

@@ -107,7 +107,9 @@ Ros2World::Ros2World(const Participant& participant, Ros2Options options, std::v
         std::lock_guard lock(mutex_);
         if (!refusal.empty()) {
           ++refused_;
-          last_refusal_ = fmt::format("trajectory on '{}' refused: {}", o_.trajectory, refusal);
+          // Each is said (the first few, then every 100th), even when several come within a tick.
+          if (refused_ <= 5 || refused_ % 100 == 0)
+            refusals_.emplace_back(refused_, fmt::format("trajectory on '{}' refused: {}", o_.trajectory, refusal));
           return;
         }
         ++accepted_;
@@ -146,11 +148,8 @@ void Ros2World::steer(std::chrono::steady_clock::time_point now, const std::vect
   std::optional<Trajectory> fresh;
   {
     std::lock_guard lock(mutex_);
-    if (!last_refusal_.empty()) {
-      if (refused_ <= 5 || refused_ % 100 == 0)
-        log << fmt::format("[cgda-world] warning: {} ({} refused so far)\n", last_refusal_, refused_);
-      last_refusal_.clear();
-    }
+    for (const auto& [n, why] : refusals_) log << fmt::format("[cgda-world] warning: {} ({} refused so far)\n", why, n);
+    refusals_.clear();
     fresh.swap(fresh_);
   }
   if (fresh) {

@@ -93,7 +93,7 @@ class Ros2World {
   mutable std::mutex mutex_;
   std::optional<Trajectory> fresh_;
   long accepted_ = 0, refused_ = 0;
-  std::string last_refusal_;
+  std::vector<std::pair<long, std::string>> refusals_;  // (n-th refusal, why) since the loop looked
 
   // The loop's (steer(), motor_executions()).
   Trajectory active_;
