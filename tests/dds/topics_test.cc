@@ -39,6 +39,9 @@ TEST(DdsTopics, QosPerTopic) {
   EXPECT_EQ(topics::qos_for("cgda/progress"), Qos::latched(topics::kProgressDepth));
   EXPECT_EQ(topics::qos_for("cgda/summary"), Qos::latched(1));
   EXPECT_EQ(topics::qos_for("cgda/action_model"), Qos::latched(1));
+  // Their std_msgs/String twins for ROS 2's tools keep the same semantics.
+  EXPECT_EQ(topics::qos_for("rt/cgda/progress"), Qos::latched(topics::kProgressDepth));
+  EXPECT_EQ(topics::qos_for("rt/cgda/summary"), Qos::latched(1));
   EXPECT_TRUE(Qos::command().reliable);
   EXPECT_FALSE(Qos::command().transient_local);
   EXPECT_FALSE(Qos::sensor().reliable);
