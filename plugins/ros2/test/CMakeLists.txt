@@ -12,3 +12,11 @@ set_target_properties(fake_ros2_control PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PR
 
 cgda_add_test(ros2_robot_test SOURCES ros2_robot_test.cc LIBS cgda_ros2_core cgda_fake_ros2_control)
 add_dependencies(ros2_robot_test cgda_plugin_ros2)
+
+# The end-to-end run: fake_ros2_control and cgda-host with configs/reach-ros2.toml.
+cgda_add_test(ros2_run_test SOURCES ros2_run_test.cc LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(ros2_run_test PRIVATE
+  CGDA_HOST="$<TARGET_FILE:cgda-host>"
+  CGDA_FAKE_ROS2_CONTROL="$<TARGET_FILE:fake_ros2_control>")
+add_dependencies(ros2_run_test fake_ros2_control cgda-host cgda_plugin_ros2 cgda_plugin_simbody
+  cgda_plugin_simulated cgda_plugin_ee_position cgda_plugin_sst cgda_plugin_oet)

@@ -101,6 +101,10 @@ void FakeRos2Control::loop() {
         state.name().push_back(o_.joints[j]);
         p.push_back(q_[j]);
       }
+      if (!o_.malformed.empty() && static_cast<int>(accepted_.size()) >= o_.malformed_after) {
+        if (o_.malformed == "counts") p.pop_back();
+        if (o_.malformed == "nan" && !q_.empty()) p[o_.extra_joints.size() + q_.size() - 1] = std::nan("");
+      }
       state.position(std::move(p));
     }
     if (publishing_) {

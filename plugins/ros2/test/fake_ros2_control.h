@@ -38,6 +38,11 @@ struct FakeOptions {
   std::string wrench_topic;                 // empty: no wrench published
   double rate_hz = 100;
   double max_speed = 10;                    // [rad/s]: a real arm's cap, above what the driver asks
+  // Bad input: once `malformed_after` trajectories were accepted, every
+  // joint state is malformed: "counts" (one position fewer than names) or
+  // "nan" (the first driven joint at NaN). Empty: never.
+  std::string malformed;
+  int malformed_after = 0;
   // Called (from a DDS thread) for every remote endpoint discovered or lost.
   std::function<void(const dds::DiscoveredEndpoint&)> on_endpoint;
 };
