@@ -40,6 +40,8 @@ const fs::path kBin = fs::path(CGDA_BINARY_DIR) / "bin";
 const fs::path kRepo = fs::path(CGDA_SOURCE_DIR);
 // DDS domain of the teo robot's (failing) connection attempt; tests/dds owns 100..149 and 170..199.
 constexpr int kTeoDomain = 160;
+// ... and of the ros2 robot's participant (plugins/ros2 owns 60..69; it never connects on --check).
+constexpr int kRos2Domain = 69;
 
 void write(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
@@ -172,6 +174,17 @@ std::vector<Check> write_configs(const fs::path& configs) {
             "lower = [-0.78, -1.22, -0.17, -0.17]\nupper = [1.22, 0.26, 1.30, 1.74]\n"
             "[[robot.parts]]\nname = \"rightWrist\"\njoints = [\"r_wrist_yaw\", \"r_wrist_pitch\"]\n");
 
+  // The ros2 robot (plugins/ros2), every key: it too waits for the robot
+  // only at first use.
+  write(configs / "reach-ros2-keys.toml",
+        "extends = \"reach-ros2.toml\"\n"
+        "[robot]\njoints = [\"r_shoulder_pitch\", \"r_shoulder_roll\", \"r_shoulder_yaw\", \"r_elbow_pitch\", "
+        "\"r_wrist_yaw\", \"r_wrist_pitch\", \"waist_yaw\", \"waist_pitch\"]\n"
+        "lower = [-0.78, -1.22, -0.17, -0.17, -1.57, -0.17, -1.03, -1.57]\n"
+        "upper = [1.22, 0.26, 1.30, 1.74, 1.57, 1.74, 0.80, 0.17]\n"
+        "wrench_topic = \"/ft_sensor/wrench\"\nimage_topic = \"/camera/image_raw\"\nstartup_timeout_s = 0.001\n"
+        "[robot.dds]\n" + std::string(dds_keys).replace(0, 10, "domain = " + std::to_string(kRos2Domain) + "\n"));
+
   const std::string p = (configs / "paint.toml").string();
   std::vector<Check> checks = {
       {{"--config", (configs / "paint-keys.toml").string()}},
@@ -184,6 +197,7 @@ std::vector<Check> write_configs(const fs::path& configs) {
       {{"--config", (configs / "paint-de.toml").string()}},
       {{"--config", (configs / "paint-sources.toml").string()}},
       {{"--config", (configs / "paint-teo-keys.toml").string()}},
+      {{"--config", (configs / "reach-ros2-keys.toml").string()}},
       // The geometric baseline (plugins/gmr), its demonstrations read in place.
       {{"--config", (configs / "paint-gmr.toml").string(), "--set",
         "strategy.gmr.data_dir=" + (fs::path(CGDA_SHARED_DIR) / "datasets" / "icra2018").string()}},
