@@ -5,6 +5,7 @@
 // stream gone quiet or never there, malformed joint states and images from
 // the ROS 2 side, the wrench, and loading through the plugin loader.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -70,15 +71,22 @@ std::string error_of(F&& f) {
   return "no error";
 }
 
-// Calls f until it throws (at most `timeout`); its message.
+// Calls f until it throws an error holding `expected` (at most `timeout`:
+// samples arrive asynchronously); the last message.
 template <class F>
-std::string first_error(F&& f, std::chrono::duration<double> timeout = 3s) {
+std::string error_with(F&& f, const std::string& expected, std::chrono::duration<double> timeout = 3s) {
   const auto end = Clock::now() + timeout;
   for (;;) {
     std::string e = error_of(f);
-    if (e != "no error" || Clock::now() > end) return e;
+    if (e.find(expected) != std::string::npos || Clock::now() > end) return e;
     std::this_thread::sleep_for(10ms);
   }
+}
+
+// Expects f to throw an error holding `expected`, soon.
+template <class F>
+void expect_error(F&& f, const std::string& expected) {
+  EXPECT_THAT(error_with(f, expected), HasSubstr(expected));
 }
 
 // The endpoints the fake saw of the driver, by topic: "writer TYPE reliable volatile".
@@ -179,7 +187,7 @@ TEST(Ros2Robot, AStreamGoneQuietIsAnErrorNamingTheTopic) {
   Ros2Robot driver(o);
   driver.perceive();
   robot.set_publishing(false);
-  const std::string e = first_error([&] { driver.perceive(); });
+  const std::string e = error_with([&] { driver.perceive(); }, "went quiet");
   EXPECT_THAT(e, HasSubstr("the joint state stream '/joint_states' (DDS topic rt/joint_states) went quiet"));
   EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.1, 0.0, 0.0}); }), HasSubstr("went quiet"));
   EXPECT_TRUE(robot.trajectories().empty());
@@ -210,15 +218,15 @@ TEST(Ros2Robot, MalformedJointStatesAreRefusedWithAClearError) {
   counts.name(kArm);
   counts.position({0.1, 0.2});
   robot.publish_raw(counts);
-  EXPECT_THAT(first_error([&] { driver.perceive(); }),
-              HasSubstr("'/joint_states' (DDS topic rt/joint_states) sent a JointState with 3 names but 2 positions"));
+  expect_error([&] { driver.perceive(); },
+               "'/joint_states' (DDS topic rt/joint_states) sent a JointState with 3 names but 2 positions");
 
   msg::JointState nan;
   nan.name(kArm);
   nan.position({0.1, std::numeric_limits<double>::quiet_NaN(), 0.0});
   robot.publish_raw(nan);
-  EXPECT_THAT(first_error([&] { driver.perceive(); }),
-              HasSubstr("a JointState with joint 'r_shoulder_roll' at nan (not a finite position)"));
+  expect_error([&] { driver.perceive(); },
+               "a JointState with joint 'r_shoulder_roll' at nan (not a finite position)");
   // The refused samples changed nothing: the next perception is the robot's.
   const auto sensed = driver.perceive();
   for (double v : sensed.joint_positions) EXPECT_EQ(v, 0.0);
@@ -260,31 +268,62 @@ TEST(Ros2Streams, ImagesRgb8AndBgr8BecomeRgbAndBadOnesAreRefused) {
   EXPECT_THAT(error_of([] { image_from_ros(frame("rgb8", 0, 2, 0, 0), "'/cam'"); }), HasSubstr("a 0x2 image"));
 }
 
+// A camera publishing its current frame at 50 Hz, as a camera node does
+// (one sample could be sent before the reader has matched it).
+class FakeCamera {
+ public:
+  FakeCamera(const dds::Participant& participant, const std::string& topic, msg::Image first)
+      : writer_(participant, topic, dds::ros2::default_qos()), frame_(std::move(first)) {
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        {
+          std::lock_guard lock(mutex_);
+          writer_.write(frame_);
+        }
+        std::this_thread::sleep_for(20ms);
+      }
+    });
+  }
+  ~FakeCamera() {
+    stop_ = true;
+    thread_.join();
+  }
+  void show(msg::Image frame) {
+    std::lock_guard lock(mutex_);
+    frame_ = std::move(frame);
+  }
+
+ private:
+  dds::Publisher<msg::Image> writer_;
+  std::mutex mutex_;
+  msg::Image frame_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 TEST(Ros2Robot, ReadsTheCameraAndTheWrenchAndRefusesABadFrame) {
   auto f = fake(test_domain::kCameraAndWrench);
   f.wrench_topic = "/ft_sensor/wrench";
   test::FakeRos2Control robot(f);
-  dds::Publisher<msg::Image> camera(robot.participant(), "rt/camera/image_raw", dds::ros2::default_qos());
+  FakeCamera camera(robot.participant(), "rt/camera/image_raw", frame("bgr8", 2, 1, 6, 6));
   auto o = options(test_domain::kCameraAndWrench);
   o.wrench_topic = "/ft_sensor/wrench";
   o.image_topic = "/camera/image_raw";
-  o.stale_after_s = 5;
   Ros2Robot driver(o);
   EXPECT_TRUE(driver.provides().wrench);
   EXPECT_TRUE(driver.provides().image);
-  ASSERT_TRUE(camera.wait_for_matched(1, 5s));
-  camera.write(frame("bgr8", 2, 1, 6, 6));
   const auto sensed = driver.perceive();
   ASSERT_TRUE(sensed.image.has_value());
   EXPECT_EQ(sensed.image->rgb, (std::vector<std::uint8_t>{2, 1, 0, 5, 4, 3}));
   ASSERT_TRUE(sensed.wrench.has_value());
   EXPECT_EQ(*sensed.wrench, (Wrench{0, 0, -2.5, 0.25, 0, 0}));
 
-  camera.write(frame("rgb8", 4, 2, 8, 16));
-  EXPECT_THAT(first_error([&] { driver.perceive(); }),
-              HasSubstr("'/camera/image_raw' (DDS topic rt/camera/image_raw): a 4x2 rgb8 image with step 8"));
-  camera.write(frame("rgb8", 4, 2, 12, 23));
-  EXPECT_THAT(first_error([&] { driver.perceive(); }), HasSubstr("needs 24 bytes, found 23"));
+  camera.show(frame("rgb8", 4, 2, 8, 16));
+  expect_error([&] { driver.perceive(); },
+               "'/camera/image_raw' (DDS topic rt/camera/image_raw): a 4x2 rgb8 image with step 8");
+  camera.show(frame("rgb8", 4, 2, 12, 23));
+  expect_error([&] { driver.perceive(); },
+               "needs 24 bytes, found 23");
 }
 
 TEST(Ros2Plugin, LoadsFromAConfigWithTheUrdfsJointsAndDrives) {

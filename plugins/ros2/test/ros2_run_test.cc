@@ -84,7 +84,7 @@ TEST(Ros2Run, OetReachesEveryGoalOnAFakeRos2ControlRobotAndTheWireIsRos2s) {
       kHost + " --config " + (kConfigs / "reach.toml").string() + " --no-dds --quiet --report embedded.json || exit 11\n" +
       "export CGDA_DOMAIN=" + std::to_string(test_domain::kOetRun) + "\n" + kFake + kFakeArgs +
       " > fake.log 2>&1 & f=$!\n" + kHost + " --config " + (kConfigs / "reach-ros2.toml").string() +
-      " --set robot.max_velocity=2 --report ros2.json > host.log 2>&1; h=$?\n"
+      " --set robot.max_velocity=2 --set robot.tolerance=0.000001 --report ros2.json > host.log 2>&1; h=$?\n"
       "kill -TERM $f; wait $f; echo \"fake exit $?\"\necho \"host exit $h\"\n";
   const auto result = run_script(dir, script, 90);
   const std::string host_log = read(dir / "host.log"), fake_log = read(dir / "fake.log");
@@ -99,11 +99,13 @@ TEST(Ros2Run, OetReachesEveryGoalOnAFakeRos2ControlRobotAndTheWireIsRos2s) {
   EXPECT_EQ(ros2.at("strategy"), "oet");
   EXPECT_EQ(ros2.at("goals_reached"), 13) << host_log;
   // The fake lands on each target like the simulated robot: the same run.
+  // A move counts as over within `tolerance` (1e-6 rad here) of the target,
+  // so the palm may be perceived up to ~1e-5 m (8 joints, < 1 m of arm) off.
   ASSERT_EQ(ros2.at("steps").size(), embedded.at("steps").size()) << host_log;
   for (std::size_t i = 0; i < ros2.at("steps").size(); ++i)
     for (std::size_t k = 0; k < 3; ++k)
       EXPECT_NEAR(ros2.at("steps")[i].at("features")[k].get<double>(),
-                  embedded.at("steps")[i].at("features")[k].get<double>(), 1e-6)
+                  embedded.at("steps")[i].at("features")[k].get<double>(), 1e-5)
           << "move " << i;
   // One trajectory a motor execution, none refused by the controller.
   EXPECT_THAT(fake_log, HasSubstr("fake_ros2_control: " + std::to_string(ros2.at("steps").size()) +
