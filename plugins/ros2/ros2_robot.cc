@@ -106,22 +106,24 @@ Ros2Options Ros2Options::from_config(const Config& config) {
   o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
   o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
   o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
-  auto topic = [&](const char* key, const std::string& def) {
+  // A ROS 2 topic name; empty only where it means "none" (`optional`).
+  auto topic = [&](const char* key, const std::string& def, bool optional) {
     std::string name = config.get_string(key, def);
-    if (!name.empty() || def.empty()) {
-      try {
-        if (!name.empty()) dds::ros2::wire_topic(name);
-      } catch (const Error& e) {
-        config.fail(key, e.what());
-      }
+    if (name.empty()) {
+      if (!optional) config.fail(key, "expected a ROS 2 topic name, found an empty string");
+      return name;
     }
-    if (name.empty() && !def.empty()) config.fail(key, "expected a ROS 2 topic name, found an empty string");
+    try {
+      dds::ros2::wire_topic(name);
+    } catch (const Error& e) {
+      config.fail(key, e.what());
+    }
     return name;
   };
-  o.joint_states_topic = topic("joint_states_topic", o.joint_states_topic);
-  o.trajectory_topic = topic("trajectory_topic", o.trajectory_topic);
-  o.wrench_topic = topic("wrench_topic", "");
-  o.image_topic = topic("image_topic", "");
+  o.joint_states_topic = topic("joint_states_topic", o.joint_states_topic, false);
+  o.trajectory_topic = topic("trajectory_topic", o.trajectory_topic, false);
+  o.wrench_topic = topic("wrench_topic", "", true);
+  o.image_topic = topic("image_topic", "", true);
   if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
   o.dds.name = o.dds.name == "cgda" ? "cgda_ros2_robot" : o.dds.name;
 
