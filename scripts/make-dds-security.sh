@@ -201,7 +201,7 @@ EOF
   sign_smime "$at" "$at/$name.permissions.xml"
 }
 
-host_topics='*/*/command cgda/*'
+host_topics='*/*/command */estop cgda/* rt/cgda/*'
 world_topics='*/*/state */*/wrench */*/rgb'
 
 make_ca "$dir" "cgda test CA"

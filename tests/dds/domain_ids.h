@@ -1,7 +1,7 @@
 // Every DDS test case runs on a domain of its own, so that ctest can run
 // them in parallel (one ctest entry per test case) without one hearing
 // another. tests/dds owns domains 40..49, 50..59 (one writer per stream and
-// the robot side that holds), 80..89, 100..149 and 170..199 (docs/topics.md).
+// the robot side that holds), 70..79, 80..89, 100..149 and 170..199 (docs/topics.md).
 #pragma once
 
 namespace cgda::dds::test_domain {
@@ -62,5 +62,15 @@ inline constexpr int kWorldHostKilled = 54;
 inline constexpr int kWorldEstopTool = 57;
 // plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
 // state writer), 56 (malformed samples), 58 (the target sent again).
+// ros2_world_test.cc: cgda-world playing a ROS 2 robot, the ROS 2 tools' view.
+inline constexpr int kRos2WorldFollows = 70;
+inline constexpr int kRos2WorldRefuses = 71;
+inline constexpr int kRos2PaintRun = 72;
+inline constexpr int kRos2IronRun = 73;
+inline constexpr int kRos2Record = 74;
+inline constexpr int kRos2RecordBadInput = 75;
+inline constexpr int kRos2WorldConfigErrors = 76;
+// progress_publisher_test.cc: progress and summary as std_msgs/String.
+inline constexpr int kRos2Progress = 77;
 
 }  // namespace cgda::dds::test_domain

@@ -6,12 +6,18 @@
 //                       vector (cgda/features or any FeatureVector topic),
 //                       the joint positions of ROBOT/PART/state, or the
 //                       Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench (the
-//                       columns of the icra2018 jr3 files);
+//                       columns of the icra2018 jr3 files); or a ROS 2
+//                       topic (a name starting with '/'): the joints of a
+//                       sensor_msgs/JointState topic (/joint_states), the
+//                       Fx .. Tz of a geometry_msgs/WrenchStamped one;
 //   --features CONFIG   the features of a run config ([[features]] plugins,
 //                       e.g. ee_position + wrench_axis of iron-teo.toml)
 //                       computed from the streams its [robot] table names
 //                       (joint states of every part, wrench, camera), in
-//                       the action model's column order.
+//                       the action model's column order. A [robot] of
+//                       plugin "ros2" names ROS 2 topics (joint_states_topic,
+//                       wrench_topic, image_topic): e.g. the end effector's
+//                       x y z through the URDF (ee_position) from /joint_states.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -37,9 +43,12 @@
 #include <fmt/format.h>
 
 #include "cli.h"
+#include "record_ros2.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/robot_table.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/ros2_samples.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
@@ -47,17 +56,25 @@
 #include "cgda/error.h"
 #include "cgda/feature.h"
 #include "cgda/host.h"
+#include "cgda/kinematics.h"
 #include "cgda/plugin.h"
 
 namespace {
 
 namespace msg = cgda::msg;
 namespace dds = cgda::dds;
+namespace ros2_msg = cgda::dds::ros2_msg;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
 std::atomic<bool> stop_requested{false};
 extern "C" void on_signal(int) { stop_requested = true; }
+
+using cgda::record::JointColumns;
+using cgda::record::Refusals;
+using cgda::record::Ros2Streams;
+using cgda::record::WriterType;
+Refusals refusals;  // of every stream this recording reads
 
 constexpr int kFailed = 1;
 constexpr int kUsage = 2;
@@ -165,6 +182,20 @@ class Thinner {
   std::optional<double> last_;
 };
 
+// A sample's stamp [s]: cgda's types carry one, ROS 2's in their header.
+template <class T>
+double stamp_of(const T& s) {
+  return dds::to_seconds(s.stamp());
+}
+template <>
+double stamp_of(const ros2_msg::JointState& s) {
+  return dds::ros2::to_seconds(s.header().stamp());
+}
+template <>
+double stamp_of(const ros2_msg::WrenchStamped& s) {
+  return dds::ros2::to_seconds(s.header().stamp());
+}
+
 struct TopicRecorder {
   virtual ~TopicRecorder() = default;
   virtual std::string header() const = 0;  // names of the value columns, when known
@@ -172,17 +203,19 @@ struct TopicRecorder {
 
 template <class T>
 struct TypedRecorder : TopicRecorder {
-  using Values = std::function<std::vector<double>(const T&, std::string& names)>;
+  // The values of a sample and their column names; a non-empty `problem` leaves the sample out.
+  using Values = std::function<std::vector<double>(const T&, std::string& names, std::string& problem)>;
   TypedRecorder(const dds::Participant& participant, const std::string& topic, Sink& sink, double period_s,
                 long count, Values values)
       : thinner(period_s),
-        subscriber(participant, topic, dds::Qos::sensor(), [this, &sink, count, values](const dds::Received<T>& s) {
+        subscriber(participant, topic, dds::Qos::sensor(), [this, &sink, count, values, topic](const dds::Received<T>& s) {
           if (count > 0 && sink.lines() >= count) return;
-          const double t = dds::to_seconds(s.data.stamp());
+          const double t = stamp_of(s.data);
           std::lock_guard lock(mutex);
+          std::string names, problem;
+          const auto v = values(s.data, names, problem);
+          if (!problem.empty()) return refusals.add(topic, problem);
           if (!thinner.keep(t)) return;
-          std::string names;
-          const auto v = values(s.data, names);
           if (columns.empty()) columns = names;
           sink.write(line(++id, t, v));
         }) {}
@@ -202,13 +235,13 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
   switch (kind_of(topic)) {
     case TopicKind::joint_state:
       return std::make_unique<TypedRecorder<msg::JointState>>(
-          participant, topic, sink, period_s, count, [](const msg::JointState& s, std::string& names) {
+          participant, topic, sink, period_s, count, [](const msg::JointState& s, std::string& names, std::string&) {
             for (const auto& n : s.names()) names += (names.empty() ? "" : " ") + n;
             return s.positions();
           });
     case TopicKind::wrench:
       return std::make_unique<TypedRecorder<msg::Wrench>>(
-          participant, topic, sink, period_s, count, [](const msg::Wrench& w, std::string& names) {
+          participant, topic, sink, period_s, count, [](const msg::Wrench& w, std::string& names, std::string&) {
             names = "fx fy fz tx ty tz";
             return std::vector<double>{w.fx(), w.fy(), w.fz(), w.tx(), w.ty(), w.tz()};
           });
@@ -216,10 +249,45 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
       break;
   }
   return std::make_unique<TypedRecorder<msg::FeatureVector>>(
-      participant, topic, sink, period_s, count, [](const msg::FeatureVector& f, std::string& names) {
+      participant, topic, sink, period_s, count, [](const msg::FeatureVector& f, std::string& names, std::string&) {
         for (const auto& n : f.names()) names += (names.empty() ? "" : " ") + n;
         return f.values();
       });
+}
+
+// ------------------------------------------------------ ROS 2 topic mode
+
+// Records a ROS 2 topic by the type its writers registered. `ee`: the URDF
+// model and the link whose origin a JointState topic is recorded as.
+std::unique_ptr<TopicRecorder> record_ros2_topic(const dds::Participant& participant, const std::string& ros_name,
+                                                 const std::string& type, Sink& sink, double period_s, long count,
+                                                 const cgda::RobotModel* model, const std::string& link) {
+  const std::string wire = dds::ros2::wire_topic(ros_name);
+  if (type == dds::type_name<ros2_msg::JointState>()) {
+    auto columns = std::make_shared<JointColumns>();
+    if (model) {
+      columns->model = model;
+      columns->chain = model->chain(link, Eigen::Isometry3d::Identity());
+    }
+    return std::make_unique<TypedRecorder<ros2_msg::JointState>>(
+        participant, wire, sink, period_s, count,
+        [columns](const ros2_msg::JointState& s, std::string& names, std::string& problem) {
+          return columns->values(s, names, problem);
+        });
+  }
+  if (model) throw cgda::Error(fmt::format("--ee-link: '{}' is a {}, not a sensor_msgs/JointState topic", ros_name, type));
+  if (type == dds::type_name<ros2_msg::WrenchStamped>())
+    return std::make_unique<TypedRecorder<ros2_msg::WrenchStamped>>(
+        participant, wire, sink, period_s, count,
+        [](const ros2_msg::WrenchStamped& w, std::string& names, std::string& problem) {
+          problem = dds::ros2::wrench_problem(w);
+          names = "fx fy fz tx ty tz";
+          const cgda::Wrench v = dds::ros2::wrench_of(w);
+          return std::vector<double>(v.begin(), v.end());
+        });
+  throw cgda::Error(fmt::format("--topic {}: its type is {}; cgda-record records a sensor_msgs/JointState topic "
+                                "(the joints, or --ee-link) or a geometry_msgs/WrenchStamped one (Fx .. Tz)",
+                                ros_name, type));
 }
 
 // ---------------------------------------------------------- features mode
@@ -236,6 +304,10 @@ struct FeatureRecorder {
       for (const auto& n : features.back()->names()) names.push_back(n);
     }
     if (features.empty()) config.fail("features", "expected [[features]] tables, found none");
+    if (const cgda::Config robot = config.section("robot"); robot.get_string("plugin", "") == "ros2") {
+      ros2 = std::make_unique<Ros2Streams>(participant, robot, refusals);
+      return;
+    }
     // The host's reading of [robot] (no wrench or camera unless named).
     const dds::RobotLink link = dds::RobotLink::from_config(config.section("robot"));
     for (const auto& part : link.parts) {
@@ -257,6 +329,7 @@ struct FeatureRecorder {
   // Waits (at most `timeout`) for a first sample of every stream; the topic
   // still silent, or empty.
   std::string wait_for_streams(Seconds timeout) const {
+    if (ros2) return ros2->wait(timeout);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
     auto left = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
     for (std::size_t p = 0; p < states.size(); ++p)
@@ -267,9 +340,11 @@ struct FeatureRecorder {
   }
 
   // One sample of the features from the latest data; its stamp [s] in `time_s`.
-  std::vector<double> sample(double& time_s) const {
+  // nullopt: a ROS 2 stream's latest sample was malformed (said on stderr).
+  std::optional<std::vector<double>> sample(double& time_s) const {
     cgda::SensorData data;
     time_s = 0;
+    if (ros2 && !ros2->fill(data, time_s)) return std::nullopt;
     for (std::size_t p = 0; p < states.size(); ++p) {
       const auto s = states[p]->latest();
       cgda::require(s.has_value(), fmt::format("no joint state on '{}'", state_topics[p]));
@@ -316,6 +391,7 @@ struct FeatureRecorder {
   std::string wrench_topic, image_topic;
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
+  std::unique_ptr<Ros2Streams> ros2;  // a [robot] of plugin "ros2": these streams instead
 };
 
 }  // namespace
@@ -333,12 +409,21 @@ int main(int argc, char** argv) {
   long count = 0;
   auto* topic_opt = app.add_option("--topic", topic,
                                    "Record this topic's values: a FeatureVector topic (e.g. cgda/features), the\n"
-                                   "joint positions of ROBOT/PART/state, or Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench");
+                                   "joint positions of ROBOT/PART/state, or Fx Fy Fz Tx Ty Tz of ROBOT/SENSOR/wrench;\n"
+                                   "a ROS 2 topic (starting with '/'): the joints of a sensor_msgs/JointState topic\n"
+                                   "(e.g. /joint_states) or Fx .. Tz of a geometry_msgs/WrenchStamped one");
   auto* features_opt =
       app.add_option("--features", features_config,
                      "Record the features of this run config (its [[features]] plugins, e.g. ee_position\n"
                      "and wrench_axis of configs/iron-teo.toml) from the streams of its [robot] table");
   topic_opt->excludes(features_opt);
+  std::string urdf, ee_link;
+  auto* urdf_opt = app.add_option("--urdf", urdf, "With --ee-link: the robot's URDF")->check(CLI::ExistingFile);
+  app.add_option("--ee-link", ee_link,
+                 "Record a ROS 2 JointState --topic as the x y z [m] of this link's origin in the URDF's\n"
+                 "root frame (forward kinematics, columns ee_x ee_y ee_z), e.g. r_wrist_pitch_link")
+      ->needs(urdf_opt)
+      ->needs(topic_opt);
   app.add_option("--out,-o", out_file, "Write the demonstration to FILE (default: stdout)");
   app.add_option("--duration,-t", duration_s,
                  "Stop after S seconds (--features: from the first sample; default: at --count, or\n"
@@ -349,7 +434,8 @@ int main(int argc, char** argv) {
                  "Samples per second (--topic: default every sample; --features: default 10)")
       ->check(cgda::cli::kNonNegative);
   app.add_option("--startup-timeout", startup_timeout_s,
-                 "--features: seconds to wait for the first sample of every stream (default 10)")
+                 "--features and ROS 2 topics: seconds to wait for the first sample of every stream\n"
+                 "(a ROS 2 --topic: for its writer; default 10)")
       ->check(cgda::cli::kPositiveSeconds);
   std::optional<int> domain;
   app.add_option("--domain,-d", domain,
@@ -363,7 +449,8 @@ int main(int argc, char** argv) {
   app.add_option("--identity", identity, "DDS Security identity in the security folder (default: tool, read-only)");
   app.footer(
       "Column names go to stderr. The participant is the framework's localhost-only one, DDS domain\n"
-      "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0. Exit status: 0 done;\n"
+      "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0 (a ROS 2 --topic:\n"
+      "else ROS_DOMAIN_ID). Exit status: 0 done;\n"
       "1 nothing arrived or a feature failed; 2 bad command line or config.\n"
       "Example: cgda-record --features configs/iron-teo.toml --duration 20 --out iron/demo-1.csv\n"
       "         cgda-generalize --tmin 3 --names ee_x,ee_y,ee_z,fz 'iron/demo-*.csv:2,3,4,5'");
@@ -381,6 +468,46 @@ int main(int argc, char** argv) {
     return duration_s > 0 && Seconds(Clock::now() - start).count() >= duration_s;
   };
 
+  const bool ros2_topic = !topic.empty() && (topic.front() == '/' || topic.rfind("rt/", 0) == 0);
+  if (ros2_topic) {
+    std::optional<cgda::RobotModel> model;
+    try {
+      if (topic.rfind("rt/", 0) == 0) topic = topic.substr(2);  // the ROS 2 name
+      dds::ros2::wire_topic(topic);
+      if (!ee_link.empty()) {
+        model = cgda::RobotModel::load(urdf);
+        model->link_index(ee_link, "--ee-link");
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "cgda-record: error: " << e.what() << "\n";
+      return kUsage;
+    }
+    try {
+      Sink sink(out_file);
+      WriterType writer(dds::ros2::wire_topic(topic), stop_requested);
+      dds::ParticipantOptions options;
+      options.name = "cgda_record";
+      options.domain_id = dds::ros2::resolve_domain_id(domain);  // ROS_DOMAIN_ID after CGDA_DOMAIN
+      options.on_endpoint = [&writer](const dds::DiscoveredEndpoint& e) { writer.on_endpoint(e); };
+      const dds::Participant participant(options);
+      const std::string type = writer.wait(Seconds(startup_timeout_s));
+      if (type.empty())
+        throw cgda::Error(fmt::format("no writer of '{}' (DDS topic {}) on DDS domain {} within {} s", topic,
+                                      dds::ros2::wire_topic(topic), participant.domain_id(), startup_timeout_s));
+      const auto recorder = record_ros2_topic(participant, topic, type, sink, rate_hz > 0 ? 1.0 / rate_hz : 0.0,
+                                              count, model ? &*model : nullptr, ee_link);
+      start = Clock::now();
+      while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (!recorder->header().empty()) std::cerr << "cgda-record: columns: id time " << recorder->header() << "\n";
+      std::cerr << fmt::format("cgda-record: {} samples of '{}'{}{}\n", sink.lines(), topic,
+                               refusals.count() ? fmt::format(" ({} malformed left out)", refusals.count()) : "",
+                               out_file.empty() ? "" : " in " + out_file);
+      return sink.lines() > 0 ? 0 : kFailed;
+    } catch (const std::exception& e) {
+      std::cerr << "cgda-record: error: " << e.what() << "\n";
+      return kFailed;
+    }
+  }
   if (!topic.empty()) {
     try {
       kind_of(topic);
@@ -419,6 +546,9 @@ int main(int argc, char** argv) {
     if (options.name == "cgda") options.name = "cgda_record";
     if (domain) options.domain_id = domain;
     if (auto security = dds::SecurityFiles::from_options(security_dir, identity, "tool")) options.security = security;
+    // A ROS 2 robot's streams: ROS_DOMAIN_ID after CGDA_DOMAIN, as the ros2 plugin does.
+    if (config.section("robot").get_string("plugin", "") == "ros2")
+      options.domain_id = dds::ros2::resolve_domain_id(options.domain_id);
     recorder = std::make_unique<FeatureRecorder>(config, options);
   } catch (const std::exception& e) {
     std::cerr << "cgda-record: error: " << e.what() << "\n";
@@ -437,8 +567,7 @@ int main(int argc, char** argv) {
     long id = 0;
     for (auto tick = Clock::now(); !finished(sink); tick += period) {
       double t = 0;
-      const auto values = recorder->sample(t);
-      sink.write(line(++id, t, values));
+      if (const auto values = recorder->sample(t)) sink.write(line(++id, t, *values));
       std::this_thread::sleep_until(tick + period);
     }
     sink.commit();

@@ -18,6 +18,9 @@
 // goes away or loses its liveliness (the command writers' lease,
 // cgda::dds::kCommandLease_s) and on the e-stop, until a new command
 // (docs/dds.md "The robot-side contract").
+// With a [robot.ros2] table the world also plays a ros2_control robot on
+// ROS 2's topics and types (docs/ros2.md): /joint_states, WrenchStamped,
+// Image, and JointTrajectory followed point by point.
 // Scripted interventions (a person painting cells, moving the board,
 // pushing the arm) are those of the simulated robot: [[interventions]] with
 // after_step or at_time_s, what, and the intervention's keys.
