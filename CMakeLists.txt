@@ -13,6 +13,10 @@ endif()
 option(CGDA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(CGDA_BUILD_TESTS "Build the test suites" ON)
 option(CGDA_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(CGDA_FUZZ "Build the libFuzzer targets of tests/fuzz, the whole build instrumented (clang only; scripts/fuzz.sh)" OFF)
+if(CGDA_FUZZ)
+  include(tests/fuzz/fuzz_flags.cmake)
+endif()
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -69,6 +73,10 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/idl/CMakeLists.txt)
 endif()
 if(CGDA_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+# The fuzz targets: replayed on their corpus by ctest, fuzzed with CGDA_FUZZ.
+if(CGDA_BUILD_TESTS OR CGDA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install: headers, libcgda, plugins, IDL, apps, configs and a CMake package

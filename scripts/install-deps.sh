@@ -10,6 +10,9 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
   cyclonedds-tools cyclonedds-dev
+  # scripts/fuzz.sh: clang++ and libFuzzer with its sanitizer runtimes
+  # (libclang_rt.fuzzer and .asan are in libclang-rt-14-dev).
+  clang clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

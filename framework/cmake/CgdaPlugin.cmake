@@ -50,7 +50,12 @@ function(cgda_add_plugin name kind)
   if(DEFINED CGDA_BUILD_PLUGIN_DIR)
     set_target_properties(${_target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CGDA_BUILD_PLUGIN_DIR})
   endif()
-  target_link_options(${_target} PRIVATE -Wl,--no-undefined)
+  # Not in the fuzz build (CGDA_FUZZ, clang): the sanitizer and libFuzzer
+  # runtimes live in the executable, so a plugin's references to them are
+  # resolved only when it is loaded.
+  if(NOT CGDA_FUZZ)
+    target_link_options(${_target} PRIVATE -Wl,--no-undefined)
+  endif()
   if(DEFINED CGDA_INSTALL_PLUGIN_DIR)
     # Installed in <prefix>/lib/cgda/plugins: the libraries it links
     # (libcgda, libcgda_dds, ...) are two folders up, in <prefix>/lib.

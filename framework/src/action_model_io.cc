@@ -248,6 +248,14 @@ ActionModel read_action_model(const fs::path& file) {
         internal::split_whitespace(body.substr(std::strlen("features:")), &tokens);
         model.feature_names.assign(tokens.begin(), tokens.end());
         require(!model.feature_names.empty(), where + "'# features:' names no feature; expected names");
+        // The names write_action_model() writes, so that what is read can be written again.
+        for (const std::string& name : model.feature_names) {
+          try {
+            check_name(name);
+          } catch (const Error& e) {
+            throw Error(where + e.what());
+          }
+        }
       }
       continue;
     }

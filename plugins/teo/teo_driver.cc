@@ -17,6 +17,7 @@
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
+#include "teo_samples.h"
 #include "velocity_limited_path.h"
 
 namespace cgda::teo {
@@ -225,23 +226,7 @@ struct TeoDriver::Impl {
 
   // The part's joint positions from one of its states, matched by name.
   std::vector<double> positions(const PartLink& link, const msg::JointState& state) const {
-    require(state.names().size() == state.positions().size(),
-            fmt::format("teo: '{}': a state with {} names but {} positions", link.state_topic, state.names().size(),
-                        state.positions().size()));
-    std::vector<double> out;
-    out.reserve(link.part.joints.size());
-    for (const auto& joint : link.part.joints) {
-      auto it = std::find(state.names().begin(), state.names().end(), joint);
-      if (it == state.names().end()) {
-        std::string names;
-        for (const auto& n : state.names()) names += (names.empty() ? "" : ", ") + n;
-        throw Error(fmt::format("teo: '{}' has no joint '{}' (its states name: {})", link.state_topic, joint, names));
-      }
-      const double v = state.positions()[static_cast<std::size_t>(it - state.names().begin())];
-      require(std::isfinite(v), fmt::format("teo: '{}': joint '{}' position is not finite", link.state_topic, joint));
-      out.push_back(v);
-    }
-    return out;
+    return state_positions(state, link.part.joints, link.state_topic);
   }
 
   std::vector<double> current_positions(double* newest_stamp_s = nullptr) const {
@@ -439,25 +424,11 @@ SensorData TeoDriver::perceive() {
   out.joint_positions = d.current_positions(&out.time_s);
   if (d.wrench) {
     const auto w = d.fresh(*d.wrench, d.wrench_topic, "wrench", "wrench", "sample");
-    const auto& v = w.data;
-    out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
-    for (double x : *out.wrench) {
-      require(std::isfinite(x), fmt::format("teo: '{}': a wrench value is not finite", d.wrench_topic));
-    }
+    out.wrench = wrench_of(w.data, d.wrench_topic);
   }
   if (d.image) {
     const auto frame = d.fresh(*d.image, d.image_topic, "image", "camera", "frame");
-    const auto& f = frame.data;
-    require(f.encoding() == "rgb8",
-            fmt::format("teo: '{}': expected encoding 'rgb8', found '{}'", d.image_topic, f.encoding()));
-    const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
-    require(f.data().size() == bytes, fmt::format("teo: '{}': a {}x{} rgb8 frame needs {} bytes, found {}",
-                                                  d.image_topic, f.width(), f.height(), bytes, f.data().size()));
-    Image image;
-    image.width = static_cast<int>(f.width());
-    image.height = static_cast<int>(f.height());
-    image.rgb = f.data();
-    out.image = std::move(image);
+    out.image = image_of(frame.data, d.image_topic);
   }
   return out;
 }

@@ -75,7 +75,7 @@ struct TypedEcho : Echo {
   TypedEcho(const cgda::dds::Participant& participant, const std::string& topic, const cgda::dds::Qos& qos,
             Printer& printer)
       : subscriber(participant, topic, qos, [&printer](const cgda::dds::Received<T>& sample) {
-          printer.print(nlohmann::json(sample.data).dump());
+          printer.print(cgda::dds::json_line(nlohmann::json(sample.data)));
         }) {}
   cgda::dds::Subscriber<T> subscriber;
 };

@@ -83,3 +83,11 @@ void to_json(nlohmann::json& j, const ActionModel& v) {
 }
 
 }  // namespace cgda::msg
+
+namespace cgda::dds {
+
+std::string json_line(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace cgda::dds

@@ -21,3 +21,12 @@ void to_json(nlohmann::json& j, const RunSummary& v);
 void to_json(nlohmann::json& j, const ActionModel& v);
 
 }  // namespace cgda::msg
+
+namespace cgda::dds {
+
+// One sample as one line of JSON, as cgda-echo prints it. Strings come from
+// any writer: bytes that are not UTF-8 print as U+FFFD instead of throwing
+// (nlohmann's default; found by the cdr fuzz target, docs/robustness.md).
+std::string json_line(const nlohmann::json& j);
+
+}  // namespace cgda::dds

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "cgda/dds/checked_type.h"
 #include "cgda/dds/detail/endpoint.h"
 #include "cgda/dds/types.h"
 
@@ -22,7 +23,7 @@ class Publisher : public detail::WriterBase {
  private:
   static detail::TopicSpec spec(const std::string& topic) {
     return {topic, type_name<T, PubSub>(),
-            []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); }};
+            []() -> eprosima::fastdds::dds::TopicDataType* { return new CheckedType<PubSub>(); }};
   }
 };
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "cgda/dds/checked_type.h"
 #include "cgda/dds/detail/endpoint.h"
 #include "cgda/dds/types.h"
 
@@ -61,7 +62,7 @@ class Subscriber : public detail::ReaderBase {
  private:
   static detail::TopicSpec spec(const std::string& topic) {
     return {topic, type_name<T, PubSub>(),
-            []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); }};
+            []() -> eprosima::fastdds::dds::TopicDataType* { return new CheckedType<PubSub>(); }};
   }
 
   Callback callback_;

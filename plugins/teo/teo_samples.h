@@ -1,0 +1,27 @@
+// The teo driver's reading of one sample from the wire into cgda's plain
+// types (cgda/sensors.h): a part's joint positions from a JointState, the
+// wrist wrench, the camera frame. Free functions of the sample alone, so
+// that a fuzz target (tests/fuzz) can feed them what any writer could send.
+// A sample that cannot be read is a cgda::Error naming the topic.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <cgda/msg/image.h>
+#include <cgda/msg/joint_state.h>
+#include <cgda/msg/wrench.h>
+
+#include "cgda/sensors.h"
+
+namespace cgda::teo {
+
+// The positions [rad] of `joints`, in that order, matched by name in `state`.
+std::vector<double> state_positions(const msg::JointState& state, const std::vector<std::string>& joints,
+                                    const std::string& topic);
+// Forces [N] and torques [N m], every one finite.
+Wrench wrench_of(const msg::Wrench& sample, const std::string& topic);
+// An rgb8 frame with width * height * 3 bytes.
+Image image_of(const msg::Image& frame, const std::string& topic);
+
+}  // namespace cgda::teo
