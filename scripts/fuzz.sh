@@ -41,6 +41,8 @@ cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
 # report in RTPSReader's destructor is Fast DDS's, and the one check off.
 export ASAN_OPTIONS="new_delete_type_mismatch=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# Leaks inside urdfdom (tests/fuzz/lsan.supp says which and why).
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 each=$(( seconds / ${#targets[@]} ))
 [ "$each" -lt 1 ] && each=1
 mkdir -p "$build/crashes"

@@ -52,9 +52,12 @@ function(cgda_add_plugin name kind)
   endif()
   # Not in the fuzz build (CGDA_FUZZ, clang): the sanitizer and libFuzzer
   # runtimes live in the executable, so a plugin's references to them are
-  # resolved only when it is loaded.
+  # resolved only when it is loaded; and a plugin stays loaded (nodelete),
+  # since libFuzzer reads its coverage counters after every input.
   if(NOT CGDA_FUZZ)
     target_link_options(${_target} PRIVATE -Wl,--no-undefined)
+  else()
+    target_link_options(${_target} PRIVATE -Wl,-z,nodelete)
   endif()
   if(DEFINED CGDA_INSTALL_PLUGIN_DIR)
     # Installed in <prefix>/lib/cgda/plugins: the libraries it links

@@ -21,6 +21,11 @@ set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_P
 # Debian's Simbody is built without NDEBUG, and some of its inline classes
 # change layout with it: compile against its headers the same way.
 target_compile_options(cgda_multibody PRIVATE -UNDEBUG)
+# Simbody's Mat hands out a row as a reference into its column-major storage
+# (Mat.h row()), which UBSan's object-size check reports on every use under
+# scripts/fuzz.sh and scripts/sanitize.sh: Simbody's own pattern, so that one
+# check is off here, the one file that includes Simbody (a no-op otherwise).
+target_compile_options(cgda_multibody PRIVATE -fno-sanitize=object-size)
 target_link_libraries(cgda_multibody PUBLIC Eigen3::Eigen PRIVATE cgda_warnings SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(cgda_simbody_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cgda_simbody_core
