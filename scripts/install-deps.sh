@@ -11,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
   cyclonedds-tools cyclonedds-dev
   openssl
+  # scripts/fuzz.sh: clang++ and libFuzzer with its sanitizer runtimes
+  # (libclang_rt.fuzzer and .asan are in libclang-rt-14-dev).
+  clang clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

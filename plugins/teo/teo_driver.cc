@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <atomic>
+#include <climits>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
 #include "cgda/kinematics.h"
+#include "teo_samples.h"
 #include "velocity_limited_path.h"
 
 namespace cgda::teo {
@@ -150,6 +152,8 @@ std::string check_wrench(const msg::Wrench& w) {
 
 std::string check_image(const msg::Image& f) {
   if (f.encoding() != "rgb8") return fmt::format("expected encoding 'rgb8', found '{:.20}'", f.encoding());
+  // Sides beyond INT_MAX would wrap width * height * 3 (image_of() refuses them too).
+  if (f.width() > INT_MAX || f.height() > INT_MAX) return fmt::format("a {}x{} frame is larger than a frame can be", f.width(), f.height());
   const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
   if (f.width() == 0 || f.height() == 0 || f.data().size() != bytes)
     return fmt::format("a {}x{} rgb8 frame needs {} bytes, found {}", f.width(), f.height(), bytes, f.data().size());
@@ -341,23 +345,7 @@ struct TeoDriver::Impl {
 
   // The part's joint positions from one of its states, matched by name.
   std::vector<double> positions(const PartLink& link, const msg::JointState& state) const {
-    require(state.names().size() == state.positions().size(),
-            fmt::format("teo: '{}': a state with {} names but {} positions", link.state_topic, state.names().size(),
-                        state.positions().size()));
-    std::vector<double> out;
-    out.reserve(link.part.joints.size());
-    for (const auto& joint : link.part.joints) {
-      auto it = std::find(state.names().begin(), state.names().end(), joint);
-      if (it == state.names().end()) {
-        std::string names;
-        for (const auto& n : state.names()) names += (names.empty() ? "" : ", ") + n;
-        throw Error(fmt::format("teo: '{}' has no joint '{}' (its states name: {})", link.state_topic, joint, names));
-      }
-      const double v = state.positions()[static_cast<std::size_t>(it - state.names().begin())];
-      require(std::isfinite(v), fmt::format("teo: '{}': joint '{}' position is not finite", link.state_topic, joint));
-      out.push_back(v);
-    }
-    return out;
+    return state_positions(state, link.part.joints, link.state_topic);
   }
 
   std::vector<double> current_positions(double* newest_stamp_s = nullptr) const {
@@ -623,17 +611,11 @@ SensorData TeoDriver::perceive() {
   out.joint_positions = d.current_positions(&out.time_s);
   if (d.wrench) {
     const auto w = d.fresh(*d.wrench, d.wrench_topic, "wrench", "wrench", "sample");
-    const auto& v = w.data;
-    out.wrench = Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};  // finite: check_wrench()
+    out.wrench = wrench_of(w.data, d.wrench_topic);
   }
   if (d.image) {
     const auto frame = d.fresh(*d.image, d.image_topic, "image", "camera", "frame");
-    const auto& f = frame.data;  // rgb8 of the right size: check_image()
-    Image image;
-    image.width = static_cast<int>(f.width());
-    image.height = static_cast<int>(f.height());
-    image.rgb = f.data();
-    out.image = std::move(image);
+    out.image = image_of(frame.data, d.image_topic);
   }
   return out;
 }
