@@ -284,7 +284,7 @@ TEST(WorldHolds, WhenTheHostIsKilledMidMove) {
   World world(domain, {{"robot.progress_period_s", "0"}});
   world.server->start();
   const pid_t host = spawn({CGDA_HOST, "--config", (kConfigs / "paint-teo.toml").string(), "--no-dds", "--quiet",
-                            "--domain", std::to_string(domain), "--report", "/dev/null"});
+                            "--domain", std::to_string(domain)});
   ASSERT_GT(host, 0);
   // Mid-move: a few commands in, and the arm moving.
   ASSERT_TRUE(world.wait([](const WorldStats& s) { return s.commands_accepted >= 40; }, 30s)) << world.log.str();

@@ -562,7 +562,8 @@ TEST(ConfigReference, ListsEveryKeyCgdaWorldAsksForAndNoOther) {
   }
   std::set<Key> asked;
   for (const char* config :
-       {"paint-world.toml", "iron-world.toml", "paint-world-interventions.toml", "iron-world-interventions.toml"}) {
+       {"paint-world.toml", "iron-world.toml", "paint-world-interventions.toml", "iron-world-interventions.toml",
+        "paint-world-ros2.toml"}) {
     const Result r = run({(kBin / "cgda-world").string(), "--config", (tmp / "configs" / config).string(),
                           "--domain", "162", "--check", "--list-keys"},
                          tmp);

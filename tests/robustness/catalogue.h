@@ -27,9 +27,6 @@ struct Case {
   // Checks after the run beyond "nothing changed" (a report written through
   // a symlink); when set, the folder may change.
   std::function<void(const fs::path& dir)> check = {};
-  // Not empty: the behaviour comes with work on another branch (named
-  // here); the case is skipped unless CGDA_ROBUSTNESS_PENDING=1.
-  std::string pending = {};
 };
 
 // The repository's configs/ (the .toml files, models/, teo/, worlds/)

@@ -15,7 +15,6 @@ namespace {
 
 // The atomic writer that refuses what is not a regular file, and the check
 // that an output is not an input: issue 11 item 5, on another branch.
-const std::string kAtomicWriter = "issue 11 item 5 (one atomic writer; --out equal to an input), another branch";
 
 Case usage(std::string name, std::string tool, std::vector<std::string> args, std::string error) {
   return {std::move(name), std::move(tool), std::move(args), 2, std::move(error)};
@@ -137,13 +136,12 @@ std::vector<Case> cli_cases() {
                    "cgda-generalize",
                    {"--tmin", "1", "--out", "d/1.txt", "d/*.txt:2"},
                    kFails,
-                   R"(--out.*d/1.txt.*(is an input|equals an input|input))",
+                   R"(d/1.txt.*(is the input|is an input|equals an input))",
                    [](const fs::path& dir) {
                      write(dir, "d/1.txt", "0 0 1\n0 1 2\n0 2 3\n");
                      write(dir, "d/2.txt", "0 0 1\n0 1 2\n0 2 3\n");
                    },
-                   {},
-                   kAtomicWriter});
+                   {}});
   c.push_back(Case{"generalize_out_onto_a_folder",
                    "cgda-generalize",
                    {"--tmin", "1", "--out", "m", "d/*.txt:2"},

@@ -68,8 +68,6 @@ namespace {
 
 TEST_P(Robustness, Case) {
   const Case& c = GetParam();
-  if (!c.pending.empty() && std::getenv("CGDA_ROBUSTNESS_PENDING") == nullptr)
-    GTEST_SKIP() << "pending: " << c.pending << " (run with CGDA_ROBUSTNESS_PENDING=1)";
   const fs::path exe = kBin / c.tool;
   if (!fs::exists(exe) && c.tool == "cgda-dds-bench") GTEST_SKIP() << "built with the benchmarks only";
   ASSERT_TRUE(fs::exists(exe)) << exe << " is not built";

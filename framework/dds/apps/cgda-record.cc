@@ -499,10 +499,12 @@ int main(int argc, char** argv) {
       start = Clock::now();
       while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       if (!recorder->header().empty()) std::cerr << "cgda-record: columns: id time " << recorder->header() << "\n";
+      if (sink.lines() == 0) throw cgda::Error(fmt::format("no sample of '{}' was recorded", topic));
+      sink.commit();  // the recording in place only once it is whole
       std::cerr << fmt::format("cgda-record: {} samples of '{}'{}{}\n", sink.lines(), topic,
                                refusals.count() ? fmt::format(" ({} malformed left out)", refusals.count()) : "",
                                out_file.empty() ? "" : " in " + out_file);
-      return sink.lines() > 0 ? 0 : kFailed;
+      return 0;
     } catch (const std::exception& e) {
       std::cerr << "cgda-record: error: " << e.what() << "\n";
       return kFailed;

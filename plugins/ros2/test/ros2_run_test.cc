@@ -123,8 +123,12 @@ TEST(Ros2Run, OetReachesEveryGoalOnAFakeRos2ControlRobotAndTheWireIsRos2s) {
                                   "trajectory_msgs::msg::dds_::JointTrajectory_ reliable volatile"));
   std::istringstream lines(fake_log);
   int rt_endpoints = 0;
-  for (std::string line; std::getline(lines, line);) rt_endpoints += line.rfind("endpoint", 0) == 0 && line.find(" rt/") != std::string::npos;
+  // The host's run also goes to ROS 2 tools as std_msgs/String (rt/cgda/*), apart.
+  for (std::string line; std::getline(lines, line);)
+    rt_endpoints += line.rfind("endpoint", 0) == 0 && line.find(" rt/") != std::string::npos &&
+                    line.find(" rt/cgda/") == std::string::npos;
   EXPECT_EQ(rt_endpoints, 4) << fake_log;
+  EXPECT_THAT(fake_log, HasSubstr("endpoint writer rt/cgda/summary std_msgs::msg::dds_::String_ reliable transient_local"));
 }
 
 TEST(Ros2Run, RosDomainIdPicksTheDomainAndMalformedJointStatesEndTheRunCleanly) {
