@@ -272,7 +272,9 @@ TeoOptions TeoOptions::from_config(const Config& config) {
     if (model) {
       const bool own = t.has("lower") || t.has("upper");
       for (std::size_t i = 0; i < part.joints.size() && i < part.lower.size() && i < part.upper.size(); ++i) {
-        const auto [lo, hi] = urdf_limits(*model, t, part.joints[i]);
+        // Plain names, not a structured binding: clang 14 cannot capture one in a lambda.
+        const auto urdf = urdf_limits(*model, t, part.joints[i]);
+        const double lo = urdf.first, hi = urdf.second;
         const auto refuse = [&](const char* key, const char* which, double v, double limit) {
           const std::string what =
               fmt::format("joint '{}': {} limit {} rad lies beyond the URDF's {} rad ({}, allowed [{}, {}] rad); a "
