@@ -1,11 +1,10 @@
 #include "teo_driver.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <atomic>
-#include <climits>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -125,39 +124,6 @@ void check_options(const TeoOptions& o) {
                                  part.name));
     }
   }
-}
-
-// Why a sample of a stream is malformed (empty: it is fine). A malformed
-// sample is dropped and counted by the subscriber, with a warning here; the
-// stream goes stale only if no valid one arrives within stale_after_s.
-std::string check_state(const BodyPart& part, const msg::JointState& s) {
-  if (s.names().size() != s.positions().size())
-    return fmt::format("a state with {} names but {} positions", s.names().size(), s.positions().size());
-  if (!s.velocities().empty() && s.velocities().size() != s.names().size())
-    return fmt::format("a state with {} names but {} velocities", s.names().size(), s.velocities().size());
-  for (const auto& joint : part.joints) {
-    const auto it = std::find(s.names().begin(), s.names().end(), joint);
-    if (it == s.names().end()) return fmt::format("a state without joint '{}' ({} joints)", joint, s.names().size());
-    if (!std::isfinite(s.positions()[static_cast<std::size_t>(it - s.names().begin())]))
-      return fmt::format("a state where joint '{}' position is not finite", joint);
-  }
-  return {};
-}
-
-std::string check_wrench(const msg::Wrench& w) {
-  for (double x : {w.fx(), w.fy(), w.fz(), w.tx(), w.ty(), w.tz()})
-    if (!std::isfinite(x)) return "a wrench value is not finite";
-  return {};
-}
-
-std::string check_image(const msg::Image& f) {
-  if (f.encoding() != "rgb8") return fmt::format("expected encoding 'rgb8', found '{:.20}'", f.encoding());
-  // Sides beyond INT_MAX would wrap width * height * 3 (image_of() refuses them too).
-  if (f.width() > INT_MAX || f.height() > INT_MAX) return fmt::format("a {}x{} frame is larger than a frame can be", f.width(), f.height());
-  const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
-  if (f.width() == 0 || f.height() == 0 || f.data().size() != bytes)
-    return fmt::format("a {}x{} rgb8 frame needs {} bytes, found {}", f.width(), f.height(), bytes, f.data().size());
-  return {};
 }
 
 }  // namespace
@@ -431,7 +397,7 @@ TeoDriver::TeoDriver(TeoOptions options) {
     link.states = std::make_unique<dds::Subscriber<msg::JointState>>(
         impl_->participant, link.state_topic, dds::Qos::sensor().from_one_writer(),
         dds::Subscriber<msg::JointState>::Callback{},
-        [part](const msg::JointState& s) { return check_state(part, s); });
+        [part](const msg::JointState& s) { return check_state(part.joints, s); });
     link.commands = std::make_unique<dds::Publisher<msg::JointCommand>>(impl_->participant, link.command_topic,
                                                                          dds::Qos::command());
     impl_->joint_names.insert(impl_->joint_names.end(), part.joints.begin(), part.joints.end());

@@ -10,6 +10,38 @@
 
 namespace cgda::teo {
 
+std::string check_state(const std::vector<std::string>& joints, const msg::JointState& s) {
+  if (s.names().size() != s.positions().size())
+    return fmt::format("a state with {} names but {} positions", s.names().size(), s.positions().size());
+  if (!s.velocities().empty() && s.velocities().size() != s.names().size())
+    return fmt::format("a state with {} names but {} velocities", s.names().size(), s.velocities().size());
+  for (const auto& joint : joints) {
+    const auto it = std::find(s.names().begin(), s.names().end(), joint);
+    if (it == s.names().end()) return fmt::format("a state without joint '{}' ({} joints)", joint, s.names().size());
+    if (!std::isfinite(s.positions()[static_cast<std::size_t>(it - s.names().begin())]))
+      return fmt::format("a state where joint '{}' position is not finite", joint);
+  }
+  return {};
+}
+
+std::string check_wrench(const msg::Wrench& w) {
+  for (double x : {w.fx(), w.fy(), w.fz(), w.tx(), w.ty(), w.tz()})
+    if (!std::isfinite(x)) return "a wrench value is not finite";
+  return {};
+}
+
+std::string check_image(const msg::Image& f) {
+  if (f.encoding() != "rgb8") return fmt::format("expected encoding 'rgb8', found '{:.20}'", f.encoding());
+  // cgda::Image keeps its sides as int: a side beyond INT_MAX would turn
+  // negative, and width * height * 3 of two such sides wraps in 64 bits.
+  if (f.width() > INT_MAX || f.height() > INT_MAX)
+    return fmt::format("a {}x{} frame is larger than a frame can be", f.width(), f.height());
+  const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
+  if (f.width() == 0 || f.height() == 0 || f.data().size() != bytes)
+    return fmt::format("a {}x{} rgb8 frame needs {} bytes, found {}", f.width(), f.height(), bytes, f.data().size());
+  return {};
+}
+
 std::vector<double> state_positions(const msg::JointState& state, const std::vector<std::string>& joints,
                                     const std::string& topic) {
   require(state.names().size() == state.positions().size(),
@@ -32,20 +64,14 @@ std::vector<double> state_positions(const msg::JointState& state, const std::vec
 }
 
 Wrench wrench_of(const msg::Wrench& v, const std::string& topic) {
-  const Wrench out{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
-  for (double x : out) require(std::isfinite(x), fmt::format("teo: '{}': a wrench value is not finite", topic));
-  return out;
+  const std::string why = check_wrench(v);
+  require(why.empty(), fmt::format("teo: '{}': {}", topic, why));
+  return Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
 }
 
 Image image_of(const msg::Image& f, const std::string& topic) {
-  require(f.encoding() == "rgb8", fmt::format("teo: '{}': expected encoding 'rgb8', found '{}'", topic, f.encoding()));
-  // cgda::Image keeps its sides as int: a side beyond INT_MAX would turn
-  // negative, and width * height * 3 of two such sides wraps in 64 bits.
-  require(f.width() <= INT_MAX && f.height() <= INT_MAX,
-          fmt::format("teo: '{}': a {}x{} frame is larger than a frame can be", topic, f.width(), f.height()));
-  const std::size_t bytes = static_cast<std::size_t>(f.width()) * f.height() * 3;
-  require(f.data().size() == bytes, fmt::format("teo: '{}': a {}x{} rgb8 frame needs {} bytes, found {}", topic,
-                                                f.width(), f.height(), bytes, f.data().size()));
+  const std::string why = check_image(f);
+  require(why.empty(), fmt::format("teo: '{}': {}", topic, why));
   Image image;
   image.width = static_cast<int>(f.width());
   image.height = static_cast<int>(f.height());
