@@ -37,6 +37,7 @@
 #include "cgda/kinematics.h"
 #include "domain_ids.h"
 #include "process_helpers.h"
+#include "test_files.h"
 
 namespace cgda::dds {
 namespace {
@@ -56,29 +57,11 @@ const std::string kGeneralize = CGDA_GENERALIZE;
 const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
 const std::string kTrajectoryTopic = "rt/joint_trajectory_controller/joint_trajectory";
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(CGDA_BINARY_DIR) / "tests" / "dds" / "ros2_world_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
+// A scratch folder per test case (test_files.h).
+fs::path scratch(const std::string& name) { return test::scratch_dir("ros2_world_test", name); }
+using test::lines_of;
+using test::read;
+using test::write;
 
 std::vector<double> numbers_of(const std::string& line) {
   std::istringstream in(line);

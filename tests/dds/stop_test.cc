@@ -23,6 +23,7 @@
 
 #include "domain_ids.h"
 #include "process_helpers.h"
+#include "test_files.h"
 
 namespace cgda::dds {
 namespace {
@@ -36,29 +37,11 @@ const std::string kHost = CGDA_HOST;
 const std::string kEcho = CGDA_ECHO;
 const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(CGDA_BINARY_DIR) / "tests" / "dds" / "stop_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
+// A scratch folder per test case (test_files.h).
+fs::path scratch(const std::string& name) { return test::scratch_dir("stop_test", name); }
+using test::lines_of;
+using test::read;
+using test::write;
 
 // Whether a private network and mount namespace with its own /dev/shm can
 // be made here; the reason when not.

@@ -34,6 +34,7 @@
 #include "cgda/error.h"
 #include "domain_ids.h"
 #include "process_helpers.h"
+#include "test_files.h"
 
 namespace cgda::dds {
 namespace {
@@ -52,30 +53,11 @@ const std::string kRecord = CGDA_RECORD;
 const std::string kGeneralize = CGDA_GENERALIZE;
 const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
 
-// A scratch folder per test case.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(CGDA_BINARY_DIR) / "tests" / "dds" / "world_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
+// A scratch folder per test case (test_files.h).
+fs::path scratch(const std::string& name) { return test::scratch_dir("world_test", name); }
+using test::lines_of;
+using test::read;
+using test::write;
 
 // A world config in the scratch folder (absolute paths into configs/): the
 // simbody `world`, TEO's two body parts, and `extra` TOML after them.
