@@ -206,8 +206,13 @@ Ros2Robot::Ros2Robot(Ros2Options options) {
   d.states = std::make_unique<dds::Subscriber<msg::JointState>>(
       d.participant, dds::ros2::wire_topic(o.joint_states_topic), dds::ros2::sensor_data_qos(),
       [&joints = d.joints](const dds::Received<msg::JointState>& s) { joints.take(s.data, s.arrival); });
+  // ROS 2's default QoS, plus an AUTOMATIC liveliness lease: a controller
+  // that asks for one (cgda-world) notices this host die within it, and one
+  // that asks for none (ROS 2's default) still matches.
+  dds::Qos trajectory_qos = dds::ros2::default_qos();
+  trajectory_qos.liveliness_lease_s = dds::kCommandLease_s;
   d.trajectory = std::make_unique<dds::Publisher<msg::JointTrajectory>>(
-      d.participant, dds::ros2::wire_topic(o.trajectory_topic), dds::ros2::default_qos());
+      d.participant, dds::ros2::wire_topic(o.trajectory_topic), trajectory_qos);
   if (!o.wrench_topic.empty()) {
     d.wrench_name = shown(o.wrench_topic);
     d.wrench = std::make_unique<dds::Subscriber<msg::WrenchStamped>>(

@@ -70,6 +70,8 @@ inline constexpr int kRos2IronRun = 73;
 inline constexpr int kRos2Record = 74;
 inline constexpr int kRos2RecordBadInput = 75;
 inline constexpr int kRos2WorldConfigErrors = 76;
+inline constexpr int kRos2WorldOneController = 78;
+inline constexpr int kRos2WorldHostKilled = 79;
 // progress_publisher_test.cc: progress and summary as std_msgs/String.
 inline constexpr int kRos2Progress = 77;
 

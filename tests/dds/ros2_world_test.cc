@@ -8,7 +8,13 @@
 // and irons over the ROS 2 link (configs/paint-ros2.toml, iron-ros2.toml),
 // cgda-echo prints the ROS 2 topics, cgda-record records demonstrations from
 // /joint_states and /wrench that cgda-generalize reads, and refuses
-// malformed ROS 2 samples.
+// malformed ROS 2 samples. The trajectory side holds as cgda-world's own
+// command topics do: one controller, held when it goes away or its
+// liveliness lapses (SIGKILL of the host mid-trajectory, measured).
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -38,6 +44,8 @@
 #include "domain_ids.h"
 #include "process_helpers.h"
 #include "test_files.h"
+
+extern char** environ;
 
 namespace cgda::dds {
 namespace {
@@ -111,6 +119,24 @@ ros2_msg::JointTrajectory trajectory(const std::vector<std::string>& joints,
   return t;
 }
 
+// The trajectory QoS cgda's ros2 robot plugin offers: ROS 2's default plus
+// the liveliness lease cgda-world asks for by default.
+Qos controller_qos() {
+  Qos q = ros2::default_qos();
+  q.liveliness_lease_s = kCommandLease_s;
+  return q;
+}
+
+// A child process (no shell, so that SIGKILL reaches the program itself).
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
 // Discovery's view of the world's endpoints.
 struct Seen {
   std::mutex mutex;
@@ -163,7 +189,7 @@ TEST(Ros2World, PlaysARos2ControlRobotInProcess) {
                                             positions.push_back(s.data.position());
                                           });
   Subscriber<ros2_msg::Image> images(node, "rt/camera/image_raw", ros2::sensor_data_qos());
-  Publisher<ros2_msg::JointTrajectory> commands(node, kTrajectoryTopic, ros2::default_qos());
+  Publisher<ros2_msg::JointTrajectory> commands(node, kTrajectoryTopic, controller_qos());
   world.start();
 
   // Wire names, types and QoS as ROS 2 has them.
@@ -238,11 +264,15 @@ TEST(Ros2World, PlaysARos2ControlRobotInProcess) {
 }
 
 // Malformed trajectories from the ROS 2 side are refused, each with a clear
-// warning, and the arm does not move; no NaN reaches the simulator.
+// warning, and the arm does not move; no NaN reaches the simulator. The
+// sender has ROS 2's default QoS (no liveliness lease), which the world
+// takes with trajectory_lease_s = 0.
 TEST(Ros2World, RefusesMalformedTrajectoriesInProcess) {
   const fs::path dir = scratch("refuses");
   std::ostringstream log;
-  WorldServer world(Config::load(ros2_world(dir, "paint", "")), in_process(test_domain::kRos2WorldRefuses, log));
+  WorldServer world(Config::load(ros2_world(dir, "paint", "[robot.ros2]\ntrajectory_lease_s = 0\n")),
+                    in_process(test_domain::kRos2WorldRefuses, log));
+  EXPECT_THAT(world.describe(), HasSubstr("no liveliness lease: ROS 2's default"));
   ParticipantOptions options;
   options.domain_id = test_domain::kRos2WorldRefuses;
   Participant node(options);
@@ -287,6 +317,140 @@ TEST(Ros2World, ConfigErrorsNameTheFileAndTheKeyInProcess) {
   EXPECT_THAT(error_of("[robot.ros2]\ntrajectory_topic = \"\"\n"),
               AllOf(HasSubstr("robot.ros2.trajectory_topic"), HasSubstr("empty")));
   EXPECT_THAT(error_of("[robot.ros2]\ntrajectory = \"/x\"\n"), HasSubstr("robot.ros2.trajectory"));
+}
+
+// One controller, as on cgda-world's own command topics: the first writer's
+// trajectories are followed; a second writer's are dropped, with a warning
+// naming both; a writer with ROS 2's default QoS (no liveliness lease)
+// cannot match the default world, which says so. When the controller goes
+// away mid-trajectory the arm is held short of the trajectory's end and the
+// rest of it is not resumed; the next controller moves it again.
+TEST(Ros2World, FollowsOneControllerAndHoldsWhenItGoesAway) {
+  const int domain = test_domain::kRos2WorldOneController;
+  const fs::path dir = scratch("one_controller");
+  std::ostringstream log;
+  WorldServer world(Config::load(ros2_world(dir, "paint", "")), in_process(domain, log));
+  EXPECT_THAT(world.describe(), HasSubstr("from one controller (liveliness lease 0.15 s)"));
+  const auto names = world.joint_names();
+  const auto at = [&](const std::string& j) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), j) - names.begin());
+  };
+  const std::size_t shoulder = at("r_shoulder_pitch"), elbow = at("r_elbow_pitch");
+  const auto node = [domain](const std::string& name) {
+    ParticipantOptions o;
+    o.domain_id = domain;
+    o.name = name;
+    return std::make_unique<Participant>(o);
+  };
+  auto a_node = node("controller_a");
+  auto b_node = node("controller_b");
+  auto ros2_default = node("ros2_default");
+  auto a = std::make_unique<Publisher<ros2_msg::JointTrajectory>>(*a_node, kTrajectoryTopic, controller_qos());
+  world.start();
+  const auto q0 = world.joint_positions();
+  ASSERT_TRUE(a->wait_for_matched(1, 10s));
+  // Slow: 0.5 rad in 5 s, so that it is cut off well before its end.
+  const double far = q0[shoulder] + 0.5;
+  ASSERT_TRUE(a->write(trajectory({"r_shoulder_pitch"}, {{{far}, 5.0}})));
+  ASSERT_TRUE(wait_until([&] { return world.joint_positions()[shoulder] > q0[shoulder] + 0.02; }, 10s)) << log.str();
+
+  // A second controller: matched, and what it sends is not obeyed.
+  Publisher<ros2_msg::JointTrajectory> b(*b_node, kTrajectoryTopic, controller_qos());
+  ASSERT_TRUE(b.wait_for_matched(1, 10s));
+  ASSERT_TRUE(b.write(trajectory({"r_elbow_pitch"}, {{{q0[elbow] + 0.3}, 0.3}})));
+  // ROS 2's default QoS offers no lease: it cannot match this world.
+  Publisher<ros2_msg::JointTrajectory> plain(*ros2_default, kTrajectoryTopic, ros2::default_qos());
+  std::this_thread::sleep_for(600ms);
+  EXPECT_EQ(plain.matched(), 0);
+  EXPECT_EQ(world.joint_positions()[elbow], q0[elbow]) << "a second controller moved the arm";
+  EXPECT_EQ(world.stats().holds, 0);
+
+  // The controller goes away: held where it could stop, short of `far`.
+  a.reset();
+  ASSERT_TRUE(wait_until([&] { return world.stats().holding; }, 5s)) << log.str();
+  double last = world.joint_positions()[shoulder];
+  for (auto still = Clock::now();; std::this_thread::sleep_for(2ms)) {
+    const double now = world.joint_positions()[shoulder];
+    if (now != last) {
+      last = now;
+      still = Clock::now();
+    } else if (Clock::now() - still > 300ms) {
+      break;
+    }
+  }
+  std::this_thread::sleep_for(300ms);
+  const double held = world.joint_positions()[shoulder];
+  EXPECT_EQ(held, last) << "the rest of the trajectory was resumed";
+  EXPECT_LT(held, far - 0.1);
+  EXPECT_GT(held, q0[shoulder]);
+
+  // The next controller (the first to send now) moves the arm again.
+  ASSERT_TRUE(b.write(trajectory({"r_elbow_pitch"}, {{{q0[elbow] + 0.3}, 0.3}})));
+  ASSERT_TRUE(wait_until([&] { return world.joint_positions()[elbow] == q0[elbow] + 0.3; }, 10s)) << log.str();
+  world.stop();
+  EXPECT_FALSE(world.stats().holding);
+  EXPECT_EQ(world.stats().holds, 1);
+  EXPECT_EQ(world.joint_positions()[shoulder], held);
+  EXPECT_THAT(log.str(),
+              AllOf(HasSubstr("a second writer"), HasSubstr("(participant 'controller_b')"),
+                    HasSubstr("(participant 'controller_a')"), HasSubstr("its trajectories are refused"),
+                    HasSubstr("offers a liveliness that this reader cannot take"), HasSubstr("went away"),
+                    HasSubstr("holding at"), HasSubstr("moving again")))
+      << log.str();
+}
+
+// SIGKILL of cgda-host (ros2 robot plugin) in the middle of a trajectory:
+// without a hold the world would follow the trajectory it has to its end.
+// Its liveliness lease lapses and the arm is held; the times from the kill
+// to holding and to motion stopped are printed.
+TEST(CgdaWorldRos2, HoldsWhenTheHostIsKilledMidTrajectory) {
+  const int domain = test_domain::kRos2WorldHostKilled;
+  const fs::path dir = scratch("host_killed");
+  std::ostringstream log;
+  Config config = Config::load(ros2_world(dir, "paint", ""));
+  config.set("robot.progress_period_s", "0");
+  WorldServer world(std::move(config), in_process(domain, log));
+  world.start();
+  // Slow moves (0.2 rad/s), so that the kill comes mid-trajectory.
+  const pid_t host = spawn({kHost, "--config", (kConfigs / "paint-ros2.toml").string(), "--no-dds", "--quiet",
+                            "--domain", std::to_string(domain), "--set", "robot.max_velocity=0.2"});
+  ASSERT_GT(host, 0);
+  ASSERT_TRUE(wait_until([&] { return world.stats().commands_accepted >= 1; }, 60s)) << log.str();
+  bool moving = false;
+  for (auto deadline = Clock::now() + 10s; !moving && Clock::now() < deadline;) {
+    const auto q = world.joint_positions();
+    std::this_thread::sleep_for(20ms);
+    moving = world.joint_positions() != q;
+  }
+  ASSERT_TRUE(moving) << log.str();
+  const auto killed = Clock::now();
+  ASSERT_EQ(kill(host, SIGKILL), 0);
+  int status = 0;
+  waitpid(host, &status, 0);
+  std::vector<double> last = world.joint_positions();
+  auto changed = Clock::now();
+  double stopped_s = -1, hold_s = -1;
+  for (auto deadline = killed + 5s; Clock::now() < deadline; std::this_thread::sleep_for(1ms)) {
+    const auto q = world.joint_positions();
+    if (hold_s < 0 && world.stats().holding) hold_s = std::chrono::duration<double>(Clock::now() - killed).count();
+    if (q != last) {
+      last = q;
+      changed = Clock::now();
+    } else if (Clock::now() - changed >= 300ms && hold_s >= 0) {
+      stopped_s = std::chrono::duration<double>(changed - killed).count();
+      break;
+    }
+  }
+  std::cout << "ROS 2 mode, cgda-host SIGKILL to holding: " << hold_s * 1e3 << " ms; to motion stopped: "
+            << stopped_s * 1e3 << " ms\n";
+  world.stop();
+  const std::string text = log.str();
+  EXPECT_GE(hold_s, 0) << text;
+  EXPECT_LT(hold_s, 1.0) << text;
+  ASSERT_GE(stopped_s, 0) << text;
+  EXPECT_LT(stopped_s, 1.0) << text;
+  EXPECT_EQ(world.stats().holds, 1);
+  EXPECT_THAT(text, AllOf(HasSubstr("lost its liveliness (lease 0.15 s)"), HasSubstr("held: the arm stopped"))) << text;
 }
 
 // configs/paint-world-ros2.toml + configs/paint-ros2.toml, the two-terminal

@@ -176,6 +176,37 @@ struct ReaderBase::Impl : fdds::DataReaderListener {
       lost(writer, fmt::format("lost its liveliness (lease {} s)", qos.liveliness_lease_s));
   }
 
+  // A writer on the topic that cannot match (e.g. a ROS 2 publisher with
+  // the default infinite liveliness where this reader asks for a lease):
+  // without this it would be silence, with no error to name it.
+  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& status) override {
+    if (status.total_count_change <= 0) return;
+    std::lock_guard lock(pin_mutex);
+    incompatible += static_cast<std::uint64_t>(status.total_count_change);
+    incompatible_text = fmt::format("DDS topic '{}': a writer offers a {} that this reader cannot take (it asks for {})",
+                                    topic_name, policy_name(status.last_policy_id), asked_for(status.last_policy_id));
+  }
+  std::string asked_for(fdds::QosPolicyId_t policy) const {
+    switch (policy) {
+      case fdds::LIVELINESS_QOS_POLICY_ID:
+        return qos.liveliness_lease_s > 0 ? fmt::format("AUTOMATIC liveliness with a lease of {} s or less", qos.liveliness_lease_s)
+                                          : "AUTOMATIC liveliness";
+      case fdds::RELIABILITY_QOS_POLICY_ID: return qos.reliable ? "reliable" : "best effort";
+      case fdds::DURABILITY_QOS_POLICY_ID: return qos.transient_local ? "transient local" : "volatile";
+      default: return "this reader's QoS";
+    }
+  }
+  static std::string policy_name(fdds::QosPolicyId_t policy) {
+    switch (policy) {
+      case fdds::LIVELINESS_QOS_POLICY_ID: return "liveliness";
+      case fdds::RELIABILITY_QOS_POLICY_ID: return "reliability";
+      case fdds::DURABILITY_QOS_POLICY_ID: return "durability";
+      case fdds::OWNERSHIP_QOS_POLICY_ID: return "ownership";
+      case fdds::DEADLINE_QOS_POLICY_ID: return "deadline";
+      default: return fmt::format("QoS policy (id {})", static_cast<int>(policy));
+    }
+  }
+
   void on_data_available(fdds::DataReader* from) override {
     std::lock_guard delivering(deliver_mutex);
     if (closing) return;
@@ -243,8 +274,8 @@ struct ReaderBase::Impl : fdds::DataReaderListener {
   mutable std::mutex pin_mutex;  // the one-writer state (DDS threads and queries)
   std::optional<WriterId> pinned;
   std::optional<WriterId> last_foreign;  // one conflict per foreign writer in a row, not one per sample
-  std::uint64_t conflicts = 0, foreign = 0, losses = 0;
-  std::string conflict_text, lost_text;
+  std::uint64_t conflicts = 0, foreign = 0, losses = 0, incompatible = 0;
+  std::string conflict_text, lost_text, incompatible_text;
 };
 
 ReaderBase::ReaderBase(const Participant& participant, const TopicSpec& spec, const Qos& qos)
@@ -267,7 +298,8 @@ void ReaderBase::start(void* scratch, Deliver deliver) {
   impl_->reader = impl_->subscriber->create_datareader(
       impl_->topic, reader_qos, impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
-                                         << fdds::StatusMask::liveliness_changed());
+                                         << fdds::StatusMask::liveliness_changed()
+                                         << fdds::StatusMask::requested_incompatible_qos());
   if (impl_->reader == nullptr) {
     impl_->participant->participant->delete_subscriber(impl_->subscriber);
     impl_->subscriber = nullptr;
@@ -343,6 +375,14 @@ std::uint64_t ReaderBase::writers_lost() const {
 std::string ReaderBase::writer_lost() const {
   std::lock_guard lock(impl_->pin_mutex);
   return impl_->lost_text;
+}
+std::uint64_t ReaderBase::incompatible_writers() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->incompatible;
+}
+std::string ReaderBase::incompatible_writer() const {
+  std::lock_guard lock(impl_->pin_mutex);
+  return impl_->incompatible_text;
 }
 std::string ReaderBase::describe_writer(const WriterId& writer) const { return impl_->describe(writer); }
 

@@ -50,6 +50,10 @@ Ros2Options Ros2Options::from_config(const Config& table) {
   o.image = topic_key(table, "image_topic", o.image, true);
   o.wrench_frame = table.get_string("wrench_frame", o.wrench_frame);
   o.camera_frame = table.get_string("camera_frame", o.camera_frame);
+  o.trajectory_lease_s = table.get_number("trajectory_lease_s", o.trajectory_lease_s, 0.0, 3600.0);
+  if (o.trajectory_lease_s > 0 && o.trajectory_lease_s < 0.01)
+    table.fail("trajectory_lease_s", fmt::format("expected 0 (infinite, ROS 2's default) or 0.01..3600 [s], found {}",
+                                                 o.trajectory_lease_s));
   return o;
 }
 
@@ -99,8 +103,10 @@ Ros2World::Ros2World(const Participant& participant, Ros2Options options, std::v
                                                                ros2::sensor_data_qos());
   if (image && !o_.image.empty())
     image_ = std::make_unique<Publisher<ros2_msg::Image>>(participant, ros2::wire_topic(o_.image), ros2::sensor_data_qos());
+  Qos qos = ros2::default_qos().from_one_writer();
+  qos.liveliness_lease_s = o_.trajectory_lease_s;
   trajectories_ = std::make_unique<Subscriber<ros2_msg::JointTrajectory>>(
-      participant, ros2::wire_topic(o_.trajectory), ros2::default_qos(),
+      participant, ros2::wire_topic(o_.trajectory), qos,
       [this](const Received<ros2_msg::JointTrajectory>& sample) {
         Trajectory checked;
         const std::string refusal = check_trajectory(sample.data, joints_, checked);
@@ -114,6 +120,7 @@ Ros2World::Ros2World(const Participant& participant, Ros2Options options, std::v
         }
         ++accepted_;
         fresh_ = std::move(checked);  // a newer trajectory replaces the one being followed
+        fresh_writer_ = sample.writer;
       });
 }
 
@@ -121,7 +128,9 @@ std::string Ros2World::describe() const {
   std::string out = fmt::format("; ROS 2: {} (all {} joints)", o_.joint_states, joints_.size());
   if (wrench_) out += ", " + o_.wrench;
   if (image_) out += ", " + o_.image;
-  out += fmt::format(" (sensor-data QoS), following trajectories on {}", o_.trajectory);
+  out += fmt::format(" (sensor-data QoS), following trajectories on {} from one controller", o_.trajectory);
+  out += o_.trajectory_lease_s > 0 ? fmt::format(" (liveliness lease {} s)", o_.trajectory_lease_s)
+                                   : std::string(" (no liveliness lease: ROS 2's default)");
   return out;
 }
 
@@ -142,15 +151,19 @@ void Ros2World::load_point(const std::vector<double>& q, std::vector<double>& go
   ++next_;
 }
 
-void Ros2World::steer(std::chrono::steady_clock::time_point now, const std::vector<double>& q,
+void Ros2World::abandon() { following_ = false; }
+
+bool Ros2World::steer(std::chrono::steady_clock::time_point now, const std::vector<double>& q,
                       std::vector<double>& goal, std::vector<double>& speed, double max_velocity,
                       std::ostream& log) {
+  const auto controller = trajectories_->pinned_writer();
   std::optional<Trajectory> fresh;
   {
     std::lock_guard lock(mutex_);
     for (const auto& [n, why] : refusals_) log << fmt::format("[cgda-world] warning: {} ({} refused so far)\n", why, n);
     refusals_.clear();
     fresh.swap(fresh_);
+    if (fresh && fresh_writer_ != controller) fresh.reset();
   }
   if (fresh) {
     if (in_progress_) ++ended_;  // a newer trajectory ends the one before
@@ -161,24 +174,25 @@ void Ros2World::steer(std::chrono::steady_clock::time_point now, const std::vect
       for (int i : active_.joints) goal[static_cast<std::size_t>(i)] = q[static_cast<std::size_t>(i)];
       following_ = false;
       in_progress_ = false;
-      return;
+      return true;
     }
     in_progress_ = true;
     finished_ = false;
     following_ = true;
     load_point(q, goal, speed, max_velocity);
-    return;
+    return true;
   }
-  if (!following_) return;
+  if (!following_) return false;
   for (int i : active_.joints)
-    if (q[static_cast<std::size_t>(i)] != goal[static_cast<std::size_t>(i)]) return;  // on the way
+    if (q[static_cast<std::size_t>(i)] != goal[static_cast<std::size_t>(i)]) return false;  // on the way
   if (next_ < active_.points.size()) {
     load_point(q, goal, speed, max_velocity);
-    return;
+    return false;
   }
   following_ = false;
   finished_ = true;
   finished_at_ = now;
+  return false;
 }
 
 int Ros2World::motor_executions(std::chrono::steady_clock::time_point now, bool at_goal, double rest_s) {

@@ -29,7 +29,8 @@ namespace cgda::dds::world {
 
 // The [robot.ros2] table: keys joint_states_topic, trajectory_topic,
 // wrench_topic, image_topic (as the ros2 robot plugin names them; ROS 2
-// names, "rt" added on the wire), wrench_frame, camera_frame.
+// names, "rt" added on the wire), wrench_frame, camera_frame,
+// trajectory_lease_s.
 struct Ros2Options {
   std::string joint_states = "/joint_states";
   std::string trajectory = "/joint_trajectory_controller/joint_trajectory";
@@ -37,6 +38,11 @@ struct Ros2Options {
   std::string image = "/camera/image_raw";   // "": no Image stream
   std::string wrench_frame = "r_wrist_pitch_link";  // header.frame_id of the wrench
   std::string camera_frame = "camera";              // header.frame_id of the image
+  // The AUTOMATIC liveliness lease the trajectory reader asks of its writer
+  // [s]: the controller is lost (and the world holds) when it lapses. 0:
+  // infinite, ROS 2's default, which any ROS 2 publisher offers; then the
+  // world holds only when the controller's writer goes away.
+  double trajectory_lease_s = kCommandLease_s;
 
   // Reads the keys above; a bad topic name is a cgda::Error naming the key.
   static Ros2Options from_config(const Config& table);
@@ -68,8 +74,10 @@ class Ros2World {
   // Before this tick's move: a new trajectory, or the next point of the one
   // being followed once the arm is at the goal, sets goal and speed of its
   // joints (clamped to the joint limits). Refusals are logged here.
-  void steer(std::chrono::steady_clock::time_point now, const std::vector<double>& q, std::vector<double>& goal, std::vector<double>& speed,
-             double max_velocity, std::ostream& log);
+  // True when it took a new trajectory this tick (from the live
+  // controller: one its writer sent just before it was lost is dropped).
+  bool steer(std::chrono::steady_clock::time_point now, const std::vector<double>& q, std::vector<double>& goal,
+             std::vector<double>& speed, double max_velocity, std::ostream& log);
   // Motor executions that ended by `now` (cumulative): one per trajectory,
   // over when a newer one arrives or once the arm has rested at its last
   // point for rest_s.
@@ -80,6 +88,14 @@ class Ros2World {
   void publish_image(const msg::Image& image);
 
   std::pair<long, long> commands() const;  // trajectories accepted, refused
+
+  // The trajectory reader takes one controller's trajectories (the first
+  // writer); the world watches it for a lost controller and a second one.
+  const detail::ReaderBase& reader() const { return *trajectories_; }
+  // Stops following: the arm is held (the world set its goal); a trajectory
+  // that arrives afterwards is followed, the one that was cut off is not
+  // resumed.
+  void abandon();
 
  private:
   void load_point(const std::vector<double>& q, std::vector<double>& goal, std::vector<double>& speed,
@@ -92,6 +108,7 @@ class Ros2World {
   // Written by the DDS thread.
   mutable std::mutex mutex_;
   std::optional<Trajectory> fresh_;
+  detail::WriterId fresh_writer_{};
   long accepted_ = 0, refused_ = 0;
   std::vector<std::pair<long, std::string>> refusals_;  // (n-th refusal, why) since the loop looked
 

@@ -196,6 +196,7 @@ struct WorldServer::Impl {
     }
     log_ << fmt::format("[cgda-world] holding at {:.3f} s: {}; until a new command{}\n", Seconds(now - start_).count(),
                         why, estop_engaged_ ? " after the e-stop's release" : " from a live controller");
+    if (ros2_) ros2_->abandon();
     if (!holding_) ++holds_;
     holding_ = true;
     hold_since_ = now;
@@ -203,19 +204,10 @@ struct WorldServer::Impl {
   }
 
   // Before the commands: a controller lost (went away or lost its
-  // liveliness), a second controller, the e-stop.
+  // liveliness), a second controller, a writer that cannot match, the e-stop.
   void watch_controllers(Clock::time_point now) {
-    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
-      const auto& reader = *command_readers_[p];
-      if (const auto lost = reader.writers_lost(); lost != lost_seen_[p]) {
-        lost_seen_[p] = lost;
-        hold(now, reader.writer_lost());
-      }
-      if (const auto conflicts = reader.writer_conflicts(); conflicts != conflicts_seen_[p]) {
-        conflicts_seen_[p] = conflicts;
-        log_ << fmt::format("[cgda-world] warning: {}: its commands are refused\n", reader.writer_conflict());
-      }
-    }
+    for (std::size_t p = 0; p < o_.parts.size(); ++p) watch(now, *command_readers_[p], seen_[p], " its commands are refused");
+    if (ros2_) watch(now, ros2_->reader(), seen_.back(), " its trajectories are refused");
     std::vector<EstopEvent> events;
     {
       std::lock_guard lock(estop_mutex_);
@@ -229,6 +221,25 @@ struct WorldServer::Impl {
         log_ << fmt::format("[cgda-world] e-stop released by {} at {:.3f} s; {}\n", from,
                             Seconds(now - start_).count(),
                             holding_ ? "holding until a new command" : "commands are followed again");
+    }
+  }
+
+  // What was seen of one command reader when last looked.
+  struct Seen {
+    std::uint64_t lost = 0, conflicts = 0, incompatible = 0;
+  };
+  void watch(Clock::time_point now, const detail::ReaderBase& reader, Seen& seen, const char* refused) {
+    if (const auto lost = reader.writers_lost(); lost != seen.lost) {
+      seen.lost = lost;
+      hold(now, reader.writer_lost());
+    }
+    if (const auto conflicts = reader.writer_conflicts(); conflicts != seen.conflicts) {
+      seen.conflicts = conflicts;
+      log_ << fmt::format("[cgda-world] warning: {}:{}\n", reader.writer_conflict(), refused);
+    }
+    if (const auto incompatible = reader.incompatible_writers(); incompatible != seen.incompatible) {
+      seen.incompatible = incompatible;
+      log_ << fmt::format("[cgda-world] warning: {}; it is not followed\n", reader.incompatible_writer());
     }
   }
 
@@ -258,8 +269,7 @@ struct WorldServer::Impl {
     next_.assign(q_.size(), 0.0);
     velocity_.assign(q_.size(), 0.0);
     command_id_.assign(o_.parts.size(), 0);
-    lost_seen_.assign(o_.parts.size(), 0);
-    conflicts_seen_.assign(o_.parts.size(), 0);
+    seen_.assign(o_.parts.size() + 1, Seen{});  // the last: the ROS 2 trajectory reader
     last_tick_ = now;
     last_image_ = now - std::chrono::hours(1);
     last_progress_ = now;
@@ -307,8 +317,14 @@ struct WorldServer::Impl {
       }
       command_id_[p] = inbox.id;
     }
-    // ROS 2 trajectories are obeyed only while the e-stop is released.
-    if (ros2_ && !estop_engaged_) ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_);
+    // ROS 2 trajectories are obeyed only while the e-stop is released, from
+    // the live controller.
+    if (ros2_ && !estop_engaged_ && ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_)) {
+      if (holding_)
+        log_ << fmt::format("[cgda-world] trajectory on '{}': moving again at {:.3f} s\n", ros2_->reader().topic(),
+                            elapsed);
+      holding_ = false;
+    }
 
     // Interventions: after the k-th motor execution, or at a time (before
     // the arm moves on, so that it applies where the execution ended).
@@ -532,7 +548,7 @@ struct WorldServer::Impl {
   Clock::time_point start_, last_tick_, last_image_, last_progress_;
   std::vector<double> q_, goal_, speed_, next_, velocity_;
   std::vector<unsigned long long> command_id_;
-  std::vector<std::uint64_t> lost_seen_, conflicts_seen_;  // of each command reader, as last looked
+  std::vector<Seen> seen_;  // of each command reader, as last looked
   bool holding_ = false, hold_stopped_ = false;
   Clock::time_point hold_since_;
   int holds_ = 0;

@@ -97,6 +97,11 @@ class ReaderBase {
   // and the latest one, worded (the topic, the writer, how).
   std::uint64_t writers_lost() const;
   std::string writer_lost() const;
+  // Writers on the topic whose QoS this reader cannot take, so they never
+  // match (cumulative), and the latest, worded (the topic, the policy and
+  // what this reader asks for).
+  std::uint64_t incompatible_writers() const;
+  std::string incompatible_writer() const;
   // "GUID (participant 'NAME')", the name when discovery gave one.
   std::string describe_writer(const WriterId& writer) const;
 
