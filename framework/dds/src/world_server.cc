@@ -29,6 +29,7 @@
 #include "cgda/simulator.h"
 #include "ros2_world.h"
 #include "world_commands.h"
+#include "world_hold.h"
 
 namespace cgda::dds {
 
@@ -127,7 +128,8 @@ struct WorldServer::Impl {
         duration_s_(duration_s),
         participant_(participant_options),
         limits_(sim_->joint_limits()),
-        inboxes_(o_.parts.size()) {
+        inboxes_(o_.parts.size()),
+        hold_(participant_, o_.link.robot, o_.max_acceleration, log_) {
     // What this world senses decides which streams exist.
     const SensorData probe = sim_->sense_sensors();
     if (probe.image && !o_.link.image_topic.empty())
@@ -154,7 +156,7 @@ struct WorldServer::Impl {
               inbox.id = 0;
             }
             if (refusal.empty()) refusal = check_command_id(c.id(), inbox.id);
-            if (refusal.empty() && estop_engaged_.load())
+            if (refusal.empty() && hold_.estop_engaged())
               refusal = "the e-stop is engaged (" + o_.link.robot + "/estop); a release (engaged = false) ends it";
             if (!refusal.empty()) {
               ++inbox.refused;
@@ -174,73 +176,7 @@ struct WorldServer::Impl {
             ++inbox.accepted;
           }));
     }
-    listen_for_estop();
-  }
-
-  // Any writer may send the e-stop (a permitted one, with DDS Security).
-  void listen_for_estop() {
-    estop_reader_ = std::make_unique<Subscriber<msg::EmergencyStop>>(
-        participant_, topics::estop(o_.link.robot), Qos::estop(), [this](const Received<msg::EmergencyStop>& e) {
-          estop_engaged_.store(e.data.engaged());
-          std::lock_guard lock(estop_mutex_);
-          estop_events_.push_back({e.data.engaged(), e.data.source().substr(0, 64), e.writer});
-        });
-  }
-
-  // Stops every joint as fast as max_acceleration allows and keeps it there
-  // until a new command is accepted.
-  void hold(Clock::time_point now, const std::string& why) {
-    for (std::size_t i = 0; i < q_.size(); ++i) {
-      const auto& [lo, hi] = limits_[i];
-      goal_[i] = std::clamp(world::stopping_point(q_[i], velocity_[i], o_.max_acceleration), lo, hi);
-    }
-    log_ << fmt::format("[cgda-world] holding at {:.3f} s: {}; until a new command{}\n", Seconds(now - start_).count(),
-                        why, estop_engaged_ ? " after the e-stop's release" : " from a live controller");
-    if (ros2_) ros2_->abandon();
-    if (!holding_) ++holds_;
-    holding_ = true;
-    hold_since_ = now;
-    hold_stopped_ = false;
-  }
-
-  // Before the commands: a controller lost (went away or lost its
-  // liveliness), a second controller, a writer that cannot match, the e-stop.
-  void watch_controllers(Clock::time_point now) {
-    for (std::size_t p = 0; p < o_.parts.size(); ++p) watch(now, *command_readers_[p], seen_[p], " its commands are refused");
-    if (ros2_) watch(now, ros2_->reader(), seen_.back(), " its trajectories are refused");
-    std::vector<EstopEvent> events;
-    {
-      std::lock_guard lock(estop_mutex_);
-      events.swap(estop_events_);
-    }
-    for (const auto& e : events) {
-      const bool engaged = e.engaged;
-      const std::string from = fmt::format("'{}' from {}", e.source, estop_reader_->describe_writer(e.writer));
-      if (engaged) hold(now, "e-stop " + from);
-      else
-        log_ << fmt::format("[cgda-world] e-stop released by {} at {:.3f} s; {}\n", from,
-                            Seconds(now - start_).count(),
-                            holding_ ? "holding until a new command" : "commands are followed again");
-    }
-  }
-
-  // What was seen of one command reader when last looked.
-  struct Seen {
-    std::uint64_t lost = 0, conflicts = 0, incompatible = 0;
-  };
-  void watch(Clock::time_point now, const detail::ReaderBase& reader, Seen& seen, const char* refused) {
-    if (const auto lost = reader.writers_lost(); lost != seen.lost) {
-      seen.lost = lost;
-      hold(now, reader.writer_lost());
-    }
-    if (const auto conflicts = reader.writer_conflicts(); conflicts != seen.conflicts) {
-      seen.conflicts = conflicts;
-      log_ << fmt::format("[cgda-world] warning: {}:{}\n", reader.writer_conflict(), refused);
-    }
-    if (const auto incompatible = reader.incompatible_writers(); incompatible != seen.incompatible) {
-      seen.incompatible = incompatible;
-      log_ << fmt::format("[cgda-world] warning: {}; it is not followed\n", reader.incompatible_writer());
-    }
+    for (const auto& reader : command_readers_) hold_.watch(*reader, "its commands are refused");
   }
 
   std::string describe() const {
@@ -253,7 +189,7 @@ struct WorldServer::Impl {
     if (wrench_writer_) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
     if (image_writer_) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
     out += fmt::format("; following {} at up to {} rad/s, {} rad/s^2; holding on {} or a lost controller", commands,
-                       o_.max_velocity, o_.max_acceleration, estop_reader_->topic());
+                       o_.max_velocity, o_.max_acceleration, hold_.estop_topic());
     if (ros2_) out += ros2_->describe();
     if (!interventions_.empty()) out += fmt::format("; {} scripted intervention(s)", interventions_.size());
     return out;
@@ -269,7 +205,6 @@ struct WorldServer::Impl {
     next_.assign(q_.size(), 0.0);
     velocity_.assign(q_.size(), 0.0);
     command_id_.assign(o_.parts.size(), 0);
-    seen_.assign(o_.parts.size() + 1, Seen{});  // the last: the ROS 2 trajectory reader
     last_tick_ = now;
     last_image_ = now - std::chrono::hours(1);
     last_progress_ = now;
@@ -287,7 +222,9 @@ struct WorldServer::Impl {
     const double dt = std::min(Seconds(now - last_tick_).count(), 4.0 / o_.state_rate_hz);
     last_tick_ = now;
 
-    watch_controllers(now);
+    // A lost controller or the e-stop: brake to a stop and hold, and the
+    // ROS 2 trajectory that was cut off is not resumed.
+    if (hold_.check(now, elapsed, q_, velocity_, limits_, goal_) && ros2_) ros2_->abandon();
 
     // The latest command of each part sets where its joints go and how fast.
     for (std::size_t p = 0; p < o_.parts.size(); ++p) {
@@ -305,11 +242,11 @@ struct WorldServer::Impl {
       inbox.fresh = false;
       // From the live controller only: a command its writer sent just
       // before it was lost (this tick) is not obeyed.
-      if (!controller || inbox.writer != controller || estop_engaged_) continue;
-      if (holding_)
+      if (!controller || inbox.writer != controller || hold_.estop_engaged()) continue;
+      if (hold_.holding())
         log_ << fmt::format("[cgda-world] command {} on '{}': moving again at {:.3f} s\n", inbox.id,
                             o_.parts[p].link.command_topic, elapsed);
-      holding_ = false;
+      hold_.release();
       for (const auto& [i, target] : inbox.targets) {
         const auto& [lo, hi] = limits_[static_cast<std::size_t>(i)];
         goal_[static_cast<std::size_t>(i)] = std::clamp(target, lo, hi);
@@ -319,11 +256,11 @@ struct WorldServer::Impl {
     }
     // ROS 2 trajectories are obeyed only while the e-stop is released, from
     // the live controller.
-    if (ros2_ && !estop_engaged_ && ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_)) {
-      if (holding_)
+    if (ros2_ && !hold_.estop_engaged() && ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_)) {
+      if (hold_.holding())
         log_ << fmt::format("[cgda-world] trajectory on '{}': moving again at {:.3f} s\n", ros2_->reader().topic(),
                             elapsed);
-      holding_ = false;
+      hold_.release();
     }
 
     // Interventions: after the k-th motor execution, or at a time (before
@@ -356,11 +293,7 @@ struct WorldServer::Impl {
       if (next_[i] != goal_[i]) at_goal = false;
       if (next_[i] != q_[i]) moved = true;
     }
-    if (holding_ && !moved && !hold_stopped_) {
-      hold_stopped_ = true;
-      log_ << fmt::format("[cgda-world] held: the arm stopped {:.0f} ms after the hold began\n",
-                          1e3 * Seconds(now - hold_since_).count());
-    }
+    hold_.after_move(now, moved);
     if (moved) {
       sim_->move(next_);
       const auto reached = sim_->joint_positions();
@@ -457,8 +390,8 @@ struct WorldServer::Impl {
     std::lock_guard sim_lock(sim_mutex_);
     const Counters all = totals();
     WorldStats s;
-    s.holds = holds_;
-    s.holding = holding_;
+    s.holds = hold_.holds();
+    s.holding = hold_.holding();
     s.ticks = ticks_;
     s.images = all.images;
     s.wrenches = all.wrenches;
@@ -525,20 +458,12 @@ struct WorldServer::Impl {
   std::vector<std::pair<double, double>> limits_;
   std::vector<Inbox> inboxes_;
   PublishedPositions published_;  // before the readers, which use it
-  // The e-stop, as its reader's DDS thread leaves it (before the readers).
-  struct EstopEvent {
-    bool engaged = false;
-    std::string source;
-    detail::WriterId writer{};
-  };
-  std::atomic<bool> estop_engaged_{false};
-  std::mutex estop_mutex_;
-  std::vector<EstopEvent> estop_events_;  // since the last tick
+  // The e-stop and the watch on the controllers (before the readers).
+  world::Hold hold_;
   std::vector<std::unique_ptr<Publisher<msg::JointState>>> state_writers_;
   std::vector<std::unique_ptr<Subscriber<msg::JointCommand>>> command_readers_;
   std::unique_ptr<Publisher<msg::Image>> image_writer_;
   std::unique_ptr<Publisher<msg::Wrench>> wrench_writer_;
-  std::unique_ptr<Subscriber<msg::EmergencyStop>> estop_reader_;
   msg::Image image_;  // reused: a frame's buffer is not reallocated each time
 
   // The loop (tick()), guarded by sim_mutex_ with the simulator: the
@@ -548,10 +473,6 @@ struct WorldServer::Impl {
   Clock::time_point start_, last_tick_, last_image_, last_progress_;
   std::vector<double> q_, goal_, speed_, next_, velocity_;
   std::vector<unsigned long long> command_id_;
-  std::vector<Seen> seen_;  // of each command reader, as last looked
-  bool holding_ = false, hold_stopped_ = false;
-  Clock::time_point hold_since_;
-  int holds_ = 0;
   MotorExecutions executions_;
   Counters window_;  // since the last progress line
   Counters total_;   // before it
@@ -602,6 +523,7 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
     impl_->ros2_ = std::make_unique<world::Ros2World>(impl_->participant_, std::move(*ros2), impl_->sim_->joint_names(),
                                                       impl_->limits_, impl_->wrench_writer_ != nullptr,
                                                       impl_->image_writer_ != nullptr);
+  if (impl_->ros2_) impl_->hold_.watch(impl_->ros2_->reader(), "its trajectories are refused");
 }
 
 WorldServer::~WorldServer() {
