@@ -16,7 +16,11 @@ jobs=${CGDA_JOBS:-2}
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g1 -DNDEBUG"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCGDA_WERROR=ON \
+# Warnings are not errors here: GCC's manual warns that the sanitizers raise
+# false positives, above all -Wmaybe-uninitialized (std::regex's
+# std::function under -O1 here), and recommends against -Werror with them.
+# The Release build of the README's test command keeps -Werror.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCGDA_WERROR=OFF \
   "-DCMAKE_CXX_FLAGS_RELEASE=$flags" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
