@@ -30,7 +30,30 @@ cmake --build "$build" -j"$jobs"
 # new_delete_type_mismatch=0: Fast DDS 2.9.1 (Debian 12) deletes its
 # RTPSReader through a base pointer whose size differs, in RTPSReader's
 # destructor; that known report is in Fast DDS, not here, and is the only
-# check turned off.
+# ASan check turned off.
 export ASAN_OPTIONS="new_delete_type_mismatch=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1500 "$@"
+# Leaks inside Fast DDS's security plugins and OpenSSL (the file says which).
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
+# tests/sdk builds the plugin template against the installed (sanitized)
+# package: a program that loads sanitized libraries is built the same way.
+export CXXFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer"
+export LDFLAGS="-fsanitize=address,undefined"
+
+# A case that fails is run once more (the suite's timings are loose enough
+# for the sanitizers' slowdown, but LeakSanitizer's own tracer has crashed
+# once at a clean exit, "Tracer caught signal 11"). A second chance never
+# hides a finding: every sanitizer report in any attempt fails the run.
+status=0
+ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1500 --repeat until-pass:2 "$@" || status=$?
+log="$build/Testing/Temporary/LastTest.log"
+if grep -nE "ERROR: (AddressSanitizer|LeakSanitizer)|: runtime error: " "$log" >"$build/sanitizer-reports.txt"; then
+  echo "sanitize.sh: sanitizer reports in the suite's output ($log):" >&2
+  head -n 20 "$build/sanitizer-reports.txt" >&2
+  status=1
+fi
+if grep -q "has encountered a fatal error\|Tracer caught signal" "$log"; then
+  echo "sanitize.sh: note: LeakSanitizer's tracer failed in some attempt (not a finding; the case was re-run):" >&2
+  grep -n "Tracer caught signal" "$log" | head -n 5 >&2
+fi
+exit "$status"
