@@ -30,8 +30,13 @@ cmake --build "$build" -j"$jobs"
 # new_delete_type_mismatch=0: Fast DDS 2.9.1 (Debian 12) deletes its
 # RTPSReader through a base pointer whose size differs, in RTPSReader's
 # destructor; that known report is in Fast DDS, not here, and is the only
-# ASan check turned off.
-export ASAN_OPTIONS="new_delete_type_mismatch=0"
+# ASan check turned off. intercept_tls_get_addr=0 turns no check off: it
+# stops ASan tracking dynamic TLS blocks for LeakSanitizer, whose tracer in
+# GCC 12's libsanitizer otherwise walks the block of a plugin that
+# PluginLoader has already unloaded and crashes at exit ("Tracer caught
+# signal 11", PluginLoaderTest.MissingDescribeIsRejected under ctest). The
+# blocks stay reachable through the thread's own TLS, which is scanned.
+export ASAN_OPTIONS="new_delete_type_mismatch=0:intercept_tls_get_addr=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # Leaks inside Fast DDS's security plugins and OpenSSL (the file says which).
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
@@ -40,10 +45,10 @@ export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressio
 export CXXFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer"
 export LDFLAGS="-fsanitize=address,undefined"
 
-# A case that fails is run once more (the suite's timings are loose enough
-# for the sanitizers' slowdown, but LeakSanitizer's own tracer has crashed
-# once at a clean exit, "Tracer caught signal 11"). A second chance never
-# hides a finding: every sanitizer report in any attempt fails the run.
+# A case that fails is run once more: the suite's timings are loose enough
+# for the sanitizers' slowdown on an idle machine, not always on a loaded
+# one. A second chance never hides a finding: every sanitizer report in any
+# attempt fails the run.
 status=0
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1500 --repeat until-pass:2 "$@" || status=$?
 log="$build/Testing/Temporary/LastTest.log"

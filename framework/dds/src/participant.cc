@@ -9,7 +9,9 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "cgda/dds/participant_qos.h"
 #include "cgda/error.h"
@@ -192,12 +194,33 @@ void DiscoveryListener::on_subscriber_discovery(fdds::DomainParticipant*, rtps::
   on_endpoint_(endpoint);
 }
 
+namespace {
+
+// Fast DDS 2.9.1 (Debian 12) can deadlock two participants of one process
+// that both offer a liveliness lease (cgda's command writers do): each
+// one's event thread holds its own PDP mutex while it hands its liveliness
+// message to the other in-process, and a writer deleted then waits forever
+// (eProsima/Fast-DDS#1950, fixed upstream by #3115, after 2.9.1; it hung
+// Ros2World.FollowsOneControllerAndHoldsWhenItGoesAway under
+// scripts/sanitize.sh). With intraprocess delivery off, participants of one
+// process exchange samples through the transport, as those of two processes
+// do. A process-wide library setting, so set again after any XML profile.
+void no_intraprocess_delivery() {
+  eprosima::fastrtps::LibrarySettingsAttributes settings = eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings();
+  if (settings.intraprocess_delivery == eprosima::fastrtps::INTRAPROCESS_OFF) return;
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+}
+
+}  // namespace
+
 Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Impl>()) {
   impl_->domain_id = resolve_domain_id(options.domain_id);
   impl_->name = options.name;
   impl_->xml = uses_xml_profile(options);
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  no_intraprocess_delivery();
   // Discovery callbacks only: data and matching statuses stay with the
   // endpoints' own listeners (an empty mask does not silence discovery).
   const fdds::StatusMask mask = fdds::StatusMask::none();
@@ -205,6 +228,7 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Im
   if (impl_->xml) {
     require(factory->load_profiles() == ReturnCode_t::RETCODE_OK,
             "DDS: could not load the XML profiles of FASTRTPS_DEFAULT_PROFILES_FILE");
+    no_intraprocess_delivery();
     if (!options.profile.empty()) {
       require(!options.security, "DDS: a [dds.security] table and the XML profile '" + options.profile +
                                      "' together: give the dds.sec.* properties in the profile instead");
