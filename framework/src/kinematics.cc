@@ -1,5 +1,6 @@
 #include "cgda/kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "cgda/error.h"
+#include "text.h"
 
 namespace cgda {
 namespace {
@@ -42,7 +44,17 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
   require(in.good(), fmt::format("{}: cannot read the robot model (URDF)", urdf_file.string()));
   std::stringstream text;
   text << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text.str());
+  const std::string xml = text.str();
+  // urdfdom parses with TinyXML 2.6, which steps over a UTF-8 sequence by
+  // its lead byte's length: one cut short at the end of the text makes it
+  // read past the buffer (found by the urdf fuzzer). XML is well-formed
+  // UTF-8 here, so anything else is refused before TinyXML sees it.
+  if (const auto bad = internal::first_invalid_utf8(xml)) {
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
+    throw Error(fmt::format("{}:{}: not a valid URDF: byte {} (0x{:02X}) is not UTF-8 (a URDF is XML in UTF-8)",
+                            urdf_file.string(), line, *bad, static_cast<unsigned char>(xml[*bad])));
+  }
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   require(urdf != nullptr && urdf->getRoot() != nullptr,
           fmt::format("{}: not a valid URDF (urdfdom could not parse it; expected a <robot> with links "
                       "and joints forming one tree)",

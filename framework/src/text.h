@@ -32,6 +32,11 @@ std::string format_double(double value);
 inline constexpr std::size_t kExcerptBytes = 80;
 std::string excerpt(std::string_view text, std::size_t max = kExcerptBytes);
 
+// The offset of the first byte that does not belong to well-formed UTF-8
+// (a stray continuation byte, a sequence cut short, an overlong form, a
+// surrogate, beyond U+10FFFF); none when all of `text` is UTF-8.
+std::optional<std::size_t> first_invalid_utf8(std::string_view text);
+
 // Levenshtein distance, for "did you mean" in config and plugin errors.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 

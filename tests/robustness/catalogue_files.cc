@@ -132,6 +132,17 @@ std::vector<Case> file_cases() {
   c.push_back(check_with("urdf_not_xml", "teo/bad.urdf", "this is no URDF\n", {"--set", "simulator.model=\"teo/bad.urdf\""},
                          R"(teo/bad.urdf: not a valid URDF)"));
   c.push_back(check_with("urdf_empty", "teo/bad.urdf", "", {"--set", "simulator.model=\"teo/bad.urdf\""}, R"(teo/bad.urdf: not a valid URDF)"));
+  // TinyXML 2.6 (under urdfdom) reads past its buffer on a UTF-8 sequence
+  // cut short at the end (found by the urdf fuzzer): refused before it.
+  c.push_back(check_with("urdf_utf8_cut_short", "teo/bad.urdf", urdf("revolute", "") + "<!-- \xDF",
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf:12: not a valid URDF: byte [0-9]+ \(0xDF\) is not UTF-8)"));
+  c.push_back(check_with("urdf_latin1_comment", "teo/bad.urdf", "<!-- caf\xE9 -->\n" + urdf("revolute", ""),
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf:1: not a valid URDF: byte 8 \(0xE9\) is not UTF-8)"));
+  c.push_back(check_with("urdf_utf8_surrogate", "teo/bad.urdf", "<!-- \xED\xA0\x80 -->\n" + urdf("revolute", ""),
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf:1: not a valid URDF: byte 5 \(0xED\) is not UTF-8)"));
   c.push_back(check_with("urdf_prismatic_joint", "teo/bad.urdf",
                          urdf("prismatic", "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"),
                          {"--set", "simulator.model=\"teo/bad.urdf\""}, R"(teo/bad.urdf: joint 'j' has a type the simulator does not handle)"));
