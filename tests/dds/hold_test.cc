@@ -6,7 +6,6 @@
 // and printed. A controller that merely computes (writes nothing) stays
 // alive. Each case on a DDS domain of its own (domain_ids.h).
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -31,8 +30,6 @@
 #include "cgda/dds/world_server.h"
 #include "domain_ids.h"
 #include "process_helpers.h"
-
-extern char** environ;
 
 namespace cgda::dds {
 namespace {
@@ -112,15 +109,7 @@ msg::JointCommand elbow_command(unsigned long long id, double position, double m
   return c;
 }
 
-// A child process (no shell, so that SIGKILL reaches the program itself).
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
+using test::spawn;
 
 // Commands from one controller: a second writer's commands are refused
 // (logged naming both), and ids strictly increase: 0, a repeat and a step
@@ -302,20 +291,7 @@ TEST(WorldHolds, WhenTheHostIsKilledMidMove) {
   // Any joint: the whole arm stops. The world follows only the setpoints
   // it has, so motion stops once it reaches the last one; the hold (the
   // host's liveliness lost) comes within the lease and keeps it there.
-  std::vector<double> last = world.server->joint_positions();
-  auto changed = Clock::now();
-  double stopped_s = -1, hold_s = -1;
-  for (auto deadline = killed + 5s; Clock::now() < deadline; std::this_thread::sleep_for(1ms)) {
-    const auto q = world.server->joint_positions();
-    if (hold_s < 0 && world.server->stats().holding) hold_s = seconds_since(killed);
-    if (q != last) {
-      last = q;
-      changed = Clock::now();
-    } else if (Clock::now() - changed >= 300ms && hold_s >= 0) {
-      stopped_s = std::chrono::duration<double>(changed - killed).count();
-      break;
-    }
-  }
+  const auto [hold_s, stopped_s] = test::hold_times(*world.server, killed);
   std::cout << "cgda-host SIGKILL to motion stopped: " << stopped_s * 1e3 << " ms; to holding: " << hold_s * 1e3
             << " ms\n";
   EXPECT_GE(hold_s, 0);

@@ -2,10 +2,18 @@
 // hung peer cannot hang CI; output and exit code captured.
 #pragma once
 
+#include <spawn.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include "cgda/dds/world_server.h"
+
+extern char** environ;
 
 namespace cgda::dds::test {
 
@@ -33,6 +41,46 @@ inline std::string why_no_network_namespace() {
   const Run probe = run("unshare -n sh -c \"ip link set lo up && ip -o link\"", 10);
   if (probe.exit_code == 0) return {};
   return "unshare -n failed (exit " + std::to_string(probe.exit_code) + "): " + probe.output;
+}
+
+// A child process (no shell, so that SIGKILL reaches the program itself);
+// -1 when it could not be started.
+inline pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+// After an event at `from` (a controller killed): the seconds until the
+// world was holding, and until the last change of any joint once it held
+// and stood still for 300 ms, watched every millisecond for at most 5 s;
+// -1 for what did not happen.
+struct HoldTimes {
+  double holding_s = -1;
+  double stopped_s = -1;
+};
+inline HoldTimes hold_times(const WorldServer& world, std::chrono::steady_clock::time_point from) {
+  using Clock = std::chrono::steady_clock;
+  const auto since = [from](Clock::time_point t) { return std::chrono::duration<double>(t - from).count(); };
+  HoldTimes out;
+  std::vector<double> last = world.joint_positions();
+  auto changed = Clock::now();
+  for (auto deadline = from + std::chrono::seconds(5); Clock::now() < deadline;
+       std::this_thread::sleep_for(std::chrono::milliseconds(1))) {
+    const auto q = world.joint_positions();
+    if (out.holding_s < 0 && world.stats().holding) out.holding_s = since(Clock::now());
+    if (q != last) {
+      last = q;
+      changed = Clock::now();
+    } else if (Clock::now() - changed >= std::chrono::milliseconds(300) && out.holding_s >= 0) {
+      out.stopped_s = since(changed);
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace cgda::dds::test

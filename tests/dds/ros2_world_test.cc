@@ -12,7 +12,6 @@
 // command topics do: one controller, held when it goes away or its
 // liveliness lapses (SIGKILL of the host mid-trajectory, measured).
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -44,8 +43,6 @@
 #include "domain_ids.h"
 #include "process_helpers.h"
 #include "test_files.h"
-
-extern char** environ;
 
 namespace cgda::dds {
 namespace {
@@ -127,15 +124,7 @@ Qos controller_qos() {
   return q;
 }
 
-// A child process (no shell, so that SIGKILL reaches the program itself).
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
+using test::spawn;
 
 // Discovery's view of the world's endpoints.
 struct Seen {
@@ -427,20 +416,7 @@ TEST(CgdaWorldRos2, HoldsWhenTheHostIsKilledMidTrajectory) {
   ASSERT_EQ(kill(host, SIGKILL), 0);
   int status = 0;
   waitpid(host, &status, 0);
-  std::vector<double> last = world.joint_positions();
-  auto changed = Clock::now();
-  double stopped_s = -1, hold_s = -1;
-  for (auto deadline = killed + 5s; Clock::now() < deadline; std::this_thread::sleep_for(1ms)) {
-    const auto q = world.joint_positions();
-    if (hold_s < 0 && world.stats().holding) hold_s = std::chrono::duration<double>(Clock::now() - killed).count();
-    if (q != last) {
-      last = q;
-      changed = Clock::now();
-    } else if (Clock::now() - changed >= 300ms && hold_s >= 0) {
-      stopped_s = std::chrono::duration<double>(changed - killed).count();
-      break;
-    }
-  }
+  const auto [hold_s, stopped_s] = test::hold_times(world, killed);
   std::cout << "ROS 2 mode, cgda-host SIGKILL to holding: " << hold_s * 1e3 << " ms; to motion stopped: "
             << stopped_s * 1e3 << " ms\n";
   world.stop();
