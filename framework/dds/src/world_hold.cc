@@ -79,6 +79,11 @@ void Hold::begin(Clock::time_point now, double elapsed_s, const std::string& why
   stopped_ = false;
 }
 
+void Hold::release(double elapsed_s, const std::string& what) {
+  if (holding_) log_ << fmt::format("[cgda-world] {}: moving again at {:.3f} s\n", what, elapsed_s);
+  holding_ = false;
+}
+
 void Hold::after_move(Clock::time_point now, bool moved) {
   if (!holding_ || moved || stopped_) return;
   stopped_ = true;

@@ -47,8 +47,9 @@ class Hold {
              std::vector<double>& goal);
   // After the tick's move: says once how long the held arm took to stop.
   void after_move(Clock::time_point now, bool moved);
-  // A command from the live controller was taken: the hold is over.
-  void release() { holding_ = false; }
+  // A command from the live controller (`what`, for the log) was taken:
+  // a hold is over, and the log says so.
+  void release(double elapsed_s, const std::string& what);
 
   bool estop_engaged() const { return estop_engaged_.load(); }  // any thread
   bool holding() const { return holding_; }

@@ -243,10 +243,7 @@ struct WorldServer::Impl {
       // From the live controller only: a command its writer sent just
       // before it was lost (this tick) is not obeyed.
       if (!controller || inbox.writer != controller || hold_.estop_engaged()) continue;
-      if (hold_.holding())
-        log_ << fmt::format("[cgda-world] command {} on '{}': moving again at {:.3f} s\n", inbox.id,
-                            o_.parts[p].link.command_topic, elapsed);
-      hold_.release();
+      hold_.release(elapsed, fmt::format("command {} on '{}'", inbox.id, o_.parts[p].link.command_topic));
       for (const auto& [i, target] : inbox.targets) {
         const auto& [lo, hi] = limits_[static_cast<std::size_t>(i)];
         goal_[static_cast<std::size_t>(i)] = std::clamp(target, lo, hi);
@@ -257,10 +254,7 @@ struct WorldServer::Impl {
     // ROS 2 trajectories are obeyed only while the e-stop is released, from
     // the live controller.
     if (ros2_ && !hold_.estop_engaged() && ros2_->steer(now, q_, goal_, speed_, o_.max_velocity, log_)) {
-      if (hold_.holding())
-        log_ << fmt::format("[cgda-world] trajectory on '{}': moving again at {:.3f} s\n", ros2_->reader().topic(),
-                            elapsed);
-      hold_.release();
+      hold_.release(elapsed, fmt::format("trajectory on '{}'", ros2_->reader().topic()));
     }
 
     // Interventions: after the k-th motor execution, or at a time (before
