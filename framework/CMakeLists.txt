@@ -37,12 +37,12 @@ target_include_directories(cgda_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
 target_compile_definitions(cgda_cli INTERFACE CGDA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cgda_cli INTERFACE CLI11::CLI11)
 
-# Apps: apps/NAME.cc -> NAME, linked with libcgda and the CLI/logging/JSON libraries.
+# Apps: apps/NAME.cc -> NAME, linked with libcgda and the CLI, fmt and JSON libraries.
 file(GLOB CGDA_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 foreach(app_src IN LISTS CGDA_APPS)
   get_filename_component(app ${app_src} NAME_WE)
   add_executable(${app} ${app_src})
-  target_link_libraries(${app} PRIVATE cgda cgda_cli cgda_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt
+  target_link_libraries(${app} PRIVATE cgda cgda_cli cgda_warnings CLI11::CLI11 fmt::fmt
                         nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -26,15 +26,15 @@ if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
   echo "fuzz.sh: expected --seconds N with N a whole number >= 1, found '${seconds}'" >&2
   exit 2
 fi
-targets=(config demonstration action_model urdf world cdr)
+targets=(config demonstration action_model urdf world cdr deep)
 [ ${#only[@]} -gt 0 ] && targets=("${only[@]}")
 build=${CGDA_FUZZ_DIR:-build-fuzz}
 jobs=${CGDA_JOBS:-2}
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCGDA_FUZZ=ON \
-  -DCGDA_BUILD_TESTS=OFF -DCGDA_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+# The `fuzz` preset (CMakePresets.json): clang, CGDA_FUZZ=ON, no tests.
+cmake --preset fuzz -B "$build" "${launcher[@]}" >/dev/null
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
 
 # As in scripts/sanitize.sh: Fast DDS 2.9.1's known new-delete-type-mismatch

@@ -9,11 +9,13 @@
 # DIR/ca.cert.pem, ca.key.pem             the CA (identity CA and permissions CA)
 # DIR/governance.xml, governance.p7s      discovery, liveliness, RTPS and every topic encrypted
 # DIR/NAME.cert.pem, NAME.key.pem         identity certificate and private key, for NAME in
-#                                         host, world, tool
+#                                         host, world, tool, operator
 # DIR/NAME.permissions.xml, .p7s          what NAME may publish and subscribe:
 #   host   publishes commands (*/*/command) and cgda/* (progress, summary, model, features)
 #   world  publishes joint states, wrenches and camera images (*/*/state, */*/wrench, */*/rgb)
-#   tool   publishes nothing; all three may subscribe to every topic
+#   tool   publishes nothing; host, world and tool may subscribe to every topic
+#   operator  publishes the e-stop (*/estop, cgda-estop --identity operator) and
+#          subscribes to nothing: it can stop the arm, never move it or read it
 # DIR/rogue/...                           a participant with the host's permissions whose CA
 #                                         nobody trusts (the tests' intruder)
 #
@@ -145,11 +147,12 @@ topics_xml() {
   echo "          </topics>"
 }
 
-# write_permissions SUBDIR NAME "PUBLISHED TOPICS": what NAME may do; it
-# subscribes to everything, publishes only the topics listed (none: no
-# publish rule at all). Anything else is denied.
+# write_permissions SUBDIR NAME "PUBLISHED TOPICS" ["SUBSCRIBED TOPICS"]:
+# what NAME may do: publish only the topics listed (none: no publish rule
+# at all), subscribe to those of the fourth argument (default every topic;
+# "": no subscribe rule). Anything else is denied.
 write_permissions() {
-  local at=$1 name=$2 published=$3
+  local at=$1 name=$2 published=$3 subscribed=${4-*}
   local subject
   # The subject as Fast DDS reads it from the certificate (RFC 2253).
   subject=$(openssl x509 -in "$at/$name.cert.pem" -noout -subject -nameopt RFC2253) \
@@ -179,9 +182,12 @@ EOF
       topics_xml $published
       echo "        </publish>"
     fi
-    echo "        <subscribe>"
-    topics_xml '*'
-    echo "        </subscribe>"
+    if [ -n "$subscribed" ]; then
+      echo "        <subscribe>"
+      # shellcheck disable=SC2086
+      topics_xml $subscribed
+      echo "        </subscribe>"
+    fi
     cat <<EOF
       </allow_rule>
       <default>DENY</default>
@@ -210,9 +216,11 @@ sign_smime "$dir" "$dir/governance.xml"
 make_identity "$dir" host
 make_identity "$dir" world
 make_identity "$dir" tool
+make_identity "$dir" operator
 write_permissions "$dir" host "$host_topics"
 write_permissions "$dir" world "$world_topics"
 write_permissions "$dir" tool ""
+write_permissions "$dir" operator "*/estop" ""
 
 # The intruder: a complete, self-consistent set from a CA of its own.
 mkdir -p "$dir/rogue"
@@ -223,13 +231,13 @@ make_identity "$dir/rogue" rogue
 write_permissions "$dir/rogue" rogue "$host_topics"
 
 # A last check that the trusted set verifies as Fast DDS will verify it.
-for f in governance host.permissions world.permissions tool.permissions; do
+for f in governance host.permissions world.permissions tool.permissions operator.permissions; do
   target=$dir/$f.p7s
   ossl smime -verify -in "$dir/$f.p7s" -CAfile "$dir/ca.cert.pem" -out /dev/null
 done
-for n in host world tool; do
+for n in host world tool operator; do
   target=$dir/$n.cert.pem
   ossl verify -CAfile "$dir/ca.cert.pem" "$dir/$n.cert.pem"
 done
 rm -f "$dir/ca.cert.srl" "$dir/rogue/ca.cert.srl"
-echo "make-dds-security.sh: DDS Security files in $dir (identities host, world, tool; rogue/ untrusted)" >&2
+echo "make-dds-security.sh: DDS Security files in $dir (identities host, world, tool, operator; rogue/ untrusted)" >&2

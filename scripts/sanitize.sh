@@ -10,21 +10,17 @@ cd "$(dirname "$0")/.."
 build=${CGDA_ASAN_DIR:-build-asan}
 jobs=${CGDA_JOBS:-2}
 
-# -O1 keeps the suite fast enough to run whole; -g1 gives file:line in
-# reports; frame pointers give full stacks. NDEBUG as in the Release build
-# the tests are written for.
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g1 -DNDEBUG"
+# The flags are the `asan` preset's (CMakePresets.json): -O1 keeps the
+# suite fast enough to run whole, -g1 gives file:line in reports, frame
+# pointers give full stacks, NDEBUG as in the Release build the tests are
+# written for. Warnings are not errors there: GCC's manual warns that the
+# sanitizers raise false positives, above all -Wmaybe-uninitialized
+# (std::regex's std::function under -O1 here), and recommends against
+# -Werror with them. The Release build of the README's test command keeps
+# -Werror.
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-# Warnings are not errors here: GCC's manual warns that the sanitizers raise
-# false positives, above all -Wmaybe-uninitialized (std::regex's
-# std::function under -O1 here), and recommends against -Werror with them.
-# The Release build of the README's test command keeps -Werror.
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCGDA_WERROR=OFF \
-  "-DCMAKE_CXX_FLAGS_RELEASE=$flags" \
-  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
-  "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
-  "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined" "${launcher[@]}"
+cmake --preset asan -B "$build" "${launcher[@]}"
 cmake --build "$build" -j"$jobs"
 
 # new_delete_type_mismatch=0: Fast DDS 2.9.1 (Debian 12) deletes its

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -21,11 +22,13 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli.h"
 #include "cgda/atomic_file.h"
 #include "cgda/config.h"
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 #include "cgda/host.h"
 #include "cgda/plot.h"
 
@@ -66,9 +69,7 @@ int feature_index(const std::vector<std::string>& names, const std::string& name
 }
 
 std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
-  return out;
+  return fmt::format("{}", fmt::join(items, sep));
 }
 
 // The features the tables and the intervention plot show: those --features
@@ -135,28 +136,11 @@ cgda::plot::Series retries(const cgda::RunReport& report, int f, X x_of) {
   return s;
 }
 
-// [action] units of a config (with the runs' --set overrides), one per
-// feature, "" where none is given; the host has checked their count.
-std::vector<std::string> feature_units(const std::string& file, const std::vector<std::string>& overrides, int m) {
-  cgda::Config config = cgda::Config::load(file);
-  for (const auto& kv : overrides) {
-    const auto eq = kv.find('=');
-    if (eq != std::string::npos) config.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  std::vector<std::string> units(static_cast<std::size_t>(m));
-  if (config.has("action") && config.section("action").has("units")) {
-    const auto given = config.section("action").get_strings("units");
-    for (std::size_t i = 0; i < given.size() && i < units.size(); ++i) units[i] = given[i];
-  }
-  return units;
-}
-
 // When the intervention config's robot is disturbed: the after_step of each
 // [[robot.interventions]] (the simulated robot's table), in order; none if
 // the config has no such table.
-std::vector<int> intervention_moments(const std::string& file) {
+std::vector<int> intervention_moments(const cgda::Config& config) {
   std::vector<int> out;
-  const cgda::Config config = cgda::Config::load(file);
   if (!config.has("robot")) return out;
   const cgda::Config robot = config.section("robot");
   if (!robot.has("interventions")) return out;
@@ -198,13 +182,26 @@ int main(int argc, char** argv) {
     const auto strategies = split(strategies_arg, ',');
     const auto asked_features = split(features_arg, ',');
     if (strategies.empty()) throw cgda::Error("--strategies: expected at least one strategy, found none");
+    // A strategy named twice would be two rows of the same runs.
+    for (std::size_t i = 0; i < strategies.size(); ++i)
+      if (std::find(strategies.begin(), strategies.begin() + static_cast<long>(i), strategies[i]) !=
+          strategies.begin() + static_cast<long>(i))
+        throw cgda::Error(fmt::format("--strategies {}: '{}' is named twice", strategies_arg, strategies[i]));
+    // The seeds are the table's: --set run.seed would be overridden by
+    // --first-seed for every run, so it is refused, not silently dropped.
+    for (const auto& kv : overrides)
+      if (kv.rfind("run.seed=", 0) == 0)
+        throw cgda::Error(fmt::format("--set {}: the runs' seeds are --first-seed and --repetitions (seeds "
+                                      "first-seed, first-seed+1, ...); give --first-seed instead",
+                                      kv));
     // No output may be one of the inputs (the config, the intervention
     // config): every file this run writes, checked before the first run.
+    std::vector<fs::path> outputs;
     {
       std::vector<fs::path> inputs = {config_file};
       if (!intervention_file.empty()) inputs.push_back(intervention_file);
-      std::vector<fs::path> outputs;
-      for (const char* name : {"table.md", "table.csv", "goals.png", "goals.svg", "intervention.png", "intervention.svg"})
+      for (const char* name : {"table.md", "table.csv", "goals.png", "goals.svg", "mind.png", "mind.svg",
+                               "intervention.png", "intervention.svg"})
         outputs.push_back(fs::path(out_dir) / name);
       outputs.push_back(fs::path(out_dir) / "runs" / "intervention.json");
       for (const auto& strategy : strategies)
@@ -212,10 +209,10 @@ int main(int argc, char** argv) {
           outputs.push_back(fs::path(out_dir) / "runs" / fmt::format("{}-{}.json", strategy, r + 1));
       for (const auto& output : outputs) cgda::check_not_an_input(output, inputs, "an experiment output");
     }
-    fs::create_directories(fs::path(out_dir) / "runs");
 
     std::map<std::string, std::vector<cgda::RunReport>> runs;
     cgda::ActionModel model;
+    std::vector<std::string> units;  // [action] units, as the host read them
     std::string action;
     std::vector<std::string> features;  // the tables' feature columns, checked before the first run
     for (const auto& strategy : strategies) {
@@ -226,12 +223,21 @@ int main(int argc, char** argv) {
         options.seed = first_seed + static_cast<std::uint64_t>(r);
         options.progress = quiet ? nullptr : &std::cerr;
         auto host = cgda::Host::from_config(config_file, options);
+        // Once the first host has read everything (the model, the world, the
+        // URDF, ...): no output may be one of those files either.
+        if (runs.empty() && r == 0)
+          for (const auto& output : outputs)
+            cgda::check_not_an_input(output, cgda::inputs_read(), "an experiment output");
         model = host.model();
+        units = host.units();
         action = host.action_name();
         if (features.empty()) features = shown_features(asked_features, model.feature_names, config_file);
         std::cerr << fmt::format("== {} {} run {}/{} (seed {})\n", action, strategy, r + 1, repetitions,
                                  *options.seed);
         auto report = host.run();
+        // Made once the first run has a record to keep: a refused config
+        // leaves no empty output folders behind.
+        fs::create_directories(fs::path(out_dir) / "runs");
         cgda::write_report(report, fs::path(out_dir) / "runs" / fmt::format("{}-{}.json", strategy, r + 1));
         runs[strategy].push_back(std::move(report));
       }
@@ -241,7 +247,6 @@ int main(int argc, char** argv) {
     // final value; its stats are keyed apart from the fixed columns, so a
     // feature may be named like one of them. table.csv keeps the
     // machine-readable names, table.md the readable ones.
-    const std::vector<std::string> units = feature_units(config_file, overrides, model.m());
     const auto unit_of = [&](const std::string& name) {
       const int i = feature_index(model.feature_names, name);
       return i >= 0 && i < static_cast<int>(units.size()) ? units[static_cast<std::size_t>(i)] : std::string();
@@ -250,11 +255,26 @@ int main(int argc, char** argv) {
                                             "goals_reached"};
     const std::vector<std::string> fixed_headers = {"Evaluations",  "Fitness f",      "DTW discrepancy",
                                                     "RIT mean [s]", "RIT median [s]", "Goals reached"};
+    // Then, per feature, the mean and the largest |error| over the goals
+    // (the host's verdict records, cgda::GoalRecord): the whole trajectory,
+    // where the final value alone hides a force lost along the way.
     std::vector<std::string> columns = fixed;
     columns.insert(columns.end(), features.begin(), features.end());
-    const auto key_of = [&](std::size_t c) { return c < fixed.size() ? columns[c] : "feature:" + columns[c]; };
+    const std::size_t errors_from = columns.size();
+    std::vector<std::string> error_feature;  // the feature of each error column
+    for (const auto& name : features)
+      for (const char* what : {"abs_error_mean", "abs_error_max"}) {
+        columns.push_back(name + "_" + what);
+        error_feature.push_back(name);
+      }
+    const auto key_of = [&](std::size_t c) {
+      return c < fixed.size() ? columns[c] : (c < errors_from ? "feature:" : "error:") + columns[c];
+    };
     const auto header_of = [&](std::size_t c) {
-      return c < fixed.size() ? fixed_headers[c] : labelled(columns[c], unit_of(columns[c]));
+      if (c < fixed.size()) return fixed_headers[c];
+      if (c < errors_from) return labelled(columns[c], unit_of(columns[c]));
+      const std::string& name = error_feature[c - errors_from];
+      return labelled(name + ((c - errors_from) % 2 == 0 ? " mean \\|error\\|" : " max \\|error\\|"), unit_of(name));
     };
     const std::string seeds = seed_range(first_seed, repetitions);
     std::ostringstream md, csv;
@@ -280,6 +300,18 @@ int main(int argc, char** argv) {
         for (const auto& name : features) {
           const cgda::FinalFeature* f = report.final_feature(name);
           stats["feature:" + name].add(f ? std::optional<double>(f->value) : std::nullopt);
+          // Over the goals a move aimed at (the others have no error to give).
+          const int i = feature_index(report.feature_names, name);
+          double sum = 0, largest = 0;
+          int n = 0;
+          for (const cgda::GoalRecord& g : report.goals) {
+            if (i < 0 || g.error.size() <= i) continue;
+            sum += std::abs(g.error[i]);
+            largest = std::max(largest, std::abs(g.error[i]));
+            ++n;
+          }
+          stats["error:" + name + "_abs_error_mean"].add(n ? std::optional<double>(sum / n) : std::nullopt);
+          stats["error:" + name + "_abs_error_max"].add(n ? std::optional<double>(largest) : std::nullopt);
         }
       }
       md << "| " << display_name(strategy) << " |";
@@ -316,7 +348,9 @@ int main(int argc, char** argv) {
           "execution that evaluations were spent on), motion time excluded, averaged over the runs. DTW "
           "discrepancy: DTW of the perceived feature trajectory against the action model. Fitness f: what the "
           "strategy reports as its final fitness. A feature's column: its value perceived after the last motor "
-          "execution.\n";
+          "execution. Goals reached: the goals whose features, perceived after the last move aimed at them, are "
+          "all within the action's tolerance of them (docs/algorithms.md §7). Mean and max \\|error\\|: a "
+          "feature's |perceived - goal| over the goals a move aimed at, per run.\n";
     cgda::write_file_atomically(fs::path(out_dir) / "table.md", md.str(), "the table");
     cgda::write_file_atomically(fs::path(out_dir) / "table.csv", csv.str(), "the table");
 
@@ -375,16 +409,56 @@ int main(int argc, char** argv) {
     cgda::plot::write_png(charts, fs::path(out_dir) / "goals.png");
     cgda::plot::write_svg(charts, fs::path(out_dir) / "goals.svg");
 
+    // The mind against the world: per feature, every move's prediction
+    // (x) against what was perceived after it (y), over every run; on the
+    // dashed diagonal the world did what the mind predicted.
+    std::vector<cgda::plot::Chart> mind_charts;
+    for (int f = 0; f < model.m(); ++f) {
+      const std::string name = f < static_cast<int>(model.feature_names.size()) ? model.feature_names[f]
+                                                                                 : fmt::format("feature {}", f);
+      const std::string unit = unit_of(name);
+      cgda::plot::Chart chart{fmt::format("{}: {}, predicted against perceived", action, name),
+                              labelled("predicted by the mind", unit), labelled("perceived", unit), {}};
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      int k = 0;
+      for (const auto& strategy : strategies) {
+        cgda::plot::Series points{display_name(strategy), {}, {}, cgda::plot::color(++k), true, false};
+        points.line = false;
+        for (const auto& report : runs[strategy])
+          for (const cgda::StepRecord& step : report.steps) {
+            if (step.move.predicted.size() <= f || !std::isfinite(step.move.predicted[f])) continue;
+            points.x.push_back(step.move.predicted[f]);
+            points.y.push_back(step.features[f]);
+            lo = std::min({lo, points.x.back(), points.y.back()});
+            hi = std::max({hi, points.x.back(), points.y.back()});
+          }
+        if (!points.x.empty()) chart.series.push_back(std::move(points));
+      }
+      if (chart.series.empty()) continue;  // no strategy predicted its moves
+      cgda::plot::Series diagonal{"perceived = predicted", {lo, hi}, {lo, hi}, cgda::plot::color(0), false, true};
+      chart.series.insert(chart.series.begin(), diagonal);
+      chart.note = fmt::format("One point per motor execution of every run ({}).", seeds);
+      mind_charts.push_back(std::move(chart));
+    }
+    if (!mind_charts.empty()) {
+      cgda::plot::write_png(mind_charts, fs::path(out_dir) / "mind.png");
+      cgda::plot::write_svg(mind_charts, fs::path(out_dir) / "mind.svg");
+    }
+
     if (!intervention_file.empty()) {
       // The disturbed config, once per seed of the table's runs, so that
       // the chart shows the spread, as Fig. 4's bands do.
       std::vector<cgda::RunReport> disturbed_runs;
+      std::vector<std::string> disturbed_units;  // its [action] units, as its host read them
+      std::vector<int> moments;                  // its robot's after_step moments
       for (int r = 0; r < repetitions; ++r) {
         cgda::HostOptions options;
         options.overrides = overrides;
         options.seed = first_seed + static_cast<std::uint64_t>(r);
         options.progress = quiet ? nullptr : &std::cerr;
         auto disturbed_host = cgda::Host::from_config(intervention_file, options);
+        disturbed_units = disturbed_host.units();
+        moments = intervention_moments(disturbed_host.config());
         std::cerr << fmt::format("== {} {} with interventions (seed {}, {}/{})\n", disturbed_host.action_name(),
                                  disturbed_host.strategy_name(), *options.seed, r + 1, repetitions);
         disturbed_runs.push_back(disturbed_host.run());
@@ -400,12 +474,9 @@ int main(int argc, char** argv) {
       // seed's run as a line.
       const auto plotted = shown_features(asked_features, disturbed.feature_names, intervention_file);
       const auto undisturbed_it = runs.find(disturbed.strategy);
-      const auto moments = intervention_moments(intervention_file);
       std::vector<cgda::plot::Chart> intervention_charts;
       for (const auto& name : plotted) {
         const int u = feature_index(disturbed.feature_names, name);
-        const auto disturbed_units =
-            feature_units(intervention_file, overrides, static_cast<int>(disturbed.feature_names.size()));
         const std::string unit = u >= 0 ? disturbed_units[static_cast<std::size_t>(u)] : "";
         cgda::plot::Chart chart{fmt::format("{} over the run", name), "motor execution", labelled(name, unit), {}};
         const auto add = [&](const std::vector<cgda::RunReport>& reports, const std::string& label, int c) {
@@ -452,7 +523,7 @@ int main(int argc, char** argv) {
       cgda::plot::write_svg(intervention_charts, fs::path(out_dir) / "intervention.svg");
     }
     std::cout << md.str();
-    std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png, goals.svg{} and runs/*.json\n", out_dir,
+    std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png, goals.svg, mind.png, mind.svg{} and runs/*.json\n", out_dir,
                              intervention_file.empty() ? "" : ", intervention.png, intervention.svg");
     return 0;
   } catch (const cgda::Error& e) {

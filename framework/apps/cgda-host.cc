@@ -3,6 +3,7 @@
 // mental and motor execution, prints progress and writes the run report.
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -26,6 +27,7 @@
 #include "cgda/dds/progress_publisher.h"
 #include "cgda/dds/ros2.h"
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 #include "cgda/host.h"
 #include "cgda/plugin.h"
 
@@ -195,14 +197,6 @@ cgda::dds::ParticipantOptions dds_options(const cgda::Config& config) {
   return options;
 }
 
-Eigen::VectorXd model_scales(const cgda::Config& config, const cgda::Host& host) {
-  const auto action = config.section("action");
-  if (!action.has("scales")) return {};
-  const auto s = action.get_numbers("scales");
-  if (static_cast<int>(s.size()) != host.model().m()) return {};  // the host has already said what is wrong
-  return Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
-}
-
 cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
   cgda::dds::RunSummaryRecord out;
   out.complete = report.complete;
@@ -320,6 +314,9 @@ int main(int argc, char** argv) {
   // that comes while loading stops the run before it starts.
   std::optional<cgda::cli::SignalStop> signals;
   if (!check) signals.emplace();
+  // A closed stdout is an EPIPE on the next progress line, which stops the
+  // run in order (Host), not a SIGPIPE that kills it without its record.
+  std::signal(SIGPIPE, SIG_IGN);
 
   cgda::HostOptions options;
   options.overrides = overrides;
@@ -342,10 +339,8 @@ int main(int argc, char** argv) {
     // overrides applied first so that --set dds.domain=N counts), so that
     // the host's check of unused keys accepts it.
     config = cgda::Config::load(config_file);
-    for (const auto& assignment : overrides) {
-      const std::size_t eq = assignment.find('=');
-      if (eq != std::string::npos && eq != 0) config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
-    }
+    config.apply_sets(overrides);
+    options.overrides.clear();  // applied once, here: the host gets this config
     if (domain) {
       // --domain is every participant's of the run: the robot driver's too.
       ::setenv("CGDA_DOMAIN", std::to_string(*domain).c_str(), 1);
@@ -362,6 +357,16 @@ int main(int argc, char** argv) {
     return error(kConfigError, fmt::format("{}: {}", config_file, e.what()));
   } catch (...) {
     return error(kConfigError, fmt::format("{}: unknown failure while loading", config_file));
+  }
+  // Every file the host read (the config and what it extends, the action
+  // model or demonstrations, the world, the URDF, a limits table): neither
+  // output may be one of them, --check included.
+  try {
+    const auto read = cgda::inputs_read();
+    if (!report_file.empty()) cgda::check_not_an_input(report_file, read, "the run report");
+    if (!log_file.empty()) cgda::check_not_an_input(log_file, read, "the step log");
+  } catch (const cgda::Error& e) {
+    return error(kConfigError, e.what());
   }
   if (!quiet)
     for (const auto& w : host->warnings()) std::cerr << "cgda-host: warning: " << w << "\n";
@@ -408,7 +413,7 @@ int main(int argc, char** argv) {
     try {
       dds.participant.emplace(participant_options);
       dds.publisher = std::make_unique<cgda::dds::ProgressPublisher>(
-          *dds.participant, host->action_name(), host->strategy_name(), host->model(), model_scales(config, *host));
+          *dds.participant, host->action_name(), host->strategy_name(), host->model(), host->scales());
     } catch (const std::exception& e) {
       signals->on_stop(nullptr);
       return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
@@ -441,6 +446,12 @@ int main(int argc, char** argv) {
   const cgda::RunReport& report = host->report();
   if (!failure.empty()) {
     status = signals->signal() != 0 && host->stop_requested() ? 128 + signals->signal() : kRunFailed;
+    // Stopped because stdout was closed: the status a SIGPIPE would have
+    // given, with the record kept.
+    if (status == kRunFailed && host->stop_requested() && std::cout.fail()) {
+      status = 128 + SIGPIPE;
+      std::cerr << "cgda-host: " << failure << "; the report is kept, marked incomplete\n";
+    }
     if (status == kRunFailed) error(kRunFailed, failure);
   }
   if (dds.publisher && !dds.failed) {

@@ -1,5 +1,7 @@
-// SIGINT and SIGTERM as an orderly stop (docs/cli.md, "Stopping a run"):
-// both are blocked in every thread (before any thread is made, so that the
+// SIGINT, SIGTERM, SIGHUP (a closed terminal), SIGQUIT, SIGUSR1 and SIGALRM
+// as an orderly stop (docs/cli.md, "Stopping a run"), so that none of the
+// signals a terminal, a job control or a timer sends by default kills the
+// run without its record: all are blocked in every thread (before any thread is made, so that the
 // DDS threads inherit the mask) and taken by one thread of their own with
 // sigwait(2), which runs ordinary code, unlike a signal handler: it calls
 // the stop callback (cgda-host: Host::request_stop, which holds the robot).
@@ -18,17 +20,24 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace cgda::cli {
 
 class SignalStop {
  public:
-  // Blocks SIGINT and SIGTERM in this thread (and so in every thread made
-  // after) and starts the watching thread.
-  SignalStop() {
+  // The signals taken, in the order name() knows them.
+  static constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGALRM};
+
+  // Blocks kSignals in this thread (and so in every thread made after) and
+  // starts the watching thread. `tool` and `stopping` make the line said on
+  // the first signal: "TOOL: SIGINT: STOPPING".
+  explicit SignalStop(std::string tool = "cgda-host",
+                      std::string stopping = "stopping (holding the robot, writing the record; send it again to exit "
+                                             "at once)")
+      : tool_(std::move(tool)), stopping_(std::move(stopping)) {
     sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
+    for (const int s : kSignals) sigaddset(&set_, s);
     pthread_sigmask(SIG_BLOCK, &set_, nullptr);
     thread_ = std::thread([this] { watch(); });
   }
@@ -57,7 +66,17 @@ class SignalStop {
   // The first signal taken, 0 if none.
   int signal() const { return signal_.load(); }
 
-  static std::string name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "signal"; }
+  static std::string name(int signal) {
+    switch (signal) {
+      case SIGINT: return "SIGINT";
+      case SIGTERM: return "SIGTERM";
+      case SIGHUP: return "SIGHUP";
+      case SIGQUIT: return "SIGQUIT";
+      case SIGUSR1: return "SIGUSR1";
+      case SIGALRM: return "SIGALRM";
+      default: return "signal " + std::to_string(signal);
+    }
+  }
 
  private:
   void watch() {
@@ -69,18 +88,19 @@ class SignalStop {
       if (signal_.load() != 0) {
         // Only async-signal-safe calls from here on: the main thread may be
         // anywhere.
-        const std::string text = "cgda-host: " + name(taken) + " again: exiting at once, without the record\n";
+        const std::string text = tool_ + ": " + name(taken) + " again: exiting at once\n";
         [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, text.data(), text.size());
         ::_exit(128 + taken);
       }
       signal_.store(taken);
-      const std::string text = "cgda-host: " + name(taken) +
-                               ": stopping (holding the robot, writing the record; send it again to exit at once)\n";
+      const std::string text = tool_ + ": " + name(taken) + ": " + stopping_ + "\n";
       [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, text.data(), text.size());
       if (on_stop_) on_stop_(name(taken));
     }
   }
 
+  std::string tool_;
+  std::string stopping_;
   sigset_t set_{};
   std::thread thread_;
   std::mutex mutex_;

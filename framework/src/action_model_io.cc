@@ -16,6 +16,7 @@
 
 #include "cgda/atomic_file.h"
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 #include "glob.h"
 #include "text.h"
 
@@ -35,21 +36,11 @@ std::string join_fields(const std::vector<int>& fields) {
   return out;
 }
 
-// Opens a text file for reading; a missing file, a folder or an unreadable file
-// is an error naming it and saying what kind of file was expected.
-std::ifstream open_text(const fs::path& file, const char* what) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) {
-    throw Error(name_of(file) + ": cannot open " + what + ": no such file");
-  }
-  if (fs::is_directory(file, ec)) {
-    throw Error(name_of(file) + ": cannot open " + what + ": it is a directory");
-  }
-  std::ifstream in(file);
-  if (!in) {
-    throw Error(name_of(file) + ": cannot open " + what + ": " + std::strerror(errno));
-  }
-  return in;
+// A text file's whole contents, through the one input opener
+// (cgda/input_file.h): a missing file, a folder, a FIFO, a device or an
+// oversized file is an error naming it and what kind of file was expected.
+std::istringstream open_text(const fs::path& file, const char* what, std::uintmax_t max_bytes) {
+  return std::istringstream(read_input(file, what, max_bytes));
 }
 
 void check_name(const std::string& name) {
@@ -140,7 +131,7 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
                         " requested; expected value fields >= 2 (0 = source id, 1 = time)");
   }
   const int needed = *std::max_element(fields.begin(), fields.end()) + 1;
-  std::ifstream in = open_text(file, "demonstration file");
+  std::istringstream in = open_text(file, "demonstration file", kMaxDemonstrationBytes);
 
   Demonstration demo;
   demo.file = file;
@@ -231,7 +222,7 @@ void write_action_model(const ActionModel& model, const fs::path& file, const st
 }
 
 ActionModel read_action_model(const fs::path& file) {
-  std::ifstream in = open_text(file, "action model file");
+  std::istringstream in = open_text(file, "action model file", kMaxModelBytes);
   ActionModel model;
   std::vector<double> values;  // row-major
   Eigen::Index m = -1;

@@ -77,6 +77,9 @@ std::pair<std::string, std::string> split_last(const std::string& full);
 Lookup resolve(Config::State& s, const std::string& prefix, std::string_view key);
 // Marks a present key (and the tables on its way) as read.
 void mark_used(Config::State& s, const std::string& full);
+// The --set path that covers `full` (the key itself or a table or array
+// above it), if any.
+std::optional<std::string> override_of(const Config::State& s, const std::string& full);
 // Records that `key` below `prefix` was asked for (Config::queries()).
 void note_query(const Config::State& s, const std::string& prefix, std::string_view key, std::string type,
                 std::optional<std::string> def = std::nullopt);

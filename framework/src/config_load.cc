@@ -13,8 +13,12 @@
 #include <toml++/toml.h>
 
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 
 namespace cgda {
+
+// The deepest a config nests (docs/robustness.md): far beyond any config.
+constexpr std::size_t kMaxTomlDepth = 64;
 
 using namespace config_internal;
 
@@ -191,14 +195,9 @@ Config::Config(std::shared_ptr<State> state, std::string prefix)
 Config Config::load(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw Error(fmt::format("{}: cannot read config file: no such file", name));
-  if (std::filesystem::is_directory(file, ec))
-    throw Error(fmt::format("{}: cannot read config file: it is a folder", name));
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot read config file: permission denied or unreadable", name));
-  std::stringstream text;
-  text << in.rdbuf();
-  Config c = parse(text.str(), name);
+  // Regular files only, capped (cgda/input_file.h): a FIFO or /dev/zero
+  // named as a config, or as the file it extends, is refused, not read.
+  Config c = parse(read_input(file, "config file", kMaxConfigBytes), name);
   c.state_->base_dir = std::filesystem::absolute(file, ec).parent_path();
   // extends = "paint.toml": this file is a variant of another one in the
   // same folder (so relative paths mean the same in both).
@@ -233,6 +232,15 @@ Config Config::parse(std::string_view toml_text, const std::string& source) {
   state->source = source;
   std::error_code ec;
   state->base_dir = std::filesystem::absolute(std::filesystem::path(source), ec).parent_path();
+  // toml++ parses nesting by recursion: a key of 50 000 dotted parts
+  // overflowed the call stack. Past kMaxTomlDepth, refused before it sees
+  // the text.
+  if (const auto deep = internal::toml_nesting_beyond(toml_text, kMaxTomlDepth)) {
+    const auto line = 1 + std::count(toml_text.begin(), toml_text.begin() + static_cast<std::ptrdiff_t>(*deep), '\n');
+    throw Error(fmt::format("{}:{}: TOML nested more than {} deep (a key of more than {} dotted parts, or arrays "
+                            "and inline tables nested deeper)",
+                            source, line, kMaxTomlDepth, kMaxTomlDepth));
+  }
   try {
     state->root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {

@@ -31,6 +31,16 @@ bool looks_like_integer(std::string_view v) {
 
 }  // namespace
 
+void Config::apply_sets(const std::vector<std::string>& assignments) {
+  for (const auto& assignment : assignments) {
+    const std::size_t eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(fmt::format("--set {}: expected KEY=VALUE (e.g. --set optimizer.population=20), found no '='",
+                              internal::excerpt(assignment)));
+    set(assignment.substr(0, eq), assignment.substr(eq + 1));
+  }
+}
+
 void Config::set(const std::string& dotted_key, const std::string& value) {
   const std::string full = join(prefix_, dotted_key);
   auto segments = split_path(dotted_key);
@@ -40,6 +50,10 @@ void Config::set(const std::string& dotted_key, const std::string& value) {
   // VALUE as TOML; a bare word that is not TOML is a string (--set strategy.plugin=oet).
   toml::table parsed;
   bool is_toml = true;
+  // As in Config::parse: nesting toml++ would recurse into is refused first.
+  if (internal::toml_nesting_beyond("v = " + value, 64))
+    throw Error(fmt::format("--set {}: the value is nested more than 64 deep (arrays or inline tables)",
+                            internal::excerpt(full)));
   try {
     parsed = toml::parse("v = " + value, std::string_view("--set"));
   } catch (const toml::parse_error&) {
@@ -84,6 +98,26 @@ void Config::set(const std::string& dotted_key, const std::string& value) {
     table->insert_or_assign(last.key, value);
   }
   s.overrides.insert(full);
+}
+
+bool Config::from_set(std::string_view key) const {
+  const State& s = *state_;
+  std::lock_guard lock(state_->mutex);
+  return override_of(s, join(prefix_, key)).has_value();
+}
+
+void Config::remove(std::string_view key) {
+  auto segments = split_path(key);
+  if (!segments || segments->empty() || segments->back().index)
+    throw Error(fmt::format("Config::remove: expected a key like 'a.b', found '{}'", internal::excerpt(key)));
+  std::string parent = prefix_;
+  for (std::size_t i = 0; i + 1 < segments->size(); ++i) {
+    if ((*segments)[i].index)
+      throw Error(fmt::format("Config::remove: '{}' indexes an array", internal::excerpt(key)));
+    parent = join(parent, (*segments)[i].key);
+  }
+  std::lock_guard lock(state_->mutex);
+  if (toml::table* table = find_table(state_->root, parent)) table->erase(segments->back().key);
 }
 
 }  // namespace cgda

@@ -64,9 +64,12 @@ std::vector<fs::path> expand_glob(const std::string& pattern) {
     if (current.empty()) break;
   }
   std::vector<fs::path> files;
+  // Every match but a folder: a FIFO or a device that matches is kept, so
+  // that the one input opener (cgda/input_file.h) refuses it by name rather
+  // than the glob dropping it without a word.
   for (fs::path& p : current) {
     std::error_code ec;
-    if (!p.empty() && fs::is_regular_file(p, ec)) files.push_back(std::move(p));
+    if (!p.empty() && fs::exists(p, ec) && !fs::is_directory(p, ec)) files.push_back(std::move(p));
   }
   std::sort(files.begin(), files.end(),
             [](const fs::path& a, const fs::path& b) { return a.generic_string() < b.generic_string(); });

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/checked_optimizer.h"
 #include "cgda/error.h"
@@ -19,13 +20,37 @@
 namespace cgda {
 namespace {
 
+// The states a feature's two paths (the simulator's state, the plugin) are
+// compared in at assembly: the initial one and kProbeStates - 1 after it.
+constexpr int kProbeStates = 8;
+// Each probe move is chosen among this many Halton points (see there).
+constexpr int kProbeScreen = 32;
+
+// Probe move k (0-based) of that path, in the gene box: its middle first,
+// then the Halton sequence (bases 2, 3, 5, 7, 11, 13, ... per gene), which
+// spreads the moves over the box without a random number.
+Eigen::VectorXd probe_genes(const Bounds& box, int k) {
+  static constexpr int kBases[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37};
+  Eigen::VectorXd u = (box.lower + box.upper) / 2;
+  if (k == 0) return u;
+  for (Eigen::Index g = 0; g < u.size(); ++g) {
+    const int base = kBases[static_cast<std::size_t>(g) % std::size(kBases)];
+    double f = 1, r = 0;
+    for (int i = k; i > 0; i /= base) {
+      f /= base;
+      r += f * (i % base);
+    }
+    u[g] = box.lower[g] + r * (box.upper[g] - box.lower[g]);
+  }
+  return u;
+}
+
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
-  return out;
+  return fmt::format("{}", fmt::join(items, sep));
 }
 
 // Runs `f`; a cgda::Error from it is prefixed with where a config key is
@@ -79,13 +104,7 @@ Host Host::from_config(const fs::path& file, const HostOptions& options) {
 Host Host::from_config(Config config, const HostOptions& options) {
   Host host;
   host.progress_ = options.progress;
-  for (const auto& assignment : options.overrides) {
-    const std::size_t eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error(fmt::format("--set {}: expected KEY=VALUE (e.g. --set optimizer.population=20), found no '='",
-                              internal::excerpt(assignment)));
-    config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
-  }
+  config.apply_sets(options.overrides);
   if (options.seed) config.set("run.seed", std::to_string(*options.seed));
   host.config_ = config;
 
@@ -129,10 +148,14 @@ Host Host::from_config(Config config, const HostOptions& options) {
     host.model_ = at_key(action, "sources", [&] { return generalize_action(sources, t_min_s, &n, nullptr, &demos); });
     host.model_origin_ = fmt::format("generalized from {} demonstrations", demos);
   }
-  if (host.model_.n() < 1 || host.model_.m() < 1)
+  // Two goals at least: X_1, where the world starts, and one to go to; with
+  // one, no move is asked for and "every goal reached" would mean nothing.
+  if (host.model_.n() < 2 || host.model_.m() < 1)
     action.fail(has_model ? "model" : "sources",
-                fmt::format("expected an action model with goals and features, found {} x {}", host.model_.n(),
-                            host.model_.m()));
+                fmt::format("expected an action model of at least 2 goals (where the action starts and where it "
+                            "goes) and 1 feature, found {} goal{} x {} feature{}",
+                            host.model_.n(), host.model_.n() == 1 ? "" : "s", host.model_.m(),
+                            host.model_.m() == 1 ? "" : "s"));
 
   // Features, in the model's column order: each plugin's names() concatenated.
   std::vector<std::string> names;
@@ -164,19 +187,53 @@ Host Host::from_config(Config config, const HostOptions& options) {
       action.fail("scales", fmt::format("expected {} scales (one per feature: {}), found {}", host.model_.m(),
                                         join(names), scales.size()));
     for (std::size_t i = 0; i < scales.size(); ++i) {
-      if (!(scales[i] > 0))
-        action.fail(fmt::format("scales[{}]", i), fmt::format("expected a scale > 0, found {}", scales[i]));
-      host.scales_[static_cast<Eigen::Index>(i)] = scales[i];
+      if (!(scales[i] > 0 && std::isfinite(scales[i])))
+        action.fail(fmt::format("scales[{}]", i), fmt::format("expected a finite scale > 0, found {}", scales[i]));
+      // A scale that makes every distance 0 or infinite leaves nothing to
+      // search for: the feature's span over the goals, divided by it, must
+      // stay within [1e-9, 1e9] (a feature the goals hold constant: its
+      // scale within the same bounds).
+      const auto j = static_cast<Eigen::Index>(i);
+      const double span = host.model_.goals.col(j).maxCoeff() - host.model_.goals.col(j).minCoeff();
+      const double scaled = (span > 0 ? span : 1.0) / scales[i];
+      if (!(scaled >= 1e-9 && scaled <= 1e9))
+        action.fail(fmt::format("scales[{}]", i),
+                    fmt::format("a scale of {} makes '{}' (span {} over the goals) {} in every distance; expected "
+                                "span / scale within [1e-9, 1e9]",
+                                scales[i], names[i], span, scaled < 1e-9 ? "vanish" : "dominate"));
+      host.scales_[j] = scales[i];
     }
   }
-  // Units of the features: labels for cgda-experiment's tables and plots,
-  // which read them from the config; the host only checks them (one string
-  // per feature, "" for none) and computes nothing with them.
+  // The tolerance a goal is reached within (host_report.h, GoalRecord): by
+  // default 5 % of each feature's span over the goals X_1..X_n, or of its
+  // scale when the goals hold it constant (a span of 0 would ask for
+  // exactness). Shipped configs give it.
+  host.tolerance_.resize(host.model_.m());
+  for (int i = 0; i < host.model_.m(); ++i) {
+    const double span = host.model_.goals.col(i).maxCoeff() - host.model_.goals.col(i).minCoeff();
+    host.tolerance_[i] = 0.05 * (span > 0 ? span : host.scales_[i]);
+  }
+  if (action.has("tolerance")) {
+    const auto tolerance = action.get_numbers("tolerance");
+    if (static_cast<int>(tolerance.size()) != host.model_.m())
+      action.fail("tolerance", fmt::format("expected {} tolerances (one per feature, in its units: {}), found {}",
+                                           host.model_.m(), join(names), tolerance.size()));
+    for (std::size_t i = 0; i < tolerance.size(); ++i) {
+      if (!(tolerance[i] > 0 && std::isfinite(tolerance[i])))
+        action.fail(fmt::format("tolerance[{}]", i), fmt::format("expected a finite tolerance > 0, found {}", tolerance[i]));
+      host.tolerance_[static_cast<Eigen::Index>(i)] = tolerance[i];
+    }
+  }
+  // Units of the features: labels for tables and plots (cgda-experiment
+  // asks the host, units()); one string per feature, "" for none, and
+  // nothing is computed with them.
+  host.units_.assign(static_cast<std::size_t>(host.model_.m()), "");
   if (action.has("units")) {
     const auto units = action.get_strings("units");
     if (static_cast<int>(units.size()) != host.model_.m())
       action.fail("units", fmt::format("expected {} units (one per feature: {}), found {}", host.model_.m(),
                                        join(names), units.size()));
+    host.units_ = units;
   }
   host.dtw_mode_ = action.get_choice("dtw", "independent", {"independent", "multivariate"}) == "multivariate"
                        ? DtwMode::multivariate
@@ -233,33 +290,63 @@ Host Host::from_config(Config config, const HostOptions& options) {
                                      sim_names.empty() ? "none" : join(sim_names)));
     path.mind_by_simulator = mind == "simulator" || (mind == "auto" && offered);
     // A name is a promise, not a proof: a simulator's ee_x is its world's
-    // tool, while this plugin may be configured for another point. Both
-    // paths compute the feature in two probe states (the initial one, and
-    // after a move to the middle of the gene bounds); where they disagree
-    // the plugin serves the mind ("auto") or the user is warned ("simulator").
+    // tool, while this plugin may be configured for another point, and a
+    // vision plugin may misread paint it has not seen. Both paths compute
+    // the feature in kProbeStates states: the initial one, then after each
+    // move of one path through the gene box (the middle, then Halton points
+    // in bases 2, 3, 5, ..., each move the first that changes the feature in
+    // the simulator's state), so that the world changes along it as in a
+    // run (the brush paints, the tool presses); where they disagree the
+    // plugin serves the mind ("auto") or the user is warned ("simulator").
     if (path.mind_by_simulator && mind_gives.covers(path.needs)) {
       const auto mismatch = at_key(table, "plugin", [&] {
         auto probe = adopt<Simulator>(host.simulator_, host.simulator_->clone());
         probe->reset();
         const Bounds b = host.genes_.bounds();
-        const Eigen::VectorXd middle = (b.lower + b.upper) / 2;
+        std::vector<std::size_t> own_columns;  // this feature's columns among the simulator's names
+        for (const auto& n : path.names)
+          own_columns.push_back(static_cast<std::size_t>(std::find(sim_names.begin(), sim_names.end(), n) -
+                                                         sim_names.begin()));
+        std::vector<double> raw(sim_names.size()), tried(sim_names.size());
+        probe->features(raw);
+        std::shared_ptr<Simulator> scratch;
+        int next = 0;  // the next Halton point of the probe path
         std::string found;
-        for (int state = 0; state < 2 && found.empty(); ++state) {
-          if (state == 1) probe->move(host.genes_.to_joints(middle));
-          std::vector<double> raw(sim_names.size());
-          probe->features(raw);
+        for (int state = 0; state < kProbeStates && found.empty(); ++state) {
+          if (state > 0) {
+            // The next move is the first of kProbeScreen Halton points that
+            // changes this feature in the simulator's own state (tried on a
+            // scratch copy, cheap beside a plugin's rendering): the states
+            // then hold what a run makes (paint on the wall, a press), where
+            // a plugin misreading it is caught. None does: the first point.
+            int chosen = next;
+            for (int k = next; k < next + kProbeScreen; ++k) {
+              if (!scratch || !scratch->copy_state_from(*probe))
+                scratch = adopt<Simulator>(host.simulator_, probe->clone());
+              scratch->move(host.genes_.to_joints(probe_genes(b, k)));
+              scratch->features(tried);
+              if (std::any_of(own_columns.begin(), own_columns.end(),
+                              [&](std::size_t c) { return tried[c] != raw[c]; })) {
+                chosen = k;
+                break;
+              }
+            }
+            probe->move(host.genes_.to_joints(probe_genes(b, chosen)));
+            next = chosen + 1;
+            probe->features(raw);
+          }
           SensorData sensed;
           probe->sense(path.needs, sensed);
           std::vector<double> own(path.names.size());
           WorldEstimate ignored;
           feature->extract(sensed, own, ignored);
           for (std::size_t k = 0; k < own.size() && found.empty(); ++k) {
-            const double by_state =
-                raw[static_cast<std::size_t>(std::find(sim_names.begin(), sim_names.end(), path.names[k]) -
-                                             sim_names.begin())];
+            const double by_state = raw[own_columns[k]];
             if (!(std::abs(by_state - own[k]) <= 1e-9 * std::max(1.0, std::abs(own[k]))))
               found = fmt::format("'{}' is {} from the simulator's state but {} by the plugin{}", path.names[k],
-                                  by_state, own[k], state == 0 ? " in the initial state" : " after a probe move");
+                                  by_state, own[k],
+                                  state == 0 ? std::string(" in the initial state")
+                                             : fmt::format(" after probe move {} of {}", state, kProbeStates - 1));
           }
         }
         return found;
@@ -338,6 +425,18 @@ Host Host::from_config(Config config, const HostOptions& options) {
         host.progress_features_.push_back(static_cast<int>(it - names.begin()));
       }
     }
+    if (run->has("divergence_warn")) {
+      const auto limits = run->get_numbers("divergence_warn");
+      if (static_cast<int>(limits.size()) != host.model_.m())
+        run->fail("divergence_warn", fmt::format("expected {} limits (one per feature, in its units: {}), found {}",
+                                                 host.model_.m(), join(names), limits.size()));
+      host.divergence_warn_.resize(host.model_.m());
+      for (std::size_t i = 0; i < limits.size(); ++i) {
+        if (!(limits[i] > 0) || std::isnan(limits[i]))
+          run->fail(fmt::format("divergence_warn[{}]", i), fmt::format("expected a limit > 0, found {}", limits[i]));
+        host.divergence_warn_[static_cast<Eigen::Index>(i)] = limits[i];
+      }
+    }
   }
 
   config.check_all_used();
@@ -352,6 +451,12 @@ Host Host::from_config(Config config, const HostOptions& options) {
         break;
       }
   return host;
+}
+
+MentalExecution Host::mind() const {
+  auto simulator = adopt<Simulator>(simulator_, simulator_->clone());
+  simulator->reset();
+  return MentalExecution(simulator, model_.feature_names, mind_features_);
 }
 
 }  // namespace cgda

@@ -46,7 +46,43 @@ std::string array(const Range& range, F&& item) {
   return out + "]";
 }
 
+std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// {"name": value, ...} in model order; null when `v` is empty.
+std::string by_name(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
+  if (v.size() == 0) return "null";
+  std::string out = "{";
+  for (Eigen::Index j = 0; j < v.size(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    out += fmt::format("{}{}: {}", j == 0 ? "" : ", ",
+                       quote(k < names.size() ? names[k] : fmt::format("feature_{}", j)), number(v[j]));
+  }
+  return out + "}";
+}
+
 }  // namespace
+
+std::vector<GoalRecord> goal_verdicts(const Eigen::MatrixXd& goals, const std::vector<StepRecord>& steps,
+                                      const Eigen::VectorXd& tolerance) {
+  std::vector<GoalRecord> out(static_cast<std::size_t>(goals.rows()));
+  for (Eigen::Index j = 0; j < goals.rows(); ++j) {
+    GoalRecord& g = out[static_cast<std::size_t>(j)];
+    g.goal = static_cast<int>(j);
+    g.target = goals.row(j).transpose();
+  }
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const int j = steps[i].move.goal;
+    if (j >= 0 && j < goals.rows()) out[static_cast<std::size_t>(j)].step = static_cast<int>(i);
+  }
+  for (GoalRecord& g : out) {
+    if (g.step < 0) continue;
+    g.perceived = steps[static_cast<std::size_t>(g.step)].features;
+    if (g.perceived.size() != g.target.size()) continue;  // not a perception of this model: not reached
+    g.error = g.perceived - g.target;
+    g.reached = tolerance.size() == g.error.size() && (g.error.array().abs() <= tolerance.array()).all();
+  }
+  return out;
+}
 
 const FinalFeature* RunReport::final_feature(std::string_view name) const {
   for (const FinalFeature& f : final_features)
@@ -78,9 +114,21 @@ std::string to_json(const RunReport& r) {
   out += fmt::format("  \"seed\": {},\n", r.seed);
   out += fmt::format("  \"complete\": {},\n", r.complete ? "true" : "false");
   out += fmt::format("  \"error\": {},\n", r.complete ? "null" : quote(r.error));
+  out += fmt::format("  \"warnings\": {},\n", array(r.warnings, quote));
   out += fmt::format("  \"feature_names\": {},\n", array(r.feature_names, quote));
   out += fmt::format("  \"n_goals\": {},\n", r.n_goals);
   out += fmt::format("  \"goals_reached\": {},\n", r.goals_reached);
+  out += fmt::format("  \"tolerance\": {},\n", array(r.tolerance, num));
+  out += "  \"goals\": [";
+  for (std::size_t i = 0; i < r.goals.size(); ++i) {
+    const GoalRecord& g = r.goals[i];
+    out += fmt::format("{}\n    {{\"goal\": {}, \"step\": {}, \"target\": {}, \"perceived\": {}, \"error\": {}, "
+                       "\"reached\": {}}}",
+                       i == 0 ? "" : ",", g.goal + 1, g.step < 0 ? "null" : std::to_string(g.step + 1),
+                       by_name(r.feature_names, g.target), by_name(r.feature_names, g.perceived),
+                       by_name(r.feature_names, g.error), g.reached ? "true" : "false");
+  }
+  out += r.goals.empty() ? "],\n" : "\n  ],\n";
   out += fmt::format("  \"evaluations\": {},\n", r.evaluations);
   out += fmt::format("  \"fitness\": {},\n", number(r.fitness));
   out += fmt::format("  \"discrepancy\": {},\n", number(r.discrepancy));
@@ -95,12 +143,12 @@ std::string to_json(const RunReport& r) {
   out += "  \"steps\": [";
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     const StepRecord& s = r.steps[i];
-    std::vector<double> features(s.features.data(), s.features.data() + s.features.size());
+    const auto maybe = [&](const Eigen::VectorXd& v) { return v.size() ? array(values(v), num) : "null"; };
     out += fmt::format(
-        "{}\n    {{\"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"evaluations\": {}, \"fitness\": {}, "
-        "\"rit_s\": {}}}",
-        i == 0 ? "" : ",", s.move.goal + 1, array(s.move.joints_rad, num), array(features, num), s.move.evaluations,
-        number(s.move.fitness), number(s.rit_s));
+        "{}\n    {{\"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"predicted\": {}, \"divergence\": {}, "
+        "\"evaluations\": {}, \"fitness\": {}, \"rit_s\": {}}}",
+        i == 0 ? "" : ",", s.move.goal + 1, array(s.move.joints_rad, num), array(values(s.features), num),
+        maybe(s.move.predicted), maybe(s.divergence), s.move.evaluations, number(s.move.fitness), number(s.rit_s));
   }
   out += r.steps.empty() ? "]\n" : "\n  ]\n";
   out += "}\n";
@@ -109,19 +157,12 @@ std::string to_json(const RunReport& r) {
 
 std::string to_json_line(const RunReport& r, const std::string& run, std::size_t index, double time_s) {
   const StepRecord& s = r.steps.at(index - 1);
-  std::string features = "{";
-  for (Eigen::Index j = 0; j < s.features.size(); ++j) {
-    const std::size_t k = static_cast<std::size_t>(j);
-    features += fmt::format("{}{}: {}", j == 0 ? "" : ", ",
-                            quote(k < r.feature_names.size() ? r.feature_names[k] : fmt::format("feature_{}", j)),
-                            number(s.features[j]));
-  }
-  features += "}";
   return fmt::format(
-      "{{\"run\": {}, \"step\": {}, \"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"evaluations\": {}, "
-      "\"fitness\": {}, \"rit_s\": {}, \"time_s\": {}}}",
-      quote(run), index, s.move.goal + 1, array(s.move.joints_rad, [](double v) { return number(v); }), features,
-      s.move.evaluations, number(s.move.fitness), number(s.rit_s), number(time_s));
+      "{{\"run\": {}, \"step\": {}, \"goal\": {}, \"joints_rad\": {}, \"features\": {}, \"divergence\": {}, "
+      "\"evaluations\": {}, \"fitness\": {}, \"rit_s\": {}, \"time_s\": {}}}",
+      quote(run), index, s.move.goal + 1, array(s.move.joints_rad, [](double v) { return number(v); }),
+      by_name(r.feature_names, s.features), by_name(r.feature_names, s.divergence), s.move.evaluations,
+      number(s.move.fitness), number(s.rit_s), number(time_s));
 }
 
 void write_report(const RunReport& report, const std::filesystem::path& file) {

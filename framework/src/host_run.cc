@@ -49,9 +49,13 @@ std::string Host::progress_line(const StepRecord& step, long total_evaluations, 
                                  step.move.fitness, step.rit_s * 1e3);
   // The features the config asked for ([run] progress; all by default), by
   // name, against the goal this move aimed at.
-  for (const int j : progress_features_)
-    line += fmt::format("  {} {:.4g} (goal {:.4g})", model_.feature_names[static_cast<std::size_t>(j)],
+  for (const int j : progress_features_) {
+    line += fmt::format("  {} {:.4g} (goal {:.4g}", model_.feature_names[static_cast<std::size_t>(j)],
                         step.features[j], model_.goals(step.move.goal, j));
+    // The world against the mind, when the strategy predicted the move.
+    if (step.divergence.size() > j) line += fmt::format(", world-mind {:+.3g}", step.divergence[j]);
+    line += ")";
+  }
   return line;
 }
 
@@ -79,6 +83,11 @@ void Host::check_stop() const {
 
 void Host::finish_report() {
   RunReport& report = report_;
+  // The verdict, the same for every strategy and whether the run completed.
+  report.tolerance.assign(tolerance_.data(), tolerance_.data() + tolerance_.size());
+  report.goals = goal_verdicts(model_.goals, report.steps, tolerance_);
+  report.goals_reached = static_cast<int>(
+      std::count_if(report.goals.begin(), report.goals.end(), [](const GoalRecord& g) { return g.reached; }));
   if (report.steps.empty()) return;
   Eigen::MatrixXd achieved(static_cast<Eigen::Index>(report.steps.size()), model_.m());
   for (std::size_t i = 0; i < report.steps.size(); ++i)
@@ -125,6 +134,7 @@ RunReport Host::run() {
   };
   context.perceive = [this] { return perceive(); };
   std::vector<double> robot_target(robot_index_.size());
+  std::vector<bool> warned(static_cast<std::size_t>(model_.m()), false);  // divergence_warn, once per feature
   context.execute = [&](const Move& move) {
     const auto now = Clock::now();
     const std::size_t joints = genes_.joint_names().size();
@@ -140,7 +150,9 @@ RunReport Host::run() {
     for (std::size_t k = 0; k < robot_index_.size(); ++k)
       robot_target[k] = move.joints_rad[static_cast<std::size_t>(robot_index_[k])];
     check_stop();  // no motion once a stop was asked for
-    robot_->execute(robot_target);
+    // The host's move number goes with the move (cgda/robot.h): the robot
+    // side's count, its interventions and its log follow it.
+    robot_->execute(robot_target, static_cast<std::uint32_t>(report.steps.size() + 1));
     // RIT (docs/algorithms.md §7): from the end of one motor execution to the start of the
     // next; the motion itself is excluded, perception and planning are not.
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
@@ -150,11 +162,33 @@ RunReport Host::run() {
     step.move = move;
     step.features = perception.features;
     step.rit_s = rit_s;
+    // The world against the mind: what the strategy predicted this move
+    // would leave, against what was perceived.
+    if (move.predicted.size() == perception.features.size()) {
+      step.divergence = perception.features - move.predicted;
+      for (Eigen::Index i = 0; i < divergence_warn_.size(); ++i) {
+        if (!(std::abs(step.divergence[i]) > divergence_warn_[i]) || warned[static_cast<std::size_t>(i)]) continue;
+        warned[static_cast<std::size_t>(i)] = true;
+        const std::string w = fmt::format(
+            "motor execution {} (goal {}): '{}' perceived {:.4g}, the mind predicted {:.4g}: {:+.4g}, beyond "
+            "[run] divergence_warn {:.4g} (said once a run per feature)",
+            report.steps.size() + 1, move.goal + 1, model_.feature_names[static_cast<std::size_t>(i)],
+            perception.features[i], move.predicted[i], step.divergence[i], divergence_warn_[i]);
+        report.warnings.push_back(w);
+        if (progress_) *progress_ << "[" << strategy_name_ << "] warning: " << w << std::endl;
+      }
+    }
     total_evaluations += move.evaluations;
     report.rit_s.push_back(step.rit_s);
     report.steps.push_back(step);
     const bool retry = report.steps.size() >= 2 && report.steps[report.steps.size() - 2].move.goal == move.goal;
-    if (progress_) *progress_ << progress_line(step, total_evaluations, retry) << std::endl;
+    if (progress_) {
+      *progress_ << progress_line(step, total_evaluations, retry) << std::endl;
+      // Nobody reads the progress any more (`cgda-host ... | head -1`,
+      // SIGPIPE ignored): the run stops in order, as on a signal, and keeps
+      // its record, instead of running on unseen or dying without it.
+      if (progress_->fail()) request_stop("its progress output was closed (EPIPE)");
+    }
     for (const auto& observer : observers_) observer(step);
     return perception;
   };
@@ -180,12 +214,7 @@ RunReport Host::run() {
       if (report.error != stopped) report.error = stopped + " (" + report.error + ")";
     }
     report.evaluations = checked_->evaluations() - evaluations_before;
-    if (!report.steps.empty()) {
-      report.fitness = report.steps.back().move.fitness;
-      int furthest = -1;
-      for (const auto& s : report.steps) furthest = std::max(furthest, s.move.goal);
-      report.goals_reached = furthest + 1;
-    }
+    if (!report.steps.empty()) report.fitness = report.steps.back().move.fitness;
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     finish_report();
     if (progress_)
@@ -198,7 +227,6 @@ RunReport Host::run() {
   report.complete = true;
   report.evaluations = result.evaluations;
   report.fitness = result.fitness;
-  report.goals_reached = result.goals_reached;
   report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   finish_report();
 

@@ -7,14 +7,20 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 #include "text.h"
 
 namespace cgda {
 namespace {
+
+// Limits on a URDF (docs/robustness.md): far beyond any robot's.
+constexpr std::size_t kMaxUrdfJoints = 4096;
+constexpr std::size_t kMaxXmlDepth = 64;
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -26,9 +32,7 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
 }
 
 std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
+  return fmt::format("{}", fmt::join(names, ", "));
 }
 
 }  // namespace
@@ -40,11 +44,7 @@ Eigen::Matrix3d rpy_to_matrix(double roll, double pitch, double yaw) {
 }
 
 RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
-  std::ifstream in(urdf_file);
-  require(in.good(), fmt::format("{}: cannot read the robot model (URDF)", urdf_file.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string xml = text.str();
+  const std::string xml = read_input(urdf_file, "the robot model (URDF)", kMaxModelBytes);
   // urdfdom parses with TinyXML 2.6, which steps over a UTF-8 sequence by
   // its lead byte's length: one cut short at the end of the text makes it
   // read past the buffer (found by the urdf fuzzer). XML is well-formed
@@ -53,6 +53,14 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
     const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(*bad), '\n');
     throw Error(fmt::format("{}:{}: not a valid URDF: byte {} (0x{:02X}) is not UTF-8 (a URDF is XML in UTF-8)",
                             urdf_file.string(), line, *bad, static_cast<unsigned char>(xml[*bad])));
+  }
+  // TinyXML parses nested elements by recursion: 50 000 of them overflowed
+  // the call stack. A URDF nests a few deep; past kMaxXmlDepth it is
+  // refused before TinyXML sees it.
+  if (const auto deep = internal::xml_nesting_beyond(xml, kMaxXmlDepth)) {
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(*deep), '\n');
+    throw Error(fmt::format("{}:{}: not a valid URDF: elements nested more than {} deep", urdf_file.string(), line,
+                            kMaxXmlDepth));
   }
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   require(urdf != nullptr && urdf->getRoot() != nullptr,
@@ -63,62 +71,89 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
   RobotModel model;
   model.file_ = urdf_file;
   model.root_ = urdf->getRoot()->name;
+  const std::string file = urdf_file.string();
   // Depth-first from the root: parents before children, so the joint vector
-  // runs along each chain from the trunk outwards.
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
-                                                                          int parent_joint) {
+  // runs along each chain from the trunk outwards. An explicit stack, not
+  // recursion: a chain of 10 000 joints once overflowed the call stack.
+  const auto enter = [&](const urdf::LinkConstSharedPtr& link, int parent_joint) {
     ModelLink l;
     l.name = link->name;
     l.parent_joint = parent_joint;
     if (link->inertial) {
-      l.mass = link->inertial->mass;
-      const Eigen::Isometry3d o = to_isometry(link->inertial->origin);
+      // urdfdom takes "nan", "inf" and "0.8kg" (read as 0) with a line of its
+      // own on stderr: no such body goes on to the simulator.
+      const auto& in_ = *link->inertial;
+      require(std::isfinite(in_.mass) && in_.mass > 0,
+              fmt::format("{}: link '{}': <mass value> must be a finite number of kg > 0, found {}", file,
+                          link->name, in_.mass));
+      require(std::isfinite(in_.ixx) && std::isfinite(in_.ixy) && std::isfinite(in_.ixz) && std::isfinite(in_.iyy) &&
+                  std::isfinite(in_.iyz) && std::isfinite(in_.izz) && in_.ixx > 0 && in_.iyy > 0 && in_.izz > 0,
+              fmt::format("{}: link '{}': <inertia> must be finite, with ixx, iyy, izz > 0 [kg m^2], found ixx {}, "
+                          "iyy {}, izz {}",
+                          file, link->name, in_.ixx, in_.iyy, in_.izz));
+      l.mass = in_.mass;
+      const Eigen::Isometry3d o = to_isometry(in_.origin);
+      require(o.matrix().allFinite(),
+              fmt::format("{}: link '{}': the <inertial> <origin> is not finite", file, link->name));
       l.com = o.translation();
       Eigen::Matrix3d i;
-      const auto& in_ = *link->inertial;
       i << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
       l.inertia = o.linear() * i * o.linear().transpose();
     }
     model.links_.push_back(l);
-    for (const auto& j : link->child_joints) {
-      ModelJoint mj;
-      mj.name = j->name;
-      mj.parent_link = j->parent_link_name;
-      mj.child_link = j->child_link_name;
-      mj.origin = to_isometry(j->parent_to_joint_origin_transform);
-      // urdfdom reads "nan" and "inf" as numbers: no such pose goes on.
-      require(mj.origin.matrix().allFinite(),
-              fmt::format("{}: joint '{}': <origin> is not finite", urdf_file.string(), j->name));
-      switch (j->type) {
-        case urdf::Joint::REVOLUTE: {
-          mj.movable = true;
-          const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-          require(axis.allFinite() && axis.norm() > 1e-9,
-                  fmt::format("{}: joint '{}' has a zero or non-finite axis", urdf_file.string(), j->name));
-          mj.axis = axis.normalized();
-          require(j->limits != nullptr && std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
-                      j->limits->lower <= j->limits->upper,
-                  fmt::format("{}: revolute joint '{}' needs <limit lower upper> with finite lower <= upper",
-                              urdf_file.string(), j->name));
-          mj.lower = j->limits->lower;
-          mj.upper = j->limits->upper;
-          mj.index = static_cast<int>(model.joint_names_.size());
-          model.joint_names_.push_back(mj.name);
-          break;
-        }
-        case urdf::Joint::FIXED:
-          break;
-        default:
-          throw Error(fmt::format("{}: joint '{}' has a type the simulator does not handle "
-                                  "(expected revolute or fixed)",
-                                  urdf_file.string(), j->name));
-      }
-      model.joints_.push_back(mj);
-      const int here = static_cast<int>(model.joints_.size()) - 1;
-      visit(urdf->getLink(j->child_link_name), here);
-    }
   };
-  visit(urdf->getRoot(), -1);
+  struct Frame {
+    urdf::LinkConstSharedPtr link;
+    std::size_t next = 0;  // the next of its child joints to visit
+  };
+  std::vector<Frame> stack;
+  enter(urdf->getRoot(), -1);
+  stack.push_back({urdf->getRoot()});
+  while (!stack.empty()) {
+    if (stack.back().next == stack.back().link->child_joints.size()) {
+      stack.pop_back();
+      continue;
+    }
+    const urdf::JointSharedPtr j = stack.back().link->child_joints[stack.back().next++];
+    require(model.joints_.size() < kMaxUrdfJoints,
+            fmt::format("{}: not a robot model cgda takes: more than {} joints", file, kMaxUrdfJoints));
+    ModelJoint mj;
+    mj.name = j->name;
+    mj.parent_link = j->parent_link_name;
+    mj.child_link = j->child_link_name;
+    mj.origin = to_isometry(j->parent_to_joint_origin_transform);
+    // urdfdom reads "nan" and "inf" as numbers: no such pose goes on.
+    require(mj.origin.matrix().allFinite(), fmt::format("{}: joint '{}': <origin> is not finite", file, j->name));
+    switch (j->type) {
+      case urdf::Joint::REVOLUTE: {
+        mj.movable = true;
+        const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+        require(axis.allFinite() && axis.norm() > 1e-9,
+                fmt::format("{}: joint '{}' has a zero or non-finite axis", file, j->name));
+        mj.axis = axis.normalized();
+        require(j->limits != nullptr && std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
+                    j->limits->lower <= j->limits->upper,
+                fmt::format("{}: revolute joint '{}' needs <limit lower upper> with finite lower <= upper", file,
+                            j->name));
+        mj.lower = j->limits->lower;
+        mj.upper = j->limits->upper;
+        mj.index = static_cast<int>(model.joint_names_.size());
+        model.joint_names_.push_back(mj.name);
+        break;
+      }
+      case urdf::Joint::FIXED:
+        break;
+      default:
+        throw Error(fmt::format("{}: joint '{}' has a type the simulator does not handle "
+                                "(expected revolute or fixed)",
+                                file, j->name));
+    }
+    model.joints_.push_back(mj);
+    const int here = static_cast<int>(model.joints_.size()) - 1;
+    const urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
+    enter(child, here);
+    stack.push_back({child});
+  }
   return model;
 }
 

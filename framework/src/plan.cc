@@ -7,21 +7,11 @@
 
 namespace cgda {
 
-GoalByGoalOptions GoalByGoalOptions::read(const Config& config) {
-  GoalByGoalOptions o;
-  o.termination = read_termination(config);
-  if (config.has("scale_by")) o.scale_by = config.get_int_as<int>("scale_by", 1, 1, 1000000);
-  o.reinitialise = config.get_bool("reinitialise", false);
-  return o;
-}
-
-std::vector<KeySpec> GoalByGoalOptions::keys() {
-  auto keys = termination_keys();
-  keys.push_back({"scale_by", "integer", "", "", "what tc and tcf are divided by per goal, 1 to 1000000 (default: n, "
-                                                 "the goals)", false});
-  keys.push_back({"reinitialise", "bool", "false", "",
-                  "a new random population per goal, instead of carrying the last one over", false});
-  return keys;
+void GoalByGoalOptions::visit(Keys& keys) {
+  visit_termination(keys, termination);
+  keys("scale_by", scale_by, "what tc and tcf are divided by per goal", {.min = 1, .max = 1000000,
+                                                                          .absent = "n, the goals"});
+  keys("reinitialise", reinitialise, "a new random population per goal, instead of carrying the last one over");
 }
 
 Termination GoalByGoalOptions::per_goal(int n) const { return termination.divided_by(scale_by.value_or(n)); }
@@ -54,15 +44,23 @@ RunResult execute_plan(Context& context, const Plan& plan, const std::string& wh
   require(static_cast<int>(plan.genes.size()) == n && static_cast<int>(plan.fitness.size()) == n,
           fmt::format("{}: a plan of {} moves ({} fitness values) for {} goals", who, plan.genes.size(),
                       plan.fitness.size(), n));
-  Eigen::MatrixXd achieved(n, model.m());
+  // The mind's prediction of each move: the plan run in mental execution
+  // from the initial state, before any motor execution (so within the
+  // planning gap, not between moves).
+  std::vector<Move> moves(static_cast<std::size_t>(n));
+  const auto mind = context.mental ? context.mental() : nullptr;
   for (int j = 0; j < n; ++j) {
     const auto k = static_cast<std::size_t>(j);
-    Move move;
+    Move& move = moves[k];
     move.goal = j;
     move.joints_rad = context.genes->to_joints(plan.genes[k]);
     move.evaluations = j == 0 ? plan.evaluations : 0;
     move.fitness = plan.fitness[k];
-    const Perception p = context.execute(move);
+    if (mind) move.predicted = mind->move(*context.genes, plan.genes[k]);
+  }
+  Eigen::MatrixXd achieved(n, model.m());
+  for (int j = 0; j < n; ++j) {
+    const Perception p = context.execute(moves[static_cast<std::size_t>(j)]);
     require(p.features.size() == model.m(),
             fmt::format("{}: perception has {} features, the action model {}", who, p.features.size(), model.m()));
     achieved.row(j) = p.features.transpose();
@@ -70,7 +68,6 @@ RunResult execute_plan(Context& context, const Plan& plan, const std::string& wh
   RunResult result;
   result.evaluations = plan.evaluations;
   result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
-  result.goals_reached = n;
   return result;
 }
 

@@ -1,9 +1,15 @@
-#include "text.h"
 #include "cgda/plugin.h"
 
+#include <elf.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -21,6 +27,8 @@
 #include "cgda/simulator.h"
 #include "cgda/strategy.h"
 #include "cgda/world_object.h"
+#include "file_kind.h"
+#include "text.h"
 
 #ifndef CGDA_BUILD_PLUGIN_DIR
 #define CGDA_BUILD_PLUGIN_DIR ""
@@ -108,8 +116,62 @@ struct Rejected {
   std::string reason;
 };
 
+// What is wrong with `file` as a shared library for this process, before
+// it is mapped ("" when nothing): a regular file (after links), an ELF
+// shared object of this process's class, byte order and machine, and no
+// shorter than its own headers say (a library cut short gave SIGBUS when
+// dlopen mapped it).
+std::string library_problem(const fs::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return fmt::format("cannot be read: {}", std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) return internal::file_kind(st.st_mode) + ", not a library";
+  const auto read_header = [](const fs::path& f, Elf64_Ehdr& h) {
+    const int fd = ::open(f.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) return false;
+    const bool ok = ::read(fd, &h, sizeof h) == static_cast<ssize_t>(sizeof h);
+    ::close(fd);
+    return ok;
+  };
+  Elf64_Ehdr h{};
+  if (static_cast<std::size_t>(st.st_size) < sizeof h || !read_header(file, h) ||
+      std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0)
+    return "not an ELF shared library";
+  static const Elf64_Ehdr self = [&] {
+    Elf64_Ehdr e{};
+    (void)read_header("/proc/self/exe", e);
+    return e;
+  }();
+  if (h.e_ident[EI_CLASS] != ELFCLASS64 || h.e_ident[EI_DATA] != self.e_ident[EI_DATA] ||
+      h.e_machine != self.e_machine)
+    return fmt::format("an ELF library for another machine (class {}, machine {}; this process: class {}, machine {})",
+                       h.e_ident[EI_CLASS], h.e_machine, self.e_ident[EI_CLASS], self.e_machine);
+  if (h.e_type != ET_DYN) return "an ELF file but not a shared library";
+  // Every program header's bytes and the section headers lie inside the file.
+  std::uint64_t end = h.e_shoff + std::uint64_t{h.e_shnum} * h.e_shentsize;
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return fmt::format("cannot be read: {}", std::strerror(errno));
+  for (int k = 0; k < h.e_phnum; ++k) {
+    Elf64_Phdr ph{};
+    if (::pread(fd, &ph, sizeof ph, static_cast<off_t>(h.e_phoff + std::uint64_t(k) * h.e_phentsize)) !=
+        static_cast<ssize_t>(sizeof ph)) {
+      end = std::numeric_limits<std::uint64_t>::max();
+      break;
+    }
+    end = std::max(end, ph.p_offset + ph.p_filesz);
+  }
+  ::close(fd);
+  if (end > static_cast<std::uint64_t>(st.st_size))
+    return fmt::format("truncated: {} bytes, its headers need {}", st.st_size,
+                       end == std::numeric_limits<std::uint64_t>::max() ? std::string("more") : std::to_string(end));
+  return {};
+}
+
 // Reads and checks a library's record; the factory is not touched here.
 std::optional<Entry> inspect(const fs::path& file, std::string* reason) {
+  if (std::string problem = library_problem(file); !problem.empty()) {
+    *reason = std::move(problem);
+    return std::nullopt;
+  }
   std::shared_ptr<Library> lib;
   try {
     lib = load_library(file);
@@ -275,10 +337,16 @@ Entry locate(const std::vector<fs::path>& paths, PluginKind kind, const std::str
   for (const auto& dir : paths) {
     const fs::path file = dir / (kFilePrefix + name + kFileSuffix);
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) continue;
+    if (!fs::exists(file, ec)) continue;
     std::string reason;
     auto e = inspect(file, &reason);
-    if (e && e->plugin.info.kind == kind && e->plugin.name == name) direct = std::move(e);
+    // The first library of that name on the path is the one meant: a broken
+    // one is an error naming it, never replaced by one further down (the
+    // build tree's, say) without a word.
+    if (!e)
+      throw Error(fmt::format("{} plugin '{}': library {} rejected: {} (it comes first on the plugin path)",
+                              kind_name, name, file.string(), reason));
+    if (e->plugin.info.kind == kind && e->plugin.name == name) direct = std::move(e);
     break;
   }
   Scan s;

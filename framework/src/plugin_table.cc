@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/error.h"
 
@@ -59,9 +60,7 @@ const char* article(std::string_view word) {
 }
 
 std::string join(const std::vector<std::string>& items, const char* sep = ", ") {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
-  return out;
+  return fmt::format("{}", fmt::join(items, sep));
 }
 
 // The first segment of every declared key ("wall.rows" -> "wall"), once each.
@@ -185,11 +184,31 @@ Config plugin_table(const PluginLoader& loader, PluginKind kind, const Config& t
     check_key(table, key, key, own, catalog);
   }
   if (!merged) return table;
-  // A key both tables hold is the sub-table's: the table's copy is
-  // overridden, not unknown.
+  // A key both tables hold ([optimizer] and [optimizer.sst]) is said twice:
+  // an error naming both places, after `extends` made one config of the
+  // files, so that neither value is ignored without a word. A --set of one
+  // of them is the user's word for this run: it wins, and is read and
+  // checked like any value (the other copy is dropped).
   const auto top = table.present_keys();
-  for (const auto& k : table.present_keys(name))
-    if (std::find(top.begin(), top.end(), k) != top.end()) table.mark_read(k);
+  Config document = table;  // a handle on the same document
+  for (const auto& k : table.present_keys(name)) {
+    if (std::find(top.begin(), top.end(), k) == top.end()) continue;
+    const std::string own_key = name + "." + k;
+    const bool top_set = table.from_set(k), own_set = table.from_set(own_key);
+    if (top_set && !own_set) {
+      document.remove(own_key);
+    } else if (own_set && !top_set) {
+      table.mark_read(k);
+    } else {
+      table.fail(k, fmt::format("also given as '{}' ({}): {} '{}' would read only one of them; give the key in one "
+                                "table ([{}] for every {} plugin, [{}] for '{}' alone){}",
+                                table.prefix() + "." + own_key, table.where(own_key), kind_name, name,
+                                table.prefix(), kind_name, table.prefix() + "." + name, name,
+                                top_set ? ", or --set it once" : ""));
+    }
+  }
+  // A sub-table left empty by a --set is still the plugin's, not unknown.
+  if (table.present_keys(name).empty()) table.mark_read(name);
   return table.merged_with(name);
 }
 

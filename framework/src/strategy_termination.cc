@@ -1,25 +1,27 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "cgda/options.h"
 #include "cgda/strategy.h"
 
 namespace cgda {
 
-Termination read_termination(const Config& config) {
-  Termination t;
-  t.max_generations = config.get_int_as<int>("tc", 300, 0, 1000000);
-  t.max_stagnation = config.get_int_as<int>("tcf", 75, 1, 1000000);
-  t.target_fitness = config.get_number("target_fitness", 0.0);
-  return t;
+void visit_termination(Keys& keys, Termination& t) {
+  keys("tc", t.max_generations, "tc: most generations (paper §V)", {.min = 0, .max = 1000000});
+  keys("tcf", t.max_stagnation, "tcf: most generations without improvement", {.min = 1, .max = 1000000});
+  keys("target_fitness", t.target_fitness, "stop evolving once the fitness is at most this");
 }
 
-std::vector<KeySpec> termination_keys() {
-  return {
-      {"tc", "integer", "300", "", "tc: most generations, 0 to 1000000 (paper §V)", false},
-      {"tcf", "integer", "75", "", "tcf: most generations without improvement, 1 to 1000000", false},
-      {"target_fitness", "number", "0", "", "stop evolving once the fitness is at most this", false},
-  };
-}
+namespace {
+struct TerminationKeys {
+  Termination termination;
+  void visit(Keys& keys) { visit_termination(keys, termination); }
+};
+}  // namespace
+
+Termination read_termination(const Config& config) { return read_keys<TerminationKeys>(config).termination; }
+
+std::vector<KeySpec> termination_keys() { return declared_keys<TerminationKeys>(); }
 
 void check_context(const Context& c, const std::string& who) {
   require(c.model && c.genes && c.optimizer && c.mental && c.execute,

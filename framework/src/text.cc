@@ -1,11 +1,13 @@
-#include <limits>
-#include <optional>
 #include "text.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
 #include <system_error>
+#include <vector>
 
 namespace cgda::internal {
 namespace {
@@ -137,6 +139,114 @@ std::optional<std::string> closest(std::string_view word, const std::vector<std:
   }
   const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best ? best->size() : 0) / 3);
   if (best && best_d > 0 && best_d <= limit) return best;
+  return std::nullopt;
+}
+
+std::optional<std::size_t> xml_nesting_beyond(std::string_view text, std::size_t max_depth) {
+  std::size_t depth = 0;
+  const auto skip_past = [&](std::size_t from, std::string_view end) {
+    const std::size_t at = text.find(end, from);
+    return at == std::string_view::npos ? text.size() : at + end.size();
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] != '<') {
+      ++i;
+      continue;
+    }
+    const std::string_view rest = text.substr(i);
+    if (rest.starts_with("<!--")) {
+      i = skip_past(i + 4, "-->");
+    } else if (rest.starts_with("<![CDATA[")) {
+      i = skip_past(i + 9, "]]>");
+    } else if (rest.starts_with("<?")) {
+      i = skip_past(i + 2, "?>");
+    } else if (rest.starts_with("<!")) {
+      i = skip_past(i + 2, ">");
+    } else if (rest.starts_with("</")) {
+      if (depth > 0) --depth;
+      i = skip_past(i + 2, ">");
+    } else {
+      // A start tag: to its '>', quotes in attribute values skipped.
+      std::size_t j = i + 1;
+      char quote = 0;
+      for (; j < text.size(); ++j) {
+        if (quote) {
+          if (text[j] == quote) quote = 0;
+        } else if (text[j] == '"' || text[j] == '\'') {
+          quote = text[j];
+        } else if (text[j] == '>') {
+          break;
+        }
+      }
+      const bool self_closing = j < text.size() && j > i && text[j - 1] == '/';
+      if (!self_closing && ++depth > max_depth) return i;
+      i = j + 1;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> toml_nesting_beyond(std::string_view text, std::size_t max_depth) {
+  std::vector<char> open;  // the [ and { open, across lines
+  bool in_key = true;      // where a key may stand: a line's start, after { or a , inside {}
+  std::size_t dots = 0;    // dots in this key
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool triple = text.substr(i, 3) == std::string(3, c);
+      const std::size_t width = triple ? 3 : 1;
+      std::size_t j = i + width;
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') {
+          ++j;  // an escape: the next character is never the closing quote
+          continue;
+        }
+        if (!triple && text[j] == '\n') break;  // a string cut short: toml++ says so
+        if (text.substr(j, width) == std::string(width, c)) break;
+      }
+      i = std::min(j + width, text.size()) - 1;
+      continue;
+    }
+    switch (c) {
+      case '\n':
+        if (open.empty()) {
+          in_key = true;
+          dots = 0;
+        }
+        break;
+      case '=':
+        in_key = false;
+        break;
+      case '{':
+      case '[':
+        open.push_back(c);
+        if (open.size() > max_depth) return i;
+        if (c == '{') {
+          in_key = true;
+          dots = 0;
+        }
+        break;
+      case '}':
+      case ']':
+        if (!open.empty()) open.pop_back();
+        break;
+      case ',':
+        if (!open.empty() && open.back() == '{') {
+          in_key = true;
+          dots = 0;
+        }
+        break;
+      case '.':
+        if (in_key && ++dots > max_depth) return i;
+        break;
+      default:
+        break;
+    }
+  }
   return std::nullopt;
 }
 

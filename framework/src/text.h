@@ -37,6 +37,20 @@ std::string excerpt(std::string_view text, std::size_t max = kExcerptBytes);
 // surrogate, beyond U+10FFFF); none when all of `text` is UTF-8.
 std::optional<std::size_t> first_invalid_utf8(std::string_view text);
 
+// The offset of the first XML element start tag at which elements are
+// nested more than `max_depth` deep (comments, CDATA, declarations and
+// processing instructions skipped, self-closing tags not counted); none when
+// the text never nests that deep. For refusing a document before a
+// recursive parser (TinyXML) sees it; it checks nothing else.
+std::optional<std::size_t> xml_nesting_beyond(std::string_view text, std::size_t max_depth);
+
+// The offset in TOML text where tables, arrays or dotted keys go deeper
+// than `max_depth` (strings and comments skipped): a key of more than
+// max_depth dotted parts, or arrays and inline tables nested deeper; none
+// when it never does. For refusing a document before toml++, which parses
+// nesting by recursion, sees it.
+std::optional<std::size_t> toml_nesting_beyond(std::string_view text, std::size_t max_depth);
+
 // Levenshtein distance, for "did you mean" in config and plugin errors.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 

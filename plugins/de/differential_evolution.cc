@@ -13,27 +13,20 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-DifferentialEvolution::DifferentialEvolution(const Config& config) {
-  // At least a target and three distinct donors; range-checked before narrowing.
-  population_size_ = config.get_int_as<int>("population", 20, 4, 1000000);
-  weight_ = config.get_number("differential_weight", 0.5);
-  if (!(weight_ > 0 && weight_ <= 2))
-    config.fail("differential_weight", fmt::format("expected F in (0, 2], found {}", weight_));
-  crossover_probability_ = config.get_number("crossover_probability", 0.9);
-  if (!(crossover_probability_ >= 0 && crossover_probability_ <= 1))
-    config.fail("crossover_probability", fmt::format("expected a probability in [0, 1], found {}",
-                                                     crossover_probability_));
+void DifferentialEvolution::Options::visit(Keys& keys) {
+  // At least a target and three distinct donors.
+  // At most 10000: the stop is checked between generations, so that one
+  // generation's mental evaluations stay short.
+  keys("population", population, "individuals (a target and three distinct donors)", {.min = 4, .max = 10000});
+  keys("differential_weight", differential_weight, "F, the weight of the difference vector", {.max = 2, .above = 0});
+  keys("crossover_probability", crossover_probability, "CR, the binomial crossover probability", {.min = 0, .max = 1});
 }
+
+DifferentialEvolution::DifferentialEvolution(const Config& config) : options_(read_keys<Options>(config)) {}
 
 PluginDescription DifferentialEvolution::describe() {
   return {"Differential Evolution (DE/rand/1/bin): each target against a mutant of three distinct donors",
-          {
-              {"population", "integer", "20", "", "individuals, 4 to 1000000 (a target and three distinct donors)", false},
-              {"differential_weight", "number", "0.5", "", "F, the weight of the difference vector, in (0, 2]", false},
-              {"crossover_probability", "number", "0.9", "", "CR, the binomial crossover probability, in [0, 1]",
-               false},
-          },
-          {}};
+          declared_keys<Options>(), {}};
 }
 
 void DifferentialEvolution::start(const Bounds& bounds, std::uint64_t seed) {
@@ -53,7 +46,7 @@ void DifferentialEvolution::start(const Bounds& bounds, std::uint64_t seed) {
 }
 
 void DifferentialEvolution::initialise() {
-  population_.assign(static_cast<std::size_t>(population_size_), Eigen::VectorXd(bounds_.size()));
+  population_.assign(static_cast<std::size_t>(options_.population), Eigen::VectorXd(bounds_.size()));
   std::uniform_real_distribution<double> u(0, 1);
   for (auto& x : population_)
     for (int i = 0; i < bounds_.size(); ++i)
@@ -82,7 +75,7 @@ const std::vector<Eigen::VectorXd>& DifferentialEvolution::ask() {
 }
 
 void DifferentialEvolution::make_trials() {
-  const int np = population_size_, d = bounds_.size();
+  const int np = options_.population, d = bounds_.size();
   std::uniform_int_distribution<int> pick(0, np - 1);
   std::uniform_int_distribution<int> pick_gene(0, d - 1);
   std::uniform_real_distribution<double> u(0, 1);
@@ -102,8 +95,8 @@ void DifferentialEvolution::make_trials() {
     trial = target;
     const int forced = pick_gene(rng_);  // binomial crossover takes at least one mutant gene
     for (int j = 0; j < d; ++j) {
-      if (j != forced && u(rng_) >= crossover_probability_) continue;
-      double v = base[j] + weight_ * (x1[j] - x2[j]);
+      if (j != forced && u(rng_) >= options_.crossover_probability) continue;
+      double v = base[j] + options_.differential_weight * (x1[j] - x2[j]);
       if (v < bounds_.lower[j]) v = 0.5 * (base[j] + bounds_.lower[j]);
       if (v > bounds_.upper[j]) v = 0.5 * (base[j] + bounds_.upper[j]);
       trial[j] = v;

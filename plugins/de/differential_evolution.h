@@ -24,6 +24,7 @@
 #include <Eigen/Dense>
 
 #include "cgda/config.h"
+#include "cgda/options.h"
 #include "cgda/hall_of_fame.h"
 
 namespace cgda::de {
@@ -38,16 +39,21 @@ class DifferentialEvolution final : public HallOfFameOptimizer {
   const std::vector<Eigen::VectorXd>& ask() override;
   void tell(std::span<const double> fitness) override;
 
-  int population_size() const { return population_size_; }
+  int population_size() const { return options_.population; }
   const std::vector<Eigen::VectorXd>& population() const { return population_; }
 
  private:
   void initialise();
   void make_trials();
 
-  int population_size_ = 20;
-  double weight_ = 0.5;
-  double crossover_probability_ = 0.9;
+  // Every key DE takes, declared once (cgda/options.h).
+  struct Options {
+    int population = 20;
+    double differential_weight = 0.5;
+    double crossover_probability = 0.9;
+    void visit(Keys& keys);
+  };
+  Options options_;
   Bounds bounds_;
   std::mt19937_64 rng_;
   bool started_ = false;

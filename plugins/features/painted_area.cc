@@ -9,27 +9,23 @@
 
 namespace cgda::features {
 
-PaintedArea::PaintedArea(const Config& c) {
-  options_.rows = c.get_int_as<int>("rows", 8, 1, 256);
-  options_.cols = c.get_int_as<int>("cols", 8, 1, 256);
-  options_.brightness_threshold = c.get_number("brightness_threshold", 130, 1, 254);
-  options_.saturation_threshold = c.get_number("saturation_threshold", 60, 1, 254);
-  options_.min_wall_fraction = c.get_number("min_wall_fraction", 0.01, 1e-6, 1);
+void PaintedAreaOptions::visit(Keys& keys) {
+  keys("rows", rows, "grid rows of the wall (must match the world's wall.rows)", {.min = 1, .max = 256});
+  keys("cols", cols, "grid columns", {.min = 1, .max = 256});
+  keys("brightness_threshold", brightness_threshold, "of 0-255: wall pixels are brighter than this (max channel)",
+       {.min = 1, .max = 254});
+  keys("saturation_threshold", saturation_threshold,
+       "of 0-255: a cell is painted when its max - min channel exceeds this", {.min = 1, .max = 254});
+  keys("min_wall_fraction", min_wall_fraction,
+       "of the image area; a smaller bright region is \"no wall found\" (an error)", {.min = 1e-6, .max = 1});
 }
+
+PaintedArea::PaintedArea(const Config& c) : options_(read_keys<PaintedAreaOptions>(c)) {}
 
 PluginDescription PaintedArea::describe() {
   return {"The painted wall percentage from a camera image: finds the wall, rectifies it to a grid, counts "
           "saturated cells",
-          {
-              {"rows", "integer", "8", "", "grid rows of the wall, 1 to 256 (must match the world's wall.rows)", false},
-              {"cols", "integer", "8", "", "grid columns, 1 to 256", false},
-              {"brightness_threshold", "number", "130", "",
-               "1 to 254 (of 0-255): wall pixels are brighter than this (max channel)", false},
-              {"saturation_threshold", "number", "60", "",
-               "1 to 254 (of 0-255): a cell is painted when its max - min channel exceeds this", false},
-              {"min_wall_fraction", "number", "0.01", "",
-               "of the image area, 1e-06 to 1; a smaller bright region is \"no wall found\" (an error)", false},
-          },
+          declared_keys<PaintedAreaOptions>(),
           {"painted_percent"}};
 }
 

@@ -17,20 +17,22 @@
 
 #include "cgda/config.h"
 #include "cgda/feature.h"
+#include "cgda/options.h"
 
 namespace cgda::features {
 
+// Every key of painted_area, declared once (cgda/options.h).
 struct PaintedAreaOptions {
   int rows = 8;
   int cols = 8;
   double brightness_threshold = 130;  // 0-255: wall pixels are brighter (max channel)
   double saturation_threshold = 60;   // 0-255: painted cells' max - min channel
   double min_wall_fraction = 0.01;    // of the image area, below it: no wall found
+  void visit(Keys& keys);
 };
 
 class PaintedArea final : public Feature {
  public:
-  // Keys (all optional): rows, cols, brightness_threshold, saturation_threshold, min_wall_fraction.
   explicit PaintedArea(const Config& config);
   static PluginDescription describe();  // its config keys
   explicit PaintedArea(PaintedAreaOptions options) : options_(options) {}

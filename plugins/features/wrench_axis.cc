@@ -6,19 +6,28 @@
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "cgda/options.h"
 
 namespace cgda::features {
 
-WrenchAxis::WrenchAxis(const Config& c) {
-  static const std::vector<std::string> axes = {"fx", "fy", "fz", "tx", "ty", "tz"};
-  name_ = c.get_choice("axis", "fz", axes);
-  index_ = static_cast<int>(std::find(axes.begin(), axes.end(), name_) - axes.begin());
+namespace {
+const std::vector<std::string> kAxes = {"fx", "fy", "fz", "tx", "ty", "tz"};
+
+// The one key, declared once (cgda/options.h).
+struct WrenchAxisOptions {
+  std::string axis = "fz";
+  void visit(Keys& keys) {
+    keys("axis", axis, "the axis: forces [N] fx, fy, fz or torques [N m] tx, ty, tz", {.choices = kAxes});
+  }
+};
+}  // namespace
+
+WrenchAxis::WrenchAxis(const Config& c) : name_(read_keys<WrenchAxisOptions>(c).axis) {
+  index_ = static_cast<int>(std::find(kAxes.begin(), kAxes.end(), name_) - kAxes.begin());
 }
 
 PluginDescription WrenchAxis::describe() {
-  return {"One axis of the wrist force/torque sensor, named after the axis",
-          {{"axis", "string", "\"fz\"", "", "the axis: fx, fy, fz (forces [N]) or tx, ty, tz (torques [N m])",
-            false}},
+  return {"One axis of the wrist force/torque sensor, named after the axis", declared_keys<WrenchAxisOptions>(),
           {"fx|fy|fz|tx|ty|tz (the `axis` key)"}};
 }
 

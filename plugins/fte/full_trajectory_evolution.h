@@ -9,8 +9,7 @@
 //
 // RunResult: evaluations = passes through mental recognition; fitness = DTW
 // discrepancy of the features perceived after each motor execution against
-// X (the achieved trajectory; the optimizer's best f is in each Move);
-// goals_reached = n motor executions.
+// X (the achieved trajectory; the optimizer's best f is in each Move).
 #pragma once
 
 #include "cgda/config.h"

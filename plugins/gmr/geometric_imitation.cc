@@ -236,8 +236,11 @@ RunResult GeometricImitation::run(Context& context) {
     reached.row(i) = s.reached.transpose();
   }
 
-  Eigen::MatrixXd achieved(moves, model.m());
-  std::set<int> goals;
+  // The mind's prediction of each move: the plan run in mental execution
+  // from the initial state, before any motor execution (so within the
+  // first planning gap, like the plan).
+  std::vector<Move> plan;
+  const auto mind = context.mental ? context.mental() : nullptr;
   for (int i = 0; i < moves; ++i) {
     const auto p = static_cast<std::size_t>(std::lround(static_cast<double>(i + 1) * (t_ - 1) / moves));
     Move move;
@@ -245,17 +248,21 @@ RunResult GeometricImitation::run(Context& context) {
     move.joints_rad = genes.to_joints(solved[p]);
     move.evaluations = i == 0 ? iterations : 0;
     move.fitness = error[p];
+    if (mind) move.predicted = mind->move(genes, solved[p]);
+    plan.push_back(std::move(move));
+  }
+  Eigen::MatrixXd achieved(moves, model.m());
+  for (int i = 0; i < moves; ++i) {
+    const Move& move = plan[static_cast<std::size_t>(i)];
     const Perception perceived = context.execute(move);
     require(perceived.features.size() == model.m(),
             fmt::format("gmr: perception has {} features, the action model {}", perceived.features.size(), model.m()));
     achieved.row(i) = perceived.features.transpose();
-    goals.insert(move.goal);
   }
   if (plot_) write_plot(reached);  // after the moves: no part of a planning gap (RIT)
   RunResult result;
   result.evaluations = iterations;
   result.fitness = discrepancy(achieved, model.goals, context.scales, context.dtw_mode);
-  result.goals_reached = static_cast<int>(goals.size());
   return result;
 }
 

@@ -13,9 +13,9 @@
 // RunResult: evaluations = IK iterations (damped least-squares steps, each
 // one Jacobian) over all T path points, all reported with the first move;
 // fitness = DTW discrepancy of the features perceived after each move
-// against X; goals_reached = the goals executed (every one of the n when
-// moves >= n), as the offline strategies count them. Move::fitness is the
-// IK residual [m] of that move's path point.
+// against X. Move::fitness is the IK residual [m] of that move's path
+// point; Move::predicted the path run in mental execution. Which goals were
+// reached is the host's verdict (host_report.h).
 #pragma once
 
 #include <filesystem>

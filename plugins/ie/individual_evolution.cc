@@ -4,13 +4,13 @@
 #include "cgda/recognition.h"
 
 namespace cgda::ie {
-IndividualEvolution::IndividualEvolution(const Config& config) : options_(GoalByGoalOptions::read(config)) {}
+IndividualEvolution::IndividualEvolution(const Config& config) : options_(read_keys<GoalByGoalOptions>(config)) {}
 
 Termination IndividualEvolution::termination(int n) const { return options_.per_goal(n); }
 
 PluginDescription IndividualEvolution::describe() {
   return {"Individual Evolution (paper Alg. 2): goal by goal, each candidate from the initial state; offline",
-          GoalByGoalOptions::keys(),
+          declared_keys<GoalByGoalOptions>(),
           {}};
 }
 

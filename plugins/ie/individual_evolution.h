@@ -13,7 +13,7 @@
 //
 // RunResult: evaluations = passes through mental recognition; fitness = DTW
 // discrepancy of the features perceived after each motor execution against
-// X; goals_reached = n.
+// X.
 #pragma once
 
 #include "cgda/config.h"

@@ -7,14 +7,14 @@
 
 namespace cgda::iet {
 IncrementallyEvolvedTrajectories::IncrementallyEvolvedTrajectories(const Config& config)
-    : options_(GoalByGoalOptions::read(config)) {}
+    : options_(read_keys<GoalByGoalOptions>(config)) {}
 
 Termination IncrementallyEvolvedTrajectories::termination(int n) const { return options_.per_goal(n); }
 
 PluginDescription IncrementallyEvolvedTrajectories::describe() {
   return {"Incrementally Evolved Trajectories (paper Alg. 3): goal by goal, each candidate after the chosen "
           "prefix; offline",
-          GoalByGoalOptions::keys(),
+          declared_keys<GoalByGoalOptions>(),
           {}};
 }
 

@@ -14,7 +14,7 @@
 // Alg. 3).
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features
-// perceived after each motor execution against X; goals_reached = n.
+// perceived after each motor execution against X.
 #pragma once
 
 #include "cgda/config.h"

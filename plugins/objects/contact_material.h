@@ -2,27 +2,39 @@
 // (stiffness_pa, dissipation_s_per_m, friction), so that they are spelled,
 // ranged and defaulted alike: Simbody's ContactMaterial (Hertz stiffness,
 // Hunt–Crossley dissipation, one friction coefficient for static and
-// dynamic).
+// dynamic). The formula in the key's doc is Simbody's HertzCircular, which
+// the simbody plugin's box contact follows too (one law for every shape).
 #pragma once
 
 #include "cgda/config.h"
+#include "cgda/options.h"
 #include "cgda/plugin.h"
 #include "cgda/world_object.h"
 
 namespace cgda::objects {
 
-inline ContactSurface contact_material(const Config& c) {
-  ContactSurface s;
-  s.stiffness_pa = c.get_number("stiffness_pa", 1e6, 1, 1e12);
-  s.dissipation_s_per_m = c.get_number("dissipation_s_per_m", 0.5, 0, 100);
-  s.friction = c.get_number("friction", 0.0, 0, 10);
-  return s;
+// Declared once (cgda/options.h): the defaults are ContactSurface's.
+inline void visit_contact_material(Keys& keys, ContactSurface& s) {
+  keys("stiffness_pa", s.stiffness_pa,
+       "Hertz stiffness; two shapes combine as E = (s1^(2/3) s2^(2/3) / (s1^(2/3) + s2^(2/3)))^(3/2) and a sphere "
+       "of radius r pressed x [m] into a flat face feels F = 4/3 E sqrt(r) x^1.5 N (configs/worlds/README.md)",
+       {.min = 1, .max = 1e12, .unit = "Pa"});
+  keys("dissipation_s_per_m", s.dissipation_s_per_m,
+       "Hunt–Crossley dissipation c: the force is F (1 + 1.5 c v) at penetration speed v",
+       {.min = 0, .max = 100, .unit = "s/m"});
+  keys("friction", s.friction, "friction coefficient, static = dynamic", {.min = 0, .max = 10});
 }
 
+struct ContactMaterialKeys {
+  ContactSurface surface;
+  void visit(Keys& keys) { visit_contact_material(keys, surface); }
+};
+
+inline ContactSurface contact_material(const Config& c) { return read_keys<ContactMaterialKeys>(c).surface; }
+
 inline void describe_contact_material(PluginDescription& d) {
-  d.keys.push_back({"stiffness_pa", "number", "1000000", "Pa", "contact stiffness (Hertz)", false});
-  d.keys.push_back({"dissipation_s_per_m", "number", "0.5", "s/m", "contact dissipation (Hunt–Crossley)", false});
-  d.keys.push_back({"friction", "number", "0", "", "friction coefficient, static = dynamic", false});
+  const auto keys = declared_keys<ContactMaterialKeys>();
+  d.keys.insert(d.keys.end(), keys.begin(), keys.end());
 }
 
 // The keys the simulator reads of every [[objects]] table, whatever its type.

@@ -13,17 +13,30 @@ namespace {
 
 class ContactSphere final : public WorldObject {
  public:
-  explicit ContactSphere(const Config& c) : sphere_(contact_material(c)) {
+  // Its keys, declared once (cgda/options.h); the placement keys are the
+  // simulator's.
+  struct Options {
+    ContactSurface sphere;
+    double radius_m = 0.03;
+    void visit(Keys& keys) {
+      keys("radius_m", radius_m, "the sphere's radius", {.min = 1e-3, .max = 10, .unit = "m"});
+      visit_contact_material(keys, sphere);
+    }
+  };
+
+  explicit ContactSphere(const Config& c) {
+    const Options o = read_keys<Options>(c);
+    sphere_ = o.sphere;
     sphere_.shape = ContactSurface::Shape::sphere;
-    sphere_.radius_m = c.get_number("radius_m", 0.03, 1e-3, 10);
+    sphere_.radius_m = o.radius_m;
   }
 
   static PluginDescription describe() {
     PluginDescription d;
     d.summary = "a compliant sphere centred at the object's origin, e.g. an iron's sole fixed to the hand's link";
     describe_placement(d);
-    d.keys.push_back({"radius_m", "number", "0.03", "m", "the sphere's radius", false});
-    describe_contact_material(d);
+    const auto keys = declared_keys<Options>();
+    d.keys.insert(d.keys.end(), keys.begin(), keys.end());
     return d;
   }
 

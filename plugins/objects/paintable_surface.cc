@@ -37,25 +37,42 @@ constexpr double kGridLine = 0.04;  // line half-width, fraction of a cell side
 
 class PaintableSurface final : public WorldObject {
  public:
-  explicit PaintableSurface(const Config& c)
-      : rows_(c.get_int_as<int>("rows", 8, 1, 256)),
-        cols_(c.get_int_as<int>("cols", 8, 1, 256)),
-        cell_width_(c.get_number("cell_width_m", 0.09, 1e-3, 10)),
-        cell_height_(c.get_number("cell_height_m", 0.065, 1e-3, 10)),
-        touch_(c.get_number("touch_m", 0.005, 0, 1)),
-        depth_(c.get_number("depth_m", 0.05, 0, 1)) {}
+  // Its keys, declared once (cgda/options.h); the placement keys are the
+  // simulator's.
+  struct Options {
+    int rows = 8;
+    int cols = 8;
+    double cell_width_m = 0.09;
+    double cell_height_m = 0.065;
+    double touch_m = 0.005;
+    double depth_m = 0.05;
+    void visit(Keys& keys) {
+      keys("rows", rows, "cell rows", {.min = 1, .max = 256});
+      keys("cols", cols, "cell columns", {.min = 1, .max = 256});
+      keys("cell_width_m", cell_width_m, "cell width (along y)", {.min = 1e-3, .max = 10, .unit = "m"});
+      keys("cell_height_m", cell_height_m, "cell height (along z)", {.min = 1e-3, .max = 10, .unit = "m"});
+      keys("touch_m", touch_m, "the tip paints from this far in front of the plane ...",
+           {.min = 0, .max = 1, .unit = "m"});
+      keys("depth_m", depth_m, "... to this far behind it (bristles bend)", {.min = 0, .max = 1, .unit = "m"});
+    }
+  };
+
+  explicit PaintableSurface(const Config& c) : PaintableSurface(read_keys<Options>(c)) {}
+  explicit PaintableSurface(const Options& o)
+      : rows_(o.rows),
+        cols_(o.cols),
+        cell_width_(o.cell_width_m),
+        cell_height_(o.cell_height_m),
+        touch_(o.touch_m),
+        depth_(o.depth_m) {}
 
   static PluginDescription describe() {
     PluginDescription d;
     d.summary = "a wall of rows x cols cells the tool paints along its path; drawn for the camera with its painted "
                 "cells";
     describe_placement(d);
-    d.keys.push_back({"rows", "integer", "8", "", "cell rows", false});
-    d.keys.push_back({"cols", "integer", "8", "", "cell columns", false});
-    d.keys.push_back({"cell_width_m", "number", "0.09", "m", "cell width (along y)", false});
-    d.keys.push_back({"cell_height_m", "number", "0.065", "m", "cell height (along z)", false});
-    d.keys.push_back({"touch_m", "number", "0.005", "m", "the tip paints from this far in front of the plane ...", false});
-    d.keys.push_back({"depth_m", "number", "0.05", "m", "... to this far behind it (bristles bend)", false});
+    const auto keys = declared_keys<Options>();
+    d.keys.insert(d.keys.end(), keys.begin(), keys.end());
     d.gives = {"painted_percent"};
     return d;
   }

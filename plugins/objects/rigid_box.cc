@@ -1,6 +1,10 @@
 // Object type "rigid_box": a box centred at the object's origin, edges
-// along its axes (a table, an obstacle). What presses on it meets compliant
-// contact; the camera sees it as one plain colour where it is in view and
+// along its axes (a table, an obstacle). A sphere that presses on it (a
+// contact_sphere: a tool, an iron's sole) meets Hertz contact with
+// Hunt–Crossley dissipation, each face pushing as a half-space of the same
+// material would, monotonically deeper through the box's whole thickness
+// (the simbody plugin's multibody.cc); half-spaces and other boxes it does
+// not meet. The camera sees it as one plain colour where it is in view and
 // nearer than the rest. No state: it stays where the world file puts it.
 #include <algorithm>
 #include <cmath>
@@ -19,28 +23,34 @@ namespace {
 
 class RigidBox final : public WorldObject {
  public:
-  explicit RigidBox(const Config& c) : box_(contact_material(c)) {
-    box_.shape = ContactSurface::Shape::box;
-    const Eigen::Vector3d size = sim::read_vec3(c, "size_m");
-    for (int k = 0; k < 3; ++k)
-      if (!(size[k] >= 1e-3 && size[k] <= 100))
-        c.fail("size_m", fmt::format("expected sizes within [0.001, 100] m, found {}", size[k]));
-    box_.half_extents_m = size / 2;
-    if (c.has("colour")) {
-      const std::vector<double> rgb = c.get_numbers("colour");
-      if (rgb.size() != 3 || std::any_of(rgb.begin(), rgb.end(), [](double v) { return !(v >= 0 && v <= 255); }))
-        c.fail("colour", fmt::format("expected 3 values within [0, 255] (red, green, blue), found {}", rgb.size()));
-      for (int k = 0; k < 3; ++k) colour_[k] = static_cast<std::uint8_t>(std::lround(rgb[static_cast<std::size_t>(k)]));
+  // Its keys, declared once (cgda/options.h); the placement keys are the
+  // simulator's.
+  struct Options {
+    std::vector<double> size_m;
+    std::vector<double> colour = {140, 100, 60};
+    ContactSurface box;
+    void visit(Keys& keys) {
+      keys("size_m", size_m, "the box's edge lengths along its x, y, z",
+           {.min = 1e-3, .max = 100, .unit = "m", .count = 3, .required = true});
+      keys("colour", colour, "its colour in the camera image (red, green, blue)", {.min = 0, .max = 255, .count = 3});
+      visit_contact_material(keys, box);
     }
+  };
+
+  explicit RigidBox(const Config& c) {
+    const Options o = read_keys<Options>(c);
+    box_ = o.box;
+    box_.shape = ContactSurface::Shape::box;
+    box_.half_extents_m = Eigen::Vector3d(o.size_m[0], o.size_m[1], o.size_m[2]) / 2;
+    for (int k = 0; k < 3; ++k) colour_[k] = static_cast<std::uint8_t>(std::lround(o.colour[static_cast<std::size_t>(k)]));
   }
 
   static PluginDescription describe() {
     PluginDescription d;
-    d.summary = "a rigid box with compliant contact (a table, an obstacle), drawn for the camera in one colour";
+    d.summary = "a rigid box that spheres press on with compliant contact (a table, an obstacle), drawn for the camera in one colour";
     describe_placement(d);
-    d.keys.push_back({"size_m", "numbers", "", "m", "the box's edge lengths along its x, y, z", true});
-    d.keys.push_back({"colour", "numbers", "[140, 100, 60]", "", "its colour in the camera image (RGB, 0-255)", false});
-    describe_contact_material(d);
+    const auto keys = declared_keys<Options>();
+    d.keys.insert(d.keys.end(), keys.begin(), keys.end());
     return d;
   }
 

@@ -1,16 +1,5 @@
 # Strategy plugin "oet": Online Evolved Trajectories (paper Alg. 7).
-add_library(cgda_oet_core STATIC online_evolved_trajectories.cc)
-target_include_directories(cgda_oet_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cgda_oet_core PUBLIC cgda PRIVATE cgda_warnings fmt::fmt)
-set_target_properties(cgda_oet_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-
-cgda_add_plugin(oet strategy plugin.cc)
-target_link_libraries(cgda_plugin_oet PRIVATE cgda_oet_core)
-
-if(CGDA_BUILD_TESTS)
-  cgda_add_test(oet_test SOURCES test/oet_test.cc LIBS cgda_oet_core cgda_sst_core cgda_toy)
-  add_dependencies(oet_test cgda_plugin_oet)
-endif()
+cgda_reference_plugin(oet strategy SOURCES online_evolved_trajectories.cc TEST_LIBS cgda_sst_core cgda_toy)
 
 if(CGDA_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -39,51 +39,38 @@ Bounds move_bounds(const GeneMap& genes, const SensorData& sensors, double max_m
 
 }  // namespace
 
-OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) {
-  termination_ = read_termination(config);
-  // Range-checked before narrowing (4294967297 is no otc of 1).
-  otc_ = config.get_int_as<int>("otc", 30, 1, 1000000);
-  reinitialise_ = config.get_bool("reinitialise", false);
-  if (config.has("window")) window_ = config.get_int_as<int>("window", 1, 1, 1000000);
-  skip_futile_moves_ = config.get_bool("skip_futile_moves", false);
-  reinitialise_on_retry_ = config.get_bool("reinitialise_on_retry", false);
-  persist_to_goal_ = config.get_bool("persist_to_goal", false);
-  if (config.has("max_move_deg")) {
-    max_move_deg_ = config.get_number("max_move_deg", 10.0);
-    if (!(*max_move_deg_ > 0) || !std::isfinite(*max_move_deg_))
-      config.fail("max_move_deg", fmt::format("expected a finite number of degrees > 0, found {}", *max_move_deg_));
-  }
+void OnlineEvolvedTrajectories::Options::visit(Keys& keys) {
+  visit_termination(keys, termination);
+  keys("otc", otc, "most motor executions; tc and tcf are divided by it per step, rounding up",
+       {.min = 1, .max = 1000000});
+  keys("reinitialise", reinitialise, "a new random population per step, instead of carrying the last one over");
+  keys("window", window, "localization looks at most this many goals ahead (eq. 5)",
+       {.min = 1, .max = 1000000, .absent = "all goals"});
+  keys("skip_futile_moves", skip_futile_moves,
+       "do not execute a move the mental model predicts to end no nearer the next goal than staying put; search "
+       "again instead (not in the paper)");
+  keys("reinitialise_on_retry", reinitialise_on_retry,
+       "a new population when localization repeats its goal (not in the paper)");
+  keys("persist_to_goal", persist_to_goal,
+       "tcf stagnation ends a step only once its best move would reach the next goal; tc/otc still bounds the step "
+       "(not in the paper)");
+  keys("max_move_deg", max_move_deg,
+       "each step searches only genes within this of the perceived pose, a population drawn inside that box (not "
+       "in the paper)",
+       {.above = 0, .unit = "deg", .absent = "the whole gene range"});
 }
 
+OnlineEvolvedTrajectories::OnlineEvolvedTrajectories(const Config& config) : options_(read_keys<Options>(config)) {}
+
 PluginDescription OnlineEvolvedTrajectories::describe() {
-  auto keys = termination_keys();
-  keys.insert(keys.end(), {
-      {"otc", "integer", "30", "", "most motor executions, 1 to 1000000; tc and tcf are divided by it per step, "
-                                   "rounding up", false},
-      {"reinitialise", "bool", "false", "", "a new random population per step, instead of carrying the last one over",
-       false},
-      {"window", "integer", "", "", "localization looks at most this many goals ahead (eq. 5), 1 to 1000000 "
-                                    "(default: all goals)", false},
-      {"skip_futile_moves", "bool", "false", "",
-       "do not execute a move the mental model predicts to end no nearer the next goal than staying put; search "
-       "again instead (not in the paper)", false},
-      {"reinitialise_on_retry", "bool", "false", "",
-       "a new population when localization repeats its goal (not in the paper)", false},
-      {"persist_to_goal", "bool", "false", "",
-       "tcf stagnation ends a step only once its best move would reach the next goal; tc/otc still bounds the step "
-       "(not in the paper)", false},
-      {"max_move_deg", "number", "", "deg",
-       "each step searches only genes within this of the perceived pose, a population drawn inside that box "
-       "(default: the whole gene range; not in the paper)", false},
-  });
   return {"Online Evolved Trajectories (paper Alg. 7): perceive, localize, evolve the next move in the mental "
           "model, execute it; online",
-          std::move(keys),
+          declared_keys<Options>(),
           {}};
 }
 
 Termination OnlineEvolvedTrajectories::termination() const {
-  return termination_.divided_by(otc_);
+  return options_.termination.divided_by(options_.otc);
 }
 
 RunResult OnlineEvolvedTrajectories::run(Context& context) {
@@ -106,22 +93,22 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
   check_perception(perception, model);
   int j_prev = 0;
   long evaluations_since_move = 0;
-  for (int step = 0; step < otc_; ++step) {
-    const int j = localize(perception.features, model.goals, context.scales, j_prev, window_);
+  for (int step = 0; step < options_.otc; ++step) {
+    const int j = localize(perception.features, model.goals, context.scales, j_prev, options_.window);
     const bool retry = step > 0 && j == j_prev;
     j_prev = j;
     if (j == n - 1) break;  // the final goal X_{n-1} is reached
 
     synced->simulator().sync(perception.sensors);
-    if (max_move_deg_)
+    if (options_.max_move_deg)
       // A population of its own, inside the reach of this move: the one
       // carried over lies outside the new box.
-      context.optimizer->start(move_bounds(genes, perception.sensors, *max_move_deg_),
+      context.optimizer->start(move_bounds(genes, perception.sensors, *options_.max_move_deg),
                                step_seed(context.seed, step));
     else if (step == 0)
       context.optimizer->start(genes.bounds(), context.seed);
     else
-      context.optimizer->retarget(reinitialise_ || (reinitialise_on_retry_ && retry));
+      context.optimizer->retarget(options_.reinitialise || (options_.reinitialise_on_retry && retry));
     const Eigen::VectorXd goal = model.goal(j + 1);
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
       return point_distance(MentalExecution::restart(candidate, *synced).move(genes, u), goal, context.scales);
@@ -132,7 +119,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     const double half_way = 0.5 * point_distance(model.goal(j), goal, context.scales);
     const auto reaches = [half_way](double best) { return best < half_way; };
     const EvolutionResult evolved =
-        persist_to_goal_ ? minimize(*context.optimizer, fitness, per_step, reaches)
+        options_.persist_to_goal ? minimize(*context.optimizer, fitness, per_step, reaches)
                          : minimize(*context.optimizer, fitness, per_step);
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;
@@ -141,7 +128,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     // cell) is not executed; the next step searches again from the same
     // perception. Every executed move adds a row to the achieved trajectory,
     // so a futile one only adds to its DTW discrepancy.
-    if (skip_futile_moves_ && evolved.fitness >= point_distance(perception.features, goal, context.scales)) continue;
+    if (options_.skip_futile_moves && evolved.fitness >= point_distance(perception.features, goal, context.scales)) continue;
 
     Move move;
     move.goal = j + 1;
@@ -149,13 +136,13 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     move.evaluations = evaluations_since_move;
     evaluations_since_move = 0;
     move.fitness = evolved.fitness;
+    // The mind's prediction: the chosen candidate from the synced state (a
+    // mental move, not an evaluation the optimizer is told of).
+    move.predicted = MentalExecution::restart(candidate, *synced).move(genes, evolved.best);
     perception = context.execute(move);
     check_perception(perception, model);
     achieved.push_back(perception.features);
   }
-  // How far along the action the world got: the goal the last perception
-  // localizes at (eq. 5), counted from 1; n when the final goal is reached.
-  result.goals_reached = localize(perception.features, model.goals, context.scales, j_prev, window_) + 1;
 
   if (achieved.empty()) achieved.push_back(perception.features);
   Eigen::MatrixXd trajectory(static_cast<Eigen::Index>(achieved.size()), model.m());

@@ -43,9 +43,9 @@
 // (optional, > 0), persist_to_goal (false).
 //
 // RunResult: evaluations; fitness = DTW discrepancy of the features perceived
-// after each motor execution against X (just P_0 when no move was needed);
-// goals_reached = the goal the last perception localizes at, counted from 1
-// (n: the final goal was reached).
+// after each motor execution against X (just P_0 when no move was needed).
+// Each Move::predicted is the chosen candidate's features in the mind,
+// synced with the perception the move was planned from.
 #pragma once
 
 #include <optional>
@@ -60,19 +60,24 @@ class OnlineEvolvedTrajectories final : public Strategy {
  public:
   explicit OnlineEvolvedTrajectories(const Config& config);
   RunResult run(Context& context) override;
-  int otc() const { return otc_; }
+  int otc() const { return options_.otc; }
   Termination termination() const;  // per step
   static PluginDescription describe();
 
  private:
-  int otc_ = 30;
-  Termination termination_;
-  bool reinitialise_ = false;
-  std::optional<int> window_;
-  bool skip_futile_moves_ = false;
-  std::optional<double> max_move_deg_;
-  bool persist_to_goal_ = false;
-  bool reinitialise_on_retry_ = false;
+  // Every key of [strategy] and [strategy.oet], declared once (cgda/options.h).
+  struct Options {
+    Termination termination;  // tc, tcf, target_fitness (per run; divided by otc per step)
+    int otc = 30;
+    bool reinitialise = false;
+    std::optional<int> window;
+    bool skip_futile_moves = false;
+    bool reinitialise_on_retry = false;
+    bool persist_to_goal = false;
+    std::optional<double> max_move_deg;
+    void visit(Keys& keys);
+  };
+  Options options_;
 };
 
 }  // namespace cgda::oet

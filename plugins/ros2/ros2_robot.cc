@@ -25,6 +25,12 @@ namespace {
 // narrowed to a limit in degrees comes back in radians a rounding off it);
 // any farther out is refused.
 constexpr double kLimitSlack = 1e-9;  // [rad]
+// A robot that stopped short of the target once the trajectory should be
+// over, and has not moved for this long, is sent the same trajectory again
+// (a robot side that held when this writer's liveliness lapsed under load
+// waits for a new trajectory; one merely slow keeps moving and gets none).
+// cgda-world takes a trajectory with the same points as the same move.
+constexpr auto kResendAfter = std::chrono::milliseconds(250);
 
 // "'/joint_states' (DDS topic rt/joint_states)": the name a ROS 2 user
 // knows and the one on the wire.
@@ -261,7 +267,7 @@ void Ros2Robot::connect() {
   d.connected = true;
 }
 
-void Ros2Robot::execute(std::span<const double> target_span) {
+void Ros2Robot::execute(std::span<const double> target_span, std::uint32_t /*move*/) {
   connect();
   auto& d = *impl_;
   const auto& o = d.options;
@@ -296,6 +302,9 @@ void Ros2Robot::execute(std::span<const double> target_span) {
   command.points({point});
   const auto sent = Clock::now();
   require(d.trajectory->write(command), fmt::format("ros2: DDS refused the trajectory on {}", d.trajectory_name));
+  const auto due = sent + std::chrono::duration_cast<Clock::duration>(Seconds(duration));
+  std::vector<double> last_seen = start;
+  auto last_motion = sent;
 
   // Over once every joint reports, after the trajectory was sent, being
   // within the tolerance of the target.
@@ -317,6 +326,22 @@ void Ros2Robot::execute(std::span<const double> target_span) {
     }
     if (there) return;
     const auto now = Clock::now();
+    double moved = 0;
+    for (std::size_t i = 0; i < target.size(); ++i)
+      moved = std::max(moved, std::abs(now_state.positions[i] - last_seen[i]));
+    if (moved > o.tolerance / 4) {
+      last_seen = now_state.positions;
+      last_motion = now;
+    } else if (now >= due && now - last_motion >= kResendAfter) {
+      // Still, short of the target, after the trajectory's time: the same
+      // point again, timed from where the joints are.
+      double left = 0;
+      for (std::size_t i = 0; i < target.size(); ++i)
+        left = std::max(left, std::abs(target[i] - now_state.positions[i]));
+      command.points()[0].time_from_start(dds::ros2::to_duration(std::max(o.min_duration_s, left / o.max_velocity)));
+      require(d.trajectory->write(command), fmt::format("ros2: DDS refused the trajectory on {}", d.trajectory_name));
+      last_motion = now;
+    }
     if (now >= deadline) {
       throw Error(fmt::format(
           "ros2: motor execution timed out: {:.3f} s after the trajectory's time_from_start ({:.3f} s, sent on {}), "

@@ -61,7 +61,7 @@ class Ros2Robot : public Robot {
   Ros2Robot& operator=(const Ros2Robot&) = delete;
 
   const std::vector<std::string>& joint_names() const override;
-  void execute(std::span<const double> target) override;
+  void execute(std::span<const double> target, std::uint32_t move) override;
   SensorData perceive() override;
   SensorRequest provides() const override {
     return {!options().wrench_topic.empty(), !options().image_topic.empty(), false};

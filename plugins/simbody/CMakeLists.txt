@@ -14,7 +14,7 @@ target_include_directories(cgda_world_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(cgda_world_robot PUBLIC cgda cgda_config_vectors Eigen3::Eigen PRIVATE cgda_warnings fmt::fmt)
 set_target_properties(cgda_world_robot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc)
+add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc simbody_press.cc)
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -39,7 +39,26 @@ target_link_libraries(cgda_plugin_simbody PRIVATE cgda_simbody_core)
 add_dependencies(cgda_plugin_simbody
   cgda_plugin_paintable_surface cgda_plugin_compliant_surface cgda_plugin_rigid_box cgda_plugin_contact_sphere)
 
+# cgda-probe (docs/cli.md): the mind at one pose, force against depth. It
+# reads this plugin's own API (the tool pose, [reach], press()), so it is
+# built here, with the simulator's code linked in, next to the plugin it
+# probes; the run's other plugins it loads as the host does.
+add_executable(cgda-probe probe/cgda-probe.cc)
+target_link_libraries(cgda-probe PRIVATE cgda cgda_cli cgda_simbody_core cgda_warnings CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json)
+add_dependencies(cgda-probe cgda_plugin_simbody)
+install(TARGETS cgda-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(CGDA_BUILD_TESTS)
+  # The contact of every object type: monotonic with depth, one sign, the
+  # same through the arm as pressed, and README's force tables.
+  cgda_add_test(contact_test SOURCES test/contact_test.cc LIBS cgda_simbody_core)
+  add_dependencies(contact_test cgda_plugin_simbody)
+  # The probe tool itself: its output and exit codes.
+  cgda_add_test(probe_test SOURCES test/probe_test.cc LIBS cgda_simbody_core fmt::fmt nlohmann_json::nlohmann_json)
+  target_include_directories(probe_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/framework)  # test_files.h
+  add_dependencies(probe_test cgda-probe cgda_plugin_simbody cgda_plugin_ee_position cgda_plugin_wrench_axis
+                   cgda_plugin_simulated cgda_plugin_sst cgda_plugin_oet)
   cgda_add_test(simbody_test SOURCES test/simbody_test.cc LIBS cgda_simbody_core ${urdfdom_LIBRARIES})
   target_include_directories(simbody_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
   target_compile_definitions(simbody_test PRIVATE CGDA_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/cgda/test-plugins")

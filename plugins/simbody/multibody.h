@@ -31,9 +31,12 @@ struct MultibodyLink {
 };
 
 // A contact shape in its body's frame (a link's, or a world body's). A
-// half-space is the solid below the frame's xy plane (+z outward); a box
-// becomes a triangle mesh of edges about 1 cm, since Simbody meets spheres
-// with meshes, not with bricks.
+// half-space is the solid below the frame's xy plane (+z outward). Spheres
+// meet half-spaces and spheres through Simbody's compliant contact (Hertz,
+// Hunt–Crossley); a box meets spheres only, through this file's own
+// penalty force of the same law (multibody.cc says why), and exerts no
+// force on a half-space or another box (the simulator refuses worlds where
+// those could meet).
 struct MultibodySurface {
   enum class Shape { half_space, box, sphere };
   Shape shape = Shape::half_space;

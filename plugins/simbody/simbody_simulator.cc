@@ -9,6 +9,7 @@
 
 #include "cgda/error.h"
 #include "multibody.h"
+#include "simbody_state.h"
 #include "virtual_camera.h"
 
 namespace cgda::sim {
@@ -48,46 +49,6 @@ std::vector<MultibodyLink> multibody_links(const RobotModel& model) {
 
 }  // namespace
 
-// One object of the world as the simulator holds it.
-struct ObjectSlot {
-  const WorldObjectEntry* entry = nullptr;
-  std::size_t offset = 0, size = 0;           // its part of the state vector
-  std::size_t feature_offset = 0, features = 0;
-  bool on_link = false;
-  Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();  // fixed to the world
-  KinematicChain chain;                                               // fixed to a link: root -> object
-  int contact_body = -1;                                              // its world body in the multibody, if any
-  std::vector<std::string> interventions;
-};
-
-// Everything immutable after construction, shared by clones (each clone has
-// its own joint vector, object states and Simbody state).
-struct SimbodySimulator::Shared {
-  RobotModel model;
-  WorldDescription world;
-  KinematicChain tool_chain;
-  int tool_link = -1;
-  std::vector<double> initial;
-  std::vector<std::pair<double, double>> limits;
-  std::vector<ObjectSlot> objects;
-  std::vector<std::size_t> followers;  // objects that follow the tool
-  std::vector<double> initial_state;
-  std::vector<std::string> feature_names;
-  std::size_t wrench_offset = 0;       // of fx in the features, when there is a sensor
-  bool gives_estimates = false;
-  std::size_t contact_bodies = 0;
-  std::unique_ptr<Multibody> multibody;
-};
-
-struct SimbodySimulator::SimbodyState {
-  Multibody::State state;
-  bool valid = false;
-  Wrench wrench{};
-  std::vector<Eigen::Vector3d> displacements;  // of each world body, reused
-};
-
-namespace {
-
 MultibodySurface multibody_surface(const ContactSurface& c, const Eigen::Isometry3d& frame) {
   MultibodySurface m;
   switch (c.shape) {
@@ -104,21 +65,49 @@ MultibodySurface multibody_surface(const ContactSurface& c, const Eigen::Isometr
   return m;
 }
 
+namespace {
+
+// Boxes meet spheres only (multibody.h): refuses a world where a box and a
+// half-space or another box could meet, i.e. where one of the two moves
+// with the arm (shapes fixed to the world stay where they are).
+void check_box_pairs(const WorldDescription& world) {
+  auto has = [](const WorldObjectEntry& e, auto pred) {
+    const auto surfaces = e.object->contact_surfaces();
+    return std::any_of(surfaces.begin(), surfaces.end(), pred);
+  };
+  auto box = [](const ContactSurface& c) { return c.shape == ContactSurface::Shape::box; };
+  auto flat = [](const ContactSurface& c) { return c.shape != ContactSurface::Shape::sphere; };
+  for (const WorldObjectEntry& a : world.objects) {
+    if (!has(a, box)) continue;
+    for (const WorldObjectEntry& b : world.objects) {
+      if (&a == &b || (a.link.empty() && b.link.empty()) || !has(b, flat)) continue;
+      throw Error(fmt::format("{}: object '{}' ({}) has a box, and object '{}' ({}) a half-space or box it could meet "
+                              "as the arm moves: a box meets spheres only (e.g. a contact_sphere), so that contact "
+                              "would exert no force",
+                              a.where, a.name, a.type, b.name, b.type));
+    }
+  }
+}
 }  // namespace
+
+void SimbodySimulator::Options::visit(Keys& keys) {
+  keys("model", model, "the robot's URDF", {.required = true});
+  keys("world", world, "the world file (configs/worlds/README.md)", {.required = true});
+  keys("check_reach", check_reach,
+       "check at load that the tool reaches every part of the objects that follow it within the world's [reach] "
+       "ranges");
+}
 
 PluginDescription SimbodySimulator::describe() {
   return {"TEO's mental model: the URDF robot in Simbody and a world file of objects (object plugins), a camera "
           "and a wrist force/torque sensor",
-          {{"model", "path", "", "", "the robot's URDF", true},
-           {"world", "path", "", "", "the world file (configs/worlds/README.md)", true},
-           {"check_reach", "bool", "true", "", "check at load that the tool reaches every part of the objects that "
-                                               "follow it within the world's [reach] ranges",
-            false}},
+          declared_keys<Options>(),
           {"ee_x, ee_y, ee_z; each object's features (painted_percent); fx, fy, fz, tx, ty, tz with a wrist sensor"}};
 }
 
-SimbodySimulator::SimbodySimulator(const Config& config)
-    : SimbodySimulator(config.get_path("model"), config.get_path("world"), config.get_bool("check_reach", true)) {}
+SimbodySimulator::SimbodySimulator(const Config& config) : SimbodySimulator(read_keys<Options>(config)) {}
+
+SimbodySimulator::SimbodySimulator(const Options& keys) : SimbodySimulator(keys.model, keys.world, keys.check_reach) {}
 
 SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, const std::filesystem::path& world_file,
                                    bool check)
@@ -205,6 +194,7 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
       shared->feature_names.emplace_back(axis);
     }
   }
+  check_box_pairs(world);
   shared->contact_bodies = contact.bodies.size();
   shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.robot.root_offset, contact);
   shared_ = shared;
@@ -390,6 +380,7 @@ void SimbodySimulator::move(std::span<const double> target_in) {
 }
 
 Eigen::Vector3d SimbodySimulator::tool_position() const { return shared_->tool_chain.position(q_); }
+Eigen::Isometry3d SimbodySimulator::tool_pose() const { return shared_->tool_chain.pose(q_); }
 
 void SimbodySimulator::realize_contact() const {
   if (simbody_->valid) return;

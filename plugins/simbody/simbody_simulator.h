@@ -25,6 +25,7 @@
 #include "cgda/config.h"
 #include "cgda/kinematics.h"
 #include "cgda/plugin.h"
+#include "cgda/options.h"
 #include "cgda/simulator.h"
 #include "world.h"
 
@@ -34,7 +35,15 @@ class SimbodySimulator final : public Simulator {
  public:
   // Config keys: `model` (URDF path), `world` (world toml path), optional
   // `check_reach` (bool, default true: the world's [reach] check).
+  // Its keys, declared once (cgda/options.h).
+  struct Options {
+    std::filesystem::path model;
+    std::filesystem::path world;
+    bool check_reach = true;
+    void visit(Keys& keys);
+  };
   explicit SimbodySimulator(const Config& config);
+  explicit SimbodySimulator(const Options& options);
   static PluginDescription describe();  // its config keys
   SimbodySimulator(const std::filesystem::path& model, const std::filesystem::path& world, bool check_reach = true);
   ~SimbodySimulator() override;
@@ -65,8 +74,34 @@ class SimbodySimulator final : public Simulator {
   // The state of the object named `name` (cgda::Error if the world has none).
   std::span<const double> object_state(const std::string& name) const;
   Eigen::Vector3d tool_position() const;           // from the URDF chain (root frame of the demos)
+  Eigen::Isometry3d tool_pose() const;             // the tool frame, the same way
   Eigen::Vector3d simbody_tool_position() const;   // the same point from the realized Simbody state
   Wrench wrench() const;                           // what the wrist sensor reads (zero without one)
+
+  // A tool pressed straight into an object, away from the arm (cgda-probe
+  // --press): the contact sphere of object `tool` (empty: the world's only
+  // object fixed to a link with a contact sphere) pushed along minus the
+  // outward normal (+z) of object `object`'s first contact shape, through
+  // the centre of its top (a half-space's plane, a box's +z face, a
+  // sphere's pole), to each depth [m] past first touch. The same contact
+  // model as the arm's (a Multibody of the same shapes), with the sphere on
+  // a body of its own held straight behind it (its holder, 1 m plus the
+  // deepest depth away, never inside the object). The object is where the
+  // current state has moved it. cgda::Error for an object that is not in
+  // the world, fixed to a link or without a contact shape, and for a tool
+  // without a contact sphere.
+  struct PressSample {
+    double depth_m = 0;
+    double normal_n = 0;                                 // the force along the normal: > 0 pushes the tool out
+    Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  // the contact force on the tool, root axes
+  };
+  struct Press {
+    std::string object, type, tool;
+    double tool_radius_m = 0;
+    Eigen::Vector3d top = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  // root frame
+    std::vector<PressSample> samples;
+  };
+  Press press(const std::string& object, std::span<const double> depths_m, const std::string& tool = "") const;
 
  private:
   struct Shared;

@@ -83,7 +83,7 @@ void SimulatedRobot::apply_due_by_time() {
       apply(iv, fmt::format("at {:.3f} s (due at {} s)", elapsed, *iv.at_time_s));
 }
 
-void SimulatedRobot::execute(std::span<const double> target) {
+void SimulatedRobot::execute(std::span<const double> target, std::uint32_t move) {
   const auto& names = world_->joint_names();
   require(target.size() == names.size(),
           fmt::format("simulated robot: expected {} joint targets, found {}", names.size(), target.size()));
@@ -93,9 +93,12 @@ void SimulatedRobot::execute(std::span<const double> target) {
   apply_due_by_time();
   world_->move(target);
   ++steps_;
+  // after_step = k: after the host's move k; a move without a number (0)
+  // is numbered by this robot's own count.
+  const int number = move > 0 ? static_cast<int>(move) : steps_;
   for (auto& iv : interventions_)
-    if (!iv.done && iv.after_step && *iv.after_step == steps_)
-      apply(iv, fmt::format("after motor execution {}", steps_));
+    if (!iv.done && iv.after_step && *iv.after_step == number)
+      apply(iv, fmt::format("after motor execution {}", number));
 }
 
 SensorData SimulatedRobot::perceive() {

@@ -46,7 +46,7 @@ class SimulatedRobot final : public Robot {
   SimulatedRobot(std::shared_ptr<Simulator> world, std::vector<Intervention> interventions);
 
   const std::vector<std::string>& joint_names() const override { return world_->joint_names(); }
-  void execute(std::span<const double> target) override;
+  void execute(std::span<const double> target, std::uint32_t move) override;
   // A simulated move is one Simulator::move, which has no motion in wall
   // time to cut short: an execute() in progress finishes its move; every
   // execute() after hold() throws, and the world stays where it is.

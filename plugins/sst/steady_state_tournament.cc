@@ -5,67 +5,70 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/error.h"
+#include "cgda/options.h"
 
 namespace cgda::sst {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kMaxPopulation = 1000000;
+// Keeps a stop quick: the stop is checked between generations, and the
+// first one evaluates the whole population (FTE: 10^6 candidates took 64 s).
+constexpr int kMaxPopulation = 10000;
 
 std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
+  return fmt::format("{}", fmt::join(names, ", "));
 }
 
-// The same checks for both constructors; `fail(key, message)` says where.
+// Every key SST takes, declared once (cgda/options.h): read from a config,
+// declared for describe(), and checked for Parameters made in code.
+struct SstKeys {
+  Parameters p;
+  std::optional<std::vector<std::string>> crossovers;  // the names, as given
+  void visit(Keys& keys) {
+    keys("population", p.population, "individuals (the paper's 10)", {.min = 2, .max = kMaxPopulation});
+    keys("tournament", p.tournament,
+         "tournament size, at most `population` (two parents and the one their child replaces)",
+         {.min = 3, .max = kMaxPopulation});
+    keys("mutation_probability", p.mutation_probability, "probability that a child is mutated", {.min = 0, .max = 1});
+    keys("crossovers", crossovers, "the crossover operators to pick from",
+         {.absent = "all twelve", .choices = crossover_names()});
+    keys("sbx_eta", p.crossover.sbx_eta, "SBX distribution index η", {.min = 0});
+    keys("blx_alpha", p.crossover.blx_alpha, "BLX-α: extension α of the parents' interval", {.min = 0});
+    keys("blx_ab_alpha", p.crossover.blx_ab_alpha, "BLX-α-β: extension beyond the better parent", {.min = 0});
+    keys("blx_ab_beta", p.crossover.blx_ab_beta, "BLX-α-β: extension beyond the worse parent", {.min = 0});
+  }
+};
+
+// What no key's own range says, for both constructors; `fail(key,
+// message)` says where.
 template <class Fail>
 void validate(const Parameters& p, Fail&& fail) {
-  if (p.population < 2)
-    fail("population", fmt::format("expected an integer >= 2 (a tournament needs individuals), found {}",
-                                   p.population));
-  if (p.tournament < 3 || p.tournament > p.population)
+  if (p.tournament > p.population)
     fail("tournament", fmt::format("expected an integer in [3, population = {}] (two parents and the one their "
                                    "child replaces), found {}",
                                    p.population, p.tournament));
-  if (!(p.mutation_probability >= 0 && p.mutation_probability <= 1))
-    fail("mutation_probability", fmt::format("expected a probability in [0, 1], found {}", p.mutation_probability));
   if (p.crossovers.empty())
     fail("crossovers", fmt::format("expected at least one operator of: {}", joined(crossover_names())));
-  if (!(p.crossover.sbx_eta >= 0 && std::isfinite(p.crossover.sbx_eta)))
-    fail("sbx_eta", fmt::format("expected a finite number >= 0, found {}", p.crossover.sbx_eta));
-  for (const auto& [key, v] : {std::pair{"blx_alpha", p.crossover.blx_alpha},
-                               std::pair{"blx_ab_alpha", p.crossover.blx_ab_alpha},
-                               std::pair{"blx_ab_beta", p.crossover.blx_ab_beta}})
-    if (!(v >= 0 && std::isfinite(v))) fail(key, fmt::format("expected a finite number >= 0, found {}", v));
 }
 
 Parameters read(const Config& config) {
-  Parameters p;
   const auto fail = [&](std::string_view key, const std::string& what) { config.fail(key, what); };
-  // Range-checked before narrowing (4294967306 is no population of 10).
-  p.population = config.get_int_as<int>("population", 10, 2, kMaxPopulation);
-  p.tournament = config.get_int_as<int>("tournament", 3, 3, kMaxPopulation);
-  p.mutation_probability = config.get_number("mutation_probability", 0.6);
-  if (config.has("crossovers")) {
+  SstKeys keys = read_keys<SstKeys>(config);
+  Parameters& p = keys.p;
+  if (keys.crossovers) {
     p.crossovers.clear();
-    const auto names = config.get_strings("crossovers");
-    for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t i = 0; i < keys.crossovers->size(); ++i) {
+      const std::string& name = (*keys.crossovers)[i];
       Crossover op;
-      if (!parse_crossover(names[i], &op))
-        fail(fmt::format("crossovers[{}]", i),
-             fmt::format("expected one of {}, found \"{}\"", joined(crossover_names()), names[i]));
+      parse_crossover(name, &op);  // a name among the choices: read_keys checked it
       if (std::find(p.crossovers.begin(), p.crossovers.end(), op) != p.crossovers.end())
-        fail(fmt::format("crossovers[{}]", i), fmt::format("operator \"{}\" is listed twice", names[i]));
+        fail(fmt::format("crossovers[{}]", i), fmt::format("operator \"{}\" is listed twice", name));
       p.crossovers.push_back(op);
     }
   }
-  p.crossover.sbx_eta = config.get_number("sbx_eta", p.crossover.sbx_eta);
-  p.crossover.blx_alpha = config.get_number("blx_alpha", p.crossover.blx_alpha);
-  p.crossover.blx_ab_alpha = config.get_number("blx_ab_alpha", p.crossover.blx_ab_alpha);
-  p.crossover.blx_ab_beta = config.get_number("blx_ab_beta", p.crossover.blx_ab_beta);
   validate(p, fail);
   return p;
 }
@@ -76,22 +79,12 @@ SteadyStateTournament::SteadyStateTournament(const Config& config) : parameters_
 
 PluginDescription SteadyStateTournament::describe() {
   return {"Steady State Tournament (docs/algorithms.md §5): the best of a random tournament breed a child that replaces its worst",
-          {
-              {"population", "integer", "10", "", "individuals (the paper's 10), 2 to 1000000", false},
-              {"tournament", "integer", "3", "",
-               "tournament size, 3 to `population` (two parents and the one their child replaces)", false},
-              {"mutation_probability", "number", "0.6", "", "probability that a child is mutated, in [0, 1]", false},
-              {"crossovers", "strings", "", "",
-               "the crossover operators to pick from (default: all twelve): " + joined(crossover_names()), false},
-              {"sbx_eta", "number", "1", "", "SBX distribution index η", false},
-              {"blx_alpha", "number", "0.5", "", "BLX-α: extension α of the parents' interval", false},
-              {"blx_ab_alpha", "number", "0.75", "", "BLX-α-β: extension beyond the better parent", false},
-              {"blx_ab_beta", "number", "0.25", "", "BLX-α-β: extension beyond the worse parent", false},
-          },
+          declared_keys<SstKeys>(),
           {}};
 }
 
 SteadyStateTournament::SteadyStateTournament(Parameters parameters) : parameters_(std::move(parameters)) {
+  check_keys(SstKeys{parameters_, std::nullopt}, "sst");
   validate(parameters_, [](std::string_view key, const std::string& what) {
     throw Error(fmt::format("sst: '{}': {}", key, what));
   });

@@ -1,5 +1,5 @@
 # Robot plugin "teo": the TEO humanoid over DDS (docs/topics.md).
-add_library(cgda_teo_core STATIC teo_driver.cc teo_samples.cc velocity_limited_path.cc)
+add_library(cgda_teo_core STATIC teo_driver.cc teo_options.cc teo_samples.cc velocity_limited_path.cc)
 target_include_directories(cgda_teo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cgda_teo_core PUBLIC cgda cgda_dds PRIVATE cgda_warnings fmt::fmt)
 set_target_properties(cgda_teo_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -4,23 +4,19 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
 
 #include "cgda/dds/publisher.h"
-#include "cgda/dds/robot_table.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
-#include "cgda/kinematics.h"
 #include "teo_samples.h"
 #include "velocity_limited_path.h"
 
@@ -36,232 +32,7 @@ namespace {
 // again this often.
 constexpr auto kResendAfter = std::chrono::milliseconds(250);
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    field.erase(0, field.find_first_not_of(" \t\r"));
-    field.erase(field.find_last_not_of(" \t\r") + 1);
-    out.push_back(field);
-  }
-  return out;
-}
-
-// Joint -> (soft min, soft max) [rad] from a limits table like TEO's joint_limits.csv.
-std::map<std::string, std::pair<double, double>> read_limits_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  require(in.good(), fmt::format("{}: cannot read the joint limits file", file.string()));
-  std::string line;
-  require(static_cast<bool>(std::getline(in, line)), fmt::format("{}:1: empty joint limits file", file.string()));
-  const auto header = split_csv_line(line);
-  auto column = [&](const std::string& name) {
-    auto it = std::find(header.begin(), header.end(), name);
-    require(it != header.end(), fmt::format("{}:1: expected a column '{}' in the header, found: {}", file.string(),
-                                            name, line));
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const auto joint = column("Joint"), lo = column("Soft Min"), hi = column("Soft Max");
-  std::map<std::string, std::pair<double, double>> out;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto fields = split_csv_line(line);
-    require(fields.size() > std::max({joint, lo, hi}),
-            fmt::format("{}:{}: expected {} fields, found {}", file.string(), number, header.size(), fields.size()));
-    try {
-      out[fields[joint]] = {std::stod(fields[lo]), std::stod(fields[hi])};
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}:{}: expected numbers in 'Soft Min' and 'Soft Max', found '{}' and '{}'",
-                              file.string(), number, fields[lo], fields[hi]));
-    }
-  }
-  return out;
-}
-
-// Limits this close beyond the URDF's [rad] are the URDF's (a config rounds
-// them outward to 6 decimals).
-constexpr double kUrdfTolerance = 1e-6;
-
-// The URDF's limits of `joint`; a joint the model does not have is an
-// error at the part's `joints`.
-std::pair<double, double> urdf_limits(const RobotModel& model, const Config& part, const std::string& joint) {
-  const auto& names = model.joint_names();
-  const auto it = std::find(names.begin(), names.end(), joint);
-  if (it == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    part.fail("joints", fmt::format("joint '{}' is not a movable joint of the URDF {}; its joints: {}", joint,
-                                    model.file().string(), list));
-  }
-  return model.joint_limits()[static_cast<std::size_t>(it - names.begin())];
-}
-
-void check_options(const TeoOptions& o) {
-  require(!o.parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
-  auto positive = [](double v, const char* key) {
-    require(std::isfinite(v) && v > 0, fmt::format("teo: '{}' must be > 0, found {}", key, v));
-  };
-  positive(o.max_velocity, "max_velocity");
-  positive(o.max_acceleration, "max_acceleration");
-  positive(o.command_period_s, "command_period_s");
-  positive(o.tolerance, "tolerance");
-  positive(o.settle_timeout_s, "settle_timeout_s");
-  positive(o.stale_after_s, "stale_after_s");
-  positive(o.startup_timeout_s, "startup_timeout_s");
-  std::map<std::string, std::string> seen;  // joint -> part
-  for (const auto& part : o.parts) {
-    require(!part.joints.empty(), fmt::format("teo: body part '{}' has no joints", part.name));
-    require(part.lower.size() == part.joints.size() && part.upper.size() == part.joints.size(),
-            fmt::format("teo: body part '{}': expected {} lower and upper limits (one per joint), found {} and {}",
-                        part.name, part.joints.size(), part.lower.size(), part.upper.size()));
-    for (std::size_t i = 0; i < part.joints.size(); ++i) {
-      const auto& joint = part.joints[i];
-      require(std::isfinite(part.lower[i]) && std::isfinite(part.upper[i]) && part.lower[i] <= part.upper[i],
-              fmt::format("teo: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad", joint,
-                          part.lower[i], part.upper[i]));
-      auto [it, fresh] = seen.emplace(joint, part.name);
-      require(fresh, fmt::format("teo: joint '{}' is listed in body parts '{}' and '{}'", joint, it->second,
-                                 part.name));
-    }
-  }
-}
-
 }  // namespace
-
-PluginDescription TeoDriver::describe() {
-  const TeoOptions d;
-  auto number = [](double v) { return fmt::format("{}", v); };
-  return {"The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
-          "and camera streams",
-          {
-              {"name", "string", fmt::format("\"{}\"", d.robot), "",
-               "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false},
-              {"max_velocity", "number", number(d.max_velocity), "rad/s",
-               "the fastest any joint is commanded to move, 1e-06 to 10", false},
-              {"max_acceleration", "number", number(d.max_acceleration), "rad/s^2",
-               "the fastest any joint's commanded speed changes (the path speeds up and slows down), 1e-03 to "
-               "1000",
-               false},
-              {"command_period_s", "number", number(d.command_period_s), "s",
-               "between two setpoints of the streamed path, 0.001 to 1", false},
-              {"tolerance", "number", number(d.tolerance), "rad",
-               "|state - target| that counts as \"there\" (and |velocity| [rad/s], when the robot reports "
-               "velocities), 1e-06 to 1",
-               false},
-              {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
-               "how long after the path's end the joints may take to get there", false},
-              {"stale_after_s", "number", number(d.stale_after_s), "s",
-               "a state, wrench or camera stream older than this has gone quiet (an error)", false},
-              {"startup_timeout_s", "number", number(d.startup_timeout_s), "s",
-               "for the robot side to show up, at the first motor execution or perception", false},
-              {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none",
-               false},
-              {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
-              {"limits_csv", "path", "", "",
-               "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
-              {"model", "path", "", "",
-               "the robot's URDF: every limit must lie within its limits (1e-6 rad); its limits for parts "
-               "without lower/upper or limits_csv",
-               false},
-              {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
-              {"parts", "tables", "", "",
-               "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics",
-               true},
-          },
-          {}};
-}
-
-TeoOptions TeoOptions::from_config(const Config& config) {
-  TeoOptions o;
-  o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
-  o.max_acceleration = config.get_number("max_acceleration", o.max_acceleration, 1e-3, 1000.0);
-  o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
-  o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
-  o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
-  o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
-  o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
-  if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
-  o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
-
-  // Name, parts, wrench and camera as cgda-world reads them; the driver
-  // reads only the streams named (no wrench or camera by default).
-  const dds::RobotLink link = dds::RobotLink::from_config(config);
-  o.robot = link.robot;
-  o.wrench_sensor = link.wrench_sensor;
-  o.camera = link.camera;
-
-  std::optional<std::map<std::string, std::pair<double, double>>> csv;
-  if (config.has("limits_csv")) csv = read_limits_csv(config.get_path("limits_csv"));
-  // The robot's URDF (what the mental model moves): limits are checked
-  // against it, so that the driver never commands beyond the model.
-  std::optional<RobotModel> model;
-  if (config.has("model")) {
-    const auto file = config.get_path("model");
-    try {
-      model = RobotModel::load(file);
-    } catch (const Error& e) {
-      config.fail("model", e.what());
-    }
-  }
-  for (const auto& linked : link.parts) {
-    const Config& t = linked.table;
-    BodyPart part;
-    part.name = linked.name;
-    part.joints = linked.joints;
-    if (t.has("lower") || t.has("upper")) {
-      part.lower = t.get_numbers("lower");
-      part.upper = t.get_numbers("upper");
-      if (part.lower.size() != part.joints.size() || part.upper.size() != part.joints.size()) {
-        t.fail(part.lower.size() != part.joints.size() ? "lower" : "upper",
-               fmt::format("expected {} limits [rad] (one per joint), found {} lower and {} upper",
-                           part.joints.size(), part.lower.size(), part.upper.size()));
-      }
-    } else if (csv) {
-      for (const auto& joint : part.joints) {
-        auto it = csv->find(joint);
-        if (it == csv->end()) {
-          t.fail("joints", fmt::format("joint '{}' has no row in limits_csv '{}'", joint,
-                                       config.get_path("limits_csv").string()));
-        }
-        part.lower.push_back(it->second.first);
-        part.upper.push_back(it->second.second);
-      }
-    } else if (model) {
-      for (const auto& joint : part.joints) {
-        const auto [lo, hi] = urdf_limits(*model, t, joint);
-        part.lower.push_back(lo);
-        part.upper.push_back(hi);
-      }
-    } else {
-      t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv or model in the robot table");
-    }
-    if (model) {
-      const bool own = t.has("lower") || t.has("upper");
-      for (std::size_t i = 0; i < part.joints.size() && i < part.lower.size() && i < part.upper.size(); ++i) {
-        // Plain names, not a structured binding: clang 14 cannot capture one in a lambda.
-        const auto urdf = urdf_limits(*model, t, part.joints[i]);
-        const double lo = urdf.first, hi = urdf.second;
-        const auto refuse = [&](const char* key, const char* which, double v, double limit) {
-          const std::string what =
-              fmt::format("joint '{}': {} limit {} rad lies beyond the URDF's {} rad ({}, allowed [{}, {}] rad); a "
-                          "limit outside the model's is refused",
-                          part.joints[i], which, v, limit, model->file().string(), lo, hi);
-          if (own) t.fail(fmt::format("{}[{}]", key, i), what);
-          config.fail("limits_csv", what);
-        };
-        if (part.lower[i] < lo - kUrdfTolerance) refuse("lower", "lower", part.lower[i], lo);
-        if (part.upper[i] > hi + kUrdfTolerance) refuse("upper", "upper", part.upper[i], hi);
-      }
-    }
-    o.parts.push_back(std::move(part));
-  }
-  try {
-    check_options(o);
-  } catch (const Error& e) {
-    config.fail("parts", e.what());
-  }
-  return o;
-}
 
 // ----------------------------------------------------------------- driver
 
@@ -348,6 +119,7 @@ struct TeoDriver::Impl {
       command.stamp(stamp);
       command.part(link.part.name);
       command.id(next_id++);
+      command.move(move);
       command.names(link.part.joints);
       command.positions(std::vector<double>(setpoint.begin() + static_cast<long>(link.offset),
                                             setpoint.begin() + static_cast<long>(link.offset + link.part.joints.size())));
@@ -372,6 +144,10 @@ struct TeoDriver::Impl {
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
   unsigned long long next_id = 1;  // guarded by send_mutex
+  // The host's number of the move being streamed, carried by every command
+  // of it (hold()'s too: the stop ends that move, it starts none); guarded
+  // by send_mutex.
+  std::uint32_t move = 0;
   std::atomic<bool> connected{false};  // the robot side answered (connect())
   // hold(): from another thread than execute()'s; send_mutex orders its
   // command after any setpoint of the path.
@@ -383,7 +159,7 @@ struct TeoDriver::Impl {
 TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
 
 TeoDriver::TeoDriver(TeoOptions options) {
-  check_options(options);
+  options.check();
   impl_ = std::make_unique<Impl>(std::move(options));
   auto& o = impl_->options;
   for (const auto& part : o.parts) {
@@ -431,20 +207,27 @@ void TeoDriver::connect() {
   auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
   const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the robot side running, on DDS domain {}?)",
                                        o.startup_timeout_s, impl_->participant.domain_id());
+  // Nothing valid came on a stream. If samples came and were dropped as
+  // malformed, the robot side is running and sends what this driver cannot
+  // take: say that, with the count and the last reason, rather than ask
+  // whether it runs.
+  const auto none = [&](const auto& subscriber, const char* what, const std::string& topic) {
+    const std::uint64_t dropped = subscriber.rejected();
+    if (dropped == 0) return fmt::format("teo: no {} on '{}'{}", what, topic, hint);
+    return fmt::format("teo: no valid {} on '{}' within startup_timeout_s = {} s: {} sample(s) arrived and were "
+                       "dropped as malformed, the last: {}",
+                       what, topic, o.startup_timeout_s, dropped, subscriber.last_rejection());
+  };
   for (const auto& link : impl_->parts) {
-    require(link.states->wait_for_newer(0, remaining()).has_value(),
-            fmt::format("teo: no joint state on '{}'{}", link.state_topic, hint));
+    if (!link.states->wait_for_newer(0, remaining()).has_value())
+      throw Error(none(*link.states, "joint state", link.state_topic));
     require(link.commands->wait_for_matched(1, remaining()),
             fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
   }
-  if (impl_->wrench) {
-    require(impl_->wrench->wait_for_newer(0, remaining()).has_value(),
-            fmt::format("teo: no wrench on '{}'{}", impl_->wrench_topic, hint));
-  }
-  if (impl_->image) {
-    require(impl_->image->wait_for_newer(0, remaining()).has_value(),
-            fmt::format("teo: no image on '{}'{}", impl_->image_topic, hint));
-  }
+  if (impl_->wrench && !impl_->wrench->wait_for_newer(0, remaining()).has_value())
+    throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic));
+  if (impl_->image && !impl_->image->wait_for_newer(0, remaining()).has_value())
+    throw Error(none(*impl_->image, "image", impl_->image_topic));
   impl_->connected = true;
 }
 
@@ -453,7 +236,7 @@ TeoDriver::~TeoDriver() = default;
 const std::vector<std::string>& TeoDriver::joint_names() const { return impl_->joint_names; }
 const TeoOptions& TeoDriver::options() const { return impl_->options; }
 
-void TeoDriver::execute(std::span<const double> target_span) {
+void TeoDriver::execute(std::span<const double> target_span, std::uint32_t move) {
   connect();
   auto& d = *impl_;
   const auto& o = d.options;
@@ -473,6 +256,10 @@ void TeoDriver::execute(std::span<const double> target_span) {
     require(link.commands->matched() > 0,
             fmt::format("teo: nobody reads the commands on '{}' any more; nothing was sent", link.command_topic));
   }
+  {
+    std::lock_guard lock(d.send_mutex);
+    d.move = move;
+  }
   // From where the robot is (held inside the limits, so that no setpoint
   // leaves them even if the robot rests slightly beyond one).
   auto start = d.current_positions();
@@ -480,16 +267,18 @@ void TeoDriver::execute(std::span<const double> target_span) {
   const VelocityLimitedPath path(start, target, o.max_velocity, o.max_acceleration);
 
   // Stream the path in real time: the setpoint sent at t is the path's at t,
-  // so the commanded motion never exceeds max_velocity nor max_acceleration. The first is the
-  // start itself, where the robot is: a robot side that tells moves apart by
-  // it (cgda-world) must not depend on how soon this thread ran again.
+  // so the commanded motion never exceeds max_velocity nor max_acceleration. Every setpoint
+  // carries the host's move number, by which cgda-world tells moves apart.
+  // The first is the start itself, where the robot is, for a robot side that
+  // tells moves apart by timing instead (as cgda-world does for commands
+  // without a number): it must not depend on how soon this thread ran again.
   const auto t0 = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(o.command_period_s));
   for (auto tick = t0;; tick += period) {
     double t = tick == t0 ? 0.0 : Seconds(Clock::now() - t0).count();
     // No setpoint a hair before the target: the path slows down at its end,
     // and a robot side that tells moves apart by a setpoint at a position it
-    // already reached (cgda-world) would take the target for a new move.
+    // already reached (by timing) would take the target for a new move.
     if (t > 0 && path.duration_s() - t < 0.5 * o.command_period_s) t = path.duration_s();
     d.send(path.at(t));
     d.check_streams();
@@ -543,7 +332,8 @@ void TeoDriver::execute(std::span<const double> target_span) {
     // A robot side that held (a liveliness lapse under load, a released
     // e-stop) waits for a new command; one that is merely slow gets the
     // same target again; never one that is there already (within the
-    // tolerance), which cgda-world would count as a new move.
+    // tolerance), which a robot side counting by timing would take for a
+    // new move (cgda-world, by number, would not).
     if (far && now - last_sent >= kResendAfter) {
       d.send(target);
       last_sent = now;

@@ -52,6 +52,10 @@ struct TeoOptions {
   // be one of the URDF's and every limit within the URDF's (1e-6 rad for
   // rounding): a limit beyond what the model allows is an error.
   static TeoOptions from_config(const Config& config);
+  // Throws cgda::Error for the first option out of range: no part, a part
+  // without joints or with mismatched limits, a joint in two parts, a
+  // non-positive speed, period, tolerance or timeout.
+  void check() const;
 };
 
 class TeoDriver : public Robot {
@@ -65,7 +69,7 @@ class TeoDriver : public Robot {
 
   // Every part's joints, parts in config order.
   const std::vector<std::string>& joint_names() const override;
-  void execute(std::span<const double> target) override;
+  void execute(std::span<const double> target, std::uint32_t move) override;
   // Commands the measured position (a motion in progress stops there) and
   // sends no more: a pending execute() throws within one command period
   // (streaming) or a quarter of stale_after_s (settling); later ones throw.

@@ -35,8 +35,9 @@ endif()
 if(TARGET security_test)
   target_compile_definitions(security_test PRIVATE
     CGDA_WORLD="$<TARGET_FILE:cgda-world>"
-    CGDA_HOST="$<TARGET_FILE:cgda-host>")
-  add_dependencies(security_test cgda-world cgda-host
+    CGDA_HOST="$<TARGET_FILE:cgda-host>"
+    CGDA_ESTOP="$<TARGET_FILE:cgda-estop>")
+  add_dependencies(security_test cgda-world cgda-host cgda-estop
     cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area cgda_plugin_sst cgda_plugin_oet)
 endif()
 
@@ -79,4 +80,10 @@ if(CGDA_IDLC)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/idl_other_vendor.sh ${PROJECT_SOURCE_DIR}/idl)
 else()
   message(WARNING "idlc (cyclonedds-tools) not found: the IDL portability test is not registered")
+endif()
+
+# The robot side's count of motor executions (world_commands_test.cc):
+# world_commands.h is private to cgda_dds.
+if(TARGET world_commands_test)
+  target_include_directories(world_commands_test PRIVATE ${PROJECT_SOURCE_DIR}/framework/dds/src)
 endif()

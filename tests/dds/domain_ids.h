@@ -48,6 +48,7 @@ inline constexpr int kSecurityUnauthenticated = 81;
 inline constexpr int kSecurityRogue = 82;
 inline constexpr int kSecurityTool = 83;
 inline constexpr int kSecurityPaint = 84;
+inline constexpr int kSecurityEstop = 85;
 // stop_test.cc: cgda-host stopped by a signal, or by a dead world, over DDS.
 inline constexpr int kStopSigint = 40;
 inline constexpr int kStopDeadWorld = 41;

@@ -1,5 +1,6 @@
 // The progress publisher: what a subscriber sees of a run, and the checks
 // that keep NaN and wrong sizes off the bus.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -120,12 +121,29 @@ TEST(ProgressPublisher, PublishesModelStepsAndSummary) {
 TEST(ProgressPublisher, AlsoPublishesJsonLinesAsStdMsgsStringForRos2Tools) {
   ParticipantOptions options;
   options.domain_id = test_domain::kRos2Progress;
-  Participant host(options);
   Participant tool(options);
+  // The host's side of discovery: when it has seen the live reader. A
+  // volatile reader gets only what is written after the *writer* matched
+  // it, and the reader's own match (wait_for_matched) can come first, so
+  // the steps are published once the host has discovered the reader too.
+  std::atomic<bool> host_sees_live{false};
+  ParticipantOptions host_options = options;
+  host_options.on_endpoint = [&](const DiscoveredEndpoint& e) {
+    if (e.kind == DiscoveredEndpoint::Kind::reader && e.alive && !e.transient_local &&
+        e.topic.find("cgda/progress") != std::string::npos)
+      host_sees_live = true;
+  };
+  Participant host(host_options);
   // A ROS 2 node with default QoS, there from the start.
   Subscriber<ros2_msg::String> live(tool, std::string(topics::kRos2Progress), ros2::default_qos());
   ProgressPublisher publisher(host, "iron", "oet", iron_like(), Eigen::Vector4d(1, 1, 1, 300));
   ASSERT_TRUE(live.wait_for_matched(1, 10s));
+  for (auto until = std::chrono::steady_clock::now() + 10s; !host_sees_live && std::chrono::steady_clock::now() < until;)
+    std::this_thread::sleep_for(5ms);
+  ASSERT_TRUE(host_sees_live);
+  // Fast DDS pairs the writer right after it tells of the discovery, in
+  // the same thread: a moment covers it.
+  std::this_thread::sleep_for(200ms);
   publisher.publish_step(step(0, 10, -5));
   publisher.publish_step(step(1, 30, -29.5));
   RunSummaryRecord summary;

@@ -441,6 +441,63 @@ TEST(DdsSecurityLink, AReadOnlyToolCannotCommandTheArm) {
   EXPECT_EQ(world->stop(), 0) << read(dir / "world.log");
 }
 
+// The e-stop on a secured link: mid-move, cgda-estop with the operator
+// identity (allowed to write */estop and nothing else) stops the secured
+// world's arm, which holds short of its target and refuses the host's next
+// command; the read-only tool identity cannot even send it.
+TEST(DdsSecurityLink, TheOperatorsEstopHoldsTheSecuredArmMidMove) {
+  const fs::path dir = scratch("estop");
+  const fs::path certs = make_certs(dir);
+  if (rerun_in_namespace()) return;
+  const int domain = test_domain::kSecurityEstop;
+  const auto world = secured_world(dir, certs, domain);
+  ASSERT_TRUE(world->running());
+  const Participant host(secured(certs, "host", domain));
+  Subscriber<msg::JointState> states(host, "teo/rightArm/state", Qos::sensor());
+  Publisher<msg::JointCommand> commands(host, "teo/rightArm/command", Qos::command());
+  const auto first = states.wait_for_newer(0, 30s);
+  ASSERT_TRUE(first.has_value()) << read(dir / "world.log");
+  ASSERT_TRUE(commands.wait_for_matched(1, 20s));
+  const std::vector<double> start = arm_of(first->data);
+  std::vector<double> target = start;
+  target[3] += 0.8;  // the elbow, 0.8 rad at 0.1 rad/s: 8 s, time for two secured tools to join
+  msg::JointCommand slow = arm_command(1, target);
+  slow.max_velocity(0.1);
+  ASSERT_TRUE(commands.write(slow));
+  std::this_thread::sleep_for(500ms);
+
+  const std::string estop = std::string(CGDA_ESTOP) + " -d " + std::to_string(domain) + " --security-dir " +
+                            certs.string() + " --timeout 20";
+  const auto refused = test::run(estop + " --identity tool --source tool 2>&1", 60);
+  // The tool may write nothing: DDS Security refuses the writer itself.
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, AllOf(HasSubstr("topic not found in allow rule"),
+                                    HasSubstr("'teo/estop': could not create a writer")));
+  const auto engaged = test::run(estop + " --source operator 2>&1", 60);  // the operator identity by default
+  ASSERT_EQ(engaged.exit_code, 0) << engaged.output << read(dir / "world.log");
+  EXPECT_THAT(engaged.output, HasSubstr("teo/estop engaged"));
+
+  // Braked to a stop (at most 0.1 rad/s, 20 rad/s^2: well within 0.5 s),
+  // short of the target, and it stays there.
+  std::this_thread::sleep_for(500ms);
+  const auto held = states.latest();
+  ASSERT_TRUE(held.has_value());
+  std::this_thread::sleep_for(1s);
+  const auto later = states.latest();
+  ASSERT_TRUE(later.has_value());
+  EXPECT_LT(max_difference(arm_of(later->data), arm_of(held->data)), 1e-9) << read(dir / "world.log");
+  EXPECT_GT(std::abs(arm_of(later->data)[3] - target[3]), 0.2) << "the arm went on to its target";
+  EXPECT_GT(std::abs(arm_of(later->data)[3] - start[3]), 0.03) << "the arm never moved";
+  // Commands are refused while it is engaged.
+  ASSERT_TRUE(commands.write(arm_command(2, target)));
+  std::this_thread::sleep_for(1s);
+  EXPECT_LT(max_difference(arm_of(states.latest()->data), arm_of(later->data)), 1e-9);
+  EXPECT_EQ(world->stop(), 0);
+  const std::string log = read(dir / "world.log");
+  EXPECT_THAT(log, AllOf(HasSubstr("e-stop 'operator' from"), HasSubstr("the e-stop is engaged")));
+  EXPECT_THAT(log, ::testing::Not(HasSubstr("e-stop 'tool' from")));
+}
+
 // The secured paint run: cgda-world (paint-world-secure.toml) and cgda-host
 // (paint-teo-secure.toml) with the certificates of $CGDA_SECURITY_DIR; the
 // run completes with every goal reached, the tool identity follows the
@@ -467,7 +524,8 @@ TEST(DdsSecurityLink, TheSecuredPaintRunCompletes) {
   const json teo = json::parse(read(dir / "teo.json"));
   std::cout << "secured paint run: " << teo.at("steps").size() << " motor executions, goals "
             << teo.at("goals_reached") << " of " << teo.at("n_goals") << "\n";
-  EXPECT_EQ(teo.at("goals_reached"), teo.at("n_goals")) << host_log;
+  // The host's verdict (paint.toml's 5 %): at least 10 of 13, as embedded.
+  EXPECT_GE(teo.at("goals_reached").get<int>(), 10) << host_log;
   EXPECT_GT(teo.at("steps").size(), 0u);
   // The tool read the summary; the unauthenticated echo saw nothing (exit 1).
   const std::string summary = read(dir / "summary.jsonl");

@@ -57,6 +57,7 @@ TEST(DdsTypes, EveryTypeRoundTrips) {
   msg::JointCommand command;
   command.part("leftArm");
   command.id(42);
+  command.move(5);
   command.names({"l_elbow_pitch"});
   command.positions({-0.7});
   command.max_velocity(0.35);

@@ -6,7 +6,7 @@ target_include_directories(docs_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/framewo
 target_compile_definitions(docs_test PRIVATE CGDA_BENCHMARKS_BUILT=$<BOOL:${CGDA_BUILD_BENCHMARKS}>)
 # It runs the tools and loads every reference plugin: build them first.
 file(GLOB _tool_sources ${PROJECT_SOURCE_DIR}/framework/apps/*.cc ${PROJECT_SOURCE_DIR}/framework/dds/apps/*.cc
-     ${PROJECT_SOURCE_DIR}/framework/dds/bench/*.cc)
+     ${PROJECT_SOURCE_DIR}/framework/dds/bench/*.cc ${PROJECT_SOURCE_DIR}/plugins/simbody/probe/*.cc)
 foreach(_src IN LISTS _tool_sources)
   get_filename_component(_tool ${_src} NAME_WE)
   if(TARGET ${_tool})

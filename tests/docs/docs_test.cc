@@ -146,7 +146,7 @@ std::vector<Check> write_configs(const fs::path& configs) {
   write(configs / "paint-keys.toml",
         "extends = \"paint.toml\"\n"
         "[plugins]\npaths = []\n"
-        "[run]\nprogress = [\"painted_percent\"]\n"
+        "[run]\nprogress = [\"painted_percent\"]\ndivergence_warn = [3.0]\n"
         "[dds]\n" + dds_keys +
         "[dds.security]\ndir = \"security\"\nidentity = \"host\"\nidentity_ca = \"security/ca.cert.pem\"\n"
         "identity_certificate = \"security/host.cert.pem\"\nprivate_key = \"security/host.key.pem\"\n"
@@ -446,10 +446,11 @@ TEST(ConfigReference, HoldsEveryReferencePluginsDeclaredKeys) {
   fs::remove_all(tmp);
 }
 
-// Every tool: framework/apps/*.cc, framework/dds/apps/*.cc, framework/dds/bench/*.cc.
+// Every tool: framework/apps/*.cc, framework/dds/apps/*.cc, framework/dds/bench/*.cc,
+// and the tools a plugin ships (plugins/simbody/probe/*.cc).
 std::vector<std::string> tools() {
   std::vector<std::string> out;
-  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench"}) {
+  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench", "plugins/simbody/probe"}) {
     if (!fs::is_directory(kRepo / dir)) continue;
     for (const auto& e : fs::directory_iterator(kRepo / dir))
       if (e.path().extension() == ".cc") out.push_back(e.path().stem().string());

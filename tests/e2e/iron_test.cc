@@ -50,9 +50,14 @@ TEST(IronOet, PressesAboutThirtyNewtonsAndReachesTheFinalGoal) {
     return s.move.goal == 5 && s.features[3] <= -25.0;
   });
   EXPECT_TRUE(pressed_at_goal_5);
-  // The final goal was reached: the last perception localizes at X_8 and
-  // OET stopped before otc.
-  EXPECT_EQ(report.goals_reached, 9);
+  // The host's verdict (3 cm, 10 N): the final goal is reached and OET
+  // stopped before otc. Goal 7, the press's release (Fz -11.9 N), is not:
+  // the iron has left the board there (Fz +5.8 N, no contact), which the
+  // old count ("the last perception localizes at X_9": 9 of 9) hid.
+  ASSERT_EQ(report.goals.size(), 9u);
+  EXPECT_TRUE(report.goals[8].reached);
+  EXPECT_FALSE(report.goals[6].reached);
+  EXPECT_GE(report.goals_reached, 6);
   EXPECT_EQ(report.steps.back().move.goal, 8);
   // Window 1: every goal is aimed at in order, none skipped.
   for (std::size_t k = 1; k < report.steps.size(); ++k) {

@@ -82,7 +82,7 @@ TEST(Mind, FeaturePluginsInTheMindGiveTheSameRunAsTheSimulatorsState) {
 // 'tx' from its state"); simbody now reports every wrench axis of its
 // sensor, and the two paths agree in the probe states.
 TEST(Mind, ATorqueAxisServesTheMind) {
-  Host h = host("iron.toml", {model_of("tx"), "action.scales=[1.0]", "action.units=[\"N m\"]",
+  Host h = host("iron.toml", {model_of("tx"), "action.scales=[1.0]", "action.tolerance=[0.1]", "action.units=[\"N m\"]",
                               "features=[{plugin=\"wrench_axis\",axis=\"tx\"}]", "strategy.plugin=iet"});
   ASSERT_EQ(h.feature_paths().size(), 1u);
   EXPECT_TRUE(h.feature_paths()[0].mind_by_simulator);
@@ -109,7 +109,7 @@ std::string elbow_model() {
 }
 
 TEST(Mind, AFeatureTheSimulatorDoesNotNameServesTheMindThroughItsPlugin) {
-  Host h = host("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.units=[\"m\",\"m\",\"m\"]",
+  Host h = host("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.tolerance=[0.03,0.03,0.03]", "action.units=[\"m\",\"m\",\"m\"]",
                               kElbow, "strategy.plugin=iet"});
   ASSERT_EQ(h.feature_paths().size(), 1u);
   EXPECT_FALSE(h.feature_paths()[0].mind_by_simulator);
@@ -150,11 +150,28 @@ TEST(Mind, PaintedAreaInTheMindSeesWhatTheSimulatorCounts) {
   EXPECT_EQ(*a.discrepancy, *b.discrepancy);
 }
 
+// A vision plugin that misreads paint (it never finds a cell saturated
+// enough) agrees with the simulator on a clean wall and disagrees as soon
+// as the brush paints: the probe's moves are chosen to paint, so it is
+// caught at assembly, said, and serves the mind; the shipped one agrees.
+TEST(Mind, AVisionPluginThatMisreadsPaintIsCaughtByAProbeStateWithPaint) {
+  Host misreads = host("paint.toml", {"features[0].saturation_threshold=254"});
+  ASSERT_EQ(misreads.feature_paths().size(), 1u);
+  EXPECT_FALSE(misreads.feature_paths()[0].mind_by_simulator);
+  std::string warnings;
+  for (const auto& w : misreads.warnings()) warnings += w + "\n";
+  EXPECT_THAT(warnings, AllOf(HasSubstr("features[0].plugin"), HasSubstr("'painted_percent' is"),
+                              HasSubstr("but 0 by the plugin after probe move"), HasSubstr("the plugin serves the mind")));
+  Host shipped = host("paint.toml", {});
+  EXPECT_TRUE(shipped.feature_paths()[0].mind_by_simulator);
+  for (const auto& w : shipped.warnings()) EXPECT_THAT(w, ::testing::Not(HasSubstr("'painted_percent' is")));
+}
+
 TEST(Mind, AskingForTheSimulatorsStateItDoesNotHaveIsAnError) {
   std::string elbow = kElbow;
   elbow.insert(elbow.size() - 2, ",mind=\"simulator\"");
   const std::string e =
-      error_of("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.units=[\"m\",\"m\",\"m\"]", elbow});
+      error_of("iron.toml", {elbow_model(), "action.scales=[1.0,1.0,1.0]", "action.tolerance=[0.03,0.03,0.03]", "action.units=[\"m\",\"m\",\"m\"]", elbow});
   EXPECT_THAT(e, AllOf(HasSubstr("features[0].mind"), HasSubstr("does not report (elbow_x, elbow_y, elbow_z)"),
                        HasSubstr("fz")));
 }

@@ -31,6 +31,15 @@ int painted_column(const RunReport& r) {
 }
 
 // The painted wall at the end, read by name from the report's final features.
+// Each goal's verdict, for a failure's message.
+std::string report_goals(const RunReport& r) {
+  std::string out;
+  for (const GoalRecord& g : r.goals)
+    out += "goal " + std::to_string(g.goal + 1) + (g.reached ? " reached" : " not reached") +
+           (g.error.size() ? " (error " + std::to_string(g.error[0]) + ")" : " (no move)") + "; ";
+  return out;
+}
+
 double painted(const RunReport& r) {
   const FinalFeature* f = r.final_feature("painted_percent");
   if (f == nullptr) {
@@ -56,7 +65,13 @@ TEST_P(PaintSeeds, OetPaintsAtLeastNinetyPercent) {
   for (const auto& step : report.steps) evaluations += step.move.evaluations;
   EXPECT_EQ(evaluations, report.evaluations);
   EXPECT_LE(report.evaluations, 30 * 10 * (10 + 1));
-  EXPECT_EQ(report.goals_reached, 13);  // ended at the final goal
+  // The host's verdict (tolerance 5 %): at least 10 of 13; X_1, where the
+  // wall starts, is no move's goal, so at most 12. The final goal is one.
+  EXPECT_GE(report.goals_reached, 10) << report_goals(report);
+  EXPECT_LE(report.goals_reached, 12);
+  ASSERT_EQ(report.goals.size(), 13u);
+  EXPECT_FALSE(report.goals[0].reached);
+  EXPECT_TRUE(report.goals[12].reached) << report_goals(report);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PaintSeeds, ::testing::Values(1, 2, 3));

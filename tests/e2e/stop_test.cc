@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -174,10 +175,37 @@ TEST(Stop, SigintMidRunWritesTheIncompleteReportAndExits130) { stop_mid_run(SIGI
 
 TEST(Stop, SigtermMidRunWritesTheIncompleteReportAndExits143) { stop_mid_run(SIGTERM, "SIGTERM"); }
 
+// The other signals a terminal, a shell or a timer sends by default keep
+// the record too, each exiting 128 + its number.
+TEST(Stop, SighupMidRunWritesTheIncompleteReportAndExits129) { stop_mid_run(SIGHUP, "SIGHUP"); }
+
+TEST(Stop, SigquitMidRunWritesTheIncompleteReportAndExits131) { stop_mid_run(SIGQUIT, "SIGQUIT"); }
+
+TEST(Stop, Sigusr1MidRunWritesTheIncompleteReportAndExits138) { stop_mid_run(SIGUSR1, "SIGUSR1"); }
+
+TEST(Stop, SigalrmMidRunWritesTheIncompleteReportAndExits142) { stop_mid_run(SIGALRM, "SIGALRM"); }
+
 // FTE evolves the whole trajectory before its first move (here up to
 // 100000 generations of 10 candidates, 13 mental moves each): a stop
 // during the evolution takes effect at the next generation, with no motor
 // execution.
+// `cgda-host ... | head -1`: the first progress line is read, then stdout
+// is closed. The next line's EPIPE (SIGPIPE is ignored) stops the run in
+// order: the report is written, incomplete, the reason said, and the
+// status is the one a SIGPIPE gives (141).
+TEST(Stop, AClosedStdoutStopsTheRunAndKeepsTheRecord) {
+  const fs::path dir = scratch("closed_stdout");
+  std::string command = "cd '" + dir.string() + "' && '" + kHost.string() + "'";
+  for (const auto& a : long_oet_run()) command += " '" + a + "'";
+  command += " 2> stderr.txt | head -1 > first.txt; echo ${PIPESTATUS[0]} > status.txt\n";
+  std::ofstream(dir / "run.sh") << command;
+  ASSERT_EQ(std::system(("bash '" + (dir / "run.sh").string() + "'").c_str()), 0);
+  EXPECT_THAT(read(dir / "first.txt"), HasSubstr("[oet] goal"));
+  EXPECT_EQ(read(dir / "status.txt"), "141\n") << read(dir / "stderr.txt");
+  EXPECT_THAT(read(dir / "stderr.txt"), HasSubstr("its progress output was closed (EPIPE)"));
+  expect_incomplete_record(dir, "stopped by its progress output was closed", true);
+}
+
 TEST(Stop, AStopDuringALongEvolutionEndsAtTheNextGeneration) {
   const fs::path dir = scratch("fte");
   Child host(dir, {"--config", (kConfigs / "paint.toml").string(), "--no-dds", "--set", "strategy.plugin=fte",

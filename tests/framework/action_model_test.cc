@@ -100,7 +100,7 @@ TEST(ReadDemonstration, MissingFile) {
   const std::string msg = error_of([] { read_demonstration("no/such/demo.csv", {2}); });
   EXPECT_THAT(msg, AllOf(HasSubstr("no/such/demo.csv"), HasSubstr("no such file")));
   TempDir dir;
-  EXPECT_THAT(error_of([&] { read_demonstration(dir.path(), {2}); }), HasSubstr("is a directory"));
+  EXPECT_THAT(error_of([&] { read_demonstration(dir.path(), {2}); }), HasSubstr("is a folder"));
 }
 
 TEST(ReadDemonstration, EmptyFile) {

@@ -464,14 +464,42 @@ TEST_F(HostTest, CliDescribe) {
   EXPECT_THAT(o.err, AllOf(HasSubstr("rejected"), HasSubstr("ABI version 999")));
 }
 
+// The simulator's state serves a feature in the mind only where it agrees
+// with the plugin in every probe state. A plugin that disagrees only away
+// from the initial state and the middle of the gene box (the first joint
+// beyond 35 deg of j1's [-30, 60]) is caught by a later probe move, said,
+// and serves the mind itself; one that always agrees is left to the state.
+TEST_F(HostTest, AFeatureThatDisagreesAwayFromTheProbedStartIsNeverServedSilently) {
+  HostOptions wrong;
+  wrong.overrides = {"features[0].wrong_beyond_deg=35"};
+  const Host h = Host::from_config(write_config(), wrong);
+  ASSERT_EQ(h.feature_paths().size(), 1u);
+  EXPECT_FALSE(h.feature_paths()[0].mind_by_simulator);
+  std::string said;
+  for (const auto& w : h.warnings()) said += w + "\n";
+  EXPECT_THAT(said, AllOf(HasSubstr("'reach' is"), HasSubstr("after probe move 4 of 7"),
+                          HasSubstr("the plugin serves the mind")));
+  HostOptions right;
+  right.overrides = {"features[0].wrong_beyond_deg=100"};
+  const Host agreed = Host::from_config(write_config(), right);
+  EXPECT_TRUE(agreed.feature_paths()[0].mind_by_simulator);
+  for (const auto& w : agreed.warnings()) EXPECT_THAT(w, ::testing::Not(HasSubstr("'reach' is")));
+}
+
 TEST_F(HostTest, PluginTablesAreCheckedAgainstTheDeclarations) {
   // A key the test strategy does not declare: the error names the key and
   // the strategy's keys, before the plugin is made.
   EXPECT_THAT(error_of([&] { Host::from_config(write_config("[strategy.teststrategy]\ntcc = 3\n")); }),
               AllOf(HasSubstr("key 'strategy.teststrategy.tcc': strategy 'teststrategy' takes no key 'tcc'"),
                     HasSubstr("did you mean 'tc'?"), HasSubstr("its keys: tc, tcf, target")));
-  // Its own sub-table is merged over [strategy].
-  Host h = Host::from_config(write_config("[strategy.teststrategy]\ntc = 0\n"));
+  // Its own sub-table is merged with [strategy]; a key in both is said
+  // twice, an error naming both; the --set of one copy wins.
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config("[strategy.teststrategy]\ntc = 0\n")); }),
+              AllOf(HasSubstr("key 'strategy.tc': also given as 'strategy.teststrategy.tc'"),
+                    HasSubstr("key 'strategy.teststrategy.tc')")));
+  HostOptions options;
+  options.overrides = {"strategy.teststrategy.tc=0"};
+  Host h = Host::from_config(write_config(), options);
   EXPECT_EQ(h.run().evaluations, 4 * 6);  // tc = 0: only each goal's initial population
 }
 

@@ -73,12 +73,60 @@ TEST_F(PluginTableTest, SwitchingThePluginLeavesTheOtherSubTablesUnread) {
   EXPECT_NO_THROW(config.check_all_used());  // [strategy.oet] is oet's: not unknown to iet
 }
 
-TEST_F(PluginTableTest, TheSubTableWins) {
+// A key in both the shared table and the plugin's own sub-table is said
+// twice: an error naming both places, never one value silently ignored.
+TEST_F(PluginTableTest, AKeyInBothTheTableAndTheSubTableIsAnErrorNamingBoth) {
   const Config config =
       Config::parse("[strategy]\nplugin = \"oet\"\ntc = 300\n[strategy.oet]\ntc = 90\n", "run.toml");
-  const Config own = plugin_table(loader_, PluginKind::strategy, config.section("strategy"));
-  EXPECT_EQ(own.get_int("tc"), 90);
-  EXPECT_NO_THROW(config.check_all_used());  // the overridden tc is not an unknown key
+  EXPECT_THAT(error_of([&] { plugin_table(loader_, PluginKind::strategy, config.section("strategy")); }),
+              AllOf(HasSubstr("run.toml:3:1: key 'strategy.tc': also given as 'strategy.oet.tc'"),
+                    HasSubstr("(run.toml:5:1: key 'strategy.oet.tc')"), HasSubstr("give the key in one table")));
+  // A sub-table of a plugin that does not run holds its own keys: no clash.
+  const Config other =
+      Config::parse("[strategy]\nplugin = \"iet\"\ntc = 300\n[strategy.oet]\ntc = 90\n", "run.toml");
+  EXPECT_EQ(plugin_table(loader_, PluginKind::strategy, other.section("strategy")).get_int("tc"), 300);
+}
+
+// The same after `extends`: the files make one config first.
+TEST_F(PluginTableTest, AKeyInBothTablesAcrossExtendsIsAnError) {
+  const test::TempDir dir;
+  dir.write("base.toml", "[optimizer]\nplugin = \"sst\"\n[optimizer.sst]\ntournament = 3\n");
+  const Config config =
+      Config::load(dir.write("run.toml", "extends = \"base.toml\"\n[optimizer]\ntournament = 4\n"));
+  EXPECT_THAT(error_of([&] { plugin_table(loader_, PluginKind::optimizer, config.section("optimizer")); }),
+              AllOf(HasSubstr("key 'optimizer.tournament': also given as 'optimizer.sst.tournament'"),
+                    HasSubstr("base.toml")));
+}
+
+// A --set of one copy is this run's word: it wins and is checked like any
+// value, so an out-of-range --set is refused, never ignored.
+TEST_F(PluginTableTest, ASetOfTheSharedKeyWinsOverTheSubTableAndIsChecked) {
+  const char* text = "[optimizer]\nplugin = \"sst\"\n[optimizer.sst]\ntournament = 3\n";
+  Config config = Config::parse(text, "run.toml");
+  config.set("optimizer.tournament", "4");
+  const Config own = plugin_table(loader_, PluginKind::optimizer, config.section("optimizer"));
+  EXPECT_EQ(own.get_int("tournament"), 4);
+  EXPECT_NO_THROW(config.check_all_used());
+
+  Config bad = Config::parse(text, "run.toml");
+  bad.set("optimizer.tournament", "-1");
+  const Config bad_own = plugin_table(loader_, PluginKind::optimizer, bad.section("optimizer"));
+  EXPECT_THAT(error_of([&] { bad_own.get_int("tournament", 2, 2, 1000); }),
+              AllOf(HasSubstr("--set optimizer.tournament"), HasSubstr("-1")));
+
+  // A --set of the sub-table's copy wins over the shared one.
+  Config own_set = Config::parse("[optimizer]\nplugin = \"sst\"\ntournament = 3\n", "run.toml");
+  own_set.set("optimizer.sst.tournament", "5");
+  EXPECT_EQ(plugin_table(loader_, PluginKind::optimizer, own_set.section("optimizer")).get_int("tournament"), 5);
+  EXPECT_NO_THROW(own_set.check_all_used());
+
+  // Both given with --set: said twice again.
+  Config both = Config::parse(text, "run.toml");
+  both.set("optimizer.tournament", "4");
+  both.set("optimizer.sst.tournament", "5");
+  EXPECT_THAT(error_of([&] { plugin_table(loader_, PluginKind::optimizer, both.section("optimizer")); }),
+              AllOf(HasSubstr("--set optimizer.tournament: also given as 'optimizer.sst.tournament' (--set "),
+                    HasSubstr("or --set it once")));
 }
 
 TEST_F(PluginTableTest, AnotherStrategysKeyInTheTableSaysWhereItBelongs) {

@@ -40,12 +40,12 @@ TEST(ReadTermination, DeclaresWhatItReads) {
 }
 
 TEST(GoalByGoalOptions, ReadsScaleByAndReinitialise) {
-  const auto defaults = GoalByGoalOptions::read(Config::parse("", "strategy.toml"));
+  const auto defaults = read_keys<GoalByGoalOptions>(Config::parse("", "strategy.toml"));
   EXPECT_FALSE(defaults.scale_by.has_value());
   EXPECT_FALSE(defaults.reinitialise);
   EXPECT_EQ(defaults.per_goal(10).max_generations, 30);  // tc / n
   const auto config = Config::parse("tc = 100\nscale_by = 4\nreinitialise = true\n", "strategy.toml");
-  const auto o = GoalByGoalOptions::read(config);
+  const auto o = read_keys<GoalByGoalOptions>(config);
   EXPECT_NO_THROW(config.check_all_used());
   EXPECT_EQ(o.scale_by, 4);
   EXPECT_TRUE(o.reinitialise);
@@ -55,7 +55,7 @@ TEST(GoalByGoalOptions, ReadsScaleByAndReinitialise) {
 TEST(ReadTermination, BadValuesNameTheKey) {
   for (const char* bad : {"tc = -1", "tcf = 0", "target_fitness = \"x\"", "scale_by = 0", "reinitialise = 3"}) {
     try {
-      GoalByGoalOptions::read(Config::parse(bad, "strategy.toml"));
+      read_keys<GoalByGoalOptions>(Config::parse(bad, "strategy.toml"));
       FAIL() << bad;
     } catch (const Error& e) {
       const std::string key = std::string(bad).substr(0, std::string(bad).find(' '));

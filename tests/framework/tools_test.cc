@@ -347,7 +347,7 @@ TEST_F(Tools, RecognizeErrors) {
   };
   expect_error({"--observed", "observed.txt"}, "--model is required");
   expect_error({"--model", "goals.txt"}, "--observed is required");
-  expect_error({"--model", "nope.txt", "--observed", "observed.txt"}, "nope.txt: cannot open action model file");
+  expect_error({"--model", "nope.txt", "--observed", "observed.txt"}, "nope.txt: cannot read action model file");
   expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--mode", "dtw"}, "--mode");
   expect_error({"--model", "goals.txt", "--observed", "observed.txt", "--scales", "1"},
                "--scales: 1 scales given for 2 features");
@@ -417,7 +417,8 @@ TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = read_file(tmp_.path() / "out" / "table.md");
   EXPECT_THAT(md, HasSubstr("| Strategy | Evaluations | Fitness f | DTW discrepancy | RIT mean [s] | "
-                            "RIT median [s] | Goals reached | reach | first |\n"));
+                            "RIT median [s] | Goals reached | reach | first | reach mean \\|error\\| | "
+                            "reach max \\|error\\| | first mean \\|error\\| | first max \\|error\\| |\n"));
   // Evaluations are whole numbers; the seeds and the config are named.
   EXPECT_THAT(md, ContainsRegex("\\| TESTSTRATEGY \\| [0-9]+ ± [0-9]+ \\| [0-9]+\\.[0-9]{2} ± "));
   EXPECT_THAT(md, HasSubstr("Runs: seed 1 (`--first-seed 1`, `--repetitions 1`)"));
@@ -427,11 +428,14 @@ TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
   const auto header = csv_row(csv, 0);
   const auto values = csv_row(csv, 1);
   ASSERT_EQ(header.size(), values.size());
-  ASSERT_EQ(header.size(), 17u);
+  ASSERT_EQ(header.size(), 25u);
   EXPECT_EQ(header[13], "reach_mean");
   EXPECT_EQ(header[14], "reach_sd");
   EXPECT_EQ(header[15], "first_mean");
   EXPECT_EQ(header[16], "first_sd");
+  EXPECT_EQ(header[17], "reach_abs_error_mean_mean");
+  EXPECT_EQ(header[19], "reach_abs_error_max_mean");
+  EXPECT_EQ(header[24], "first_abs_error_max_sd");
   // One run: the mean is the run's final value, as its report has it.
   const std::string report = read_file(tmp_.path() / "out" / "runs" / "teststrategy-1.json");
   const double reach = number_after(report, "{\"name\": \"reach\", \"value\": ");
@@ -439,7 +443,18 @@ TEST_F(Experiment, TablesHaveAColumnPerFeatureNamedByIt) {
   EXPECT_NEAR(std::stod(values[13]), reach, 1e-8 * std::abs(reach));
   EXPECT_EQ(values[14], "0");
   EXPECT_NEAR(std::stod(values[15]), first, 1e-8 * std::abs(first));
+  // The whole trajectory's error: the largest |error| over the goals, as
+  // the report's goal records have it; the mean is no larger.
+  double largest = 0;
+  for (std::size_t at = report.find("\"error\": {\"reach\": "); at != std::string::npos;
+       at = report.find("\"error\": {\"reach\": ", at + 1))
+    largest = std::max(largest, std::abs(number_after(report.substr(at), "\"error\": {\"reach\": ")));
+  EXPECT_GT(largest, 0.0);
+  EXPECT_NEAR(std::stod(values[19]), largest, 1e-8 * largest);
+  EXPECT_LE(std::stod(values[17]), std::stod(values[19]));
   EXPECT_TRUE(fs::exists(tmp_.path() / "out" / "goals.png"));
+  // The mind against the world: the test strategy predicts nothing, so no plot.
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "mind.png"));
   // The SVG beside it: a document with a band per strategy and its note.
   const std::string svg = read_file(tmp_.path() / "out" / "goals.svg");
   EXPECT_THAT(svg, StartsWith("<?xml"));
@@ -460,7 +475,8 @@ TEST_F(Experiment, UnitsLabelTheFeatures) {
                        tmp_.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(read_file(tmp_.path() / "out" / "table.md"),
-              AllOf(HasSubstr("| reach [m] | first |\n"), HasSubstr("Runs: seeds 1\u20132")));
+              AllOf(HasSubstr("| reach [m] | first | reach mean \\|error\\| [m] | reach max \\|error\\| [m] |"),
+                    HasSubstr("Runs: seeds 1\u20132")));
   EXPECT_THAT(read_file(tmp_.path() / "out" / "goals.svg"), AllOf(HasSubstr(">reach [m]<"), HasSubstr(">first<")));
   // One unit a feature: a wrong count is the config's error.
   text.replace(text.find("units = "), std::string("units = [\"m\", \"\"]").size(), "units = [\"m\"]");
@@ -472,13 +488,29 @@ TEST_F(Experiment, UnitsLabelTheFeatures) {
   EXPECT_THAT(bad.err, HasSubstr("expected 2 units (one per feature: reach, first), found 1"));
 }
 
+// A strategy named twice, or a --set run.seed that --first-seed would
+// override, is refused before the first run, never tabulated.
+TEST_F(Experiment, RefusesARepeatedStrategyAndASetSeed) {
+  const Result twice = run("cgda-experiment",
+                           {"--config", write_config().string(), "--strategies", "teststrategy,teststrategy", "-r",
+                            "1", "--quiet", "--out", "out"},
+                           tmp_.path());
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_THAT(twice.err, HasSubstr("--strategies teststrategy,teststrategy: 'teststrategy' is named twice"));
+  const Result seed = experiment({"--out", "out2", "--set", "run.seed=5"});
+  EXPECT_EQ(seed.status, 2);
+  EXPECT_THAT(seed.err, AllOf(HasSubstr("--set run.seed=5"), HasSubstr("give --first-seed instead")));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "table.md"));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out2" / "table.md"));
+}
+
 TEST_F(Experiment, FeaturesNamesTheColumns) {
   const Result r = experiment({"--out", "out", "--features", "first"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = read_file(tmp_.path() / "out" / "table.md");
-  EXPECT_THAT(md, HasSubstr("| Goals reached | first |\n"));
+  EXPECT_THAT(md, HasSubstr("| Goals reached | first | first mean \\|error\\| | first max \\|error\\| |\n"));
   EXPECT_THAT(md, Not(HasSubstr("reach |")));
-  EXPECT_EQ(csv_row(read_file(tmp_.path() / "out" / "table.csv"), 0).back(), "first_sd");
+  EXPECT_EQ(csv_row(read_file(tmp_.path() / "out" / "table.csv"), 0).back(), "first_abs_error_max_sd");
 
   const Result bad = experiment({"--out", "out2", "--features", "first,reech"});
   EXPECT_EQ(bad.status, 2);

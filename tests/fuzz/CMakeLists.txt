@@ -5,7 +5,7 @@
 #  - with the tests (any compiler): fuzz_replay_<target>, which runs the
 #    target once on each seed of corpus/<target>/ and each saved crash of
 #    regressions/<target>/; ctest runs it as fuzz.replay.<target>.
-set(CGDA_FUZZ_TARGETS config demonstration action_model urdf world cdr)
+set(CGDA_FUZZ_TARGETS config demonstration action_model urdf world cdr deep)
 
 function(cgda_fuzz_links exe target)
   target_link_libraries(${exe} PRIVATE cgda cgda_warnings)

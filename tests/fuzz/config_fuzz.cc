@@ -61,12 +61,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   attempt([&] {
     Config c = Config::load(main_file);
     if (parts.size() > 2) {
-      for (std::string_view line : cgda::fuzz::split(parts[2], "\n")) {
-        const std::string assignment(line);
-        const std::size_t eq = assignment.find('=');
-        if (eq != std::string::npos && eq != 0)
-          attempt([&] { c.set(assignment.substr(0, eq), assignment.substr(eq + 1)); });
-      }
+      // One line at a time through the tools' own --set parser, so that a
+      // refused line leaves the others applied.
+      for (std::string_view line : cgda::fuzz::split(parts[2], "\n"))
+        attempt([&] { c.apply_sets({std::string(line)}); });
     }
     walk(c, 0);
   });

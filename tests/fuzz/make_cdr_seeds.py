@@ -64,7 +64,7 @@ def joint_state():
 
 
 def joint_command():
-    return Cdr().stamp().string("rightArm").u64(8).strings(ARM).doubles([0.1, -0.2, 0.35]).f64(0.5)
+    return Cdr().stamp().string("rightArm").u64(8).u32(3).strings(ARM).doubles([0.1, -0.2, 0.35]).f64(0.5)
 
 
 def wrench():
@@ -82,7 +82,7 @@ def feature_vector():
 
 def execution_progress():
     c = Cdr().stamp().string("paint").string("oet").u32(3).i32(2).i32(13).i64(420).i64(140)
-    return c.f64(1.25).f64(0.003).strings(["painted_percent"]).doubles([17.2])
+    return c.f64(1.25).f64(0.003).strings(["painted_percent"]).doubles([17.2]).doubles([-0.4])
 
 
 def run_summary():

@@ -25,7 +25,7 @@ class TestRobot final : public Robot {
             {}};
   }
   const std::vector<std::string>& joint_names() const override { return joints_; }
-  void execute(std::span<const double> target) override {
+  void execute(std::span<const double> target, std::uint32_t /*move*/) override {
     require(target.size() == joints_.size(),
             fmt::format("testrobot: expected {} joint targets, found {}", joints_.size(), target.size()));
     if (fail_after_ >= 0 && moves_ >= fail_after_)

@@ -50,7 +50,6 @@ class TestStrategy final : public Strategy {
       now = context.execute(move);
       result.evaluations += evolved.evaluations;
       result.fitness = evolved.fitness;
-      ++result.goals_reached;
     }
     return result;
   }

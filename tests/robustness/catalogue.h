@@ -36,11 +36,18 @@ void with_configs(const fs::path& dir);
 // 50 MiB of 'x': a token no message may echo whole (made only when the
 // case runs, so that the table itself stays small).
 void write(const fs::path& dir, const std::string& name, const std::string& text);
+// Makes DIR/name (folders made) a FIFO: an input that would hang a reader
+// that opened it, or wait for a writer.
+void fifo(const fs::path& dir, const std::string& name);
 inline const std::string kHuge = "@HUGE@";
+// The same with 8 MiB: a token in a config, whose reader refuses a file of
+// more than 16 MiB (cgda/input_file.h) before it parses it.
+inline const std::string kLarge = "@LARGE@";
 // A toy run config (the test plugins: fast) in DIR/toy.toml and its model.
 void toy_config(const fs::path& dir, const std::string& extra = {});
 
 inline constexpr std::size_t kHugeBytes = 50u << 20;
+inline constexpr std::size_t kLargeBytes = 8u << 20;
 
 std::vector<Case> config_cases();     // configs and --set: integers, NaN, genes, limits, parts
 std::vector<Case> file_cases();       // models, demonstrations, worlds, URDFs, long tokens

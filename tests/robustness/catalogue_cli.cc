@@ -81,6 +81,42 @@ std::vector<Case> cli_cases() {
                    2,
                    "found \"w{80}\u2026\\(100000 bytes\\)\"",
                    with_configs});
+  // ---- values that must never be taken silently (the second round)
+  c.push_back(usage("estop_timeout_nan", "cgda-estop", {"--timeout", "nan"},
+                    R"(--timeout: expected a finite number of seconds in \(0, 3600\], found nan)"));
+  c.push_back(usage("estop_timeout_beyond_the_cap", "cgda-estop", {"--timeout", "1e10"},
+                    R"(--timeout: expected a finite number of seconds in \(0, 3600\], found 1e10)"));
+  for (const auto& [tag, value] : std::vector<std::pair<std::string, std::string>>{{"negative", "-1"},
+                                                                                 {"beyond_int", "4294967299"}}) {
+    c.push_back(Case{"host_set_shadowed_by_a_sub_table_" + tag,
+                     "cgda-host",
+                     {"--config", "configs/paint.toml", "--no-dds", "--quiet", "--set", "optimizer.tournament=" + value},
+                     2,
+                     R"(--set optimizer.tournament: expected an integer in \[3, 10000\], found )" + value,
+                     with_configs});
+  }
+  c.push_back(Case{"host_key_in_a_table_and_its_sub_table",
+                   "cgda-host",
+                   {"--check", "--config", "configs/twice.toml"},
+                   2,
+                   R"(key 'optimizer.tournament': also given as 'optimizer.sst.tournament')",
+                   [](const fs::path& dir) {
+                     with_configs(dir);
+                     write(dir, "configs/twice.toml", "extends = \"paint.toml\"\n[optimizer]\ntournament = 4\n");
+                   }});
+  c.push_back(Case{"experiment_strategy_twice",
+                   "cgda-experiment",
+                   {"--config", "configs/paint.toml", "--strategies", "oet,oet", "--out", "out"},
+                   2,
+                   R"('oet' is named twice)",
+                   with_configs});
+  c.push_back(Case{"experiment_set_seed_beside_first_seed",
+                   "cgda-experiment",
+                   {"--config", "configs/paint.toml", "--strategies", "oet", "--first-seed", "3", "--set",
+                    "run.seed=5", "--out", "out"},
+                   2,
+                   R"(--set run.seed=5: the runs' seeds are --first-seed)",
+                   with_configs});
   // ---- outputs: never destroyed
   // A refused run leaves an existing report as it was.
   c.push_back(Case{"refused_run_keeps_the_old_report",
@@ -108,7 +144,7 @@ std::vector<Case> cli_cases() {
                    R"(pipe: .*(FIFO|expected a regular file))",
                    [](const fs::path& dir) {
                      toy_config(dir);
-                     ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
+                     fifo(dir, "pipe");
                    }});
   // Onto a symlink: written through (the report in its target) or refused
   // with a message naming it; the link itself is never replaced.
@@ -160,6 +196,32 @@ std::vector<Case> cli_cases() {
                      write(dir, "d/1.txt", "0 0 1\n0 1 nan\n");
                      write(dir, "model.txt", "old model\n");
                    }});
+  // ---- Every tool's inputs through the one opener: a FIFO or a device is
+  // refused by kind (it would hang the tool or fill its memory).
+  const auto pipe = [](const fs::path& dir) { fifo(dir, "pipe"); };
+  c.push_back(Case{"world_config_is_a_fifo", "cgda-world", {"--check", "--config", "pipe"}, 2,
+                   R"(pipe: cannot read config file: it is a FIFO)", pipe});
+  c.push_back(Case{"experiment_config_is_a_fifo", "cgda-experiment", {"--config", "pipe", "--out", "out"}, 2,
+                   R"(pipe: cannot read config file: it is a FIFO)", pipe});
+  c.push_back(Case{"probe_config_is_a_fifo", "cgda-probe", {"--config", "pipe", "--joints", "0,0,0"}, 2,
+                   R"(pipe: cannot read config file: it is a FIFO)", pipe});
+  c.push_back(Case{"recognize_model_is_a_fifo", "cgda-recognize", {"--model", "pipe", "--observed", "o.txt"}, 1,
+                   R"(pipe: cannot read action model file: it is a FIFO)",
+                   [pipe](const fs::path& dir) {
+                     pipe(dir);
+                     write(dir, "o.txt", "1\n2\n");
+                   }});
+  c.push_back(Case{"recognize_observed_is_dev_zero", "cgda-recognize", {"--model", "m.txt", "--observed", "/dev/zero"},
+                   1, R"(/dev/zero: cannot read action model file: it is a character device)",
+                   [](const fs::path& dir) { write(dir, "m.txt", "1\n2\n"); }});
+  c.push_back(Case{"generalize_demonstration_is_dev_zero", "cgda-generalize", {"--tmin", "1", "/dev/zero:2"}, 1,
+                   R"(/dev/zero: cannot read demonstration file: it is a character device)"});
+  c.push_back(Case{"world_set_without_a_value", "cgda-world",
+                   {"--check", "--config", "configs/paint-world.toml", "--set", "robot.max_velocity"}, 2,
+                   R"(--set robot.max_velocity: expected KEY=VALUE)", with_configs});
+  c.push_back(Case{"report_onto_the_urdf", "cgda-host",
+                   {"--check", "--config", "configs/paint.toml", "--report", "configs/teo/teo.urdf"}, 2,
+                   R"(configs/teo/teo.urdf: cannot write the run report: it is the input)", with_configs});
   return c;
 }
 

@@ -30,21 +30,25 @@ std::vector<Case> config_cases() {
   std::vector<Case> c;
   // ---- integers: range-checked in 64 bits, the value as written
   c.push_back(check("set_population_2pow32_plus_10", {"--set", "optimizer.population=4294967306"},
-                    R"(--set optimizer.population: expected an integer in \[2, 1000000\], found 4294967306)"));
+                    R"(--set optimizer.population: expected an integer in \[2, 10000\], found 4294967306)"));
+  // A population that would make a stop slow (the first generation
+  // evaluates all of it): past the cap.
+  c.push_back(check("set_population_past_its_cap", {"--set", "optimizer.population=10001"},
+                    R"(--set optimizer.population: expected an integer in \[2, 10000\], found 10001)"));
   c.push_back(check("set_otc_2pow32_plus_1", {"--set", "strategy.oet.otc=4294967297"},
                     R"(--set strategy.oet.otc: expected an integer in \[1, 1000000\], found 4294967297)"));
   c.push_back(check("set_population_int64_max", {"--set", "optimizer.population=9223372036854775807"},
-                    R"(expected an integer in \[2, 1000000\], found 9223372036854775807)"));
+                    R"(expected an integer in \[2, 10000\], found 9223372036854775807)"));
   c.push_back(check("set_population_beyond_int64", {"--set", "optimizer.population=99999999999999999999"},
                     R"(--set optimizer.population: expected an integer in the 64-bit range .*, found 99999999999999999999)"));
   c.push_back(check("set_population_negative", {"--set", "optimizer.population=-3"},
-                    R"(expected an integer in \[2, 1000000\], found -3)"));
+                    R"(expected an integer in \[2, 10000\], found -3)"));
   c.push_back(check("set_population_float", {"--set", "optimizer.population=10.5"},
-                    R"(--set optimizer.population: expected an integer in \[2, 1000000\], found float 10.5)"));
+                    R"(--set optimizer.population: expected an integer in \[2, 10000\], found float 10.5)"));
   c.push_back(check("set_population_word", {"--set", "optimizer.population=ten"},
                     R"(--set optimizer.population: expected an integer .*found string "ten")"));
   c.push_back(check("set_tournament_2pow31", {"--set", "optimizer.sst.tournament=2147483648"},
-                    R"(--set optimizer.sst.tournament: expected an integer in \[3, 1000000\], found 2147483648)"));
+                    R"(--set optimizer.sst.tournament: expected an integer in \[3, 10000\], found 2147483648)"));
   c.push_back(check("set_tc_2pow32", {"--set", "strategy.tc=4294967296"},
                     R"(--set strategy.tc: expected an integer in \[0, 1000000\], found 4294967296)"));
   c.push_back(check("set_seed_negative", {"--set", "run.seed=-1"},
@@ -53,7 +57,7 @@ std::vector<Case> config_cases() {
                     R"(--set dds.domain: expected an integer in \[0, 232\], found 4294967296)"));
   c.push_back(check_file("file_population_hex_2pow32",
                          "extends = \"paint.toml\"\n[optimizer]\npopulation = 0x10000000A\n",
-                         R"(bad.toml:3:1: key 'optimizer.population': expected an integer in \[2, 1000000\], found 0x10000000A)"));
+                         R"(bad.toml:3:1: key 'optimizer.population': expected an integer in \[2, 10000\], found 0x10000000A)"));
   c.push_back(check_file("file_population_beyond_int64", "extends = \"paint.toml\"\n[optimizer]\npopulation = 99999999999999999999\n",
                          R"(bad.toml:3:.*TOML syntax error)"));
   // ---- NaN and infinity where a finite number is meant

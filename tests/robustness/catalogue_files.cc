@@ -1,5 +1,10 @@
 // Files read by the tools: action models, demonstrations, worlds, URDFs,
 // and 50 MiB tokens, which no message may echo whole.
+#include <sys/stat.h>
+
+#include <fstream>
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include "catalogue.h"
@@ -18,6 +23,17 @@ Case check_with(std::string name, std::string file, std::string text, std::vecto
           [file, text](const fs::path& dir) {
             with_configs(dir);
             write(dir, "configs/" + file, text);
+          }};
+}
+
+// cgda-host --check on the copied configs/paint.toml with `extra`, where
+// `file` (relative to configs/) is a FIFO.
+Case check_with_fifo(std::string name, std::string file, std::vector<std::string> extra, std::string error) {
+  std::vector<std::string> args = {"--check", "--config", "configs/paint.toml"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {std::move(name), "cgda-host", std::move(args), 2, std::move(error), [file](const fs::path& dir) {
+            with_configs(dir);
+            fifo(dir, "configs/" + file);
           }};
 }
 
@@ -70,6 +86,26 @@ std::string urdf(const std::string& joint_type, const std::string& limit) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"arm\"/>\n"
          "  <joint name=\"j\" type=\"" + joint_type + "\">\n    <parent link=\"base\"/>\n    <child link=\"arm\"/>\n"
          "    <axis xyz=\"0 0 1\"/>\n    " + limit + "\n  </joint>\n</robot>\n";
+}
+
+// A URDF whose one link has `inertial` inside <inertial>.
+std::string urdf_with_inertial(const std::string& inertial) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"arm\">\n"
+         "    <inertial>" + inertial + "</inertial>\n  </link>\n"
+         "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"base\"/>\n    <child link=\"arm\"/>\n"
+         "    <axis xyz=\"0 0 1\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"
+         "  </joint>\n</robot>\n";
+}
+
+// A URDF of one chain of `joints` revolute joints.
+std::string urdf_chain(int joints) {
+  std::string out = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"l0\"/>\n";
+  for (int k = 1; k <= joints; ++k)
+    out += "  <link name=\"l" + std::to_string(k) + "\"/>\n  <joint name=\"j" + std::to_string(k) +
+           "\" type=\"revolute\"><parent link=\"l" + std::to_string(k - 1) + "\"/><child link=\"l" +
+           std::to_string(k) + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+           "velocity=\"1\"/></joint>\n";
+  return out + "</robot>\n";
 }
 
 }  // namespace
@@ -156,18 +192,151 @@ std::vector<Case> file_cases() {
                          R"(teo/bad.urdf: revolute joint 'j' needs <limit lower upper> with finite lower <= upper)"));
   c.push_back(check("urdf_missing", {"--set", "simulator.model=\"teo/none.urdf\""},
                     R"(--set simulator.model: file not found: .*teo/none.urdf)"));
-  // ---- 50 MiB tokens in a config
+  // ---- 8 MiB tokens in a config (a 50 MiB file is past the config cap)
   c.push_back(check_with("config_huge_string", "bad.toml",
-                         "extends = \"paint.toml\"\n[action]\ndtw = \"" + kHuge + "\"\n",
+                         "extends = \"paint.toml\"\n[action]\ndtw = \"" + kLarge + "\"\n",
                          {},
-                         "key 'action.dtw': expected one of 'independent', 'multivariate', found \"x{80}\u2026\\(52428800 bytes\\)\"",
+                         "key 'action.dtw': expected one of 'independent', 'multivariate', found \"x{80}\u2026\\(8388608 bytes\\)\"",
                          "configs/bad.toml"));
-  c.push_back(check_with("config_huge_key", "bad.toml", "extends = \"paint.toml\"\n[run]\n" + kHuge + " = 1\n",
-                         {}, "key 'run.x{76}\u2026\\(52428804 bytes\\)': unknown key",
+  c.push_back(check_with("config_huge_key", "bad.toml", "extends = \"paint.toml\"\n[run]\n" + kLarge + " = 1\n",
+                         {}, "key 'run.x{76}\u2026\\(8388612 bytes\\)': unknown key",
                          "configs/bad.toml"));
-  c.push_back(check_with("config_huge_bare_word", "bad.toml", "[run]\nseed = " + kHuge + "\n",
+  c.push_back(check_with("config_huge_bare_word", "bad.toml", "[run]\nseed = " + kLarge + "\n",
                          {}, R"(bad.toml:2:.*TOML syntax error)",
                          "configs/bad.toml"));
+  // Outputs onto what the run read (every file the host loaded, not only
+  // the config): refused before anything is written, --check included.
+  c.push_back(check("report_onto_the_action_model", {"--report", "configs/models/paint.txt"},
+                    R"(configs/models/paint.txt: cannot write the run report: it is the input)"));
+  c.push_back(check("report_onto_the_world", {"--report", "configs/worlds/paint.toml"},
+                    R"(configs/worlds/paint.toml: cannot write the run report: it is the input)"));
+  c.push_back(check("log_onto_the_urdf", {"--log", "configs/teo/teo.urdf"},
+                    R"(configs/teo/teo.urdf: cannot write the step log: it is the input)"));
+  c.push_back(Case{"report_onto_the_extended_config",
+                   "cgda-host",
+                   {"--check", "--config", "configs/paint-misplaced.toml", "--report", "configs/paint.toml"},
+                   2,
+                   R"(configs/paint.toml: cannot write the run report: it is the input)",
+                   with_configs});
+  // Inputs that are not regular files: refused by kind, never read (a FIFO
+  // would wait for a writer, /dev/zero fill memory).
+  c.push_back(Case{"config_is_a_fifo",
+                   "cgda-host",
+                   {"--check", "--config", "pipe.toml"},
+                   2,
+                   R"(pipe.toml: cannot read config file: it is a FIFO)",
+                   [](const fs::path& dir) { fifo(dir, "pipe.toml"); }});
+  c.push_back(Case{"config_is_dev_zero",
+                   "cgda-host",
+                   {"--check", "--config", "/dev/zero"},
+                   2,
+                   R"(/dev/zero: cannot read config file: it is a character device)"});
+  c.push_back(Case{"extends_a_fifo",
+                   "cgda-host",
+                   {"--check", "--config", "configs/bad.toml"},
+                   2,
+                   R"(pipe.toml: cannot read config file: it is a FIFO)",
+                   [](const fs::path& dir) {
+                     with_configs(dir);
+                     write(dir, "configs/bad.toml", "extends = \"pipe.toml\"\n");
+                     fifo(dir, "configs/pipe.toml");
+                   }});
+  c.push_back(check_with_fifo("world_is_a_fifo", "worlds/pipe.toml",
+                              {"--set", "simulator.world=\"worlds/pipe.toml\"", "--set",
+                               "robot.simulator.world=\"worlds/pipe.toml\""},
+                              R"(pipe.toml: cannot read config file: it is a FIFO)"));
+  c.push_back(check("urdf_is_dev_zero", {"--set", "simulator.model=\"/dev/zero\""},
+                    R"(/dev/zero: cannot read the robot model \(URDF\): it is a character device)"));
+  c.push_back(check_with_fifo("action_model_is_a_fifo", "models/pipe.txt", {"--set", "action.model=\"models/pipe.txt\""},
+                              R"(pipe.txt: cannot read action model file: it is a FIFO)"));
+  c.push_back(Case{"demonstration_is_a_fifo",
+                   "cgda-generalize",
+                   {"--tmin", "1", "d/*.txt:2"},
+                   1,
+                   R"(2.txt: cannot read demonstration file: it is a FIFO)",
+                   [](const fs::path& dir) {
+                     write(dir, "d/1.txt", "0 0 1\n0 1 2\n0 2 3\n0 3 4\n");
+                     fifo(dir, "d/2.txt");
+                   }});
+  c.push_back(Case{"config_larger_than_its_cap",
+                   "cgda-host",
+                   {"--check", "--config", "big.toml"},
+                   2,
+                   R"(big.toml: cannot read config file: larger than the 16 MiB a config file may have)",
+                   [](const fs::path& dir) { write(dir, "big.toml", "# " + std::string(17u << 20, 'x') + "\n"); }});
+  // ---- Depth and range limits (docs/robustness.md): each refused in
+  // cgda's words before a recursive parser or the simulator sees it.
+  const std::string inertia = "<inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/>";
+  const std::vector<std::string> bad_urdf = {"--set", "simulator.model=\"teo/bad.urdf\""};
+  c.push_back(check_with("urdf_mass_nan", "teo/bad.urdf", urdf_with_inertial("<mass value=\"nan\"/>" + inertia),
+                         bad_urdf, R"(teo/bad.urdf: link 'arm': <mass value> must be a finite number of kg > 0, found (nan|0))"));
+  c.push_back(check_with("urdf_mass_inf", "teo/bad.urdf", urdf_with_inertial("<mass value=\"inf\"/>" + inertia),
+                         bad_urdf, R"(teo/bad.urdf: link 'arm': <mass value> must be a finite number of kg > 0, found (inf|0))"));
+  c.push_back(check_with("urdf_mass_negative", "teo/bad.urdf", urdf_with_inertial("<mass value=\"-2\"/>" + inertia),
+                         bad_urdf, R"(teo/bad.urdf: link 'arm': <mass value> must be a finite number of kg > 0, found -2)"));
+  c.push_back(check_with("urdf_mass_with_a_unit", "teo/bad.urdf",
+                         urdf_with_inertial("<mass value=\"0.8kg\"/>" + inertia), bad_urdf,
+                         R"(teo/bad.urdf: (not a valid URDF|link 'arm': <mass value> must be a finite number of kg > 0))"));
+  c.push_back(check_with("urdf_inertia_zero", "teo/bad.urdf",
+                         urdf_with_inertial("<mass value=\"1\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+                                            "iyz=\"0\" izz=\"0.1\"/>"),
+                         bad_urdf, R"(teo/bad.urdf: link 'arm': <inertia> must be finite, with ixx, iyy, izz > 0)"));
+  c.push_back(check_with("urdf_chain_of_5000_joints", "teo/bad.urdf", urdf_chain(5000), bad_urdf,
+                         R"(teo/bad.urdf: not a robot model cgda takes: more than 4096 joints)"));
+  c.push_back(check_with("urdf_50000_nested_elements", "teo/bad.urdf",
+                         "<?xml version=\"1.0\"?>\n<robot name=\"r\">" + [] {
+                           std::string open, close;
+                           for (int k = 0; k < 50000; ++k) {
+                             open += "<a>";
+                             close += "</a>";
+                           }
+                           return open + close;
+                         }() + "</robot>\n",
+                         bad_urdf, R"(teo/bad.urdf:2: not a valid URDF: elements nested more than 64 deep)"));
+  c.push_back(check_with("config_key_of_50000_parts", "bad.toml",
+                         "extends = \"paint.toml\"\n[run]\n" + [] {
+                           std::string key = "a";
+                           for (int k = 0; k < 50000; ++k) key += ".a";
+                           return key;
+                         }() + " = 1\n",
+                         {}, R"(bad.toml:3: TOML nested more than 64 deep \(a key of more than 64 dotted parts)",
+                         "configs/bad.toml"));
+  c.push_back(check_with("config_arrays_nested_10000_deep", "bad.toml",
+                         "[run]\nx = " + std::string(10000, '[') + std::string(10000, ']') + "\n", {},
+                         R"(bad.toml:2: TOML nested more than 64 deep)", "configs/bad.toml"));
+  c.push_back(check("set_value_nested_10000_deep", {"--set", "run.x=" + std::string(10000, '[') + std::string(10000, ']')},
+                    R"(--set run.x: the value is nested more than 64 deep)"));
+  c.push_back(check_with("model_of_one_goal", "models/paint.txt", "# features: painted_percent\n10\n", {},
+                         R"(key 'action.model': expected an action model of at least 2 goals .*found 1 goal x 1 feature)"));
+  c.push_back(check("scale_that_makes_every_distance_vanish", {"--set", "action.scales=[1e308]"},
+                    R"(key 'action.scales\[0\]': a scale of 1e\+308 makes 'painted_percent' .* vanish in every distance)"));
+  c.push_back(check("scale_that_makes_a_feature_dominate", {"--set", "action.scales=[1e-300]"},
+                    R"(key 'action.scales\[0\]': a scale of 1e-300 makes 'painted_percent' .* dominate in every distance)"));
+  // ---- Plugin libraries: checked before they are mapped, and the first
+  // of a name on the path is the one meant (never replaced by the build
+  // tree's of the same name).
+  const auto plugin_case = [](std::string name, std::string error, std::function<void(const fs::path&)> make) {
+    return Case{std::move(name), "cgda-host",
+                {"--check", "--config", "configs/paint.toml", "--set", "plugins.paths=[\"p\"]"}, 2,
+                std::move(error), [make](const fs::path& dir) {
+                  with_configs(dir);
+                  fs::create_directories(dir / "configs/p");
+                  make(dir / "configs/p/libcgda_plugin_sst.so");
+                }};
+  };
+  c.push_back(plugin_case("plugin_truncated_first_on_the_path",
+                          R"(optimizer plugin 'sst': library .*p/libcgda_plugin_sst.so rejected: truncated: 4096 bytes, its headers need [0-9]+ \(it comes first on the plugin path\))",
+                          [](const fs::path& file) {
+                            const std::string lib =
+                                test::read_file(fs::path(CGDA_BINARY_DIR) / "lib/cgda/plugins/libcgda_plugin_sst.so");
+                            std::ofstream(file, std::ios::binary) << lib.substr(0, 4096);
+                          }));
+  c.push_back(plugin_case("plugin_fifo_first_on_the_path",
+                          R"(optimizer plugin 'sst': library .*p/libcgda_plugin_sst.so rejected: it is a FIFO, not a library)",
+                          [](const fs::path& file) { fifo(file.parent_path(), file.filename().string()); }));
+  c.push_back(plugin_case("plugin_not_elf_first_on_the_path",
+                          R"(optimizer plugin 'sst': library .*p/libcgda_plugin_sst.so rejected: not an ELF shared library)",
+                          [](const fs::path& file) { std::ofstream(file) << "not a library\n"; }));
   return c;
 }
 

@@ -1,7 +1,12 @@
 // What the catalogue's cases share: copies of the repository's configs, a
 // toy run config, files written on the fly.
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "catalogue.h"
 
@@ -12,9 +17,21 @@ void write(const fs::path& dir, const std::string& name, const std::string& text
   fs::create_directories(file.parent_path());
   std::ofstream out(file, std::ios::binary);
   std::size_t from = 0;
-  for (std::size_t at; (at = text.find(kHuge, from)) != std::string::npos; from = at + kHuge.size())
-    out << text.substr(from, at - from) << std::string(kHugeBytes, 'x');
+  for (;;) {
+    const std::size_t huge = text.find(kHuge, from), large = text.find(kLarge, from);
+    const std::size_t at = std::min(huge, large);
+    if (at == std::string::npos) break;
+    const bool is_huge = at == huge;
+    out << text.substr(from, at - from) << std::string(is_huge ? kHugeBytes : kLargeBytes, 'x');
+    from = at + (is_huge ? kHuge : kLarge).size();
+  }
   out << text.substr(from);
+}
+
+void fifo(const fs::path& dir, const std::string& name) {
+  const fs::path file = dir / name;
+  fs::create_directories(file.parent_path());
+  ASSERT_EQ(::mkfifo(file.c_str(), 0644), 0) << file;
 }
 
 void with_configs(const fs::path& dir) {

@@ -6,23 +6,30 @@
 #include <random>
 
 #include <cgda/error.h>
+#include <cgda/options.h>
 #include <cgda/optimizer.h>
 
 namespace {
 
 class RandomSearch final : public cgda::Optimizer {
  public:
-  // Read every key here: the host reports keys nobody read as unknown.
-  explicit RandomSearch(const cgda::Config& config)
-      : samples_(config.get_int_as<int>("samples", 10, 1, 100000)) {}
+  // Every key, declared once (cgda/options.h): the member holds the
+  // default, visit() names the key with its meaning and range. The same
+  // visit reads the config (the host reports keys nobody read as unknown)
+  // and declares the keys for describe().
+  struct Options {
+    int samples = 10;
+    void visit(cgda::Keys& keys) {
+      keys("samples", samples, "candidates per generation", {.min = 1, .max = 100000});
+    }
+  };
 
-  // Every key the constructor reads, declared: the host checks a config
-  // against this before the plugin is made, and `cgda-host --describe
-  // random_search` prints it.
+  explicit RandomSearch(const cgda::Config& config) : samples_(cgda::read_keys<Options>(config).samples) {}
+
+  // The host checks a config against this before the plugin is made, and
+  // `cgda-host --describe random_search` prints it.
   static cgda::PluginDescription describe() {
-    return {"Samples the bounds uniformly (a plugin template)",
-            {{"samples", "integer", "10", "", "candidates per generation, 1 to 100000", false}},
-            {}};
+    return {"Samples the bounds uniformly (a plugin template)", cgda::declared_keys<Options>(), {}};
   }
 
   void start(const cgda::Bounds& bounds, std::uint64_t seed) override {

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <csignal>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -22,7 +21,8 @@
 #include <fmt/format.h>
 
 #include "cli.h"
-#include "cgda/config.h"
+#include "signal_stop.h"
+#include "tool_participant.h"
 #include "cgda/dds/json.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/ros2.h"
@@ -38,7 +38,6 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::duration<double> kWarnAfter{3.0};
 std::atomic<bool> interrupted{false};
 
-extern "C" void on_signal(int) { interrupted = true; }
 
 // Sink for JSON lines: counts, stops at the wanted count, wakes the main thread.
 class Printer {
@@ -340,30 +339,20 @@ int main(int argc, char** argv) {
   app.add_option("--type", type, "DDS type name, when discovery does not tell it (e.g. cgda::msg::JointState)");
   app.add_option("--config,-c", config_file, "TOML file whose [dds] table sets up the participant");
   std::string security_dir, identity;
-  app.add_option("--security-dir", security_dir,
-                 "Join a DDS Security domain with the files scripts/make-dds-security.sh made in DIR\n"
-                 "(default: env CGDA_SECURITY_DIR when --identity is given); replaces --config's [dds.security]");
-  app.add_option("--identity", identity, "DDS Security identity in the security folder (default: tool, read-only)");
+  cgda::dds::tools::add_security_options(app, security_dir, identity, "--config's [dds.security]", "tool, read-only");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   if (list == !topic.empty()) {
     std::cerr << "cgda-echo: give either --list or a TOPIC (see --help)\n";
     return 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // The stop signals (signal_stop.h): blocked before any DDS thread, taken
+  // by a thread of their own that asks the loop to end as on --duration.
+  cgda::cli::SignalStop signals("cgda-echo", "stopping (send it again to exit at once)");
+  signals.on_stop([](const std::string&) { interrupted = true; });
   try {
-    cgda::dds::ParticipantOptions options;
-    if (!config_file.empty()) {
-      const auto config = cgda::Config::load(config_file);
-      if (auto dds = config.optional_section("dds")) {
-        options = cgda::dds::ParticipantOptions::from_config(*dds);
-        dds->check_all_used();
-      }
-    }
-    if (domain) options.domain_id = domain;
-    if (auto security = cgda::dds::SecurityFiles::from_options(security_dir, identity, "tool"))
-      options.security = security;
+    cgda::dds::ParticipantOptions options =
+        cgda::dds::tools::participant_options(config_file, domain, security_dir, identity, "tool");
     options.name = "cgda-echo";
     Discovery discovery;
     options.on_endpoint = [&discovery](const cgda::dds::DiscoveredEndpoint& e) { discovery.on_endpoint(e); };

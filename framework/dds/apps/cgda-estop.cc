@@ -3,6 +3,7 @@
 // The robot side holds every joint on it and refuses commands until a
 // release; after the release it still holds until a new command.
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -13,9 +14,18 @@
 #include "cli.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/publisher.h"
+#include "tool_participant.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/topics.h"
 #include "cgda/error.h"
+
+namespace {
+
+// The longest --timeout: an e-stop that waits longer for its robot side is
+// not one; the cap also keeps the wait a finite duration.
+constexpr double kMaxTimeout_s = 3600;
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -29,22 +39,43 @@ int main(int argc, char** argv) {
   std::string source = "cgda-estop";
   double timeout_s = 5;
   std::optional<int> domain;
+  std::string config_file, security_dir, identity;
   app.add_flag("--release", release, "Release the e-stop instead of engaging it");
   app.add_option("--robot", robot, "The robot's topic prefix (default: teo, topic teo/estop)");
   app.add_option("--source", source, "Who sends it, for the robot side's log (default: cgda-estop)");
-  app.add_option("--timeout", timeout_s, "Seconds to wait for a robot side to read it (default: 5)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--domain,-d", domain, "DDS domain id (default: env CGDA_DOMAIN, else 0)")
+  app.add_option("--timeout", timeout_s,
+                 fmt::format("Seconds to wait for a robot side to read it, finite, > 0 and at most {} (default: 5)",
+                             kMaxTimeout_s))
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            double v = 0;
+            try {
+              v = std::stod(text);
+            } catch (...) {
+              return "expected a number of seconds, found '" + text + "'";
+            }
+            if (!std::isfinite(v) || !(v > 0) || v > kMaxTimeout_s)
+              return fmt::format("expected a finite number of seconds in (0, {}], found {}", kMaxTimeout_s, text);
+            return {};
+          },
+          "SECONDS"));
+  app.add_option("--domain,-d", domain, "DDS domain id (default: the --config [dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
+  app.add_option("--config,-c", config_file,
+                 "TOML file whose [dds] table sets up the participant, [dds.security] included (e.g. the\n"
+                 "robot side's configs/paint-world-secure.toml)");
+  cgda::dds::tools::add_security_options(app, security_dir, identity, "--config's [dds.security]",
+                                         "operator, allowed to write */estop and nothing else");
   app.footer(
       "Exit status: 0 when a reader of ROBOT/estop acknowledged it; 1 when none did within --timeout;\n"
-      "2 for a bad command line. The participant is localhost-only.\n"
-      "Example: cgda-estop --source operator; cgda-estop --release");
+      "2 for a bad command line, config or security folder. The participant is localhost-only.\n"
+      "Examples: cgda-estop --source operator; cgda-estop --release;\n"
+      "  cgda-estop --security-dir certs --identity operator  (a secured robot, docs/dds.md)");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
   try {
-    cgda::dds::ParticipantOptions options;
-    options.domain_id = domain;
+    cgda::dds::ParticipantOptions options =
+        cgda::dds::tools::participant_options(config_file, domain, security_dir, identity, "operator");
     options.name = "cgda_estop";
     const cgda::dds::Participant participant(options);
     const std::string topic = cgda::dds::topics::estop(robot);

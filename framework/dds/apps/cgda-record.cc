@@ -25,7 +25,6 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -43,6 +42,8 @@
 #include <fmt/format.h>
 
 #include "cli.h"
+#include "signal_stop.h"
+#include "tool_participant.h"
 #include "record_ros2.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
@@ -68,7 +69,6 @@ using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
 std::atomic<bool> stop_requested{false};
-extern "C" void on_signal(int) { stop_requested = true; }
 
 using cgda::record::JointColumns;
 using cgda::record::Refusals;
@@ -443,10 +443,7 @@ int main(int argc, char** argv) {
                  "else 0)")
       ->check(CLI::Range(0, dds::kMaxDomainId));
   std::string security_dir, identity;
-  app.add_option("--security-dir", security_dir,
-                 "Join a DDS Security domain with the files scripts/make-dds-security.sh made in DIR\n"
-                 "(default: env CGDA_SECURITY_DIR when --identity is given); replaces [robot.dds.security]");
-  app.add_option("--identity", identity, "DDS Security identity in the security folder (default: tool, read-only)");
+  cgda::dds::tools::add_security_options(app, security_dir, identity, "[robot.dds.security]", "tool, read-only");
   app.footer(
       "Column names go to stderr. The participant is the framework's localhost-only one, DDS domain\n"
       "--domain, else (--features) the config's [robot.dds] domain, else CGDA_DOMAIN, else 0 (a ROS 2 --topic:\n"
@@ -459,8 +456,10 @@ int main(int argc, char** argv) {
     std::cerr << "cgda-record: error: expected --topic TOPIC or --features CONFIG (run with --help for usage)\n";
     return kUsage;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // The stop signals (signal_stop.h): blocked before any DDS thread, taken
+  // by a thread of their own that asks the loop to end as on --duration.
+  cgda::cli::SignalStop signals("cgda-record", "stopping (send it again to exit at once)");
+  signals.on_stop([](const std::string&) { stop_requested = true; });
   auto start = Clock::now();  // --features: restarted at the first sample
   auto finished = [&](const Sink& sink) {
     if (stop_requested) return true;

@@ -2,8 +2,6 @@
 // simulator world served on the topics of the real TEO (docs/topics.md).
 // The world is cgda::dds::WorldServer (cgda/dds/world_server.h); this is its
 // command line, signals and exit status.
-#include <atomic>
-#include <csignal>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -15,19 +13,13 @@
 #include <fmt/format.h>
 
 #include "cli.h"
+#include "signal_stop.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/world_server.h"
 #include "cgda/error.h"
 
 namespace {
-
-// The world a signal stops, from the handlers' installation until it is
-// gone (a lock-free atomic: signal-safe to read).
-std::atomic<cgda::dds::WorldServer*> running_world{nullptr};
-extern "C" void on_signal(int) {
-  if (auto* world = running_world.load()) world->request_stop();
-}
 
 // Exit status: 0 ok (stopped by --duration or a signal), 1 the world
 // failed while running, 2 the config or the command line is wrong.
@@ -52,7 +44,7 @@ int main(int argc, char** argv) {
   double duration_s = 0;
   std::vector<std::string> overrides;
   app.add_option("--config,-c", config_file, "The world config (TOML), e.g. configs/paint-world.toml")->required();
-  app.add_option("--duration,-t", duration_s, "Stop after S seconds (default: run until SIGINT or SIGTERM)")
+  app.add_option("--duration,-t", duration_s, "Stop after S seconds (default: run until SIGINT, SIGTERM, SIGHUP or another stop signal)")
       ->check(cgda::cli::kSeconds);
   std::optional<int> domain;
   app.add_option("--domain,-d", domain, "DDS domain id (default: the config's [dds] domain, else env CGDA_DOMAIN, else 0)")
@@ -90,16 +82,18 @@ int main(int argc, char** argv) {
                                q.required ? "(required)" : q.default_value.value_or("(optional)"));
   };
 
+  // SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGALRM: blocked from here,
+  // before the world's DDS threads exist, and taken by a thread of its own
+  // (signal_stop.h) that stops the world in order: its last line and the
+  // hold are said, as on --duration. One that comes while loading stops
+  // the world as soon as it runs.
+  std::optional<cgda::cli::SignalStop> signals;
+  if (!check) signals.emplace("cgda-world", "stopping (send it again to exit at once)");
+
   std::unique_ptr<cgda::dds::WorldServer> world;
   try {
     cgda::Config config = cgda::Config::load(config_file);
-    for (const auto& assignment : overrides) {
-      const std::size_t eq = assignment.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw cgda::Error(fmt::format("--set {}: expected KEY=VALUE (e.g. --set robot.max_velocity=3), found no '='",
-                                      cgda::cli::excerpt(assignment)));
-      config.set(assignment.substr(0, eq), assignment.substr(eq + 1));
-    }
+    config.apply_sets(overrides);
     cgda::dds::WorldServerOptions options;
     options.duration_s = duration_s;
     options.domain_id = domain;
@@ -115,9 +109,7 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  running_world = world.get();
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  signals->on_stop([&world](const std::string&) { world->request_stop(); });
   std::cerr << "[cgda-world] " << world->describe() << std::endl;
   int status = 0;
   try {
@@ -126,6 +118,6 @@ int main(int argc, char** argv) {
     std::cerr << "cgda-world: error: " << e.what() << "\n";
     status = kRunFailed;
   }
-  running_world = nullptr;
+  signals->on_stop(nullptr);  // no stop may reach the world once it is being torn down
   return status;
 }

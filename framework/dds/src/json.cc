@@ -27,7 +27,7 @@ void to_json(nlohmann::json& j, const JointState& v) {
 }
 
 void to_json(nlohmann::json& j, const JointCommand& v) {
-  j = {{"stamp", v.stamp()}, {"part", v.part()},   {"id", v.id()},
+  j = {{"stamp", v.stamp()}, {"part", v.part()},   {"id", v.id()}, {"move", v.move()},
        {"names", v.names()}, {"positions", numbers(v.positions())}, {"max_velocity", number(v.max_velocity())}};
 }
 
@@ -57,7 +57,8 @@ void to_json(nlohmann::json& j, const ExecutionProgress& v) {
        {"fitness", number(v.fitness())},
        {"rit_s", number(v.rit_s())},
        {"feature_names", v.feature_names()},
-       {"features", numbers(v.features())}};
+       {"features", numbers(v.features())},
+       {"divergence", numbers(v.divergence())}};
 }
 
 void to_json(nlohmann::json& j, const FinalFeature& v) {

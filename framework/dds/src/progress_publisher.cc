@@ -114,6 +114,9 @@ void ProgressPublisher::publish_step(const StepRecord& step) {
   sample.rit_s(step.rit_s);
   sample.feature_names(impl_->feature_names);
   sample.features(std::vector<double>(step.features.data(), step.features.data() + m));
+  // The world against the mind (no NaN on the wire: a non-finite one is left out).
+  if (step.divergence.size() == m && step.divergence.allFinite())
+    sample.divergence(std::vector<double>(step.divergence.data(), step.divergence.data() + m));
   require(impl_->progress_writer.write(sample), "progress publisher: DDS refused the progress sample on '" +
                                                     std::string(topics::kProgress) + "'");
   impl_->write_json(impl_->ros2_progress_writer, sample, topics::kRos2Progress);

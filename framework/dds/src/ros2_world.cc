@@ -119,7 +119,12 @@ Ros2World::Ros2World(const Participant& participant, Ros2Options options, std::v
           return;
         }
         ++accepted_;
-        fresh_ = std::move(checked);  // a newer trajectory replaces the one being followed
+        // A newer trajectory replaces the one being followed; one that was
+        // replaced before the loop took it is still a move (ended at once),
+        // so that the count is one a trajectory, whatever the loop's timing.
+        if (fresh_ && fresh_writer_ == sample.writer && !fresh_->points.empty() && !fresh_->same_path(checked))
+          ++superseded_;
+        fresh_ = std::move(checked);
         fresh_writer_ = sample.writer;
       });
 }
@@ -158,15 +163,31 @@ bool Ros2World::steer(std::chrono::steady_clock::time_point now, const std::vect
                       std::ostream& log) {
   const auto controller = trajectories_->pinned_writer();
   std::optional<Trajectory> fresh;
+  int superseded = 0;
   {
     std::lock_guard lock(mutex_);
+    superseded = std::exchange(superseded_, 0);
     for (const auto& [n, why] : refusals_) log << fmt::format("[cgda-world] warning: {} ({} refused so far)\n", why, n);
     refusals_.clear();
     fresh.swap(fresh_);
     if (fresh && fresh_writer_ != controller) fresh.reset();
   }
   if (fresh) {
-    if (in_progress_) ++ended_;  // a newer trajectory ends the one before
+    // A newer trajectory ends the one before, unless it is the same path
+    // again while the arm is not at its end (the ros2 plugin
+    // resends it when the arm stopped short, e.g. after a hold): then the
+    // move goes on, counted once. The same path once the arm is at its end
+    // is the host's next move (a retry that chose the same target), though
+    // the world may still be letting the last one rest.
+    bool at_end = !active_.points.empty();
+    for (std::size_t k = 0; at_end && k < active_.joints.size(); ++k) {
+      const auto i = static_cast<std::size_t>(active_.joints[k]);
+      const auto& [lo, hi] = limits_[i];
+      at_end = q[i] == std::clamp(active_.points.back().positions[k], lo, hi);
+    }
+    const bool resent = in_progress_ && !at_end && fresh->same_path(active_);
+    if (in_progress_ && !resent) ++ended_;
+    ended_ += superseded;
     active_ = std::move(*fresh);
     next_ = 0;
     if (active_.points.empty()) {

@@ -56,6 +56,15 @@ struct Trajectory {
     double time_s = 0;              // time_from_start
   };
   std::vector<Point> points;  // empty: stop where the arm is
+
+  // The same move: the same joints through the same positions (a resend,
+  // which may be timed anew from where the arm is).
+  bool same_path(const Trajectory& o) const {
+    if (joints != o.joints || points.size() != o.points.size() || points.empty()) return false;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (points[k].positions != o.points[k].positions) return false;
+    return true;
+  }
 };
 
 // Checks a JointTrajectory against the world's joints; the refusal reason
@@ -78,9 +87,10 @@ class Ros2World {
   // controller: one its writer sent just before it was lost is dropped).
   bool steer(std::chrono::steady_clock::time_point now, const std::vector<double>& q, std::vector<double>& goal,
              std::vector<double>& speed, double max_velocity, std::ostream& log);
-  // Motor executions that ended by `now` (cumulative): one per trajectory,
-  // over when a newer one arrives or once the arm has rested at its last
-  // point for rest_s.
+  // Motor executions that ended by `now` (cumulative): one per trajectory
+  // (ROS 2's JointTrajectory has no field for a move number: the message is
+  // the move, counted on arrival, not by timing), over when a newer one
+  // arrives or once the arm has rested at its last point for rest_s.
   int motor_executions(std::chrono::steady_clock::time_point now, bool at_goal, double rest_s);
 
   void publish_joint_states(const msg::Time& stamp, const std::vector<double>& q, const std::vector<double>& v);
@@ -110,6 +120,7 @@ class Ros2World {
   std::optional<Trajectory> fresh_;
   detail::WriterId fresh_writer_{};
   long accepted_ = 0, refused_ = 0;
+  int superseded_ = 0;  // trajectories replaced in fresh_ before the loop took them
   std::vector<std::pair<long, std::string>> refusals_;  // (n-th refusal, why) since the loop looked
 
   // The loop's (steer(), motor_executions()).

@@ -8,18 +8,42 @@
 
 namespace cgda::dds::world {
 
+namespace {
+
+// A name from the wire, as a log line shows it: at most 64 bytes, control
+// and non-ASCII bytes as \xNN, so that a sender cannot flood or garble the
+// robot side's log.
+std::string clipped(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < 64; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    out += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c)) : fmt::format("\\x{:02x}", c);
+  }
+  if (text.size() > 64) out += fmt::format("... ({} bytes)", text.size());
+  return out;
+}
+
+}  // namespace
+
 // Checks one command against its part; the refusal reason, or empty.
 std::string check_command(const RobotPart& part, const msg::JointCommand& c) {
   if (c.names().size() != c.positions().size())
     return fmt::format("{} names but {} positions", c.names().size(), c.positions().size());
   if (c.names().empty()) return "no joints";
+  // Addressed to this part: a command for another part on this topic is a
+  // controller's mistake, not a move of this one.
+  if (c.part() != part.name)
+    return fmt::format("its part is '{}', not '{}'", clipped(c.part()), part.name);
   if (!(std::isfinite(c.max_velocity()) && c.max_velocity() > 0))
     return fmt::format("max_velocity must be > 0 [rad/s], found {}", c.max_velocity());
   for (std::size_t k = 0; k < c.names().size(); ++k) {
     if (std::find(part.joints.begin(), part.joints.end(), c.names()[k]) == part.joints.end())
-      return fmt::format("joint '{}' is not in body part '{}' ({})", c.names()[k], part.name,
+      return fmt::format("joint '{}' is not in body part '{}' ({})", clipped(c.names()[k]), part.name,
                          fmt::join(part.joints, ", "));
-    if (!std::isfinite(c.positions()[k])) return fmt::format("joint '{}': position is not finite", c.names()[k]);
+    if (!std::isfinite(c.positions()[k])) return fmt::format("joint '{}': position is not finite", clipped(c.names()[k]));
+    if (std::find(c.names().begin(), c.names().begin() + static_cast<long>(k), c.names()[k]) !=
+        c.names().begin() + static_cast<long>(k))
+      return fmt::format("joint '{}' is named twice", c.names()[k]);
   }
   return {};
 }

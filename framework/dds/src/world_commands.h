@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -22,11 +23,15 @@ namespace cgda::dds::world {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-// One accepted command, for telling motor executions apart: its stamp [s]
-// and whether it stands still next to the part's previous command.
+// One accepted command, for telling motor executions apart: the host's move
+// number it carries (0: none), its stamp [s], whether it stands still next
+// to the part's previous command, and whether it is the first from a new
+// controller (another writer than the part's last one).
 struct CommandEvent {
+  std::uint32_t move = 0;
   double stamp_s = 0;
   bool still = false;
+  bool new_controller = false;
 };
 
 // The latest command of one body part, as the DDS thread left it.
@@ -46,47 +51,67 @@ struct Inbox {
   std::string last_refusal;  // printed by the main loop
 };
 
-// Counts motor executions in the command stream (after_step interventions
-// need them). The teo driver streams each move as a path that starts where
-// the arm is: its first setpoint (every part commanded with one stamp) is,
-// to a few microseconds of motion, a position the world published; the
-// later ones lead the arm. So a setpoint "at a published position" starts a
-// motor execution and ends the one before; the last one of a run ends when
-// the arm has been at its command for rest_s. "At" means within
-// max_velocity times kStillFor, a few hundred times less than a path's step
-// per command (the driver's path slows down at both ends, and it sends no
-// setpoint less than half a period before the target, so that its final
-// step is not that short either).
+// Counts motor executions in the command stream (after_step interventions,
+// the log and the stats need them), and numbers each one that ends.
+//
+// By number: a command that carries the host's move number (JointCommand.
+// move > 0, as the teo driver sends) belongs to that move. A number other
+// than the current move's starts a new move and ends the current one; so
+// does the first command of a new controller once the current move is over
+// (a new run numbers from 1 again). Commands of a move that is over (a
+// resend of its target) start nothing. A move ends, and is numbered, once.
+//
+// By timing, for commands without a number (0: a person jogging, another
+// vendor's controller): the teo driver's way of streaming a move is a path
+// that starts where the arm is: its first setpoint (every part commanded
+// with one stamp) is, to a few microseconds of motion, a position the
+// world published; the later ones lead the arm. So a setpoint "at a
+// published position" starts a motor execution and ends the one before.
+// "At" means within max_velocity times kStillFor, a few hundred times less
+// than a path's step per command. Under load a stalled stream can split a
+// move in two this way; numbered commands cannot.
+//
+// Either way the last move of a run ends when the arm has been at its
+// command for rest_s.
 class MotorExecutions {
  public:
   static constexpr double kStillFor = 50e-6;  // [s]
 
   void command(const CommandEvent& e, Clock::time_point arrival) {
-    auto& s = setpoints_[e.stamp_s];
-    s.still = s.commands == 0 ? e.still : s.still && e.still;
-    ++s.commands;
-    s.arrival = arrival;
     last_command_ = arrival;
+    if (e.move == 0) {
+      auto& s = setpoints_[e.stamp_s];
+      s.still = s.commands == 0 ? e.still : s.still && e.still;
+      ++s.commands;
+      s.arrival = arrival;
+      return;
+    }
+    flush_setpoints();  // unnumbered ones before it came first
+    const bool new_move = !numbered_ || e.move != current_ || (e.new_controller && !in_progress_);
+    if (!new_move) return;
+    if (in_progress_) end();
+    numbered_ = true;
+    current_ = e.move;
+    in_progress_ = true;
   }
 
-  // Motor executions that ended by `now` (cumulative).
-  int update(Clock::time_point now, bool at_goal, double rest_s) {
-    // A setpoint is complete once a newer one came, or a few ms after its
-    // last command (the parts of one setpoint arrive back to back).
+  // The numbers of the motor executions that ended by `now` since the last
+  // call, in order: the host's move number, or for a move without one the
+  // count of moves so far.
+  std::vector<int> update(Clock::time_point now, bool at_goal, double rest_s) {
+    // An unnumbered setpoint is complete once a newer one came, or a few
+    // ms after its last command (the parts of one setpoint arrive back to
+    // back).
     while (!setpoints_.empty()) {
-      const auto first = setpoints_.begin();
       const bool newer = setpoints_.size() > 1;
-      if (!newer && now - first->second.arrival < std::chrono::milliseconds(10)) break;
-      if (first->second.still && in_progress_) ++ended_;
-      in_progress_ = true;
-      setpoints_.erase(first);
+      if (!newer && now - setpoints_.begin()->second.arrival < std::chrono::milliseconds(10)) break;
+      take_first_setpoint();
     }
-    if (in_progress_ && setpoints_.empty() && at_goal && Seconds(now - last_command_).count() >= rest_s) {
-      ++ended_;
-      in_progress_ = false;
-    }
-    return ended_;
+    if (in_progress_ && setpoints_.empty() && at_goal && Seconds(now - last_command_).count() >= rest_s) end();
+    return std::exchange(ended_now_, {});
   }
+
+  int ended() const { return ended_; }  // motor executions over so far
 
  private:
   struct Setpoint {
@@ -94,9 +119,33 @@ class MotorExecutions {
     int commands = 0;
     Clock::time_point arrival;
   };
-  std::map<double, Setpoint> setpoints_;  // by stamp, not yet complete
+
+  void take_first_setpoint() {
+    // A still setpoint starts a move; so does any when none is in
+    // progress or the one in progress was numbered.
+    const auto first = setpoints_.begin();
+    if (first->second.still || numbered_ || !in_progress_) {
+      if (in_progress_) end();
+      numbered_ = false;
+      in_progress_ = true;
+    }
+    setpoints_.erase(first);
+  }
+  void flush_setpoints() {
+    while (!setpoints_.empty()) take_first_setpoint();
+  }
+  void end() {
+    ++ended_;
+    ended_now_.push_back(numbered_ ? static_cast<int>(current_) : ended_);
+    in_progress_ = false;
+  }
+
+  std::map<double, Setpoint> setpoints_;  // unnumbered, by stamp, not yet complete
   bool in_progress_ = false;
+  bool numbered_ = false;       // the current (or last) move came with a number
+  std::uint32_t current_ = 0;   // its number
   int ended_ = 0;
+  std::vector<int> ended_now_;  // since update() last returned
   Clock::time_point last_command_;
 };
 

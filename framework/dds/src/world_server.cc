@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/dds/publisher.h"
 #include "cgda/dds/ros2.h"
@@ -45,9 +46,7 @@ using world::check_command;
 using world::check_command_id;
 
 std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
+  return fmt::format("{}", fmt::join(items, ", "));
 }
 
 // ------------------------------------------------------------------ config
@@ -151,8 +150,10 @@ struct WorldServer::Impl {
             const auto& c = sample.data;
             std::string refusal = check_command(part, c);
             std::lock_guard lock(inbox.mutex);
-            if (inbox.writer != sample.writer) {
-              inbox.writer = sample.writer;  // a new controller: its own id sequence
+            // A new controller: its own id sequence (and its own move numbers).
+            const bool new_controller = inbox.writer != sample.writer;
+            if (new_controller) {
+              inbox.writer = sample.writer;
               inbox.id = 0;
             }
             if (refusal.empty()) refusal = check_command_id(c.id(), inbox.id);
@@ -168,8 +169,9 @@ struct WorldServer::Impl {
               const auto it = std::find(names.begin(), names.end(), c.names()[k]);
               inbox.targets.emplace_back(static_cast<int>(it - names.begin()), c.positions()[k]);
             }
-            inbox.events.push_back({to_seconds(c.stamp()),
-                                    published_.contains(inbox.targets, c.max_velocity() * MotorExecutions::kStillFor)});
+            inbox.events.push_back(
+                {c.move(), to_seconds(c.stamp()),
+                 published_.contains(inbox.targets, c.max_velocity() * MotorExecutions::kStillFor), new_controller});
             inbox.id = c.id();
             inbox.max_velocity = c.max_velocity();
             inbox.fresh = true;
@@ -259,15 +261,18 @@ struct WorldServer::Impl {
 
     // Interventions: after the k-th motor execution, or at a time (before
     // the arm moves on, so that it applies where the execution ended).
+    // A move is named by the host's number where its commands carry one
+    // (MotorExecutions), and after_step = k means after the host's move k.
     bool intervened = false;
-    for (const int ended = executions_.update(now, q_ == goal_, o_.rest_s) +
-                           (ros2_ ? ros2_->motor_executions(now, q_ == goal_, o_.rest_s) : 0);
-         steps_ < ended;) {
+    std::vector<int> ended = executions_.update(now, q_ == goal_, o_.rest_s);
+    if (ros2_)
+      for (int n = ros2_->motor_executions(now, q_ == goal_, o_.rest_s); ros2_steps_ < n;) ended.push_back(++ros2_steps_);
+    for (const int move : ended) {
       ++steps_;
-      log_ << fmt::format("[cgda-world] motor execution {} over at {:.3f} s{}\n", steps_, elapsed, features_text());
+      log_ << fmt::format("[cgda-world] motor execution {} over at {:.3f} s{}\n", move, elapsed, features_text());
       for (auto& iv : interventions_)
-        if (!iv.done && iv.after_step && *iv.after_step == steps_)
-          intervened |= apply(iv, fmt::format("after motor execution {}", steps_));
+        if (!iv.done && iv.after_step && *iv.after_step == move)
+          intervened |= apply(iv, fmt::format("after motor execution {}", move));
     }
     for (auto& iv : interventions_)
       if (!iv.done && iv.at_time_s && elapsed >= *iv.at_time_s)
@@ -471,7 +476,8 @@ struct WorldServer::Impl {
   Counters window_;  // since the last progress line
   Counters total_;   // before it
   std::int64_t ticks_ = 0;
-  int steps_ = 0;
+  int steps_ = 0;       // motor executions over, every controller's
+  int ros2_steps_ = 0;  // of them, ROS 2 trajectories
 
   std::atomic<bool> stop_requested_{false};
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be async-signal-safe");

@@ -30,6 +30,17 @@ class Config {
   // --set KEY=VALUE: VALUE is parsed as a TOML value (a bare word that is not
   // valid TOML is taken as a string). Creates intermediate tables as needed.
   void set(const std::string& dotted_key, const std::string& value);
+  // Every --set of a command line, "KEY=VALUE" split at the first '=', in
+  // order: the one --set parser of every tool. One without '=' or with an
+  // empty KEY is a cgda::Error naming it.
+  void apply_sets(const std::vector<std::string>& assignments);
+  // Whether `key` (relative to this table), or a table above it, was given
+  // with --set.
+  bool from_set(std::string_view key) const;
+  // Removes a present `key` of this table from the document every view of
+  // it shares (the host's resolution of a --set that overrides a plugin's
+  // sub-table, plugin_table()); an absent key is no error.
+  void remove(std::string_view key);
 
   bool has(std::string_view key) const;
   Config section(std::string_view key) const;  // required table

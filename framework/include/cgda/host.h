@@ -94,6 +94,14 @@ class Host {
   std::vector<std::function<void(const StepRecord&)>>& observers() { return observers_; }
 
   const ActionModel& model() const { return model_; }
+  // [action] scales (1 where none is given) and units ("" where none is
+  // given), one per feature in the model's order: what tools show beside
+  // the model, read once here.
+  const Eigen::VectorXd& scales() const { return scales_; }
+  const std::vector<std::string>& units() const { return units_; }
+  // The config the host was made from, --set applied (what a tool needs of
+  // a plugin's own tables, read from there rather than from the file again).
+  const Config& config() const { return config_; }
   const std::string& action_name() const { return action_; }
   const std::string& strategy_name() const { return strategy_name_; }
   std::uint64_t seed() const { return seed_; }
@@ -107,6 +115,11 @@ class Host {
   // What the action model was made from ("models/paint.txt" or "generalized
   // from N demonstrations").
   const std::string& model_origin() const { return model_origin_; }
+  // The mind as the run computes it, for tools that probe it (cgda-probe):
+  // a mental execution on a clone of the simulator in its initial state,
+  // giving the action's features by the same paths as every candidate's.
+  MentalExecution mind() const;
+  const GeneMap& genes() const { return genes_; }
 
  private:
   Host() = default;
@@ -121,6 +134,12 @@ class Host {
   std::string model_origin_;
   ActionModel model_;
   Eigen::VectorXd scales_;
+  std::vector<std::string> units_;
+  // [action] tolerance: goal j is reached within it (GoalRecord), per feature, in its units.
+  Eigen::VectorXd tolerance_;
+  // [run] divergence_warn: |perceived - predicted| beyond it warns once a
+  // run per feature; empty: never.
+  Eigen::VectorXd divergence_warn_;
   DtwMode dtw_mode_ = DtwMode::independent;
   std::vector<std::shared_ptr<Feature>> features_;
   std::vector<int> feature_width_;  // names().size() of each feature plugin

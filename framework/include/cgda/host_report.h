@@ -24,6 +24,24 @@ struct FinalFeature {
   double goal = 0;
 };
 
+// One intermediate goal's verdict (docs/algorithms.md §7), the same for
+// every strategy: goal j is reached when the features perceived after the
+// last move aimed at it are all within the action's tolerance of X_j. A
+// goal no move aimed at is not reached.
+struct GoalRecord {
+  int goal = 0;               // index j, 0-based (1-based in JSON, as the console)
+  int step = -1;              // index in steps of the last move aimed at it; -1: none
+  Eigen::VectorXd target;     // X_j, model order
+  Eigen::VectorXd perceived;  // after that move; empty when none
+  Eigen::VectorXd error;      // perceived - target; empty when none
+  bool reached = false;
+};
+
+// The verdict of every goal of `goals` (n x m) for the steps of a run,
+// with `tolerance` (m, > 0, in the features' units).
+std::vector<GoalRecord> goal_verdicts(const Eigen::MatrixXd& goals, const std::vector<StepRecord>& steps,
+                                      const Eigen::VectorXd& tolerance);
+
 struct RunReport {
   std::string action;                    // [action] name
   std::string strategy;                  // strategy plugin name
@@ -31,7 +49,9 @@ struct RunReport {
   std::uint64_t seed = 0;
   std::vector<std::string> feature_names;  // model column order
   int n_goals = 0;
-  int goals_reached = 0;
+  std::vector<double> tolerance;  // [action] tolerance, one per feature, model order
+  std::vector<GoalRecord> goals;  // one per goal, in goal order
+  int goals_reached = 0;          // of goals, those reached
   long evaluations = 0;                  // as the strategy reports them
   double fitness = 0;                    // final fitness the strategy achieved
   // DTW of the perceived features after each step against the model, with
@@ -50,6 +70,9 @@ struct RunReport {
   // error's message); empty when complete.
   bool complete = false;
   std::string error;
+  // What the run noticed as it went, e.g. a divergence beyond [run]
+  // divergence_warn (also on the progress stream).
+  std::vector<std::string> warnings;
 
   // The final feature named `name`, or nullptr (no such feature, or no step).
   const FinalFeature* final_feature(std::string_view name) const;
@@ -79,7 +102,7 @@ void write_report(const RunReport& report, const std::filesystem::path& file);
 
 // One line of cgda-host's --log (JSON Lines, docs/cli.md): step `index`
 // (1-based) of `report`'s run, as it was recorded, one JSON object without
-// a newline: {"run", "step", "goal", "joints_rad", "features" (an object by
+// a newline: {"run", "step", "goal", "joints_rad", "features" and "divergence" (objects by
 // feature name), "evaluations", "fitness", "rit_s", "time_s"}. `run` names the run (its start time).
 std::string to_json_line(const RunReport& report, const std::string& run, std::size_t index, double time_s);
 

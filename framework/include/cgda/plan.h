@@ -39,8 +39,9 @@ struct GoalByGoalOptions {
   std::optional<int> scale_by;
   bool reinitialise = false;
 
-  static GoalByGoalOptions read(const Config& strategy_table);
-  static std::vector<KeySpec> keys();  // for describe()
+  // Its keys (cgda/options.h): read_keys<GoalByGoalOptions>(table) reads
+  // them, declared_keys<GoalByGoalOptions>() declares them for describe().
+  void visit(Keys& keys);
   // The termination for each goal of an action of n goals: tc and tcf
   // divided by scale_by, n when not given (paper §V), as
   // Termination::divided_by() does.
@@ -61,7 +62,8 @@ Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool rei
 // evaluations all reported with the first move (an offline plan spends them
 // before any), each followed by perception. Returns the run: evaluations =
 // plan.evaluations, fitness = DTW discrepancy of the perceived features
-// against X, goals_reached = n. A perception without the action model's
+// against X; each Move::predicted is the plan run in mental execution from
+// the initial state up to that move. A perception without the action model's
 // feature count is a cgda::Error naming `who` (the strategy).
 RunResult execute_plan(Context& context, const Plan& plan, const std::string& who);
 

@@ -17,6 +17,7 @@
 
 #include "cgda/abi.h"
 #include "cgda/config.h"
+#include "cgda/options.h"
 
 namespace cgda {
 
@@ -78,17 +79,7 @@ template <> struct KindOf<Strategy> { static constexpr PluginKind value = Plugin
 template <> struct KindOf<Robot> { static constexpr PluginKind value = PluginKind::robot; };
 template <> struct KindOf<WorldObject> { static constexpr PluginKind value = PluginKind::world_object; };
 
-// One config key a plugin reads, as the plugin declares it (PluginDescription):
-// the host checks configs against these, `cgda-host --describe` prints them
-// and docs/config.md is tested against them.
-struct KeySpec {
-  std::string name;           // under the plugin's table; nested tables dotted ("wall.rows")
-  std::string type;           // string, number, integer, bool, numbers, strings, path, table, tables
-  std::string default_value;  // TOML text; empty when required or when there is no default
-  std::string unit;           // "m", "deg", "N", "s", ... or empty
-  std::string doc;            // one line
-  bool required = false;
-};
+// KeySpec, one declared key: cgda/options.h.
 
 // What a plugin says of itself, in code: every plugin class has
 //   static cgda::PluginDescription describe();

@@ -2,6 +2,7 @@
 // perception (the TEO driver over DDS, or a simulated robot).
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -15,9 +16,14 @@ class Robot {
  public:
   virtual ~Robot() = default;
   virtual const std::vector<std::string>& joint_names() const = 0;
-  // Motor execution: sends `target` [rad] and returns once the robot is
-  // there. Errors (timeout, limits, a stream gone quiet) throw cgda::Error.
-  virtual void execute(std::span<const double> target) = 0;
+  // Motor execution number `move` of the run: sends `target` [rad] and
+  // returns once the robot is there. `move` is the host's count (1, 2, ...
+  // in the order of the calls, as the report's steps and the progress
+  // topic number them), so that a robot side can tell moves apart by
+  // number rather than by the timing of its commands; 0 is a move outside
+  // any run (a tool or a test jogging the arm). Errors (timeout, limits, a
+  // stream gone quiet) throw cgda::Error.
+  virtual void execute(std::span<const double> target, std::uint32_t move) = 0;
   // Stop where you are, for good: called from another thread than
   // execute()'s (the host's signal thread on SIGINT/SIGTERM, or after the
   // run failed), at any time, more than once. A motion in progress stops

@@ -19,6 +19,7 @@
 #include "cgda/feature.h"
 #include "cgda/genes.h"
 #include "cgda/optimizer.h"
+#include "cgda/options.h"
 #include "cgda/plugin.h"
 #include "cgda/recognition.h"
 #include "cgda/sensors.h"
@@ -87,11 +88,18 @@ struct Move {
   std::vector<double> joints_rad;   // full joint vector (GeneMap order)
   long evaluations = 0;             // evaluations spent since the previous move
   double fitness = 0;               // fitness of the chosen candidate
+  // What the mind predicts the move leaves the world at: the features of
+  // the chosen candidate in mental execution (for an offline plan, after its
+  // moves up to this one from the initial state), model order; empty when
+  // the strategy makes no prediction. The host checks it against perception.
+  Eigen::VectorXd predicted;
 };
 
 struct StepRecord {
   Move move;
   Eigen::VectorXd features;  // perceived after the move, model order
+  // features - move.predicted, the world against the mind; empty without a prediction.
+  Eigen::VectorXd divergence;
   double rit_s = 0;          // Real Iteration Time before this move
 };
 
@@ -111,19 +119,22 @@ struct Context {
   std::function<Perception(const Move&)> execute;
 };
 
+// What a strategy says of its run. Which goals were reached is the host's
+// verdict, the same for every strategy (host_report.h, GoalRecord).
 struct RunResult {
   long evaluations = 0;
   double fitness = 0;       // final fitness the strategy achieved
-  int goals_reached = 0;    // goals reached, at most n: OET localizes the last perception, offline strategies count the goals executed
 };
 
 // The termination keys every reference strategy takes (paper §V): tc (300,
 // most generations), tcf (75, most generations without improvement),
-// target_fitness (0). Each strategy reads its other keys itself (OET's otc,
-// window, ...; IE and IET's scale_by, reinitialise), so that a key set for
-// one strategy while running another is an error, not silently ignored.
+// target_fitness (0), declared once (cgda/options.h): a strategy's options
+// struct visits them beside its own keys (OET's otc, window, ...; IE and
+// IET's scale_by, reinitialise), so that a key set for one strategy while
+// running another is an error, not silently ignored.
+void visit_termination(Keys& keys, Termination& termination);
+// For a strategy with no other keys: read_keys and declared_keys of them.
 Termination read_termination(const Config& strategy_table);
-// Their declarations, for a strategy's describe().
 std::vector<KeySpec> termination_keys();
 
 // Throws cgda::Error, naming `who`, unless the context has a model, genes, an

@@ -34,7 +34,10 @@ TEST(FullTrajectoryEvolution, ReachesAPoseTrajectory) {
   // Evaluations follow SST: pop (G + 1), at most tc = 300 generations.
   EXPECT_EQ(result.evaluations % 10, 0);
   EXPECT_LE(result.evaluations, 3010);
-  EXPECT_EQ(result.goals_reached, 3);
+  ASSERT_EQ(world.moves.size(), 3u);
+  // The plan's prediction of each move: the mind and the toy are alike.
+  for (std::size_t i = 0; i < world.moves.size(); ++i)
+    EXPECT_NEAR((world.moves[i].predicted - world.perceived[i]).norm(), 0.0, 1e-9) << "move " << i;
   // The mental and the real toy are alike, so what was planned is achieved.
   EXPECT_NEAR(result.fitness, world.moves[0].fitness, 1e-9);
 }
@@ -50,7 +53,7 @@ TEST(FullTrajectoryEvolution, PathDependentFeatureFromTheInitialStateEachTime) {
   EXPECT_NEAR(result.fitness, world.moves[0].fitness, 1e-9);
   EXPECT_LT(result.fitness, 2.0);  // seeds 1..10 give 0.0003 .. 1.9 (a cell is 10 %)
   EXPECT_GT(world.perceived.back()[0], 0.0);
-  EXPECT_EQ(world.mentals, 1);  // one mental simulator, reset per candidate
+  EXPECT_EQ(world.mentals, 2);  // one mental simulator, reset per candidate; one for the plan's prediction
 }
 
 TEST(FullTrajectoryEvolution, TerminationCountsGenerations) {

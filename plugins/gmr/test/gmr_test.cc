@@ -163,7 +163,12 @@ TEST(PaintGmr, ThePathMeetsTheWallAndEverySeedGivesTheSameRun) {
   EXPECT_GT(painted->value, 0.0);   // the path meets the wall ...
   EXPECT_LT(painted->value, 60.0);  // ... and, averaged, paints far less than the demonstrations (the paper: 43.75)
   EXPECT_EQ(a.steps.size(), 52u);   // `moves`
-  EXPECT_EQ(a.goals_reached, 13);
+  // The host's verdict (5 %): the path's geometry is the demonstrations',
+  // their effect is not: at most 6 of 13 goals of painted %, where the old
+  // count ("every goal executed") said 13 of 13.
+  EXPECT_LE(a.goals_reached, 6);
+  ASSERT_EQ(a.goals.size(), 13u);
+  EXPECT_FALSE(a.goals[12].reached);  // X_13, 96.6 % painted
   long evaluations = 0;
   for (const auto& step : a.steps) evaluations += step.move.evaluations;
   EXPECT_EQ(evaluations, a.evaluations);
@@ -190,7 +195,11 @@ TEST(IronGmr, FollowsTheDemonstratedPath) {
   const Eigen::MatrixXd& goals = h.model().goals;
   EXPECT_EQ(r.strategy, "gmr");
   EXPECT_EQ(r.steps.size(), 9u);  // moves = 0: one per goal
-  EXPECT_EQ(r.goals_reached, 9);
+  // Geometrically close (below), yet the press is not reproduced: the
+  // host's verdict (3 cm, 10 N) does not count the pressing goal X_6
+  // (-30 N), which the old count ("every goal executed") did.
+  ASSERT_EQ(r.goals.size(), 9u);
+  EXPECT_FALSE(r.goals[5].reached) << "fz error " << r.goals[5].error.transpose();
   // Geometrically close: every move's TCP within IK's 1 mm of the GMR path
   // (Move::fitness is the residual) and within 5 cm of its goal's x y z
   // (the path's point at the end of the goal's interval, the goal the mean

@@ -33,7 +33,7 @@ TEST(IndividualEvolution, ReachesEveryPoseGoalFromTheInitialState) {
   }
   EXPECT_LT(result.fitness, 0.2);
   EXPECT_EQ(world.moves[0].evaluations, result.evaluations);  // offline: plan all, then execute
-  EXPECT_EQ(world.mentals, 1);
+  EXPECT_EQ(world.mentals, 2);  // one for planning, one for the plan's prediction
 }
 
 TEST(IndividualEvolution, TerminationIsScaledByTheNumberOfGoals) {

@@ -36,7 +36,7 @@ TEST(IncrementallyEvolvedTrajectories, FollowsAPathDependentTrajectory) {
     EXPECT_LT(move.fitness, 0.1) << "goal " << j;
   }
   EXPECT_LT(result.fitness, 0.5);
-  EXPECT_EQ(world.mentals, 1);  // one prefix simulator, cloned per candidate, never replayed
+  EXPECT_EQ(world.mentals, 2);  // one prefix simulator, cloned per candidate, never replayed; one for the prediction
 }
 
 TEST(IncrementallyEvolvedTrajectories, EvaluationsFollowTheScaledTermination) {

@@ -84,7 +84,12 @@ TEST(OnlineEvolvedTrajectories, ReachesTheFinalPoseGoalAndStops) {
     sum += m.evaluations;
   }
   EXPECT_EQ(result.evaluations, sum);
-  EXPECT_EQ(result.goals_reached, 5);  // the last perception localizes at the final goal
+  // Each move carries the mind's prediction; the toy's mind and world are
+  // alike, so the world shows what the mind predicted.
+  for (std::size_t i = 0; i < world.moves.size(); ++i) {
+    ASSERT_EQ(world.moves[i].predicted.size(), 2) << "move " << i;
+    EXPECT_NEAR((world.moves[i].predicted - world.perceived[i]).norm(), 0.0, 1e-9) << "move " << i;
+  }
   EXPECT_EQ(world.perceptions, 1 + static_cast<int>(world.moves.size()));  // P_0, then one per move
   EXPECT_EQ(world.mentals, 1);  // one synced simulator, cloned per candidate
 }
@@ -270,7 +275,6 @@ TEST(OnlineEvolvedTrajectories, NothingToDoWhenAlreadyAtTheFinalGoal) {
   auto context = world.context(optimizer);
   const auto result = make().run(context);
   EXPECT_EQ(result.evaluations, 0);
-  EXPECT_EQ(result.goals_reached, 1);  // the single goal, reached from the start
   EXPECT_TRUE(world.moves.empty());
   EXPECT_EQ(result.fitness, 0.0);
 }

@@ -109,7 +109,7 @@ TEST(Ros2Robot, MovesByOneTrajectoryTimedByMaxVelocityAndSpeaksRos2OnTheWire) {
   Ros2Robot driver(options(test_domain::kConverges));
   EXPECT_EQ(driver.joint_names(), kArm);
   const std::vector<double> target = {0.3, -0.2, 0.15};
-  driver.execute(target);
+  driver.execute(target, 1);
 
   const auto q = robot.positions();
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(q[i], target[i], 0.002);
@@ -133,7 +133,7 @@ TEST(Ros2Robot, MovesByOneTrajectoryTimedByMaxVelocityAndSpeaksRos2OnTheWire) {
   EXPECT_EQ(robot.refused(), 0);
 
   // A short move is given min_duration_s.
-  driver.execute(std::vector<double>{0.3, -0.2, 0.16});
+  driver.execute(std::vector<double>{0.3, -0.2, 0.16}, 1);
   ASSERT_EQ(robot.trajectories().size(), 2u);
   EXPECT_NEAR(dds::ros2::to_seconds(robot.trajectories()[1].points()[0].time_from_start()), 0.1, 1e-6);
 
@@ -154,7 +154,7 @@ TEST(Ros2Robot, TimesOutNamingTheTopicWhenTheRobotDoesNotMove) {
   o.settle_timeout_s = 0.3;
   Ros2Robot driver(o);
   const auto t0 = Clock::now();
-  const std::string e = error_of([&] { driver.execute(std::vector<double>{0.2, 0.0, 0.0}); });
+  const std::string e = error_of([&] { driver.execute(std::vector<double>{0.2, 0.0, 0.0}, 1); });
   EXPECT_THAT(e, HasSubstr("timed out"));
   EXPECT_THAT(e, HasSubstr("'/joint_states' (DDS topic rt/joint_states)"));
   EXPECT_THAT(e, HasSubstr("r_shoulder_pitch at 0.0000 rad (target 0.2000)"));
@@ -163,19 +163,43 @@ TEST(Ros2Robot, TimesOutNamingTheTopicWhenTheRobotDoesNotMove) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
 }
 
+// A robot side that stopped short (it held, and waits for a new trajectory)
+// is sent the same point again once the trajectory's time is over and the
+// joints have not moved for a while: the same positions, timed anew.
+TEST(Ros2Robot, ResendsTheTrajectoryWhenTheArmStoppedShort) {
+  test::FakeRos2Control robot(fake(test_domain::kResends));
+  robot.set_stuck(true);
+  auto o = options(test_domain::kResends);
+  o.settle_timeout_s = 1.5;
+  Ros2Robot driver(o);
+  std::thread unstick([&] {
+    std::this_thread::sleep_for(900ms);
+    robot.set_stuck(false);
+  });
+  driver.execute(std::vector<double>{0.2, 0.0, 0.0}, 1);
+  unstick.join();
+  const auto sent = robot.trajectories();
+  ASSERT_GE(sent.size(), 2u);
+  for (const auto& t : sent) {
+    ASSERT_EQ(t.points().size(), 1u);
+    EXPECT_EQ(t.points()[0].positions(), (std::vector<double>{0.2, 0.0, 0.0}));
+  }
+  EXPECT_NEAR(robot.positions()[0], 0.2, 1e-3);
+}
+
 TEST(Ros2Robot, NeverCommandsOutsideTheJointLimits) {
   test::FakeRos2Control robot(fake(test_domain::kRefuses));
   Ros2Robot driver(options(test_domain::kRefuses));
-  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.3, 0.5, 0.0}); }),
+  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.3, 0.5, 0.0}, 1); }),
               HasSubstr("'r_shoulder_roll' is 0.5 rad, outside its limits [-0.6, 0.2] rad; nothing was sent"));
-  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{std::nan(""), 0.0, 0.0}); }),
+  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{std::nan(""), 0.0, 0.0}, 1); }),
               HasSubstr("'r_shoulder_pitch' is not finite; nothing was sent"));
-  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.1, 0.0}); }), HasSubstr("expected 3 joint targets"));
+  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.1, 0.0}, 1); }), HasSubstr("expected 3 joint targets"));
   std::this_thread::sleep_for(100ms);
   EXPECT_TRUE(robot.trajectories().empty());
   EXPECT_EQ(robot.refused(), 0);
   // At a limit (within a rounding of it) is commanded at the limit.
-  driver.execute(std::vector<double>{0.9 + 1e-12, 0.0, -0.8});
+  driver.execute(std::vector<double>{0.9 + 1e-12, 0.0, -0.8}, 1);
   ASSERT_EQ(robot.trajectories().size(), 1u);
   EXPECT_EQ(robot.trajectories()[0].points()[0].positions(), (std::vector<double>{0.9, 0.0, -0.8}));
 }
@@ -189,7 +213,7 @@ TEST(Ros2Robot, AStreamGoneQuietIsAnErrorNamingTheTopic) {
   robot.set_publishing(false);
   const std::string e = error_with([&] { driver.perceive(); }, "went quiet");
   EXPECT_THAT(e, HasSubstr("the joint state stream '/joint_states' (DDS topic rt/joint_states) went quiet"));
-  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.1, 0.0, 0.0}); }), HasSubstr("went quiet"));
+  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.1, 0.0, 0.0}, 1); }), HasSubstr("went quiet"));
   EXPECT_TRUE(robot.trajectories().empty());
 }
 
@@ -237,7 +261,7 @@ TEST(Ros2Robot, MalformedJointStatesAreRefusedWithAClearError) {
     robot.publish_raw(counts);
   });
   robot.set_stuck(true);
-  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.5, 0.0, 0.0}); }), HasSubstr("3 names but 2 positions"));
+  EXPECT_THAT(error_of([&] { driver.execute(std::vector<double>{0.5, 0.0, 0.0}, 1); }), HasSubstr("3 names but 2 positions"));
   bad.join();
 }
 
@@ -341,10 +365,10 @@ domain = 67
   auto driver = loader.create<Robot>("ros2", config);
   ASSERT_NE(driver, nullptr);
   EXPECT_NO_THROW(config.check_all_used());
-  driver->execute(std::vector<double>{0.1, -0.1, 0.2});
+  driver->execute(std::vector<double>{0.1, -0.1, 0.2}, 1);
   EXPECT_NEAR(driver->perceive().joint_positions[2], 0.2, 0.002);
   // The URDF's limits: TEO's r_elbow_pitch stops short of 2 rad.
-  EXPECT_THAT(error_of([&] { driver->execute(std::vector<double>{0.1, -0.1, 2.0}); }),
+  EXPECT_THAT(error_of([&] { driver->execute(std::vector<double>{0.1, -0.1, 2.0}, 1); }),
               HasSubstr("outside its limits"));
 }
 

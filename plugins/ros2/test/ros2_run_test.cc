@@ -97,7 +97,8 @@ TEST(Ros2Run, OetReachesEveryGoalOnAFakeRos2ControlRobotAndTheWireIsRos2s) {
             << ros2.at("goals_reached") << " goals reached, discrepancy " << ros2.at("discrepancy") << " (simulated robot "
             << embedded.at("discrepancy") << "), wall time " << ros2.at("wall_time_s") << " s\n";
   EXPECT_EQ(ros2.at("strategy"), "oet");
-  EXPECT_EQ(ros2.at("goals_reached"), 13) << host_log;
+  EXPECT_EQ(ros2.at("goals_reached"), embedded.at("goals_reached")) << host_log;  // the same verdict as on the simulated robot
+  EXPECT_GE(ros2.at("goals_reached").get<int>(), 11) << host_log;  // within 3 cm of every goal but X_1 and X_2, which no move aims at
   // The fake lands on each target like the simulated robot: the same run.
   // A move counts as over within `tolerance` (1e-6 rad here) of the target,
   // so the palm may be perceived up to ~1e-5 m (8 joints, < 1 m of arm) off.

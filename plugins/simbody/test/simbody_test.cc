@@ -19,12 +19,14 @@
 #include "cgda/error.h"
 #include "cgda/plugin.h"
 #include "cgda/recognition.h"
+#include "arm_pose.h"
 #include "simbody_simulator.h"
 
 namespace cgda::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using test::arm;
+using test::kDeg;
 const std::filesystem::path kConfigs = std::filesystem::path(CGDA_SOURCE_DIR) / "configs";
 const std::filesystem::path kUrdf = kConfigs / "teo/teo.urdf";
 const std::filesystem::path kPaint = kConfigs / "worlds/paint.toml";
@@ -147,16 +149,6 @@ TEST(TeoModel, JointLimitsComeFromTheModelAndTargetsAreClamped) {
 }
 
 // --- paint ---------------------------------------------------------------------
-
-// Joint vector (held joints at their initial values) for three right-arm angles.
-std::vector<double> arm(const SimbodySimulator& sim, double sp_deg, double sr_deg, double ep_deg) {
-  std::vector<double> q(sim.joint_names().size(), 0.0);
-  for (const auto& [joint, deg] : sim.world().initial_deg) q[sim.model().joint_index(joint, "test")] = deg * kDeg;
-  q[2] = sp_deg * kDeg;
-  q[3] = sr_deg * kDeg;
-  q[5] = ep_deg * kDeg;
-  return q;
-}
 
 TEST(SimbodyPaint, EveryCellIsReachableAndAnUnreachableWallIsAnError) {
   // Construction checks reach (throws otherwise).

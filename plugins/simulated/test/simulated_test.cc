@@ -33,7 +33,7 @@ TEST(SimulatedRobot, LoadsItsOwnWorldThroughThePluginLoader) {
   const auto robot = loader.create<Robot>("simulated", config);
   EXPECT_THAT(robot->joint_names(), ::testing::ElementsAre("q0", "q1"));
   const std::vector<double> target = {0.5, 1.0};
-  robot->execute(target);
+  robot->execute(target, 0);
   const auto sensed = robot->perceive();
   EXPECT_THAT(sensed.joint_positions, ::testing::ElementsAre(0.5, 1.0));
   EXPECT_GT(painted(sensed), 0.0);  // the brush went down along the path
@@ -57,19 +57,43 @@ delta_deg = 10
 )"));
   const std::vector<double> stay = {0.0, 0.0};
   testing::internal::CaptureStderr();
-  robot.execute(stay);
+  robot.execute(stay, 0);
   const std::string log1 = testing::internal::GetCapturedStderr();
   EXPECT_THAT(log1, HasSubstr("push_joint"));
   EXPECT_THAT(log1, HasSubstr("after motor execution 1"));
   EXPECT_NEAR(robot.perceive().joint_positions[0], 10 * std::numbers::pi / 180, 1e-12);
   EXPECT_EQ(painted(robot.perceive()), 0.0);
   testing::internal::CaptureStderr();
-  robot.execute(stay);
+  robot.execute(stay, 0);
   EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("paint_cells"));
   EXPECT_EQ(painted(robot.perceive()), 3.0);
-  robot.execute(stay);  // each intervention happens once
+  robot.execute(stay, 0);  // each intervention happens once
   EXPECT_EQ(painted(robot.perceive()), 3.0);
   EXPECT_EQ(robot.motor_executions(), 3);
+}
+
+// after_step = k is after the host's move k, by the number the host gives,
+// not by how many moves this robot happened to see.
+TEST(SimulatedRobot, KeysInterventionsOnTheHostsMoveNumber) {
+  SimulatedRobot robot(robot_config(R"(
+[[interventions]]
+after_step = 1
+what = "paint_cells"
+cells = [1]
+[[interventions]]
+after_step = 3
+what = "paint_cells"
+cells = [7, 8]
+)"));
+  const std::vector<double> stay = {0.0, 0.0};
+  testing::internal::CaptureStderr();
+  robot.execute(stay, 3);  // the first move this robot sees is the host's third
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_THAT(log, HasSubstr("after motor execution 3"));
+  EXPECT_EQ(painted(robot.perceive()), 2.0);  // cells 7 and 8, not cell 1
+  robot.execute(stay, 4);
+  EXPECT_EQ(painted(robot.perceive()), 2.0);
+  EXPECT_EQ(robot.motor_executions(), 2);
 }
 
 TEST(SimulatedRobot, AppliesTimedInterventionsWhenDue) {
@@ -112,11 +136,11 @@ TEST(SimulatedRobot, BadInterventionsFailAtStartUp) {
 TEST(SimulatedRobot, AHeldRobotRefusesToMove) {
   SimulatedRobot robot(robot_config());
   const std::vector<double> first = {0.5, 1.0}, second = {0.2, 0.1};
-  robot.execute(first);
+  robot.execute(first, 0);
   robot.hold();
   robot.hold();  // again: harmless
   try {
-    robot.execute(second);
+    robot.execute(second, 0);
     FAIL() << "expected a held robot to refuse a move";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("motor execution stopped"));
@@ -127,8 +151,8 @@ TEST(SimulatedRobot, AHeldRobotRefusesToMove) {
 
 TEST(SimulatedRobot, RejectsBadTargetsAndAMissingSimulator) {
   SimulatedRobot robot(robot_config());
-  EXPECT_THROW(robot.execute(std::vector<double>{1.0}), Error);
-  EXPECT_THROW(robot.execute(std::vector<double>{1.0, std::nan("")}), Error);
+  EXPECT_THROW(robot.execute(std::vector<double>{1.0}, 0), Error);
+  EXPECT_THROW(robot.execute(std::vector<double>{1.0, std::nan("")}, 0), Error);
   try {
     SimulatedRobot none(Config::parse("[simulator]\nplugin = \"no_such_sim\"\n", "robot.toml"));
     FAIL();
@@ -184,7 +208,7 @@ TEST(SimulatedRobot, OetAdaptsToAScriptedIntervention) {
   context.perceive = perceive;
   context.execute = [&](const Move& m) {
     moves.push_back(m);
-    robot.execute(m.joints_rad);
+    robot.execute(m.joints_rad, 0);
     return perceive();
   };
   testing::internal::CaptureStderr();

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -33,6 +34,7 @@ struct FakePart {
 struct ReceivedCommand {
   std::string part;
   unsigned long long id = 0;
+  std::uint32_t move = 0;
   std::vector<std::string> names;
   std::vector<double> positions;
   double max_velocity = 0;
@@ -110,7 +112,7 @@ class FakeTeo {
 
   void on_command(Link& link, const msg::JointCommand& c) {
     std::lock_guard lock(mutex_);
-    received_.push_back({c.part(), c.id(), c.names(), c.positions(), c.max_velocity(), dds::to_seconds(c.stamp())});
+    received_.push_back({c.part(), c.id(), c.move(), c.names(), c.positions(), c.max_velocity(), dds::to_seconds(c.stamp())});
     if (stuck_) return;
     for (std::size_t k = 0; k < c.names().size(); ++k) {
       for (std::size_t i = 0; i < link.part.joints.size(); ++i) {

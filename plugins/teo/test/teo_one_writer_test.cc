@@ -79,7 +79,7 @@ TEST(TeoDriver, ASecondStateWriterStopsTheRunNamingTheTopicAndBothWriters) {
       << error;
   // Both writers by GUID too ("prefix|entity"), and it stays an error.
   EXPECT_EQ(std::count(error.begin(), error.end(), '|'), 2) << error;
-  EXPECT_THROW(driver.execute(std::vector<double>{0.1, 0.1}), Error);
+  EXPECT_THROW(driver.execute(std::vector<double>{0.1, 0.1}, 1), Error);
 }
 
 TEST(TeoDriver, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFails) {
@@ -156,7 +156,7 @@ TEST(TeoDriver, SendsTheTargetAgainWhileItWaitsForTheRobot) {
     std::this_thread::sleep_for(600ms);
     robot.set_stuck(false);
   });
-  EXPECT_NO_THROW(driver.execute(std::vector<double>{0.1, -0.1}));
+  EXPECT_NO_THROW(driver.execute(std::vector<double>{0.1, -0.1}, 1));
   unstick.join();
   const auto arm = robot.positions("rightArm");
   EXPECT_NEAR(arm[0], 0.1, 0.01);

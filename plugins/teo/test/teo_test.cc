@@ -1,6 +1,7 @@
 // The TEO driver against a scripted fake robot in this process: it
 // converges, times out, refuses out-of-limit targets, stops on a stream
 // gone quiet, and never commands a path faster than max_velocity.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -33,6 +34,7 @@ constexpr int kStale = 153;
 constexpr int kNoRobot = 154;
 constexpr int kPlugin = 155;
 constexpr int kPerceive = 156;
+constexpr int kOnlyMalformed = 157;
 constexpr int kHold = 43;  // the orderly stops' range, 40..49 (docs/topics.md)
 
 const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
@@ -62,7 +64,7 @@ TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
   EXPECT_EQ(driver.joint_names(),
             (std::vector<std::string>{"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch", "l_shoulder_pitch"}));
   const std::vector<double> target = {0.3, -0.2, 0.15, 0.1};
-  driver.execute(target);
+  driver.execute(target, 7);
 
   const auto arm = robot.positions("rightArm");
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(arm[i], target[i], 0.005);
@@ -79,6 +81,8 @@ TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
   const auto& right = by_part["rightArm"];
   EXPECT_EQ(right.back().positions, (std::vector<double>{0.3, -0.2, 0.15}));
   EXPECT_EQ(right.back().names, kRightArm);
+  // Every command of the move carries the host's move number.
+  for (const auto& c : robot.commands()) EXPECT_EQ(c.move, 7u) << "command " << c.id << " on " << c.part;
   for (std::size_t k = 1; k < right.size(); ++k) {
     EXPECT_GT(right[k].id, right[k - 1].id);
     EXPECT_DOUBLE_EQ(right[k].max_velocity, 1.0);
@@ -105,7 +109,7 @@ TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
   TeoDriver driver(o);
   robot.set_stuck(true);
   try {
-    driver.execute(std::vector<double>{0.2, 0.0, 0.0, 0.1});
+    driver.execute(std::vector<double>{0.2, 0.0, 0.0, 0.1}, 1);
     FAIL() << "expected a timeout";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("timed out"));
@@ -119,7 +123,7 @@ TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
   TeoDriver driver(options(kOutOfLimits));
   const auto before = robot.commands().size();
   try {
-    driver.execute(std::vector<double>{0.0, 0.5, 0.0, 0.1});  // shoulder roll upper limit 0.19
+    driver.execute(std::vector<double>{0.0, 0.5, 0.0, 0.1}, 1);  // shoulder roll upper limit 0.19
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("r_shoulder_roll"));
@@ -127,8 +131,8 @@ TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
     EXPECT_THAT(e.what(), HasSubstr("[-0.65, 0.19]"));
     EXPECT_THAT(e.what(), HasSubstr("nothing was sent"));
   }
-  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0, std::nan(""), 0.1}), Error);
-  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0}), Error);
+  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0, std::nan(""), 0.1}, 1), Error);
+  EXPECT_THROW(driver.execute(std::vector<double>{0.0, 0.0}, 1), Error);
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(robot.commands().size(), before);
 }
@@ -147,7 +151,7 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
     robot.set_quiet("leftArm", true);
   });
   try {
-    driver.execute(std::vector<double>{0.5, 0.0, 0.0, 0.1});
+    driver.execute(std::vector<double>{0.5, 0.0, 0.0, 0.1}, 1);
     silence.join();
     FAIL() << "expected the quiet stream to stop the move";
   } catch (const Error& e) {
@@ -179,7 +183,7 @@ TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
     driver.hold();
   });
   try {
-    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1});
+    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1}, 1);
     stopper.join();
     FAIL() << "expected hold() to stop the move";
   } catch (const Error& e) {
@@ -197,7 +201,7 @@ TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
   EXPECT_NEAR(held, last[0], 0.02);
   const std::size_t sent = robot.commands().size();
   try {
-    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1});
+    driver.execute(std::vector<double>{0.8, 0.0, 0.0, 0.1}, 1);
     FAIL() << "expected a held robot to refuse a move";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("motor execution stopped"));
@@ -222,6 +226,42 @@ TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
     EXPECT_THAT(e.what(), HasSubstr("no joint state on 'teo/rightArm/state'"));
     EXPECT_THAT(e.what(), HasSubstr("domain 154"));
   }
+}
+
+// A robot side that runs but sends only states this driver cannot take
+// (one position for three joints): the start-up timeout says what came and
+// why it was dropped, not "is the robot side running?".
+TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
+  auto o = options(kOnlyMalformed);
+  o.startup_timeout_s = 1.0;
+  dds::ParticipantOptions po;
+  po.domain_id = kOnlyMalformed;
+  dds::Participant robot(po);
+  dds::Publisher<msg::JointState> states(robot, dds::topics::joint_state("teo", "rightArm"), dds::Qos::sensor());
+  std::atomic<bool> done{false};
+  std::thread sender([&] {
+    while (!done) {
+      msg::JointState wrong;
+      wrong.stamp(dds::now_stamp());
+      wrong.part("rightArm");
+      wrong.names({"r_shoulder_pitch"});
+      wrong.positions({0.0});
+      states.write(wrong);
+      std::this_thread::sleep_for(10ms);
+    }
+  });
+  TeoDriver driver(o);
+  std::string error;
+  try {
+    driver.perceive();
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  done = true;
+  sender.join();
+  EXPECT_THAT(error, AllOf(HasSubstr("no valid joint state on 'teo/rightArm/state' within startup_timeout_s = 1 s"),
+                           HasSubstr("sample(s) arrived and were dropped as malformed, the last: "),
+                           testing::Not(HasSubstr("is the robot side running"))));
 }
 
 TEST(TeoDriver, PerceivesWrenchAndImage) {
@@ -353,7 +393,7 @@ upper = [0.92, 0.19, 0.85]
   auto driver = loader.create<Robot>("teo", config);
   ASSERT_NE(driver, nullptr);
   EXPECT_NO_THROW(config.check_all_used());
-  driver->execute(std::vector<double>{0.1, -0.1, 0.2});
+  driver->execute(std::vector<double>{0.1, -0.1, 0.2}, 1);
   const auto sensed = driver->perceive();
   EXPECT_NEAR(sensed.joint_positions[2], 0.2, 0.005);
 }

@@ -1,0 +1,250 @@
+// TeoOptions: the teo driver's keys (describe(), from_config(), the joint
+// limits from the URDF or a limits CSV) and their check, apart from the
+// driver that streams commands (teo_driver.cc).
+#include "teo_driver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cgda/dds/robot_table.h"
+#include "cgda/error.h"
+#include "cgda/input_file.h"
+#include "cgda/kinematics.h"
+
+namespace cgda::teo {
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) {
+    field.erase(0, field.find_first_not_of(" \t\r"));
+    field.erase(field.find_last_not_of(" \t\r") + 1);
+    out.push_back(field);
+  }
+  return out;
+}
+
+// Joint -> (soft min, soft max) [rad] from a limits table like TEO's joint_limits.csv.
+std::map<std::string, std::pair<double, double>> read_limits_csv(const std::filesystem::path& file) {
+  std::istringstream in(read_input(file, "the joint limits file", kMaxModelBytes));
+  std::string line;
+  require(static_cast<bool>(std::getline(in, line)), fmt::format("{}:1: empty joint limits file", file.string()));
+  const auto header = split_csv_line(line);
+  auto column = [&](const std::string& name) {
+    auto it = std::find(header.begin(), header.end(), name);
+    require(it != header.end(), fmt::format("{}:1: expected a column '{}' in the header, found: {}", file.string(),
+                                            name, line));
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const auto joint = column("Joint"), lo = column("Soft Min"), hi = column("Soft Max");
+  std::map<std::string, std::pair<double, double>> out;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto fields = split_csv_line(line);
+    require(fields.size() > std::max({joint, lo, hi}),
+            fmt::format("{}:{}: expected {} fields, found {}", file.string(), number, header.size(), fields.size()));
+    try {
+      out[fields[joint]] = {std::stod(fields[lo]), std::stod(fields[hi])};
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}:{}: expected numbers in 'Soft Min' and 'Soft Max', found '{}' and '{}'",
+                              file.string(), number, fields[lo], fields[hi]));
+    }
+  }
+  return out;
+}
+
+// Limits this close beyond the URDF's [rad] are the URDF's (a config rounds
+// them outward to 6 decimals).
+constexpr double kUrdfTolerance = 1e-6;
+
+// The URDF's limits of `joint`; a joint the model does not have is an
+// error at the part's `joints`.
+std::pair<double, double> urdf_limits(const RobotModel& model, const Config& part, const std::string& joint) {
+  const auto& names = model.joint_names();
+  const auto it = std::find(names.begin(), names.end(), joint);
+  if (it == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    part.fail("joints", fmt::format("joint '{}' is not a movable joint of the URDF {}; its joints: {}", joint,
+                                    model.file().string(), list));
+  }
+  return model.joint_limits()[static_cast<std::size_t>(it - names.begin())];
+}
+
+}  // namespace
+
+void TeoOptions::check() const {
+  require(!parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
+  auto positive = [](double v, const char* key) {
+    require(std::isfinite(v) && v > 0, fmt::format("teo: '{}' must be > 0, found {}", key, v));
+  };
+  positive(max_velocity, "max_velocity");
+  positive(max_acceleration, "max_acceleration");
+  positive(command_period_s, "command_period_s");
+  positive(tolerance, "tolerance");
+  positive(settle_timeout_s, "settle_timeout_s");
+  positive(stale_after_s, "stale_after_s");
+  positive(startup_timeout_s, "startup_timeout_s");
+  std::map<std::string, std::string> seen;  // joint -> part
+  for (const auto& part : parts) {
+    require(!part.joints.empty(), fmt::format("teo: body part '{}' has no joints", part.name));
+    require(part.lower.size() == part.joints.size() && part.upper.size() == part.joints.size(),
+            fmt::format("teo: body part '{}': expected {} lower and upper limits (one per joint), found {} and {}",
+                        part.name, part.joints.size(), part.lower.size(), part.upper.size()));
+    for (std::size_t i = 0; i < part.joints.size(); ++i) {
+      const auto& joint = part.joints[i];
+      require(std::isfinite(part.lower[i]) && std::isfinite(part.upper[i]) && part.lower[i] <= part.upper[i],
+              fmt::format("teo: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad", joint,
+                          part.lower[i], part.upper[i]));
+      auto [it, fresh] = seen.emplace(joint, part.name);
+      require(fresh, fmt::format("teo: joint '{}' is listed in body parts '{}' and '{}'", joint, it->second,
+                                 part.name));
+    }
+  }
+}
+
+PluginDescription TeoDriver::describe() {
+  const TeoOptions d;
+  auto number = [](double v) { return fmt::format("{}", v); };
+  return {"The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
+          "and camera streams",
+          {
+              {"name", "string", fmt::format("\"{}\"", d.robot), "",
+               "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false},
+              {"max_velocity", "number", number(d.max_velocity), "rad/s",
+               "the fastest any joint is commanded to move, 1e-06 to 10", false},
+              {"max_acceleration", "number", number(d.max_acceleration), "rad/s^2",
+               "the fastest any joint's commanded speed changes (the path speeds up and slows down), 1e-03 to "
+               "1000",
+               false},
+              {"command_period_s", "number", number(d.command_period_s), "s",
+               "between two setpoints of the streamed path, 0.001 to 1", false},
+              {"tolerance", "number", number(d.tolerance), "rad",
+               "|state - target| that counts as \"there\" (and |velocity| [rad/s], when the robot reports "
+               "velocities), 1e-06 to 1",
+               false},
+              {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
+               "how long after the path's end the joints may take to get there", false},
+              {"stale_after_s", "number", number(d.stale_after_s), "s",
+               "a state, wrench or camera stream older than this has gone quiet (an error)", false},
+              {"startup_timeout_s", "number", number(d.startup_timeout_s), "s",
+               "for the robot side to show up, at the first motor execution or perception", false},
+              {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none",
+               false},
+              {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
+              {"limits_csv", "path", "", "",
+               "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
+              {"model", "path", "", "",
+               "the robot's URDF: every limit must lie within its limits (1e-6 rad); its limits for parts "
+               "without lower/upper or limits_csv",
+               false},
+              {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
+              {"parts", "tables", "", "",
+               "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics",
+               true},
+          },
+          {}};
+}
+
+TeoOptions TeoOptions::from_config(const Config& config) {
+  TeoOptions o;
+  o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
+  o.max_acceleration = config.get_number("max_acceleration", o.max_acceleration, 1e-3, 1000.0);
+  o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
+  o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
+  o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
+  o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
+  o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
+  if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
+  o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
+
+  // Name, parts, wrench and camera as cgda-world reads them; the driver
+  // reads only the streams named (no wrench or camera by default).
+  const dds::RobotLink link = dds::RobotLink::from_config(config);
+  o.robot = link.robot;
+  o.wrench_sensor = link.wrench_sensor;
+  o.camera = link.camera;
+
+  std::optional<std::map<std::string, std::pair<double, double>>> csv;
+  if (config.has("limits_csv")) csv = read_limits_csv(config.get_path("limits_csv"));
+  // The robot's URDF (what the mental model moves): limits are checked
+  // against it, so that the driver never commands beyond the model.
+  std::optional<RobotModel> model;
+  if (config.has("model")) {
+    const auto file = config.get_path("model");
+    try {
+      model = RobotModel::load(file);
+    } catch (const Error& e) {
+      config.fail("model", e.what());
+    }
+  }
+  for (const auto& linked : link.parts) {
+    const Config& t = linked.table;
+    BodyPart part;
+    part.name = linked.name;
+    part.joints = linked.joints;
+    if (t.has("lower") || t.has("upper")) {
+      part.lower = t.get_numbers("lower");
+      part.upper = t.get_numbers("upper");
+      if (part.lower.size() != part.joints.size() || part.upper.size() != part.joints.size()) {
+        t.fail(part.lower.size() != part.joints.size() ? "lower" : "upper",
+               fmt::format("expected {} limits [rad] (one per joint), found {} lower and {} upper",
+                           part.joints.size(), part.lower.size(), part.upper.size()));
+      }
+    } else if (csv) {
+      for (const auto& joint : part.joints) {
+        auto it = csv->find(joint);
+        if (it == csv->end()) {
+          t.fail("joints", fmt::format("joint '{}' has no row in limits_csv '{}'", joint,
+                                       config.get_path("limits_csv").string()));
+        }
+        part.lower.push_back(it->second.first);
+        part.upper.push_back(it->second.second);
+      }
+    } else if (model) {
+      for (const auto& joint : part.joints) {
+        const auto [lo, hi] = urdf_limits(*model, t, joint);
+        part.lower.push_back(lo);
+        part.upper.push_back(hi);
+      }
+    } else {
+      t.fail("lower", "expected joint limits: lower and upper [rad] here, or limits_csv or model in the robot table");
+    }
+    if (model) {
+      const bool own = t.has("lower") || t.has("upper");
+      for (std::size_t i = 0; i < part.joints.size() && i < part.lower.size() && i < part.upper.size(); ++i) {
+        // Plain names, not a structured binding: clang 14 cannot capture one in a lambda.
+        const auto urdf = urdf_limits(*model, t, part.joints[i]);
+        const double lo = urdf.first, hi = urdf.second;
+        const auto refuse = [&](const char* key, const char* which, double v, double limit) {
+          const std::string what =
+              fmt::format("joint '{}': {} limit {} rad lies beyond the URDF's {} rad ({}, allowed [{}, {}] rad); a "
+                          "limit outside the model's is refused",
+                          part.joints[i], which, v, limit, model->file().string(), lo, hi);
+          if (own) t.fail(fmt::format("{}[{}]", key, i), what);
+          config.fail("limits_csv", what);
+        };
+        if (part.lower[i] < lo - kUrdfTolerance) refuse("lower", "lower", part.lower[i], lo);
+        if (part.upper[i] > hi + kUrdfTolerance) refuse("upper", "upper", part.upper[i], hi);
+      }
+    }
+    o.parts.push_back(std::move(part));
+  }
+  try {
+    o.check();
+  } catch (const Error& e) {
+    config.fail("parts", e.what());
+  }
+  return o;
+}
+
+}  // namespace cgda::teo
