@@ -8,7 +8,10 @@
 // moves of an OET run that a person disturbs against an undisturbed one, the
 // intervention's moment marked. The tables give each feature's final value
 // in a column headed by its name (and its unit, from [action] units); the
-// tool knows no feature by name.
+// tool knows no feature by name. A signal (signal_stop.h) stops the run in
+// progress in order, its report kept and marked incomplete; no run starts
+// after it, and the table and plots are made of the runs finished, the
+// table marked incomplete; the exit status is 128 + the signal's number.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -25,6 +29,7 @@
 #include <fmt/ranges.h>
 
 #include "cli.h"
+#include "signal_stop.h"
 #include "cgda/atomic_file.h"
 #include "cgda/config.h"
 #include "cgda/error.h"
@@ -149,6 +154,55 @@ std::vector<int> intervention_moments(const cgda::Config& config) {
   return out;
 }
 
+// The run of one host at a time, with every stop signal wired to it: a
+// signal stops the run in progress (Host::request_stop holds the robot; the
+// run ends at its next check), and one that came between runs stops the
+// next at once. run() gives the report, or nullopt when the run was
+// stopped (host.report() then holds the incomplete one). Declared before
+// the signal thread, so that it outlives it.
+class StoppableRuns {
+ public:
+  explicit StoppableRuns(cgda::cli::SignalStop& signals) : signals_(signals) {
+    signals_.on_stop([this](const std::string& reason) {
+      std::lock_guard lock(mutex_);
+      if (running_ != nullptr) running_->request_stop(reason);
+    });
+  }
+  ~StoppableRuns() { signals_.on_stop(nullptr); }
+  StoppableRuns(const StoppableRuns&) = delete;
+  StoppableRuns& operator=(const StoppableRuns&) = delete;
+
+  bool stopped() const { return signals_.signal() != 0; }
+  std::string reason() const { return cgda::cli::SignalStop::name(signals_.signal()); }
+
+  std::optional<cgda::RunReport> run(cgda::Host& host) {
+    {
+      std::lock_guard lock(mutex_);
+      running_ = &host;
+      if (stopped()) host.request_stop(reason());
+    }
+    std::optional<cgda::RunReport> report;
+    try {
+      report = host.run();
+    } catch (...) {
+      release();
+      if (!host.stop_requested()) throw;  // the run's own failure, not a stop
+      return std::nullopt;
+    }
+    release();
+    return report;
+  }
+
+ private:
+  void release() {
+    std::lock_guard lock(mutex_);
+    running_ = nullptr;
+  }
+  cgda::cli::SignalStop& signals_;
+  std::mutex mutex_;
+  cgda::Host* running_ = nullptr;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -210,13 +264,20 @@ int main(int argc, char** argv) {
       for (const auto& output : outputs) cgda::check_not_an_input(output, inputs, "an experiment output");
     }
 
+    // From here on a signal stops the experiment in order (see the top).
+    cgda::cli::SignalStop signals("cgda-experiment",
+                                  "stopping (the run in progress ends, its report kept; the table is made of the "
+                                  "runs finished; send it again to exit at once)");
+    StoppableRuns stoppable(signals);
+    std::string stopped_during;  // "oet run 2/3" once a stop cut a run short
+
     std::map<std::string, std::vector<cgda::RunReport>> runs;
     cgda::ActionModel model;
     std::vector<std::string> units;  // [action] units, as the host read them
     std::string action;
     std::vector<std::string> features;  // the tables' feature columns, checked before the first run
     for (const auto& strategy : strategies) {
-      for (int r = 0; r < repetitions; ++r) {
+      for (int r = 0; r < repetitions && stopped_during.empty(); ++r) {
         cgda::HostOptions options;
         options.overrides = overrides;
         options.overrides.push_back("strategy.plugin=" + strategy);
@@ -234,14 +295,39 @@ int main(int argc, char** argv) {
         if (features.empty()) features = shown_features(asked_features, model.feature_names, config_file);
         std::cerr << fmt::format("== {} {} run {}/{} (seed {})\n", action, strategy, r + 1, repetitions,
                                  *options.seed);
-        auto report = host.run();
+        auto report = stoppable.run(host);
         // Made once the first run has a record to keep: a refused config
         // leaves no empty output folders behind.
         fs::create_directories(fs::path(out_dir) / "runs");
-        cgda::write_report(report, fs::path(out_dir) / "runs" / fmt::format("{}-{}.json", strategy, r + 1));
-        runs[strategy].push_back(std::move(report));
+        const fs::path file = fs::path(out_dir) / "runs" / fmt::format("{}-{}.json", strategy, r + 1);
+        if (!report) {
+          // Cut short: its record is kept (marked incomplete), not tabulated.
+          cgda::write_report(host.report(), file);
+          stopped_during = fmt::format("{} run {}/{}", strategy, r + 1, repetitions);
+          std::cerr << fmt::format("cgda-experiment: {}: {} stopped; its report {} is kept, marked incomplete\n",
+                                   stoppable.reason(), stopped_during, file.string());
+          break;
+        }
+        cgda::write_report(*report, file);
+        runs[strategy].push_back(std::move(*report));
       }
+      if (!stopped_during.empty()) break;
     }
+    if (runs.empty()) {
+      // A stop before any run finished: no table to make.
+      std::cerr << fmt::format("cgda-experiment: {}: stopped before the first run finished; no table written\n",
+                               stoppable.reason());
+      return 128 + signals.signal();
+    }
+    const bool table_incomplete = !stopped_during.empty();
+    // What the tables and plots hold: the strategies with a run finished.
+    std::vector<std::string> tabulated;
+    std::size_t runs_finished = 0;
+    for (const auto& strategy : strategies)
+      if (const auto it = runs.find(strategy); it != runs.end() && !it->second.empty()) {
+        tabulated.push_back(strategy);
+        runs_finished += it->second.size();
+      }
 
     // Tables I and II: mean ± sd per strategy. A feature's column holds its
     // final value; its stats are keyed apart from the fixed columns, so a
@@ -278,8 +364,14 @@ int main(int argc, char** argv) {
     };
     const std::string seeds = seed_range(first_seed, repetitions);
     std::ostringstream md, csv;
-    md << fmt::format("# {}: {} repetition{} per strategy (mean ± sd)\n\n| Strategy |", action, repetitions,
+    md << fmt::format("# {}: {} repetition{} per strategy (mean ± sd)\n\n", action, repetitions,
                       repetitions == 1 ? "" : "s");
+    if (!stopped_during.empty())
+      md << fmt::format("**Incomplete:** stopped by {} during {}. The table holds the {} run{} that finished, of {} "
+                        "asked; the cut-short run's report is kept in runs/, marked incomplete.\n\n",
+                        stoppable.reason(), stopped_during, runs_finished, runs_finished == 1 ? "" : "s",
+                        strategies.size() * static_cast<std::size_t>(repetitions));
+    md << "| Strategy |";
     csv << "strategy";
     for (std::size_t c = 0; c < columns.size(); ++c)
       md << " " << header_of(c) << " |", csv << "," << columns[c] << "_mean," << columns[c] << "_sd";
@@ -287,7 +379,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < columns.size(); ++i) md << " --- |";
     md << "\n";
     csv << "\n";
-    for (const auto& strategy : strategies) {
+    for (const auto& strategy : tabulated) {
       std::map<std::string, Stat> stats;
       for (const auto& report : runs[strategy]) {
         const cgda::RitStats rit = cgda::rit_stats(report);
@@ -367,7 +459,7 @@ int main(int argc, char** argv) {
       for (int j = 0; j < model.n(); ++j) x.x.push_back(j + 1), x.y.push_back(model.goals(j, f));
       chart.series.push_back(x);
       int k = 1;
-      for (const auto& strategy : strategies) {
+      for (const auto& strategy : tabulated) {
         const auto colour = cgda::plot::color(k++);
         const std::string shown = display_name(strategy);
         // The band: at each goal, over the runs that got there.
@@ -421,7 +513,7 @@ int main(int argc, char** argv) {
                               labelled("predicted by the mind", unit), labelled("perceived", unit), {}};
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       int k = 0;
-      for (const auto& strategy : strategies) {
+      for (const auto& strategy : tabulated) {
         cgda::plot::Series points{display_name(strategy), {}, {}, cgda::plot::color(++k), true, false};
         points.line = false;
         for (const auto& report : runs[strategy])
@@ -445,12 +537,13 @@ int main(int argc, char** argv) {
       cgda::plot::write_svg(mind_charts, fs::path(out_dir) / "mind.svg");
     }
 
-    if (!intervention_file.empty()) {
+    std::vector<cgda::RunReport> disturbed_runs;
+    std::vector<std::string> disturbed_units;  // its [action] units, as its host read them
+    std::vector<int> moments;                  // its robot's after_step moments
+    // After a stop, no run starts: the intervention's runs neither.
+    if (!intervention_file.empty() && stopped_during.empty()) {
       // The disturbed config, once per seed of the table's runs, so that
       // the chart shows the spread, as Fig. 4's bands do.
-      std::vector<cgda::RunReport> disturbed_runs;
-      std::vector<std::string> disturbed_units;  // its [action] units, as its host read them
-      std::vector<int> moments;                  // its robot's after_step moments
       for (int r = 0; r < repetitions; ++r) {
         cgda::HostOptions options;
         options.overrides = overrides;
@@ -461,12 +554,23 @@ int main(int argc, char** argv) {
         moments = intervention_moments(disturbed_host.config());
         std::cerr << fmt::format("== {} {} with interventions (seed {}, {}/{})\n", disturbed_host.action_name(),
                                  disturbed_host.strategy_name(), *options.seed, r + 1, repetitions);
-        disturbed_runs.push_back(disturbed_host.run());
+        auto report = stoppable.run(disturbed_host);
         // The first seed's as intervention.json, as before; the others beside it.
-        cgda::write_report(disturbed_runs.back(),
-                           fs::path(out_dir) / "runs" /
-                               (r == 0 ? std::string("intervention.json") : fmt::format("intervention-{}.json", r + 1)));
+        const fs::path file = fs::path(out_dir) / "runs" /
+                              (r == 0 ? std::string("intervention.json") : fmt::format("intervention-{}.json", r + 1));
+        cgda::write_report(report ? *report : disturbed_host.report(), file);
+        if (!report) {
+          stopped_during = fmt::format("intervention run {}/{}", r + 1, repetitions);
+          std::cerr << fmt::format("cgda-experiment: {}: {} stopped; its report {} is kept, marked incomplete; "
+                                   "no intervention plot written\n",
+                                   stoppable.reason(), stopped_during, file.string());
+          break;
+        }
+        disturbed_runs.push_back(std::move(*report));
       }
+    }
+    // The intervention plot, of every seed's disturbed run.
+    if (!intervention_file.empty() && stopped_during.empty()) {
       const cgda::RunReport& disturbed = disturbed_runs.front();
       // One chart per shown feature: its value after each move, disturbed
       // against undisturbed (nothing is assumed of it before the first move):
@@ -523,6 +627,14 @@ int main(int argc, char** argv) {
       cgda::plot::write_svg(intervention_charts, fs::path(out_dir) / "intervention.svg");
     }
     std::cout << md.str();
+    if (!stopped_during.empty()) {
+      std::cerr << fmt::format("cgda-experiment: stopped by {} during {}: wrote {}/table.md{}, table.csv and the "
+                               "plots of the {} run{} finished{}, and runs/*.json\n",
+                               stoppable.reason(), stopped_during, out_dir, table_incomplete ? " (marked incomplete)" : "",
+                               runs_finished, runs_finished == 1 ? "" : "s",
+                               table_incomplete ? "" : " (no intervention plot)");
+      return 128 + signals.signal();
+    }
     std::cerr << fmt::format("wrote {}/table.md, table.csv, goals.png, goals.svg, mind.png, mind.svg{} and runs/*.json\n", out_dir,
                              intervention_file.empty() ? "" : ", intervention.png, intervention.svg");
     return 0;

@@ -2,7 +2,8 @@
 // (configs/paint.toml, no DDS): SIGINT and SIGTERM during a run hold the
 // robot, write the report marked incomplete with the steps done so far and
 // exit 130 / 143; a long evolution (FTE) stops between generations; --log
-// has one JSON line per step, each on disk as the step ends.
+// has one JSON line per step, each on disk as the step ends. cgda-experiment
+// stopped mid-run tabulates the runs it finished.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -33,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 const fs::path kHost = fs::path(CGDA_BINARY_DIR) / "bin" / "cgda-host";
+const fs::path kExperiment = fs::path(CGDA_BINARY_DIR) / "bin" / "cgda-experiment";
 const fs::path kConfigs = fs::path(CGDA_SOURCE_DIR) / "configs";
 
 fs::path scratch(const std::string& name) {
@@ -57,10 +59,10 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-// cgda-host as a child process: stdout and stderr to files in `dir`.
+// cgda-host (or `program`) as a child process: stdout and stderr to files in `dir`.
 class Child {
  public:
-  Child(const fs::path& dir, const std::vector<std::string>& args) : dir_(dir) {
+  Child(const fs::path& dir, const std::vector<std::string>& args, const fs::path& program = kHost) : dir_(dir) {
     pid_ = ::fork();
     if (pid_ == 0) {
       const int out = ::open((dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -69,7 +71,7 @@ class Child {
       ::dup2(err, 2);
       if (::chdir(dir.c_str()) != 0) ::_exit(126);
       std::vector<char*> argv;
-      std::string exe = kHost.string();
+      std::string exe = program.string();
       argv.push_back(exe.data());
       std::vector<std::string> copy = args;
       for (auto& a : copy) argv.push_back(a.data());
@@ -84,12 +86,12 @@ class Child {
       ::waitpid(pid_, nullptr, 0);
     }
   }
-  // Waits until stdout has a line containing `text`; false after `timeout`
-  // or when the process ended first.
-  bool wait_for_output(const std::string& text, std::chrono::seconds timeout) {
+  // Waits until stdout (or stderr) has a line containing `text`; false
+  // after `timeout` or when the process ended first.
+  bool wait_for_output(const std::string& text, std::chrono::seconds timeout, const char* stream = "stdout.txt") {
     for (const auto deadline = Clock::now() + timeout; Clock::now() < deadline; std::this_thread::sleep_for(10ms)) {
-      if (read(dir_ / "stdout.txt").find(text) != std::string::npos) return true;
-      if (finished()) return read(dir_ / "stdout.txt").find(text) != std::string::npos;
+      if (read(dir_ / stream).find(text) != std::string::npos) return true;
+      if (finished()) return read(dir_ / stream).find(text) != std::string::npos;
     }
     return false;
   }
@@ -226,6 +228,79 @@ TEST(Stop, AStopDuringALongEvolutionEndsAtTheNextGeneration) {
   EXPECT_EQ(report.at("steps").size(), 0u);  // stopped before the first move
   EXPECT_GT(report.at("evaluations").get<long>(), 0);
   EXPECT_THAT(report.at("error").get<std::string>(), HasSubstr("stopped by SIGTERM"));
+}
+
+// cgda-experiment on the test plugins' toy reach (two goals), each motor
+// execution taking 0.5 s (testrobot's move_s), three runs: a SIGINT once
+// the second run has begun stops that run in order. The first run is
+// tabulated, the stopped one's report is kept, marked incomplete, no run
+// starts after it, and the exit status is 130. Should the machine be slow
+// enough for the signal to land in a later run, the same holds of that one.
+TEST(Stop, ASignalMidExperimentTabulatesTheRunsFinished) {
+  const fs::path dir = scratch("experiment");
+  const fs::path plugins = fs::path(CGDA_BINARY_DIR) / "lib/cgda/test-plugins";
+  std::ofstream(dir / "model.txt") << "# features: reach first\n0.2 0.1\n0.4 0.2\n";
+  std::ofstream(dir / "toy.toml")
+      << "[plugins]\npaths = [\"" << plugins.string() << "\"]\n"
+      << "[action]\nname = \"reach\"\nmodel = \"model.txt\"\nscales = [0.1, 0.1]\n"
+         "[[features]]\nplugin = \"testfeature\"\nnames = [\"reach\", \"first\"]\n"
+         "[simulator]\nplugin = \"testsimulator\"\njoints = [\"j1\", \"j2\", \"j3\"]\n"
+         "[robot]\nplugin = \"testrobot\"\njoints = [\"j3\", \"j2\", \"j1\"]\nmove_s = 0.5\n"
+         "[genes]\njoints = [{ joint = \"j1\", lower_deg = -30.0, upper_deg = 60.0 },\n"
+         "  { joint = \"j2\", lower_deg = -60.0, upper_deg = 30.0 }]\nhold_deg = { j3 = 5.0 }\n"
+         "[optimizer]\nplugin = \"testoptimizer\"\npopulation = 6\n"
+         "[strategy]\nplugin = \"teststrategy\"\ntc = 30\ntcf = 8\ntarget = 0.05\n";
+  Child experiment(dir, {"--config", "toy.toml", "--strategies", "teststrategy", "-r", "3", "--out", "out"},
+                   kExperiment);
+  ASSERT_TRUE(experiment.wait_for_output("run 2/3", 120s, "stderr.txt")) << experiment.err();
+  experiment.signal(SIGINT);
+  const auto status = experiment.wait(60s);
+  ASSERT_TRUE(status.has_value()) << "cgda-experiment did not stop:\n" << experiment.err();
+  EXPECT_EQ(*status, 130) << experiment.err();
+  const std::string err = experiment.err();
+  EXPECT_THAT(err, HasSubstr("cgda-experiment: SIGINT: stopping"));
+  // The run the signal cut short, and the runs before it, finished.
+  int stopped = 0;
+  for (int r = 2; r <= 3 && stopped == 0; ++r)
+    if (err.find("teststrategy run " + std::to_string(r) + "/3 stopped") != std::string::npos) stopped = r;
+  ASSERT_NE(stopped, 0) << err;
+  for (int r = 1; r < stopped; ++r) {
+    const json report = json::parse(read(dir / "out" / "runs" / ("teststrategy-" + std::to_string(r) + ".json")));
+    EXPECT_EQ(report.at("complete"), true) << "run " << r;
+  }
+  const json cut = json::parse(read(dir / "out" / "runs" / ("teststrategy-" + std::to_string(stopped) + ".json")));
+  EXPECT_EQ(cut.at("complete"), false);
+  EXPECT_THAT(cut.at("error").get<std::string>(), HasSubstr("stopped by SIGINT"));
+  for (int r = stopped + 1; r <= 3; ++r)
+    EXPECT_FALSE(fs::exists(dir / "out" / "runs" / ("teststrategy-" + std::to_string(r) + ".json"))) << r;
+  // The table: marked incomplete, of the runs finished; and the plots.
+  const std::string md = read(dir / "out" / "table.md");
+  EXPECT_THAT(md, HasSubstr("**Incomplete:** stopped by SIGINT during teststrategy run " + std::to_string(stopped) +
+                            "/3. The table holds the " + std::to_string(stopped - 1) + " run"));
+  EXPECT_THAT(md, HasSubstr("| TESTSTRATEGY |"));
+  EXPECT_EQ(experiment.out(), md);
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "table.csv"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "goals.png"));
+}
+
+// A signal before any run finished: no table, the stopped run's report kept.
+TEST(Stop, ASignalInTheFirstExperimentRunWritesNoTable) {
+  const fs::path dir = scratch("experiment_first");
+  Child experiment(dir,
+                   {"--config", (kConfigs / "paint.toml").string(), "--strategies", "oet", "-r", "2", "--out", "out",
+                    "--set", "strategy.tc=30000", "--set", "strategy.tcf=30000"},
+                   kExperiment);
+  ASSERT_TRUE(experiment.wait_for_output("[oet] goal", 120s, "stderr.txt")) << experiment.err();
+  experiment.signal(SIGTERM);
+  const auto status = experiment.wait(60s);
+  ASSERT_TRUE(status.has_value()) << experiment.err();
+  EXPECT_EQ(*status, 143) << experiment.err();
+  EXPECT_THAT(experiment.err(), HasSubstr("stopped before the first run finished; no table written"));
+  const json cut = json::parse(read(dir / "out" / "runs" / "oet-1.json"));
+  EXPECT_EQ(cut.at("complete"), false);
+  EXPECT_GT(cut.at("steps").size(), 0u);
+  EXPECT_FALSE(fs::exists(dir / "out" / "table.md"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "runs" / "oet-2.json"));
 }
 
 // A whole run with --log: one line per motor execution, the report complete.

@@ -1,8 +1,11 @@
 // Robot plugin "testrobot": an ideal robot of the toy world (goes exactly
 // where told); `fail_after` makes motor execution fail, for the host's
-// run-failure path.
+// run-failure path; `move_s` makes each motor execution take that long, so
+// that a test can stop a run in its middle.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "cgda/robot.h"
 #include "toy_world.h"
@@ -15,13 +18,15 @@ class TestRobot final : public Robot {
   explicit TestRobot(const Config& config)
       : joints_(config.has("joints") ? config.get_strings("joints")
                                      : std::vector<std::string>{"j1", "j2", "j3"}),
-        fail_after_(config.get_int("fail_after", -1, -1, 1000000)) {
+        fail_after_(config.get_int("fail_after", -1, -1, 1000000)),
+        move_s_(config.get_number("move_s", 0.0, 0.0, 60.0)) {
     position_.assign(joints_.size(), 0.0);
   }
   static PluginDescription describe() {
     return {"An ideal robot of the toy world (test-only)",
             {{"joints", "strings", "", "", "its joints (default [\"j1\", \"j2\", \"j3\"])", false},
-             {"fail_after", "integer", "-1", "", "motor execution fails after this many moves (-1: never)", false}},
+             {"fail_after", "integer", "-1", "", "motor execution fails after this many moves (-1: never)", false},
+             {"move_s", "number", "0", "0 to 60", "seconds each motor execution takes", false}},
             {}};
   }
   const std::vector<std::string>& joint_names() const override { return joints_; }
@@ -34,6 +39,7 @@ class TestRobot final : public Robot {
       require(std::isfinite(target[i]), "testrobot: non-finite joint target");
       position_[i] = target[i];
     }
+    if (move_s_ > 0) std::this_thread::sleep_for(std::chrono::duration<double>(move_s_));
     ++moves_;
   }
   SensorData perceive() override {
@@ -47,6 +53,7 @@ class TestRobot final : public Robot {
  private:
   std::vector<std::string> joints_;
   std::int64_t fail_after_;
+  double move_s_;
   std::int64_t moves_ = 0;
   std::vector<double> position_;
 };
