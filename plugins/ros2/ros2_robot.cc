@@ -1,6 +1,7 @@
 #include "ros2_robot.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <thread>
@@ -31,6 +32,8 @@ constexpr double kLimitSlack = 1e-9;  // [rad]
 // waits for a new trajectory; one merely slow keeps moving and gets none).
 // cgda-world takes a trajectory with the same points as the same move.
 constexpr auto kResendAfter = std::chrono::milliseconds(250);
+// The longest a wait for the ROS 2 side goes without looking for a stop.
+constexpr auto kStopSlice = std::chrono::milliseconds(50);
 
 // "'/joint_states' (DDS topic rt/joint_states)": the name a ROS 2 user
 // knows and the one on the wire.
@@ -200,6 +203,11 @@ struct Ros2Robot::Impl {
   std::unique_ptr<dds::Subscriber<msg::WrenchStamped>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
   bool connected = false;
+  std::atomic<bool> held{false};  // hold() was called: no more waiting, no more trajectories
+  void check_held() const {
+    if (held.load())
+      throw Error("ros2: motor execution stopped: the robot was told to hold (no trajectory is sent after it)");
+  }
 };
 
 Ros2Robot::Ros2Robot(const Config& config) : Ros2Robot(Ros2Options::from_config(config)) {}
@@ -249,20 +257,33 @@ void Ros2Robot::connect() {
   auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
   const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the ROS 2 side running, on DDS domain {}?)",
                                        o.startup_timeout_s, d.participant.domain_id());
-  for (std::uint64_t seen = d.states->received(); !d.joints.missing().empty() && remaining().count() > 0;)
-    seen = d.states->wait_for_sample(seen, std::min(remaining(), Seconds(0.05)));
+  // Every wait in slices of kStopSlice, looking for a stop (hold(), from
+  // the host's signal thread) between them, not once startup_timeout_s is over.
+  const auto waited = [&](const auto& attempt) {
+    for (;;) {
+      d.check_held();
+      const Seconds left = remaining();
+      const Seconds slice = std::min(left, Seconds(kStopSlice));
+      if (attempt(slice)) return true;
+      if (left <= slice) return false;
+    }
+  };
+  for (std::uint64_t seen = d.states->received(); !d.joints.missing().empty() && remaining().count() > 0;) {
+    d.check_held();
+    seen = d.states->wait_for_sample(seen, std::min(remaining(), Seconds(kStopSlice)));
+  }
   if (d.joints.refused() > 0) d.joints.check(o.stale_after_s);  // a malformed sample: say so first
   if (d.states->received() == 0) throw Error(fmt::format("ros2: no JointState on {}{}", d.states_name, hint));
   const std::string missing = d.joints.missing();
   require(missing.empty(), fmt::format("ros2: no JointState on {} names joint(s) {}{}", d.states_name, missing, hint));
-  require(d.trajectory->wait_for_matched(1, remaining()),
+  require(waited([&](Seconds slice) { return d.trajectory->wait_for_matched(1, slice); }),
           fmt::format("ros2: nobody reads the trajectories on {} (is the joint_trajectory_controller active?){}",
                       d.trajectory_name, hint));
   if (d.wrench)
-    require(d.wrench->wait_for_newer(0, remaining()).has_value(),
+    require(waited([&](Seconds slice) { return d.wrench->wait_for_newer(0, slice).has_value(); }),
             fmt::format("ros2: no wrench on {}{}", d.wrench_name, hint));
   if (d.image)
-    require(d.image->wait_for_newer(0, remaining()).has_value(),
+    require(waited([&](Seconds slice) { return d.image->wait_for_newer(0, slice).has_value(); }),
             fmt::format("ros2: no image on {}{}", d.image_name, hint));
   d.connected = true;
 }
@@ -286,6 +307,7 @@ void Ros2Robot::execute(std::span<const double> target_span, std::uint32_t /*mov
   }
   require(d.trajectory->matched() > 0,
           fmt::format("ros2: nobody reads the trajectories on {} any more; nothing was sent", d.trajectory_name));
+  d.check_held();
   const auto start = d.joints.check(o.stale_after_s);
   double farthest = 0;
   for (std::size_t i = 0; i < target.size(); ++i) farthest = std::max(farthest, std::abs(target[i] - start[i]));
@@ -325,6 +347,7 @@ void Ros2Robot::execute(std::span<const double> target_span, std::uint32_t /*mov
       }
     }
     if (there) return;
+    d.check_held();
     const auto now = Clock::now();
     double moved = 0;
     for (std::size_t i = 0; i < target.size(); ++i)
@@ -349,9 +372,12 @@ void Ros2Robot::execute(std::span<const double> target_span, std::uint32_t /*mov
           o.settle_timeout_s, duration, d.trajectory_name, d.states_name,
           off.empty() ? std::string("no joint state since the trajectory was sent") : off));
     }
-    seen = d.states->wait_for_sample(seen, std::min(Seconds(deadline - now), Seconds(o.stale_after_s / 4)));
+    seen = d.states->wait_for_sample(seen, std::min({Seconds(deadline - now), Seconds(o.stale_after_s / 4),
+                                                      Seconds(kStopSlice)}));
   }
 }
+
+void Ros2Robot::hold() noexcept { impl_->held.store(true); }
 
 SensorData Ros2Robot::perceive() {
   connect();

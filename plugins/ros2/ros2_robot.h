@@ -63,6 +63,11 @@ class Ros2Robot : public Robot {
   const std::vector<std::string>& joint_names() const override;
   void execute(std::span<const double> target, std::uint32_t move) override;
   SensorData perceive() override;
+  // Ends the waits of connect() and execute() (within 50 ms) with an error:
+  // no trajectory is sent after it. The one in progress runs to its end, or
+  // the robot side holds once this plugin's liveliness lease lapses as the
+  // host exits (docs/ros2.md).
+  void hold() noexcept override;
   SensorRequest provides() const override {
     return {!options().wrench_topic.empty(), !options().image_topic.empty(), false};
   }

@@ -31,6 +31,8 @@ namespace {
 // While the driver waits for the robot to get there, it sends the target
 // again this often.
 constexpr auto kResendAfter = std::chrono::milliseconds(250);
+// The longest a wait for the robot side goes without looking for a stop.
+constexpr auto kStopSlice = std::chrono::milliseconds(100);
 
 }  // namespace
 
@@ -218,16 +220,28 @@ void TeoDriver::connect() {
                        "dropped as malformed, the last: {}",
                        what, topic, o.startup_timeout_s, dropped, subscriber.last_rejection());
   };
+  // Each wait in slices of kStopSlice, so that a stop (hold(), called from
+  // the host's signal thread) ends it within one slice, not after the whole
+  // startup_timeout_s (up to an hour).
+  const auto waited = [&](const auto& attempt) {
+    for (;;) {
+      if (impl_->held.load()) throw Error(Impl::stopped_message());
+      const Seconds left = remaining();
+      const Seconds slice = std::min(left, Seconds(kStopSlice));
+      if (attempt(slice)) return true;
+      if (left <= slice) return false;
+    }
+  };
+  const auto sample = [&](const auto& subscriber) {
+    return waited([&](Seconds slice) { return subscriber.wait_for_newer(0, slice).has_value(); });
+  };
   for (const auto& link : impl_->parts) {
-    if (!link.states->wait_for_newer(0, remaining()).has_value())
-      throw Error(none(*link.states, "joint state", link.state_topic));
-    require(link.commands->wait_for_matched(1, remaining()),
+    if (!sample(*link.states)) throw Error(none(*link.states, "joint state", link.state_topic));
+    require(waited([&](Seconds slice) { return link.commands->wait_for_matched(1, slice); }),
             fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
   }
-  if (impl_->wrench && !impl_->wrench->wait_for_newer(0, remaining()).has_value())
-    throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic));
-  if (impl_->image && !impl_->image->wait_for_newer(0, remaining()).has_value())
-    throw Error(none(*impl_->image, "image", impl_->image_topic));
+  if (impl_->wrench && !sample(*impl_->wrench)) throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic));
+  if (impl_->image && !sample(*impl_->image)) throw Error(none(*impl_->image, "image", impl_->image_topic));
   impl_->connected = true;
 }
 

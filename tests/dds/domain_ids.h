@@ -53,6 +53,7 @@ inline constexpr int kSecurityEstop = 85;
 inline constexpr int kStopSigint = 40;
 inline constexpr int kStopDeadWorld = 41;
 inline constexpr int kStopReportBeforeMotion = 42;
+inline constexpr int kStopWaitingForTheRobot = 43;
 // one_writer_test.cc: a reader that takes a stream from one writer.
 inline constexpr int kOneWriterReader = 50;
 // hold_test.cc: one controller, increasing ids, e-stop, liveliness.

@@ -205,5 +205,25 @@ TEST(StopOverDds, AnUnwritableReportFailsBeforeAnyCommandReachesTheWorld) {
   EXPECT_FALSE(fs::exists("/nonexistent"));
 }
 
+// SIGINT while the teo driver waits for a robot side that is not there
+// (startup_timeout_s = 120): the wait ends with the stop, exit 130, the
+// report incomplete with the stop as its reason, not the start-up timeout
+// two minutes later.
+TEST(StopOverDds, ASigintWhileTheDriverWaitsForTheRobotSideStopsTheWait) {
+  const fs::path dir = scratch("waiting_for_the_robot");
+  const std::string script = kHost + " --config " + (kConfigs / "paint-teo.toml").string() +
+                             " --set robot.startup_timeout_s=120 --report report.json > host.log 2>&1 & h=$!\n"
+                             "sleep 2; kill -INT $h; wait $h; echo \"host exit $?\"\n";
+  bool isolated = false;
+  const auto result = run_script(dir, test_domain::kStopWaitingForTheRobot, script, 60, &isolated);
+  const std::string host_log = read(dir / "host.log");
+  ASSERT_THAT(result.output, HasSubstr("host exit 130")) << result.output << host_log;
+  const json report = json::parse(read(dir / "report.json"));
+  EXPECT_EQ(report.at("complete"), false);
+  EXPECT_THAT(report.at("error").get<std::string>(), HasSubstr("stopped by SIGINT"));
+  EXPECT_EQ(report.at("steps").size(), 0u);
+  EXPECT_THAT(host_log, testing::Not(HasSubstr("startup_timeout_s"))) << host_log;
+}
+
 }  // namespace
 }  // namespace cgda::dds

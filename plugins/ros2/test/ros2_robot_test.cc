@@ -233,6 +233,23 @@ TEST(Ros2Robot, NoRobotIsAnErrorNamingTheTopicAndTheDomain) {
   EXPECT_THAT(error_of([&] { again.perceive(); }), HasSubstr("names joint(s) r_elbow_pitch"));
 }
 
+// A stop while the plugin waits for a ROS 2 side that is not there
+// (hold(), as the host calls it from its signal thread) ends the wait with
+// the stop's error, not the start-up timeout's 30 s later.
+TEST(Ros2Robot, AStopEndsTheStartUpWait) {
+  auto o = options(test_domain::kNoRobot);
+  o.startup_timeout_s = 30;
+  Ros2Robot driver(o);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    driver.hold();
+  });
+  const std::string e = error_of([&] { driver.perceive(); });
+  stopper.join();
+  EXPECT_THAT(e, HasSubstr("ros2: motor execution stopped: the robot was told to hold"));
+  EXPECT_THAT(e, testing::Not(HasSubstr("startup_timeout_s")));
+}
+
 TEST(Ros2Robot, MalformedJointStatesAreRefusedWithAClearError) {
   test::FakeRos2Control robot(fake(test_domain::kBadJointStates));
   Ros2Robot driver(options(test_domain::kBadJointStates));

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <string>
 #include <thread>
@@ -226,6 +227,31 @@ TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
     EXPECT_THAT(e.what(), HasSubstr("no joint state on 'teo/rightArm/state'"));
     EXPECT_THAT(e.what(), HasSubstr("domain 154"));
   }
+}
+
+// A stop while the driver waits for a robot side that is not there (hold(),
+// as the host calls it from its signal thread) ends the wait with the
+// stop's error, not the start-up timeout's 30 s later.
+TEST(TeoDriver, AStopEndsTheStartUpWait) {
+  auto o = options(kNoRobot);
+  o.startup_timeout_s = 30;
+  TeoDriver driver(o);
+  const auto started = std::chrono::steady_clock::now();
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(300ms);
+    driver.hold();
+  });
+  std::string error;
+  try {
+    driver.perceive();
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  stopper.join();
+  std::cout << "stopped after " << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()
+            << " s\n";
+  EXPECT_THAT(error, HasSubstr("motor execution stopped: the robot was told to hold"));
+  EXPECT_THAT(error, testing::Not(HasSubstr("startup_timeout_s")));
 }
 
 // A robot side that runs but sends only states this driver cannot take
