@@ -271,28 +271,44 @@ int main(int argc, char** argv) {
     StoppableRuns stoppable(signals);
     std::string stopped_during;  // "oet run 2/3" once a stop cut a run short
 
+    // The options of repetition r (0-based) of `strategy` ("" keeps the
+    // config's: the intervention's runs).
+    const auto options_for = [&](const std::string& strategy, int r) {
+      cgda::HostOptions options;
+      options.overrides = overrides;
+      if (!strategy.empty()) options.overrides.push_back("strategy.plugin=" + strategy);
+      options.seed = first_seed + static_cast<std::uint64_t>(r);
+      options.progress = quiet ? nullptr : &std::cerr;
+      return options;
+    };
+    // Every strategy, the intervention config and --features are checked
+    // before the first run: a typo in the last strategy is an error now
+    // (exit 2), not after the runs of the others. Each host is made and let
+    // go (no robot is moved by making one); the runs make their own.
+    std::vector<std::string> features;  // the tables' feature columns
+    for (const auto& strategy : strategies) {
+      const auto host = cgda::Host::from_config(config_file, options_for(strategy, 0));
+      if (features.empty()) features = shown_features(asked_features, host.model().feature_names, config_file);
+    }
+    if (!intervention_file.empty()) {
+      const auto host = cgda::Host::from_config(intervention_file, options_for("", 0));
+      shown_features(asked_features, host.model().feature_names, intervention_file);
+    }
+    // Every file those hosts read (the model, the world, the URDF, ...):
+    // no output may be one of them either.
+    for (const auto& output : outputs) cgda::check_not_an_input(output, cgda::inputs_read(), "an experiment output");
+
     std::map<std::string, std::vector<cgda::RunReport>> runs;
     cgda::ActionModel model;
     std::vector<std::string> units;  // [action] units, as the host read them
     std::string action;
-    std::vector<std::string> features;  // the tables' feature columns, checked before the first run
     for (const auto& strategy : strategies) {
       for (int r = 0; r < repetitions && stopped_during.empty(); ++r) {
-        cgda::HostOptions options;
-        options.overrides = overrides;
-        options.overrides.push_back("strategy.plugin=" + strategy);
-        options.seed = first_seed + static_cast<std::uint64_t>(r);
-        options.progress = quiet ? nullptr : &std::cerr;
+        const cgda::HostOptions options = options_for(strategy, r);
         auto host = cgda::Host::from_config(config_file, options);
-        // Once the first host has read everything (the model, the world, the
-        // URDF, ...): no output may be one of those files either.
-        if (runs.empty() && r == 0)
-          for (const auto& output : outputs)
-            cgda::check_not_an_input(output, cgda::inputs_read(), "an experiment output");
         model = host.model();
         units = host.units();
         action = host.action_name();
-        if (features.empty()) features = shown_features(asked_features, model.feature_names, config_file);
         std::cerr << fmt::format("== {} {} run {}/{} (seed {})\n", action, strategy, r + 1, repetitions,
                                  *options.seed);
         auto report = stoppable.run(host);
@@ -545,10 +561,7 @@ int main(int argc, char** argv) {
       // The disturbed config, once per seed of the table's runs, so that
       // the chart shows the spread, as Fig. 4's bands do.
       for (int r = 0; r < repetitions; ++r) {
-        cgda::HostOptions options;
-        options.overrides = overrides;
-        options.seed = first_seed + static_cast<std::uint64_t>(r);
-        options.progress = quiet ? nullptr : &std::cerr;
+        const cgda::HostOptions options = options_for("", r);
         auto disturbed_host = cgda::Host::from_config(intervention_file, options);
         disturbed_units = disturbed_host.units();
         moments = intervention_moments(disturbed_host.config());

@@ -504,6 +504,20 @@ TEST_F(Experiment, RefusesARepeatedStrategyAndASetSeed) {
   EXPECT_FALSE(fs::exists(tmp_.path() / "out2" / "table.md"));
 }
 
+// Every strategy is checked before the first run: one that does not exist,
+// named last, is refused before the first strategy has run (no report, no
+// output folder).
+TEST_F(Experiment, ChecksEveryStrategyBeforeTheFirstRun) {
+  const Result r = run("cgda-experiment",
+                       {"--config", write_config().string(), "--strategies", "teststrategy,nosuchstrategy", "-r", "1",
+                        "--out", "out"},
+                       tmp_.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("nosuchstrategy"));
+  EXPECT_THAT(r.err, testing::Not(HasSubstr("== reach teststrategy run 1/1")));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out"));
+}
+
 TEST_F(Experiment, FeaturesNamesTheColumns) {
   const Result r = experiment({"--out", "out", "--features", "first"});
   ASSERT_EQ(r.status, 0) << r.err;
