@@ -7,7 +7,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libsimbody-dev liburdfdom-dev libopencv-dev
   libboost-dev libboost-filesystem-dev libtomlplusplus-dev
-  libcli11-dev libfmt-dev nlohmann-json3-dev libtbb-dev
+  libcli11-dev libfmt-dev nlohmann-json3-dev libtbb-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
   cyclonedds-tools cyclonedds-dev
   openssl

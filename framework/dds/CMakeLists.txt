@@ -3,6 +3,8 @@
 # Publisher/Subscriber, the progress publisher; apps (cgda-echo) and a
 # benchmark. A library of its own so that nothing else needs Fast DDS.
 find_package(fastrtps REQUIRED)
+# OpenSSL (libcrypto) names a DDS Security file Fast DDS refused (security_fault.cc).
+find_package(OpenSSL REQUIRED)
 
 file(GLOB CGDA_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(cgda_dds SHARED ${CGDA_DDS_SOURCES})
@@ -13,7 +15,7 @@ target_include_directories(cgda_dds PUBLIC
 # cgda_idl carries the generated headers (SYSTEM) and Fast DDS / Fast CDR.
 target_link_libraries(cgda_dds
   PUBLIC cgda cgda_idl fastrtps nlohmann_json::nlohmann_json
-  PRIVATE cgda_warnings fmt::fmt)
+  PRIVATE cgda_warnings fmt::fmt OpenSSL::Crypto)
 set_target_properties(cgda_dds PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS cgda_dds LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cgda DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

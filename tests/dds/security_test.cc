@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <set>
@@ -321,7 +322,57 @@ TEST(DdsSecurityConfig, MissingFilesNameTheFileAndTheKey) {
   ParticipantOptions forged = secured(certs, "tool", test_domain::kSecurityConfig);
   forged.security->permissions = certs / "host.permissions.p7s";
   EXPECT_THAT(error_of([&] { Participant p(forged); }),
-              AllOf(HasSubstr("could not create a participant"), HasSubstr("DDS Security with identity 'tool'")));
+              AllOf(HasSubstr("could not create a participant"), HasSubstr("DDS Security with identity 'tool'"),
+                    HasSubstr("the permissions document '" + (certs / "host.permissions.p7s").string() +
+                              "' grants nothing to the identity certificate's subject 'CN=tool,O=cgda'")));
+}
+
+// Each credential fault that Fast DDS refuses at a participant's creation
+// is named in cgda's words: which file failed which check (Fast DDS itself
+// says only that it could not make the participant).
+TEST(DdsSecurityConfig, ACredentialFaultNamesTheFileAndTheCheck) {
+  const fs::path dir = scratch("faults");
+  const fs::path certs = make_certs(dir);
+  if (rerun_in_namespace()) return;
+  write(dir / "garbage.pem", "not a certificate\n");
+  // tool.permissions.p7s with one byte of its signed XML changed.
+  std::string tampered = read(certs / "tool.permissions.p7s");
+  const auto at = tampered.find("<subject_name>CN=tool");
+  ASSERT_NE(at, std::string::npos);
+  tampered[at + std::string("<subject_name>CN=").size()] = 'T';
+  write(dir / "tampered.permissions.p7s", tampered);
+
+  const auto fault = [&](const std::function<void(SecurityFiles&)>& change) {
+    ParticipantOptions o = secured(certs, "tool", test_domain::kSecurityConfig);
+    change(*o.security);
+    return error_of([&] { Participant p(o); });
+  };
+  const auto named = [](const fs::path& file) { return "'" + file.string() + "'"; };
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.identity_certificate = dir / "garbage.pem"; }),
+              HasSubstr("the identity certificate " + named(dir / "garbage.pem") + " is not a PEM certificate"));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.identity_ca = dir / "garbage.pem"; }),
+              HasSubstr("the identity CA certificate " + named(dir / "garbage.pem") + " is not a PEM certificate"));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.private_key = dir / "garbage.pem"; }),
+              HasSubstr("the private key " + named(dir / "garbage.pem") + " is not an unencrypted PEM private key"));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.private_key = certs / "world.key.pem"; }),
+              HasSubstr("the private key " + named(certs / "world.key.pem") +
+                        " is not the key of the identity certificate " + named(certs / "tool.cert.pem")));
+  EXPECT_THAT(fault([&](SecurityFiles& f) {
+                f.identity_certificate = certs / "rogue" / "rogue.cert.pem";
+                f.private_key = certs / "rogue" / "rogue.key.pem";
+              }),
+              HasSubstr("the identity certificate " + named(certs / "rogue" / "rogue.cert.pem") +
+                        " does not verify against the identity CA " + named(certs / "ca.cert.pem") + ": "));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.governance = certs / "rogue" / "governance.p7s"; }),
+              HasSubstr("the governance document " + named(certs / "rogue" / "governance.p7s") +
+                        " is not signed by the permissions CA " + named(certs / "ca.cert.pem")));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.permissions = dir / "tampered.permissions.p7s"; }),
+              HasSubstr("the permissions document " + named(dir / "tampered.permissions.p7s") +
+                        " is not signed by the permissions CA"));
+  EXPECT_THAT(fault([&](SecurityFiles& f) { f.permissions = dir / "garbage.pem"; }),
+              HasSubstr("the permissions document " + named(dir / "garbage.pem") + " is not an S/MIME signed document"));
+  // The set as made: a participant.
+  EXPECT_EQ(fault([](SecurityFiles&) {}), "(no error)");
 }
 
 // An unauthenticated participant discovers none of the secured world's

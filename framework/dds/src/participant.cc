@@ -16,6 +16,7 @@
 #include "cgda/dds/participant_qos.h"
 #include "cgda/error.h"
 #include "participant_impl.h"
+#include "security_fault.h"
 
 namespace cgda::dds {
 
@@ -249,15 +250,19 @@ Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Im
     impl_->participant = factory->create_participant(impl_->domain_id, localhost_participant_qos(options),
                                                      impl_->listener.get(), mask);
   }
-  require(impl_->participant != nullptr,
-          "DDS: could not create a participant on domain " + std::to_string(impl_->domain_id) + " (name '" +
-              options.name + "'" +
-              (options.security ? "; DDS Security with identity '" + options.security->identity + "', certificate '" +
-                                      options.security->identity_certificate.string() +
-                                      "': a certificate or document not signed by its CA, a permissions "
-                                      "subject that is not the certificate's, an expired grant?"
-                                : std::string()) +
-              "; Fast DDS logged why above)");
+  if (impl_->participant != nullptr) return;
+  // Fast DDS says only that it refused: with DDS Security, find which file
+  // failed which check (security_fault.h).
+  std::string why = "; Fast DDS logged why above, if it did";
+  if (options.security) {
+    const std::string fault = security_fault(*options.security);
+    why = "; DDS Security with identity '" + options.security->identity + "': " +
+          (fault.empty() ? "every file parses and is signed by its CA, the key is the certificate's and the "
+                           "permissions grant its subject now, so Fast DDS refused them for a reason of its own"
+                         : fault);
+  }
+  throw Error("DDS: could not create a participant on domain " + std::to_string(impl_->domain_id) + " (name '" +
+              options.name + "'" + why + ")");
 }
 
 int Participant::domain_id() const { return impl_->domain_id; }
