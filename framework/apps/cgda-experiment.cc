@@ -158,8 +158,8 @@ std::vector<int> intervention_moments(const cgda::Config& config) {
 // signal stops the run in progress (Host::request_stop holds the robot; the
 // run ends at its next check), and one that came between runs stops the
 // next at once. run() gives the report, or nullopt when the run was
-// stopped (host.report() then holds the incomplete one). Declared before
-// the signal thread, so that it outlives it.
+// stopped (host.report() then holds the incomplete one). Made after the
+// SignalStop and gone before it: its destructor unhooks the callback.
 class StoppableRuns {
  public:
   explicit StoppableRuns(cgda::cli::SignalStop& signals) : signals_(signals) {
