@@ -177,6 +177,7 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
       shared->feature_names.push_back(f);
     }
     slot.features = shared->feature_names.size() - slot.feature_offset;
+    slot.watched = world.camera && slot.features > 0 && VirtualCamera::draws_itself(o, init);
     slot.interventions = o.interventions();
     WorldEstimate estimates;
     o.estimate(init, estimates);
@@ -427,6 +428,33 @@ void SimbodySimulator::features(std::span<double> out) const {
   }
 }
 
+// A frame that does not show all of a watched object would be misread (a box
+// before the wall counts as painted cells), so it is refused.
+void SimbodySimulator::check_sights(const std::vector<Sight>& sights) const {
+  const VirtualCamera& camera = *shared_->world.camera;
+  for (const Sight& s : sights) {
+    const auto entry = std::find_if(shared_->objects.begin(), shared_->objects.end(),
+                                    [&](const ObjectSlot& o) { return o.entry->name == s.object; });
+    const std::string where = entry == shared_->objects.end() ? std::string() : entry->entry->where + ": ";
+    const std::string what = fmt::format("the camera cannot see all of object '{}', whose features it reads", s.object);
+    if (s.pixels == 0)
+      throw Error(fmt::format("{}{}: it is out of view (none of it in the {} x {} frame); aim [camera] look_at_xyz "
+                              "at it",
+                              where, what, camera.width(), camera.height()));
+    if (!s.hidden_by.empty()) {
+      std::string list;
+      for (const auto& [name, count] : s.hidden_by)
+        list += fmt::format("{}'{}' ({} of its {} pixels)", list.empty() ? "" : ", ", name, count, s.pixels);
+      throw Error(fmt::format("{}{}: it is behind object {}, which the camera would read as part of it", where, what,
+                              list));
+    }
+    if (s.on_border > 0)
+      throw Error(fmt::format("{}{}: it is partly out of view ({} of its {} pixels on the edge of the {} x {} frame); "
+                              "move [camera] position_xyz back or widen fov_deg",
+                              where, what, s.on_border, s.pixels, camera.width(), camera.height()));
+  }
+}
+
 void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const {
   if (d.joint_names != shared_->model.joint_names()) d.joint_names = shared_->model.joint_names();
   d.joint_positions.assign(q_.begin(), q_.end());
@@ -439,9 +467,12 @@ void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const 
     drawn.reserve(shared_->objects.size());
     for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
       const ObjectSlot& o = shared_->objects[k];
-      drawn.push_back({o.entry->object.get(), o.on_link ? o.chain.pose(q_).inverse() : o.root_to_object, state_of(k)});
+      drawn.push_back({o.entry->object.get(), o.on_link ? o.chain.pose(q_).inverse() : o.root_to_object, state_of(k),
+                       o.entry->name, o.watched});
     }
-    d.image = shared_->world.camera->render(drawn);
+    std::vector<Sight> sights;
+    d.image = shared_->world.camera->render(drawn, &sights);
+    check_sights(sights);
   } else {
     d.image.reset();
   }

@@ -31,6 +31,8 @@
 
 namespace cgda::sim {
 
+struct Sight;
+
 class SimbodySimulator final : public Simulator {
  public:
   // Config keys: `model` (URDF path), `world` (world toml path), optional
@@ -106,6 +108,7 @@ class SimbodySimulator final : public Simulator {
  private:
   struct Shared;
   void check_reach() const;
+  void check_sights(const std::vector<Sight>& sights) const;
   void realize_contact() const;
   std::span<double> state_of(std::size_t object);
   std::span<const double> state_of(std::size_t object) const;

@@ -26,6 +26,7 @@ struct ObjectSlot {
   Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();  // fixed to the world
   KinematicChain chain;                                               // fixed to a link: root -> object
   int contact_body = -1;                                              // its world body in the multibody, if any
+  bool watched = false;  // a camera sees it and reads its features: each frame must show all of it
   std::vector<std::string> interventions;
 };
 

@@ -82,7 +82,67 @@ CameraView VirtualCamera::view(const Eigen::Isometry3d& root_to_object) const {
   return v;
 }
 
-Image VirtualCamera::render(std::span<const DrawnObject> objects) const {
+namespace {
+
+// Where `object` alone covers the frame: its depth per pixel (+inf elsewhere).
+void draw_alone(const CameraView& view, const DrawnObject& object, Image& scratch, std::vector<double>& depth) {
+  scratch.width = view.width;
+  scratch.height = view.height;
+  const std::size_t pixels = static_cast<std::size_t>(view.width) * view.height;
+  scratch.rgb.resize(pixels * 3);
+  depth.assign(pixels, std::numeric_limits<double>::infinity());
+  object.object->draw(view, object.state, scratch, depth);
+}
+
+}  // namespace
+
+bool VirtualCamera::draws_itself(const WorldObject& object, std::span<const double> state) {
+  Image scratch;
+  std::vector<double> depth;
+  for (const double x : {-1.5, 1.5})
+    for (const double y : {-1.5, 1.5})
+      for (const double z : {-1.5, 1.5}) {
+        const VirtualCamera corner(48, 48, 120, {x, y, z}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 1);
+        const DrawnObject o{&object, Eigen::Isometry3d::Identity(), state, {}, false};
+        draw_alone(corner.view(o.root_to_object), o, scratch, depth);
+        if (std::any_of(depth.begin(), depth.end(), [](double d) { return std::isfinite(d); })) return true;
+      }
+  return false;
+}
+
+std::vector<Sight> VirtualCamera::sights(std::span<const DrawnObject> objects,
+                                         const std::vector<double>& composed) const {
+  std::vector<Sight> out;
+  thread_local Image scratch;
+  thread_local std::vector<double> alone, other;
+  const int w = width_, h = height_;
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    if (!objects[k].watched) continue;
+    Sight s;
+    s.object = objects[k].name;
+    // With nothing else drawn, the composed frame is its footprint.
+    const bool only = objects.size() == 1;
+    if (!only) draw_alone(view(objects[k].root_to_object), objects[k], scratch, alone);
+    const std::vector<double>& mine = only ? composed : alone;
+    for (int row = 0; row < h; ++row)
+      for (int col = 0; col < w; ++col) {
+        if (!std::isfinite(mine[static_cast<std::size_t>(row) * w + col])) continue;
+        ++s.pixels;
+        if (row == 0 || col == 0 || row == h - 1 || col == w - 1) ++s.on_border;
+      }
+    for (std::size_t j = 0; j < objects.size() && !only; ++j) {
+      if (j == k) continue;
+      draw_alone(view(objects[j].root_to_object), objects[j], scratch, other);
+      long covered = 0;
+      for (std::size_t p = 0; p < mine.size(); ++p) covered += std::isfinite(mine[p]) && other[p] < mine[p];
+      if (covered > 0) s.hidden_by.emplace_back(objects[j].name, covered);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+Image VirtualCamera::render(std::span<const DrawnObject> objects, std::vector<Sight>* sights_out) const {
   Image img;
   img.width = width_;
   img.height = height_;
@@ -98,6 +158,7 @@ Image VirtualCamera::render(std::span<const DrawnObject> objects) const {
   // frame k depends only on the seed and k.
   std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
   for (const DrawnObject& o : objects) o.object->draw(view(o.root_to_object), o.state, img, depth);
+  if (sights_out) *sights_out = sights(objects, depth);
   if (noise_table_.empty()) return img;
   const int* const noise = noise_table_.data();  // a local: image bytes may alias members
   for (std::size_t p = 0; p < pixels; ++p) {

@@ -4,12 +4,14 @@
 // resolution, field of view, pose, mounting error and Gaussian pixel noise.
 // It draws the background, asks every object to draw itself (nearest one
 // wins a pixel), then adds its noise. The arm is not drawn (it never hides
-// the wall in this model).
+// the wall in this model); another object can, and render() says so.
 #pragma once
 
 #include <cstdint>
 #include <random>
 #include <span>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -26,6 +28,21 @@ struct DrawnObject {
   const WorldObject* object = nullptr;
   Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();
   std::span<const double> state;
+  std::string_view name;  // for what render() tells about it
+  // Its state is perceived through the camera (it gives features and draws
+  // itself): render() reports how much of it is in view.
+  bool watched = false;
+};
+
+// How much of a watched object one frame shows. A detector reads whatever
+// is in front of the object as the object (a box before the wall as painted
+// cells), so the simulator refuses a frame where any of this is non-zero
+// or where pixels is 0.
+struct Sight {
+  std::string_view object;
+  long pixels = 0;     // the pixels it covers with nothing in the way
+  long on_border = 0;  // of those, on the frame's outer rows and columns: cut off by the frame
+  std::vector<std::pair<std::string_view, long>> hidden_by;  // a nearer object, and how many of them it covers
 };
 
 class VirtualCamera {
@@ -50,8 +67,15 @@ class VirtualCamera {
   CameraView view(const Eigen::Isometry3d& root_to_object) const;
 
   // Renders the objects over the background. Each call draws fresh noise
-  // from the camera's own generator (repeatable from the seed).
-  Image render(std::span<const DrawnObject> objects) const;
+  // from the camera's own generator (repeatable from the seed). With
+  // `sights`, one entry per watched object. Where other objects draw too,
+  // that costs one more draw of each object.
+  Image render(std::span<const DrawnObject> objects, std::vector<Sight>* sights = nullptr) const;
+
+  // Whether the object draws anything at all, seen from the eight corners of
+  // a 3 m cube around its frame's origin (wide angle, low resolution): an
+  // object that never draws is not watched.
+  static bool draws_itself(const WorldObject& object, std::span<const double> state);
 
   // painted_area relies only on the wall being brighter or more saturated
   // than this, never on the value (RGB).
@@ -67,6 +91,9 @@ class VirtualCamera {
   // every frame; empty without noise. A fresh normal sample per channel
   // (230,400 a 320x240 frame) cost more than the rest of the render.
   std::vector<int> noise_table_;
+
+  // render()'s report, from the composed frame's depth.
+  std::vector<Sight> sights(std::span<const DrawnObject> objects, const std::vector<double>& composed) const;
 };
 
 }  // namespace cgda::sim

@@ -158,6 +158,15 @@ std::vector<Case> file_cases() {
                          R"(worlds/paint.toml:[0-9]+:[0-9]+: key 'objects\[0\].rows': expected an integer in \[1, 256\], found 4294967304)"));
   c.push_back(edit_world("world_camera_noise_inf", "noise_sigma = 12.0", "noise_sigma = inf",
                          R"(worlds/paint.toml:[0-9]+:[0-9]+: key 'camera.noise_sigma': expected a finite number, found float inf)"));
+  // ---- a camera that does not see the wall (no silent wrong perception)
+  c.push_back(edit_world("world_box_before_the_wall", "seed = 1",
+                         "seed = 1\n[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\n"
+                         "xyz = [0.32, -0.175, 0.45]\nsize_m = [0.08, 0.08, 0.08]\n",
+                         R"(worlds/paint.toml:[0-9]+:[0-9]+: table 'objects\[0\]': the camera cannot see all of object 'wall', whose features it reads: it is behind object 'crate' \([0-9]+ of its [0-9]+ pixels\))"));
+  c.push_back(edit_world("world_camera_looks_away", "look_at_xyz = [0.59, -0.35, 0.27]",
+                         "look_at_xyz = [0.59, 1.5, 0.27]", R"(object 'wall', whose features it reads: it is out of view)"));
+  c.push_back(edit_world("world_camera_sees_part_of_the_wall", "fov_deg = 75.0", "fov_deg = 40.0",
+                         R"(object 'wall', whose features it reads: it is partly out of view \([0-9]+ of its [0-9]+ pixels on the edge)"));
   c.push_back(check_with("world_syntax_error", "worlds/bad.toml", "[robot\n",
                          {"--set", "simulator.world=\"worlds/bad.toml\""}, R"(worlds/bad.toml:1:.*TOML syntax error)"));
   c.push_back(edit_world("world_initial_beyond_limit", "r_wrist_yaw = 45.0 }", "r_wrist_yaw = 200.0 }",

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <random>
 #include <set>
 #include <sstream>
@@ -643,6 +644,69 @@ TEST(SimbodyObjects, TheCameraDrawsARigidBoxInView) {
   };
   EXPECT_EQ(pixel(32, 24), (std::vector<int>{10, 200, 30}));  // the box, straight ahead
   EXPECT_EQ(pixel(0, 0), (std::vector<int>{45, 45, 50}));     // background at the corner
+}
+
+// A box between the camera and the wall: the detector would read it as
+// painted cells, so the frame is refused, naming both objects and the
+// pixels covered. Without noise, those are exactly the box's pixels in the
+// frame, since the box stands wholly in front of the wall.
+TEST(SimbodyCamera, ABoxBeforeTheWallIsAnErrorNamingIt) {
+  const std::string box =
+      "\n[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\nxyz = [0.32, -0.175, 0.45]\n"
+      "size_m = [0.08, 0.08, 0.08]\ncolour = [200, 120, 20]\n";
+  const auto quiet = variant(kPaint, "paint-quiet.toml", "noise_sigma = 12.0", "noise_sigma = 0.0");
+  const auto boxed = variant(quiet, "paint-boxed.toml", "seed = 1", "seed = 1\n" + box);
+  SimbodySimulator sim(kUrdf, boxed);
+  const std::string error = error_of([&] { (void)sim.sense_sensors(); });
+  EXPECT_NE(error.find("object 'wall'"), std::string::npos) << error;
+  EXPECT_NE(error.find("behind object 'crate'"), std::string::npos) << error;
+  EXPECT_NE(error.find("paint-boxed.toml:"), std::string::npos) << error;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(error, m, std::regex(R"(\((\d+) of its (\d+) pixels\))"))) << error;
+  const long hidden = std::stol(m[1]), wall = std::stol(m[2]);
+
+  // The same world with the box moved aside renders; count its pixels there
+  // and the wall's with no box at all.
+  SimbodySimulator plain(kUrdf, quiet);
+  const Image clean = plain.sense_sensors().image.value();
+  const std::uint8_t background[3] = {45, 45, 50};
+  long wall_pixels = 0;
+  for (std::size_t p = 0; p < clean.rgb.size(); p += 3)
+    wall_pixels += !std::equal(background, background + 3, &clean.rgb[p]);
+  EXPECT_EQ(wall, wall_pixels);
+  // The box alone before the same camera: every one of its pixels hides
+  // the wall.
+  const auto box_only = world_file("box-only.toml", kTeoTool +
+                                                        "[camera]\nwidth = 320\nheight = 240\nfov_deg = 75.0\n"
+                                                        "position_xyz = [0.05, 0.0, 0.63]\n"
+                                                        "look_at_xyz = [0.59, -0.35, 0.27]\n" +
+                                                        box);
+  const Image alone = SimbodySimulator(kUrdf, box_only).sense_sensors().image.value();
+  long crate = 0;
+  for (std::size_t p = 0; p < alone.rgb.size(); p += 3) crate += alone.rgb[p] == 200 && alone.rgb[p + 1] == 120;
+  EXPECT_EQ(hidden, crate);
+  EXPECT_GT(hidden, 100);
+  EXPECT_LT(hidden, wall);
+}
+
+// Out of view, whole or in part, is refused as well; a box that stands in
+// view but not before the wall is not.
+TEST(SimbodyCamera, AWallOutOfViewIsAnErrorAndABoxBesideItIsNot) {
+  const auto away = variant(kPaint, "paint-away.toml", "look_at_xyz = [0.59, -0.35, 0.27]", "look_at_xyz = [0.59, 1.5, 0.27]");
+  EXPECT_NE(error_of([&] { (void)SimbodySimulator(kUrdf, away).sense_sensors(); }).find("it is out of view"),
+            std::string::npos);
+  const auto narrow = variant(kPaint, "paint-narrow.toml", "fov_deg = 75.0", "fov_deg = 40.0");
+  const std::string cut = error_of([&] { (void)SimbodySimulator(kUrdf, narrow).sense_sensors(); });
+  EXPECT_NE(cut.find("partly out of view"), std::string::npos) << cut;
+  const std::string beside =
+      "seed = 1\n\n[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\nxyz = [0.59, 0.1, 0.2]\n"
+      "size_m = [0.08, 0.08, 0.08]\ncolour = [200, 120, 20]\n";
+  const auto quiet = variant(kPaint, "paint-quiet.toml", "noise_sigma = 12.0", "noise_sigma = 0.0");
+  SimbodySimulator sim(kUrdf, variant(quiet, "paint-box-beside.toml", "seed = 1", beside));
+  const Image img = sim.sense_sensors().image.value();
+  long crate = 0;
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) crate += img.rgb[p] == 200 && img.rgb[p + 1] == 120;
+  EXPECT_GT(crate, 100);  // in the frame, and the frame is served
 }
 
 // An object type only the test plugin folder holds, named in a world file:
