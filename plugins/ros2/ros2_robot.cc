@@ -53,15 +53,7 @@ void check_options(const Ros2Options& o) {
             fmt::format("ros2: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad",
                         o.joints[i], o.lower[i], o.upper[i]));
   }
-  auto positive = [](double v, const char* key) {
-    require(std::isfinite(v) && v > 0, fmt::format("ros2: '{}' must be > 0, found {}", key, v));
-  };
-  positive(o.max_velocity, "max_velocity");
-  positive(o.min_duration_s, "min_duration_s");
-  positive(o.tolerance, "tolerance");
-  positive(o.settle_timeout_s, "settle_timeout_s");
-  positive(o.stale_after_s, "stale_after_s");
-  positive(o.startup_timeout_s, "startup_timeout_s");
+  check_keys(o, "ros2");
   for (const auto* topic : {&o.joint_states_topic, &o.trajectory_topic}) dds::ros2::wire_topic(*topic);
   if (!o.wrench_topic.empty()) dds::ros2::wire_topic(o.wrench_topic);
   if (!o.image_topic.empty()) dds::ros2::wire_topic(o.image_topic);
@@ -69,11 +61,23 @@ void check_options(const Ros2Options& o) {
 
 }  // namespace
 
+void Ros2Options::visit(Keys& k) {
+  k("max_velocity", max_velocity, "the fastest any joint is commanded to move (sets time_from_start)",
+    {.min = 1e-6, .max = 10, .unit = "rad/s"});
+  k("min_duration_s", min_duration_s, "the shortest time_from_start sent", {.min = 1e-3, .max = 60, .unit = "s"});
+  k("tolerance", tolerance, "|state - target| that counts as \"there\"", {.min = 1e-6, .max = 1, .unit = "rad"});
+  k("settle_timeout_s", settle_timeout_s, "how long after time_from_start the joints may take to get there",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+  k("stale_after_s", stale_after_s, "a joint state, wrench or image stream older than this has gone quiet (an error)",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+  k("startup_timeout_s", startup_timeout_s, "for the ROS 2 side to show up, at the first motor execution or perception",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+}
+
 PluginDescription Ros2Robot::describe() {
   const Ros2Options d;
-  auto number = [](double v) { return fmt::format("{}", v); };
   auto quoted = [](const std::string& s) { return fmt::format("\"{}\"", s); };
-  return {"Any ros2_control robot over ROS 2's DDS conventions (no ROS 2 needed): JointTrajectory commands, "
+  PluginDescription out{"Any ros2_control robot over ROS 2's DDS conventions (no ROS 2 needed): JointTrajectory commands, "
           "JointState, WrenchStamped and Image streams",
           {
               {"urdf", "path", "", "", "the robot's URDF: joints (every movable one unless `joints`) and limits", false},
@@ -88,33 +92,21 @@ PluginDescription Ros2Robot::describe() {
               {"wrench_topic", "string", "\"\"", "", "geometry_msgs/WrenchStamped, ROS 2 name; empty: no wrench", false},
               {"image_topic", "string", "\"\"", "", "sensor_msgs/Image (rgb8 or bgr8), ROS 2 name; empty: no image",
                false},
-              {"max_velocity", "number", number(d.max_velocity), "rad/s",
-               "the fastest any joint is commanded to move (sets time_from_start), 1e-06 to 10", false},
-              {"min_duration_s", "number", number(d.min_duration_s), "s",
-               "the shortest time_from_start sent, 0.001 to 60", false},
-              {"tolerance", "number", number(d.tolerance), "rad",
-               "|state - target| that counts as \"there\", 1e-06 to 1", false},
-              {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
-               "how long after time_from_start the joints may take to get there", false},
-              {"stale_after_s", "number", number(d.stale_after_s), "s",
-               "a joint state, wrench or image stream older than this has gone quiet (an error)", false},
-              {"startup_timeout_s", "number", number(d.startup_timeout_s), "s",
-               "for the ROS 2 side to show up, at the first motor execution or perception", false},
               {"dds", "table", "", "",
                "the driver's DDS participant, keys as the config's [dds] (domain: else CGDA_DOMAIN, else ROS_DOMAIN_ID)",
                false},
           },
           {}};
+  // The numbers before [dds], as listed since the start.
+  std::vector<KeySpec> numbers = declared_keys<Ros2Options>();
+  out.keys.insert(out.keys.end() - 1, numbers.begin(), numbers.end());
+  return out;
 }
 
 Ros2Options Ros2Options::from_config(const Config& config) {
   Ros2Options o;
-  o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
-  o.min_duration_s = config.get_number("min_duration_s", o.min_duration_s, 1e-3, 60.0);
-  o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
-  o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
-  o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
-  o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
+  Keys keys(config);
+  o.visit(keys);
   // A ROS 2 topic name; empty only where it means "none" (`optional`).
   auto topic = [&](const char* key, const std::string& def, bool optional) {
     std::string name = config.get_string(key, def);

@@ -24,6 +24,7 @@
 
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
+#include "cgda/options.h"
 #include "cgda/robot.h"
 
 namespace cgda::ros2 {
@@ -49,6 +50,9 @@ struct Ros2Options {
   // URDF (`urdf`: every movable joint, or the `joints` named) unless
   // `lower` / `upper` [rad] are given.
   static Ros2Options from_config(const Config& config);
+  // The driver's numeric keys, declared once (cgda/options.h): read by
+  // from_config(), listed by describe(), checked for options made in code.
+  void visit(Keys& keys);
 };
 
 class Ros2Robot : public Robot {

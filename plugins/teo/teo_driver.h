@@ -16,6 +16,7 @@
 
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
+#include "cgda/options.h"
 #include "cgda/robot.h"
 
 namespace cgda::teo {
@@ -52,9 +53,12 @@ struct TeoOptions {
   // be one of the URDF's and every limit within the URDF's (1e-6 rad for
   // rounding): a limit beyond what the model allows is an error.
   static TeoOptions from_config(const Config& config);
+  // The driver's numeric keys, declared once (cgda/options.h): read by
+  // from_config(), listed by describe(), checked by check().
+  void visit(Keys& keys);
   // Throws cgda::Error for the first option out of range: no part, a part
   // without joints or with mismatched limits, a joint in two parts, a
-  // non-positive speed, period, tolerance or timeout.
+  // speed, period, tolerance or timeout outside what visit() declares.
   void check() const;
 };
 

@@ -84,16 +84,7 @@ std::pair<double, double> urdf_limits(const RobotModel& model, const Config& par
 
 void TeoOptions::check() const {
   require(!parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
-  auto positive = [](double v, const char* key) {
-    require(std::isfinite(v) && v > 0, fmt::format("teo: '{}' must be > 0, found {}", key, v));
-  };
-  positive(max_velocity, "max_velocity");
-  positive(max_acceleration, "max_acceleration");
-  positive(command_period_s, "command_period_s");
-  positive(tolerance, "tolerance");
-  positive(settle_timeout_s, "settle_timeout_s");
-  positive(stale_after_s, "stale_after_s");
-  positive(startup_timeout_s, "startup_timeout_s");
+  check_keys(*this, "teo");
   std::map<std::string, std::string> seen;  // joint -> part
   for (const auto& part : parts) {
     require(!part.joints.empty(), fmt::format("teo: body part '{}' has no joints", part.name));
@@ -112,58 +103,56 @@ void TeoOptions::check() const {
   }
 }
 
+void TeoOptions::visit(Keys& k) {
+  k("max_velocity", max_velocity, "the fastest any joint is commanded to move", {.min = 1e-6, .max = 10, .unit = "rad/s"});
+  k("max_acceleration", max_acceleration,
+    "the fastest any joint's commanded speed changes (the path speeds up and slows down)",
+    {.min = 1e-3, .max = 1000, .unit = "rad/s^2"});
+  k("command_period_s", command_period_s, "between two setpoints of the streamed path",
+    {.min = 1e-3, .max = 1, .unit = "s"});
+  k("tolerance", tolerance,
+    "|state - target| that counts as \"there\" (and |velocity| [rad/s], when the robot reports velocities)",
+    {.min = 1e-6, .max = 1, .unit = "rad"});
+  k("settle_timeout_s", settle_timeout_s, "how long after the path's end the joints may take to get there",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+  k("stale_after_s", stale_after_s, "a state, wrench or camera stream older than this has gone quiet (an error)",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+  k("startup_timeout_s", startup_timeout_s, "for the robot side to show up, at the first motor execution or perception",
+    {.min = 1e-3, .max = 3600, .unit = "s"});
+}
+
 PluginDescription TeoDriver::describe() {
   const TeoOptions d;
-  auto number = [](double v) { return fmt::format("{}", v); };
-  return {"The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
-          "and camera streams",
-          {
-              {"name", "string", fmt::format("\"{}\"", d.robot), "",
-               "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false},
-              {"max_velocity", "number", number(d.max_velocity), "rad/s",
-               "the fastest any joint is commanded to move, 1e-06 to 10", false},
-              {"max_acceleration", "number", number(d.max_acceleration), "rad/s^2",
-               "the fastest any joint's commanded speed changes (the path speeds up and slows down), 1e-03 to "
-               "1000",
-               false},
-              {"command_period_s", "number", number(d.command_period_s), "s",
-               "between two setpoints of the streamed path, 0.001 to 1", false},
-              {"tolerance", "number", number(d.tolerance), "rad",
-               "|state - target| that counts as \"there\" (and |velocity| [rad/s], when the robot reports "
-               "velocities), 1e-06 to 1",
-               false},
-              {"settle_timeout_s", "number", number(d.settle_timeout_s), "s",
-               "how long after the path's end the joints may take to get there", false},
-              {"stale_after_s", "number", number(d.stale_after_s), "s",
-               "a state, wrench or camera stream older than this has gone quiet (an error)", false},
-              {"startup_timeout_s", "number", number(d.startup_timeout_s), "s",
-               "for the robot side to show up, at the first motor execution or perception", false},
-              {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none",
-               false},
-              {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
-              {"limits_csv", "path", "", "",
-               "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
-              {"model", "path", "", "",
-               "the robot's URDF: every limit must lie within its limits (1e-6 rad); its limits for parts "
-               "without lower/upper or limits_csv",
-               false},
-              {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
-              {"parts", "tables", "", "",
-               "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics",
-               true},
-          },
-          {}};
+  PluginDescription out{
+      "The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
+      "and camera streams",
+      {{"name", "string", fmt::format("\"{}\"", d.robot), "",
+        "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false}},
+      {}};
+  // The robot link's keys (name, wrench, camera, parts) are cgda::dds::RobotLink's,
+  // read as every DDS tool reads them; the rest are the driver's.
+  for (KeySpec& key : declared_keys<TeoOptions>()) out.keys.push_back(std::move(key));
+  const std::vector<KeySpec> rest = {
+      {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none", false},
+      {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
+      {"limits_csv", "path", "", "",
+       "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
+      {"model", "path", "", "",
+       "the robot's URDF: every limit must lie within its limits (1e-6 rad); its limits for parts "
+       "without lower/upper or limits_csv",
+       false},
+      {"dds", "table", "", "", "the driver's DDS participant, keys as the config's [dds]", false},
+      {"parts", "tables", "", "",
+       "[[robot.parts]]: one per body part (name, joints, lower, upper), its own state and command topics", true},
+  };
+  out.keys.insert(out.keys.end(), rest.begin(), rest.end());
+  return out;
 }
 
 TeoOptions TeoOptions::from_config(const Config& config) {
   TeoOptions o;
-  o.max_velocity = config.get_number("max_velocity", o.max_velocity, 1e-6, 10.0);
-  o.max_acceleration = config.get_number("max_acceleration", o.max_acceleration, 1e-3, 1000.0);
-  o.command_period_s = config.get_number("command_period_s", o.command_period_s, 1e-3, 1.0);
-  o.tolerance = config.get_number("tolerance", o.tolerance, 1e-6, 1.0);
-  o.settle_timeout_s = config.get_number("settle_timeout_s", o.settle_timeout_s, 1e-3, 3600.0);
-  o.stale_after_s = config.get_number("stale_after_s", o.stale_after_s, 1e-3, 3600.0);
-  o.startup_timeout_s = config.get_number("startup_timeout_s", o.startup_timeout_s, 1e-3, 3600.0);
+  Keys keys(config);
+  o.visit(keys);
   if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
   o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
 

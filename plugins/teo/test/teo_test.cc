@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "cgda/config.h"
 #include "cgda/error.h"
 #include "cgda/plugin.h"
@@ -371,6 +373,26 @@ TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
   ASSERT_EQ(o.parts.size(), 2u);
   EXPECT_DOUBLE_EQ(o.parts[1].lower[0], -1.0349802464);  // from the URDF
   EXPECT_DOUBLE_EQ(o.parts[1].upper[0], 0.8080874437);
+}
+
+// Options made in code are held to the ranges the config keys declare
+// (TeoOptions::visit), not only to "positive": a settle timeout of two hours
+// is refused as it would be in a config, naming the key and the range.
+TEST(TeoOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
+  TeoOptions o = options(0);
+  EXPECT_NO_THROW(o.check());
+  o.settle_timeout_s = 7200;
+  try {
+    o.check();
+    ADD_FAILURE() << "a settle timeout of 7200 s was taken";
+  } catch (const Error& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("teo: key 'settle_timeout_s': expected a number 0.001 to 3600, found 7200"));
+  }
+  const auto keys = TeoDriver::describe().keys;
+  const auto declared = std::find_if(keys.begin(), keys.end(), [](const KeySpec& k) { return k.name == "settle_timeout_s"; });
+  ASSERT_NE(declared, keys.end());
+  EXPECT_EQ(declared->default_value, "5");
+  EXPECT_THAT(declared->doc, HasSubstr("0.001 to 3600"));
 }
 
 TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
