@@ -433,18 +433,18 @@ void SimbodySimulator::features(std::span<double> out) const {
 void SimbodySimulator::check_sights(const std::vector<Sight>& sights) const {
   const VirtualCamera& camera = *shared_->world.camera;
   for (const Sight& s : sights) {
-    const auto entry = std::find_if(shared_->objects.begin(), shared_->objects.end(),
-                                    [&](const ObjectSlot& o) { return o.entry->name == s.object; });
-    const std::string where = entry == shared_->objects.end() ? std::string() : entry->entry->where + ": ";
-    const std::string what = fmt::format("the camera cannot see all of object '{}', whose features it reads", s.object);
+    const WorldObjectEntry& seen = *shared_->objects[s.object].entry;
+    const std::string where = seen.where + ": ";
+    const std::string what = fmt::format("the camera cannot see all of object '{}', whose features it reads", seen.name);
     if (s.pixels == 0)
       throw Error(fmt::format("{}{}: it is out of view (none of it in the {} x {} frame); aim [camera] look_at_xyz "
                               "at it",
                               where, what, camera.width(), camera.height()));
     if (!s.hidden_by.empty()) {
       std::string list;
-      for (const auto& [name, count] : s.hidden_by)
-        list += fmt::format("{}'{}' ({} of its {} pixels)", list.empty() ? "" : ", ", name, count, s.pixels);
+      for (const auto& [nearer, count] : s.hidden_by)
+        list += fmt::format("{}'{}' ({} of its {} pixels)", list.empty() ? "" : ", ",
+                            shared_->objects[nearer].entry->name, count, s.pixels);
       throw Error(fmt::format("{}{}: it is behind object {}, which the camera would read as part of it", where, what,
                               list));
     }
@@ -468,7 +468,7 @@ void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const 
     for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
       const ObjectSlot& o = shared_->objects[k];
       drawn.push_back({o.entry->object.get(), o.on_link ? o.chain.pose(q_).inverse() : o.root_to_object, state_of(k),
-                       o.entry->name, o.watched});
+                       o.watched});
     }
     std::vector<Sight> sights;
     d.image = shared_->world.camera->render(drawn, &sights);

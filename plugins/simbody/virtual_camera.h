@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <random>
 #include <span>
-#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,7 +27,6 @@ struct DrawnObject {
   const WorldObject* object = nullptr;
   Eigen::Isometry3d root_to_object = Eigen::Isometry3d::Identity();
   std::span<const double> state;
-  std::string_view name;  // for what render() tells about it
   // Its state is perceived through the camera (it gives features and draws
   // itself): render() reports how much of it is in view.
   bool watched = false;
@@ -39,10 +37,10 @@ struct DrawnObject {
 // cells), so the simulator refuses a frame where any of this is non-zero
 // or where pixels is 0.
 struct Sight {
-  std::string_view object;
-  long pixels = 0;     // the pixels it covers with nothing in the way
-  long on_border = 0;  // of those, on the frame's outer rows and columns: cut off by the frame
-  std::vector<std::pair<std::string_view, long>> hidden_by;  // a nearer object, and how many of them it covers
+  std::size_t object = 0;  // its index in the objects rendered
+  long pixels = 0;         // the pixels it covers with nothing in the way
+  long on_border = 0;      // of those, on the frame's outer rows and columns: cut off by the frame
+  std::vector<std::pair<std::size_t, long>> hidden_by;  // a nearer object (index), and how many of them it covers
 };
 
 class VirtualCamera {

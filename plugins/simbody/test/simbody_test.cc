@@ -665,8 +665,8 @@ TEST(SimbodyCamera, ABoxBeforeTheWallIsAnErrorNamingIt) {
   ASSERT_TRUE(std::regex_search(error, m, std::regex(R"(\((\d+) of its (\d+) pixels\))"))) << error;
   const long hidden = std::stol(m[1]), wall = std::stol(m[2]);
 
-  // The same world with the box moved aside renders; count its pixels there
-  // and the wall's with no box at all.
+  // The wall's pixels: every pixel not background in the same world with no
+  // box.
   SimbodySimulator plain(kUrdf, quiet);
   const Image clean = plain.sense_sensors().image.value();
   const std::uint8_t background[3] = {45, 45, 50};
