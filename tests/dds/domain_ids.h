@@ -39,6 +39,7 @@ inline constexpr int kWorldIron = 173;
 inline constexpr int kWorldServerFollows = 174;
 inline constexpr int kWorldServerTicks = 175;
 inline constexpr int kWorldServerErrors = 176;
+inline constexpr int kWorldServerStall = 179;
 // world_test.cc: --domain over CGDA_DOMAIN in cgda-world, cgda-host, cgda-record.
 inline constexpr int kDomainEnv = 177;
 inline constexpr int kDomainFlag = 178;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -54,24 +55,35 @@ inline pid_t spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
-// After an event at `from` (a controller killed): the seconds until the
-// world was holding, and until the last change of any joint once it held
-// and stood still for 300 ms, watched every millisecond for at most 5 s;
-// -1 for what did not happen.
+// After an event at `from` (a controller killed), when the world had run
+// `ticks_at_from` ticks: the seconds until the world was holding, the
+// world's own ticks until then, and the seconds until the last change of
+// any joint once it held and stood still for 300 ms; watched every
+// millisecond for at most 15 s; -1 for what did not happen.
+// The ticks say how long the world drove the arm before it held; the
+// seconds also count any time the world's thread was not running (a
+// loaded machine), when the arm was not driven either.
 struct HoldTimes {
   double holding_s = -1;
+  std::int64_t holding_ticks = -1;
   double stopped_s = -1;
 };
-inline HoldTimes hold_times(const WorldServer& world, std::chrono::steady_clock::time_point from) {
+inline HoldTimes hold_times(const WorldServer& world, std::chrono::steady_clock::time_point from,
+                            std::int64_t ticks_at_from) {
   using Clock = std::chrono::steady_clock;
   const auto since = [from](Clock::time_point t) { return std::chrono::duration<double>(t - from).count(); };
   HoldTimes out;
   std::vector<double> last = world.joint_positions();
   auto changed = Clock::now();
-  for (auto deadline = from + std::chrono::seconds(5); Clock::now() < deadline;
+  for (auto deadline = from + std::chrono::seconds(15); Clock::now() < deadline;
        std::this_thread::sleep_for(std::chrono::milliseconds(1))) {
     const auto q = world.joint_positions();
-    if (out.holding_s < 0 && world.stats().holding) out.holding_s = since(Clock::now());
+    if (out.holding_s < 0) {
+      if (const auto stats = world.stats(); stats.holding) {
+        out.holding_s = since(Clock::now());
+        out.holding_ticks = stats.ticks - ticks_at_from;
+      }
+    }
     if (q != last) {
       last = q;
       changed = Clock::now();

@@ -271,6 +271,45 @@ TEST(WorldServer, RunsTickByTickAndAppliesATimedIntervention) {
   EXPECT_EQ(stats.commands_accepted, 0);
 }
 
+// A log that keeps the world's thread 0.3 s on the first line that
+// names an intervention: a stand-in for any part of a tick that blocks.
+class StallingLog : public std::stringbuf {
+ protected:
+  int sync() override {
+    if (!stalled_ && str().find("intervention") != std::string::npos) {
+      stalled_ = true;
+      std::this_thread::sleep_for(300ms);
+    }
+    return 0;
+  }
+
+ private:
+  bool stalled_ = false;
+};
+
+// A tick far longer than its period is a warning naming the part of the
+// tick that took the time; the ticks before and after it are not.
+TEST(WorldServer, ATickFarLongerThanItsPeriodIsAWarningNamingThePart) {
+  const fs::path dir = scratch("in_process_stall");
+  write_world(dir / "world.toml", "paint.toml", "progress_period_s = 0\nstate_rate_hz = 100\n",
+              "[[interventions]]\nat_time_s = 0.05\nwhat = \"push_joint\"\njoint = \"r_elbow_pitch\"\n"
+              "delta_deg = 5.0\n");
+  StallingLog buffer;
+  std::ostream log(&buffer);
+  log << std::unitbuf;  // every write syncs
+  WorldServer world(Config::load(dir / "world.toml"), in_process(test_domain::kWorldServerStall, log));
+  world.run(20);
+  const std::string text = buffer.str();
+  const std::regex warning(
+      R"(warning: a tick took 0\.3\d\d s at 0\.0[5-9]\d s \(commands and interventions 0\.3\d\d s, )"
+      R"(motion 0\.0\d\d s, sensing 0\.\d+ s, publishing 0\.\d+ s\); the arm was not driven meanwhile)");
+  EXPECT_TRUE(std::regex_search(text, warning)) << text;
+  std::size_t warnings = 0;
+  for (auto at = text.find("a tick took"); at != std::string::npos; at = text.find("a tick took", at + 1)) ++warnings;
+  EXPECT_EQ(warnings, 1u) << text;
+  EXPECT_EQ(world.stats().interventions, 1);
+}
+
 // A config error is a cgda::Error when the world is made, naming the file
 // and the key (the binary's exit status for it: ConfigErrorsNameTheFileAndTheKey).
 TEST(WorldServer, ConfigErrorsNameTheFileAndTheKeyInProcess) {

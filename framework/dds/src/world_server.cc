@@ -223,6 +223,7 @@ struct WorldServer::Impl {
     // scheduled for a while does not teleport the arm.
     const double dt = std::min(Seconds(now - last_tick_).count(), 4.0 / o_.state_rate_hz);
     last_tick_ = now;
+    TickPhases phases;
 
     // A lost controller or the e-stop: brake to a stop and hold, and the
     // ROS 2 trajectory that was cut off is not resumed.
@@ -284,6 +285,7 @@ struct WorldServer::Impl {
       std::fill(velocity_.begin(), velocity_.end(), 0.0);
     }
 
+    phases.steered = Clock::now();
     // One small move toward the goal at finite joint speed and
     // acceleration; the simulator paints (or presses) along it.
     bool moved = false, at_goal = true;
@@ -306,8 +308,11 @@ struct WorldServer::Impl {
     // already finds the frame of the arrival.
     const bool image_due =
         image_writer_ && (Seconds(now - last_image_) >= image_period() || (moved && at_goal) || intervened);
+    phases.moved = Clock::now();
+    phases.sensed = phases.moved;
     if (image_due || wrench_writer_) {
       SensorData sensed = sim_->sense_sensors();
+      phases.sensed = Clock::now();
       const auto stamp = now_stamp();
       if (image_due && sensed.image) {
         image_.stamp(stamp);
@@ -356,6 +361,7 @@ struct WorldServer::Impl {
     published_.add(now, q_);
     ++window_.states;
     ++ticks_;
+    warn_if_stalled(now, elapsed, phases);
 
     if (o_.progress_period_s > 0 && Seconds(now - last_progress_).count() >= o_.progress_period_s) {
       const double span = Seconds(now - last_progress_).count();
@@ -368,6 +374,23 @@ struct WorldServer::Impl {
       window_ = {};
       last_progress_ = now;
     }
+  }
+
+  // When each part of a tick ended: a tick far longer than its period
+  // (the arm not driven, and a lost controller not seen, meanwhile) is
+  // named with the part that took the time.
+  struct TickPhases {
+    Clock::time_point steered, moved, sensed;
+  };
+  void warn_if_stalled(Clock::time_point began, double elapsed_s, const TickPhases& p) {
+    const auto ended = Clock::now();
+    const Seconds took = ended - began;
+    if (took.count() < std::max(0.25, 10.0 / o_.state_rate_hz)) return;
+    const auto part = [](Clock::time_point from, Clock::time_point to) { return Seconds(to - from).count(); };
+    log_ << fmt::format("[cgda-world] warning: a tick took {:.3f} s at {:.3f} s (commands and interventions {:.3f} s, "
+                        "motion {:.3f} s, sensing {:.3f} s, publishing {:.3f} s); the arm was not driven meanwhile\n",
+                        took.count(), elapsed_s, part(began, p.steered), part(p.steered, p.moved),
+                        part(p.moved, p.sensed), part(p.sensed, ended));
   }
 
   // The summary line run() ends with.
