@@ -76,7 +76,19 @@ TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
   for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(sensed.joint_positions[i], target[i], 0.005);
 
   // What the robot received: per part, inside the limits, the last one the
-  // target, and no faster than max_velocity between setpoints.
+  // target, and no faster than max_velocity between setpoints. The move is
+  // over once the arm is within the tolerance, which a setpoint just short
+  // of the target already gives: the target itself may still be on its
+  // way, so wait for it (at most 2 s).
+  const auto final_arrived = [&] {
+    const auto all = robot.commands();
+    return std::any_of(all.begin(), all.end(), [](const test::ReceivedCommand& c) {
+      return c.part == "rightArm" && c.positions == std::vector<double>{0.3, -0.2, 0.15};
+    });
+  };
+  for (auto deadline = std::chrono::steady_clock::now() + 2s;
+       !final_arrived() && std::chrono::steady_clock::now() < deadline;)
+    std::this_thread::sleep_for(5ms);
   std::map<std::string, std::vector<test::ReceivedCommand>> by_part;
   for (const auto& c : robot.commands()) by_part[c.part].push_back(c);
   ASSERT_GE(by_part["rightArm"].size(), 2u);  // a path (0.3 rad at 1 rad/s), not a jump
