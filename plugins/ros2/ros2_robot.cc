@@ -249,6 +249,12 @@ void Ros2Robot::connect() {
   auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
   const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the ROS 2 side running, on DDS domain {}?)",
                                        o.startup_timeout_s, d.participant.domain_id());
+  // No JointState at all: a silent domain asks whether the ROS 2 side
+  // runs; one where discovery saw something says what.
+  const auto silent = [&] {
+    const std::string seen = dds::what_discovery_saw(d.participant);
+    return seen.empty() ? hint : fmt::format(" within startup_timeout_s = {} s: {}", o.startup_timeout_s, seen);
+  };
   // Every wait in slices of kStopSlice, looking for a stop (hold(), from
   // the host's signal thread) between them, not once startup_timeout_s is over.
   const auto waited = [&](const auto& attempt) {
@@ -265,7 +271,7 @@ void Ros2Robot::connect() {
     seen = d.states->wait_for_sample(seen, std::min(remaining(), Seconds(kStopSlice)));
   }
   if (d.joints.refused() > 0) d.joints.check(o.stale_after_s);  // a malformed sample: say so first
-  if (d.states->received() == 0) throw Error(fmt::format("ros2: no JointState on {}{}", d.states_name, hint));
+  if (d.states->received() == 0) throw Error(fmt::format("ros2: no JointState on {}{}", d.states_name, silent()));
   const std::string missing = d.joints.missing();
   require(missing.empty(), fmt::format("ros2: no JointState on {} names joint(s) {}{}", d.states_name, missing, hint));
   require(waited([&](Seconds slice) { return d.trajectory->wait_for_matched(1, slice); }),

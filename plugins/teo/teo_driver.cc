@@ -9,13 +9,16 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/dds/publisher.h"
 #include "cgda/dds/stamp.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
+#include "cgda/dds/wire_text.h"
 #include "cgda/error.h"
 #include "teo_samples.h"
 #include "velocity_limited_path.h"
@@ -82,6 +85,20 @@ struct TeoDriver::Impl {
   // The latest state of a part, checked for presence and freshness.
   dds::Received<msg::JointState> fresh_state(const PartLink& link) const {
     return fresh(*link.states, link.state_topic, "joint state", "joint state", "sample");
+  }
+
+  // Why the robot side does not obey this driver on `link`, in its own
+  // words (JointState.refusing and .controller); empty when it says nothing
+  // against it.
+  static std::string not_obeyed(const PartLink& link, const msg::JointState& s) {
+    if (!s.refusing().empty())
+      return fmt::format("the robot side refuses every command on '{}': {}", link.command_topic,
+                         dds::wire_text(s.refusing(), 200));
+    const std::string mine = link.commands->guid();
+    if (!s.controller().empty() && s.controller().rfind(mine, 0) != 0)
+      return fmt::format("the robot side follows another controller on '{}', {}, not this host's writer {}",
+                         link.command_topic, dds::wire_text(s.controller(), 200), mine);
+    return {};
   }
 
   // The part's joint positions from one of its states, matched by name.
@@ -209,13 +226,20 @@ void TeoDriver::connect() {
   auto remaining = [&] { return std::max(Seconds(0), Seconds(deadline - Clock::now())); };
   const std::string hint = fmt::format(" within startup_timeout_s = {} s (is the robot side running, on DDS domain {}?)",
                                        o.startup_timeout_s, impl_->participant.domain_id());
+  // A silent domain asks whether the robot side runs; one where discovery
+  // saw something says what (for the first stream: once states came, the
+  // robot side is there).
+  const auto silent = [&] {
+    const std::string seen = dds::what_discovery_saw(impl_->participant);
+    return seen.empty() ? hint : fmt::format(" within startup_timeout_s = {} s: {}", o.startup_timeout_s, seen);
+  };
   // Nothing valid came on a stream. If samples came and were dropped as
   // malformed, the robot side is running and sends what this driver cannot
   // take: say that, with the count and the last reason, rather than ask
   // whether it runs.
-  const auto none = [&](const auto& subscriber, const char* what, const std::string& topic) {
+  const auto none = [&](const auto& subscriber, const char* what, const std::string& topic, bool first) {
     const std::uint64_t dropped = subscriber.rejected();
-    if (dropped == 0) return fmt::format("teo: no {} on '{}'{}", what, topic, hint);
+    if (dropped == 0) return fmt::format("teo: no {} on '{}'{}", what, topic, first ? silent() : hint);
     return fmt::format("teo: no valid {} on '{}' within startup_timeout_s = {} s: {} sample(s) arrived and were "
                        "dropped as malformed, the last: {}",
                        what, topic, o.startup_timeout_s, dropped, subscriber.last_rejection());
@@ -236,12 +260,13 @@ void TeoDriver::connect() {
     return waited([&](Seconds slice) { return subscriber.wait_for_newer(0, slice).has_value(); });
   };
   for (const auto& link : impl_->parts) {
-    if (!sample(*link.states)) throw Error(none(*link.states, "joint state", link.state_topic));
+    const bool first = &link == &impl_->parts.front();
+    if (!sample(*link.states)) throw Error(none(*link.states, "joint state", link.state_topic, first));
     require(waited([&](Seconds slice) { return link.commands->wait_for_matched(1, slice); }),
             fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
   }
-  if (impl_->wrench && !sample(*impl_->wrench)) throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic));
-  if (impl_->image && !sample(*impl_->image)) throw Error(none(*impl_->image, "image", impl_->image_topic));
+  if (impl_->wrench && !sample(*impl_->wrench)) throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic, false));
+  if (impl_->image && !sample(*impl_->image)) throw Error(none(*impl_->image, "image", impl_->image_topic, false));
   impl_->connected = true;
 }
 
@@ -306,7 +331,7 @@ void TeoDriver::execute(std::span<const double> target_span, std::uint32_t move)
   // the tolerance of the target.
   const auto deadline = sent + std::chrono::duration_cast<Clock::duration>(Seconds(o.settle_timeout_s));
   for (;;) {
-    std::string off;
+    std::string off, why;
     bool far = false;  // a joint beyond the tolerance (not merely still moving or no fresh state)
     const PartLink* waiting = nullptr;
     for (const auto& link : d.parts) {
@@ -332,15 +357,17 @@ void TeoDriver::execute(std::span<const double> target_span, std::uint32_t move)
                              state.data.names()[k], state.data.velocities()[k], link.state_topic);
         }
       }
+      if (!there && why.empty()) why = Impl::not_obeyed(link, state.data);
       if (!there && waiting == nullptr) waiting = &link;
     }
     if (waiting == nullptr) return;
     if (d.held.load()) throw Error(Impl::stopped_message());
     const auto now = Clock::now();
     if (now >= deadline) {
-      throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}",
+      throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}{}",
                               o.settle_timeout_s,
-                              off.empty() ? std::string("no state arrived after the final command") : off));
+                              off.empty() ? std::string("no state arrived after the final command") : off,
+                              why.empty() ? std::string() : "; " + why));
     }
     // Not there yet: the final setpoint again, now and then, with a new id.
     // A robot side that held (a liveliness lapse under load, a released

@@ -49,6 +49,8 @@ inline constexpr int kSecurityUnauthenticated = 81;
 inline constexpr int kSecurityRogue = 82;
 inline constexpr int kSecurityTool = 83;
 inline constexpr int kSecurityPaint = 84;
+inline constexpr int kSecurityOneSidePlainWorld = 86;
+inline constexpr int kSecurityOneSideSecuredWorld = 87;
 inline constexpr int kSecurityEstop = 85;
 // stop_test.cc: cgda-host stopped by a signal, or by a dead world, over DDS.
 inline constexpr int kStopSigint = 40;
@@ -63,6 +65,7 @@ inline constexpr int kWorldEstop = 52;
 inline constexpr int kWorldLivelinessHold = 53;
 inline constexpr int kWorldHostKilled = 54;
 inline constexpr int kWorldEstopTool = 57;
+inline constexpr int kWorldNotObeyed = 104;
 // plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
 // state writer), 56 (malformed samples), 58 (the target sent again).
 // ros2_world_test.cc: cgda-world playing a ROS 2 robot, the ROS 2 tools' view.

@@ -306,6 +306,65 @@ TEST(WorldHolds, WhenTheHostIsKilledMidMove) {
   EXPECT_THAT(log, AllOf(HasSubstr("(participant 'cgda_teo_driver')"), HasSubstr("held: the arm stopped"))) << log;
 }
 
+// A host whose commands the world does not obey says why at its motion
+// timeout, in the world's own words (JointState.refusing, .controller):
+// first the engaged e-stop and who engaged it, then, once it is released,
+// another controller that holds the arm.
+TEST(WorldHolds, AHostWhoseCommandsAreNotObeyedSaysWhyAtTheTimeout) {
+  const int domain = test_domain::kWorldNotObeyed;
+  World world(domain, {{"robot.progress_period_s", "0"}});
+  const Participant op = participant(domain, "operator"), other = participant(domain, "other_controller");
+  Publisher<msg::EmergencyStop> estop(op, topics::estop("teo"), Qos::estop());
+  Subscriber<msg::JointState> states(op, topics::joint_state("teo", "rightArm"), Qos::sensor());
+  world.server->start();
+  ASSERT_TRUE(estop.wait_for_matched(1, 10s));
+  msg::EmergencyStop stop;
+  stop.stamp(now_stamp());
+  stop.engaged(true);
+  stop.source("test operator");
+  ASSERT_TRUE(estop.write(stop));
+  ASSERT_TRUE(world.wait([](const WorldStats& s) { return s.holding; })) << world.log.str();
+  const auto refusing = [&] {
+    const auto latest = states.wait_for_newer(states.received(), 5s);
+    return latest ? latest->data.refusing() : std::string("(no state)");
+  };
+  EXPECT_THAT(refusing(), AllOf(HasSubstr("the e-stop is engaged (teo/estop) by 'test operator' from "),
+                                HasSubstr("(participant 'operator')")));
+
+  const std::string host = std::string(CGDA_HOST) + " --config " + (kConfigs / "paint-teo.toml").string() +
+                           " --no-dds --quiet --domain " + std::to_string(domain) +
+                           " --set robot.settle_timeout_s=1";
+  const auto estopped = test::run(host, 60);
+  EXPECT_NE(estopped.exit_code, 0) << estopped.output;
+  EXPECT_THAT(estopped.output,
+              AllOf(HasSubstr("teo: motor execution timed out 1 s after the path ended"),
+                    HasSubstr("the robot side refuses every command on 'teo/rightArm/command': the e-stop is "
+                              "engaged (teo/estop) by 'test operator'")))
+      << estopped.output;
+
+  // Released; another controller takes the arm first and stays.
+  stop.stamp(now_stamp());
+  stop.engaged(false);
+  ASSERT_TRUE(estop.write(stop));
+  for (auto deadline = Clock::now() + 5s; !refusing().empty() && Clock::now() < deadline;) {
+  }
+  EXPECT_EQ(refusing(), "");
+  Publisher<msg::JointCommand> commands(other, "teo/rightArm/command", Qos::command());
+  ASSERT_TRUE(commands.wait_for_matched(1, 10s));
+  ASSERT_TRUE(commands.write(elbow_command(1, world.elbow_position(), 0.5)));
+  ASSERT_TRUE(world.wait([](const WorldStats& s) { return s.commands_accepted >= 1; })) << world.log.str();
+  const auto latest = states.wait_for_newer(states.received(), 5s);
+  ASSERT_TRUE(latest.has_value());
+  EXPECT_THAT(latest->data.controller(), HasSubstr("(participant 'other_controller')"));
+  const auto taken = test::run(host, 60);
+  EXPECT_NE(taken.exit_code, 0) << taken.output;
+  EXPECT_THAT(taken.output, AllOf(HasSubstr("teo: motor execution timed out 1 s after the path ended"),
+                                  HasSubstr("the robot side follows another controller on 'teo/rightArm/command', "),
+                                  HasSubstr("(participant 'other_controller'), not this host's writer ")))
+      << taken.output;
+  world.server->stop();
+}
+
 // cgda-estop engages and releases the e-stop from the command line; with no
 // reader of the topic it says so and exits 1.
 TEST(WorldHolds, CgdaEstopEngagesAndReleases) {

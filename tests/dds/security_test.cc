@@ -586,6 +586,54 @@ TEST(DdsSecurityLink, TheSecuredPaintRunCompletes) {
   EXPECT_EQ(read(dir / "plain.jsonl"), "");
 }
 
+// DDS Security on one side only: the host's start-up timeout says what
+// discovery saw instead of asking whether the robot side runs. A secured
+// host against a plain world names the participant that failed
+// authentication; a plain host against a secured world names the
+// participants it saw, none of them writing the stream.
+TEST(DdsSecurityLink, SecurityOnOneSideOnlyIsNamedAtTheStartUpTimeout) {
+  const fs::path dir = scratch("one_side");
+  const fs::path certs = make_certs(dir);
+  if (rerun_in_namespace()) return;
+  const std::string timeout = " --no-dds --quiet --set robot.startup_timeout_s=4";
+  {
+    const int domain = test_domain::kSecurityOneSidePlainWorld;
+    Child world({kWorld, "--config", (kConfigs / "paint-world.toml").string(), "--set", "robot.progress_period_s=0"},
+                {"CGDA_DOMAIN=" + std::to_string(domain)}, dir / "plain_world.log");
+    ASSERT_TRUE(world.running());
+    const auto host = test::run("CGDA_SECURITY_DIR=" + certs.string() + " CGDA_DOMAIN=" + std::to_string(domain) +
+                                    " " + kHost + " --config " + (kConfigs / "paint-teo-secure.toml").string() +
+                                    timeout,
+                                60);
+    std::cout << "secured host, plain world: " << host.output;
+    EXPECT_NE(host.exit_code, 0) << host.output;
+    EXPECT_THAT(host.output,
+                AllOf(HasSubstr("no joint state on 'teo/trunk/state' within startup_timeout_s = 4 s: "),
+                      testing::ContainsRegex("[1-9][0-9]* participant\\(s\\) failed DDS Security authentication, "
+                                             "the last: participant [0-9a-f.]+ failed"),
+                      Not(HasSubstr("is the robot side running"))))
+        << host.output;
+    EXPECT_EQ(world.stop(), 0) << read(dir / "plain_world.log");
+  }
+  {
+    const int domain = test_domain::kSecurityOneSideSecuredWorld;
+    const auto world = secured_world(dir, certs, domain);
+    ASSERT_TRUE(world->running());
+    const auto host = test::run("CGDA_DOMAIN=" + std::to_string(domain) + " " + kHost + " --config " +
+                                    (kConfigs / "paint-teo.toml").string() + timeout,
+                                60);
+    std::cout << "plain host, secured world: " << host.output;
+    EXPECT_NE(host.exit_code, 0) << host.output;
+    EXPECT_THAT(host.output,
+                AllOf(HasSubstr("no joint state on 'teo/trunk/state' within startup_timeout_s = 4 s: "
+                                "participants on the domain: 'cgda_world'"),
+                      HasSubstr("none writing it (DDS Security on one side only"),
+                      Not(HasSubstr("is the robot side running"))))
+        << host.output;
+    EXPECT_EQ(world->stop(), 0) << read(dir / "world.log");
+  }
+}
+
 // The tools' --identity without a folder, or with one that is not there: a
 // usage error naming the option and the script.
 TEST(DdsSecurityTools, EchoNamesAMissingSecurityFolder) {

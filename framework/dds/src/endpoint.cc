@@ -147,6 +147,14 @@ bool WriterBase::wait_for_acknowledgments(std::chrono::duration<double> timeout)
   return impl_->writer->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
 }
 
+std::string WriterBase::guid() const {
+  const auto native = impl_->writer->guid();
+  WriterId id{};
+  std::copy(std::begin(native.guidPrefix.value), std::end(native.guidPrefix.value), id.begin());
+  std::copy(std::begin(native.entityId.value), std::end(native.entityId.value), id.begin() + 12);
+  return guid_text(id);
+}
+
 bool WriterBase::write_erased(const void* sample) {
   // Fast DDS takes a non-const pointer but does not modify the sample.
   return impl_->writer->write(const_cast<void*>(sample));

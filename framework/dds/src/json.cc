@@ -23,7 +23,8 @@ void to_json(nlohmann::json& j, const Time& v) { j = {{"sec", v.sec()}, {"nanose
 void to_json(nlohmann::json& j, const JointState& v) {
   j = {{"stamp", v.stamp()},        {"part", v.part()},
        {"names", v.names()},        {"positions", numbers(v.positions())},
-       {"velocities", numbers(v.velocities())}, {"command_id", v.command_id()}};
+       {"velocities", numbers(v.velocities())}, {"command_id", v.command_id()},
+       {"controller", v.controller()},          {"refusing", v.refusing()}};
 }
 
 void to_json(nlohmann::json& j, const JointCommand& v) {

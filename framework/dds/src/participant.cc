@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
@@ -14,6 +16,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "cgda/dds/participant_qos.h"
+#include "cgda/dds/wire_text.h"
 #include "cgda/error.h"
 #include "participant_impl.h"
 #include "security_fault.h"
@@ -169,6 +172,40 @@ void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*, rtps:
   names_->set(prefix, info.info.m_participantName.to_string());
 }
 
+std::vector<std::string> ParticipantNames::all() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [prefix, name] : names_) {
+    if (!name.empty()) {
+      out.push_back(name);
+      continue;
+    }
+    std::string hex;
+    for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
+    out.push_back(hex);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void ParticipantNames::refused(const Prefix& prefix) {
+  std::string hex;
+  for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
+  std::lock_guard lock(mutex_);
+  ++refusals_;
+  last_refused_ = "participant " + hex + " failed DDS Security authentication";
+}
+
+#if HAVE_SECURITY
+void DiscoveryListener::onParticipantAuthentication(fdds::DomainParticipant*,
+                                                    rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  ParticipantNames::Prefix prefix{};
+  std::copy(std::begin(info.guid.guidPrefix.value), std::end(info.guid.guidPrefix.value), prefix.begin());
+  names_->refused(prefix);
+}
+#endif
+
 void DiscoveryListener::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
   if (!on_endpoint_) return;
   DiscoveredEndpoint endpoint;
@@ -214,6 +251,24 @@ void no_intraprocess_delivery() {
 }
 
 }  // namespace
+
+std::vector<std::string> Participant::discovered_participants() const { return impl_->names.all(); }
+std::uint64_t Participant::unauthenticated_participants() const { return impl_->names.refusals(); }
+std::string Participant::unauthenticated_participant() const { return impl_->names.last_refused(); }
+
+std::string what_discovery_saw(const Participant& participant) {
+  if (const auto refused = participant.unauthenticated_participants(); refused > 0)
+    return fmt::format("{} participant(s) failed DDS Security authentication, the last: {} (a peer without DDS "
+                       "Security, or with credentials of another CA?)",
+                       refused, participant.unauthenticated_participant());
+  const auto seen = participant.discovered_participants();
+  if (seen.empty()) return {};
+  std::vector<std::string> shown;
+  for (std::size_t i = 0; i < seen.size() && i < 5; ++i) shown.push_back("'" + wire_text(seen[i]) + "'");
+  return fmt::format("participants on the domain: {}{}, none writing it (DDS Security on one side only, or "
+                     "another robot name?)",
+                     fmt::join(shown, ", "), seen.size() > 5 ? fmt::format(" and {} more", seen.size() - 5) : "");
+}
 
 Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Impl>()) {
   impl_->domain_id = resolve_domain_id(options.domain_id);

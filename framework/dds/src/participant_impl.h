@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -32,10 +33,23 @@ class ParticipantNames {
     const auto it = names_.find(prefix);
     return it == names_.end() ? std::string() : it->second;
   }
+  std::vector<std::string> all() const;  // sorted; an empty name as the prefix
+  // DDS Security: a remote participant that failed authentication.
+  void refused(const Prefix& prefix);
+  std::uint64_t refusals() const {
+    std::lock_guard lock(mutex_);
+    return refusals_;
+  }
+  std::string last_refused() const {
+    std::lock_guard lock(mutex_);
+    return last_refused_;
+  }
 
  private:
   mutable std::mutex mutex_;
   std::map<Prefix, std::string> names_;
+  std::uint64_t refusals_ = 0;
+  std::string last_refused_;
 };
 
 class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
@@ -48,6 +62,10 @@ class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListen
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
 
  private:
   std::function<void(const DiscoveredEndpoint&)> on_endpoint_;

@@ -6,22 +6,14 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cgda/dds/wire_text.h"
+
 namespace cgda::dds::world {
 
 namespace {
 
-// A name from the wire, as a log line shows it: at most 64 bytes, control
-// and non-ASCII bytes as \xNN, so that a sender cannot flood or garble the
-// robot side's log.
-std::string clipped(const std::string& text) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size() && i < 64; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    out += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c)) : fmt::format("\\x{:02x}", c);
-  }
-  if (text.size() > 64) out += fmt::format("... ({} bytes)", text.size());
-  return out;
-}
+// A name from the wire, as the robot side's log shows it.
+std::string clipped(const std::string& text) { return wire_text(text); }
 
 }  // namespace
 

@@ -54,9 +54,11 @@ bool Hold::check(Clock::time_point now, double elapsed_s, const std::vector<doub
   for (const auto& e : events) {
     const std::string from = fmt::format("'{}' from {}", e.source, estop_reader_->describe_writer(e.writer));
     if (e.engaged) {
+      estop_refusal_ = fmt::format("the e-stop is engaged ({}) by {}", estop_topic(), from);
       begin(now, elapsed_s, "e-stop " + from, q, velocity, limits, goal);
       began = true;
     } else {
+      estop_refusal_.clear();
       log_ << fmt::format("[cgda-world] e-stop released by {} at {:.3f} s; {}\n", from, elapsed_s,
                           holding_ ? "holding until a new command" : "commands are followed again");
     }

@@ -55,6 +55,9 @@ class Hold {
   bool holding() const { return holding_; }
   int holds() const { return holds_; }  // times a hold began
   const std::string& estop_topic() const { return estop_reader_->topic(); }
+  // While the e-stop is engaged (as of the last check()): that, and who
+  // engaged it, for the states' `refusing`; else empty. The loop's.
+  const std::string& estop_refusal() const { return estop_refusal_; }
 
  private:
   void begin(Clock::time_point now, double elapsed_s, const std::string& why, const std::vector<double>& q,
@@ -83,6 +86,7 @@ class Hold {
   std::vector<EstopEvent> estop_events_;  // since the last check()
 
   // The loop's.
+  std::string estop_refusal_;
   bool holding_ = false, stopped_ = false;
   Clock::time_point since_;
   int holds_ = 0;

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -207,6 +208,7 @@ struct WorldServer::Impl {
     next_.assign(q_.size(), 0.0);
     velocity_.assign(q_.size(), 0.0);
     command_id_.assign(o_.parts.size(), 0);
+    controllers_.assign(o_.parts.size(), {});
     last_tick_ = now;
     last_image_ = now - std::chrono::hours(1);
     last_progress_ = now;
@@ -355,6 +357,8 @@ struct WorldServer::Impl {
       state.positions(std::move(positions));
       state.velocities(std::move(velocities));
       state.command_id(command_id_[p]);
+      state.controller(controller_text(p));
+      state.refusing(hold_.estop_refusal());
       state_writers_[p]->write(state);
     }
     if (ros2_) ros2_->publish_joint_states(stamp, q_, velocity_);
@@ -374,6 +378,19 @@ struct WorldServer::Impl {
       window_ = {};
       last_progress_ = now;
     }
+  }
+
+  // The command writer part `p` follows, worded once per pin (and again
+  // until discovery gave its participant's name), for the states'
+  // `controller`.
+  const std::string& controller_text(std::size_t p) {
+    const auto pinned = command_readers_[p]->pinned_writer();
+    auto& [id, text] = controllers_[p];
+    if (pinned != id || (pinned && text.find("(participant") == std::string::npos)) {
+      id = pinned;
+      text = pinned ? command_readers_[p]->describe_writer(*pinned) : std::string();
+    }
+    return text;
   }
 
   // When each part of a tick ended: a tick far longer than its period
@@ -495,6 +512,7 @@ struct WorldServer::Impl {
   Clock::time_point start_, last_tick_, last_image_, last_progress_;
   std::vector<double> q_, goal_, speed_, next_, velocity_;
   std::vector<unsigned long long> command_id_;
+  std::vector<std::pair<std::optional<detail::WriterId>, std::string>> controllers_;  // controller_text()'s
   MotorExecutions executions_;
   Counters window_;  // since the last progress line
   Counters total_;   // before it

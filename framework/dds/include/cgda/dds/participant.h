@@ -14,6 +14,7 @@
 // checks permissions and encrypts (cgda/dds/security.h).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -90,6 +91,14 @@ class Participant {
   int domain_id() const;
   const std::string& name() const;
   bool from_xml_profile() const;
+  // What discovery saw, for errors that would otherwise only guess why a
+  // peer is silent: the names of the remote participants discovered so far
+  // (sorted; a participant with no name shows its GUID prefix), and, with
+  // DDS Security, the remote participants that failed authentication
+  // (cumulative) and the latest, worded with its GUID prefix.
+  std::vector<std::string> discovered_participants() const;
+  std::uint64_t unauthenticated_participants() const;
+  std::string unauthenticated_participant() const;
   // The Fast DDS participant, for what the helpers do not cover.
   eprosima::fastdds::dds::DomainParticipant* native() const;
 
@@ -99,5 +108,13 @@ class Participant {
  private:
   std::shared_ptr<Impl> impl_;
 };
+
+// What discovery saw, worded for an error when a peer stayed silent: the
+// participants that failed DDS Security authentication (a peer without DDS
+// Security, or with another CA's credentials), else the participants
+// discovered (at most five named), none of which wrote what was waited for
+// (DDS Security on their side only, or another robot name); empty when
+// the domain was silent, for the caller's "is it running?".
+std::string what_discovery_saw(const Participant& participant);
 
 }  // namespace cgda::dds

@@ -48,6 +48,9 @@ class WriterBase {
   // sample written so far (e.g. before a process that published its last
   // sample exits); false on timeout. Best-effort writers return true.
   bool wait_for_acknowledgments(std::chrono::duration<double> timeout) const;
+  // This writer's GUID as readers name it (ReaderBase::describe_writer's
+  // "GUID" part), e.g. to find it in a robot side's JointState.controller.
+  std::string guid() const;
 
  protected:
   WriterBase(const Participant& participant, const TopicSpec& spec, const Qos& qos);
