@@ -41,11 +41,44 @@ constexpr auto kStopSlice = std::chrono::milliseconds(100);
 
 // ----------------------------------------------------------------- driver
 
+// Samples of one stream dropped as malformed, counted by cause (filled by
+// the subscriber's check, on a DDS thread).
+class Drops {
+ public:
+  // The check for the subscriber: counts a fault by its cause and gives
+  // the subscriber its text (empty: the sample is fine).
+  template <typename Check>
+  auto counting(Check check) {
+    return [this, check](const auto& sample) {
+      SampleFault fault = check(sample);
+      if (!fault.cause.empty()) {
+        std::lock_guard lock(mutex_);
+        ++by_cause_[fault.cause];
+      }
+      return fault.text;
+    };
+  }
+  // "(400 without a joint of the part, 12 with a position not finite)", or
+  // empty when none was dropped.
+  std::string by_cause() const {
+    std::lock_guard lock(mutex_);
+    if (by_cause_.empty()) return {};
+    std::string out;
+    for (const auto& [cause, n] : by_cause_) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", n, cause);
+    return " (" + out + ")";
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::uint64_t> by_cause_;
+};
+
 struct PartLink {
   BodyPart part;
   std::string state_topic;
   std::string command_topic;
   std::size_t offset = 0;  // of this part's joints in the full joint vector
+  std::unique_ptr<Drops> drops = std::make_unique<Drops>();  // before `states`, which fills it
   std::unique_ptr<dds::Subscriber<msg::JointState>> states;
   std::unique_ptr<dds::Publisher<msg::JointCommand>> commands;
 };
@@ -59,13 +92,14 @@ struct TeoDriver::Impl {
   // A second writer on the stream stops the run (cgda::Error naming the
   // topic and both writers); malformed samples are warned about.
   template <typename T>
-  dds::Received<T> fresh(const dds::Subscriber<T>& subscriber, const std::string& topic, const char* what,
-                         const char* stream, const char* sample) const {
+  dds::Received<T> fresh(const dds::Subscriber<T>& subscriber, const Drops& drops, const std::string& topic,
+                         const char* what, const char* stream, const char* sample) const {
     subscriber.require_one_writer();
     const std::uint64_t malformed = subscriber.rejected();
     std::string dropped;
     if (malformed > 0) {
-      dropped = fmt::format("; {} malformed sample(s) dropped, the last: {}", malformed, subscriber.last_rejection());
+      dropped = fmt::format("; {} malformed sample(s) dropped{}, the last: {}", malformed, drops.by_cause(),
+                            subscriber.last_rejection());
       auto& warned = warned_[topic];
       // One warning a malformed sample, at most a few, then every hundredth.
       for (; warned < malformed; ++warned)
@@ -84,7 +118,7 @@ struct TeoDriver::Impl {
 
   // The latest state of a part, checked for presence and freshness.
   dds::Received<msg::JointState> fresh_state(const PartLink& link) const {
-    return fresh(*link.states, link.state_topic, "joint state", "joint state", "sample");
+    return fresh(*link.states, *link.drops, link.state_topic, "joint state", "joint state", "sample");
   }
 
   // Why the robot side does not obey this driver on `link`, in its own
@@ -160,6 +194,7 @@ struct TeoDriver::Impl {
   std::vector<double> upper;
   std::string wrench_topic;
   std::string image_topic;
+  Drops wrench_drops, image_drops;  // before the subscribers, which fill them
   std::unique_ptr<dds::Subscriber<msg::Wrench>> wrench;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
   unsigned long long next_id = 1;  // guarded by send_mutex
@@ -192,7 +227,7 @@ TeoDriver::TeoDriver(TeoOptions options) {
     link.states = std::make_unique<dds::Subscriber<msg::JointState>>(
         impl_->participant, link.state_topic, dds::Qos::sensor().from_one_writer(),
         dds::Subscriber<msg::JointState>::Callback{},
-        [part](const msg::JointState& s) { return check_state(part.joints, s); });
+        link.drops->counting([part](const msg::JointState& s) { return check_state(part.joints, s); }));
     link.commands = std::make_unique<dds::Publisher<msg::JointCommand>>(impl_->participant, link.command_topic,
                                                                          dds::Qos::command());
     impl_->joint_names.insert(impl_->joint_names.end(), part.joints.begin(), part.joints.end());
@@ -204,13 +239,14 @@ TeoDriver::TeoDriver(TeoOptions options) {
     impl_->wrench_topic = dds::topics::wrench(o.robot, o.wrench_sensor);
     impl_->wrench = std::make_unique<dds::Subscriber<msg::Wrench>>(
         impl_->participant, impl_->wrench_topic, dds::Qos::sensor().from_one_writer(),
-        dds::Subscriber<msg::Wrench>::Callback{}, check_wrench);
+        dds::Subscriber<msg::Wrench>::Callback{}, impl_->wrench_drops.counting(&check_wrench));
   }
   if (!o.camera.empty()) {
     impl_->image_topic = dds::topics::image(o.robot, o.camera);
     impl_->image = std::make_unique<dds::Subscriber<msg::Image>>(impl_->participant, impl_->image_topic,
                                                                   dds::Qos::sensor().from_one_writer(),
-                                                                  dds::Subscriber<msg::Image>::Callback{}, check_image);
+                                                                  dds::Subscriber<msg::Image>::Callback{},
+                                                                  impl_->image_drops.counting(&check_image));
   }
 
 }
@@ -237,12 +273,13 @@ void TeoDriver::connect() {
   // malformed, the robot side is running and sends what this driver cannot
   // take: say that, with the count and the last reason, rather than ask
   // whether it runs.
-  const auto none = [&](const auto& subscriber, const char* what, const std::string& topic, bool first) {
+  const auto none = [&](const auto& subscriber, const Drops& drops, const char* what, const std::string& topic,
+                        bool first) {
     const std::uint64_t dropped = subscriber.rejected();
     if (dropped == 0) return fmt::format("teo: no {} on '{}'{}", what, topic, first ? silent() : hint);
     return fmt::format("teo: no valid {} on '{}' within startup_timeout_s = {} s: {} sample(s) arrived and were "
-                       "dropped as malformed, the last: {}",
-                       what, topic, o.startup_timeout_s, dropped, subscriber.last_rejection());
+                       "dropped as malformed{}, the last: {}",
+                       what, topic, o.startup_timeout_s, dropped, drops.by_cause(), subscriber.last_rejection());
   };
   // Each wait in slices of kStopSlice, so that a stop (hold(), called from
   // the host's signal thread) ends it within one slice, not after the whole
@@ -261,12 +298,14 @@ void TeoDriver::connect() {
   };
   for (const auto& link : impl_->parts) {
     const bool first = &link == &impl_->parts.front();
-    if (!sample(*link.states)) throw Error(none(*link.states, "joint state", link.state_topic, first));
+    if (!sample(*link.states)) throw Error(none(*link.states, *link.drops, "joint state", link.state_topic, first));
     require(waited([&](Seconds slice) { return link.commands->wait_for_matched(1, slice); }),
             fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
   }
-  if (impl_->wrench && !sample(*impl_->wrench)) throw Error(none(*impl_->wrench, "wrench", impl_->wrench_topic, false));
-  if (impl_->image && !sample(*impl_->image)) throw Error(none(*impl_->image, "image", impl_->image_topic, false));
+  if (impl_->wrench && !sample(*impl_->wrench))
+    throw Error(none(*impl_->wrench, impl_->wrench_drops, "wrench", impl_->wrench_topic, false));
+  if (impl_->image && !sample(*impl_->image))
+    throw Error(none(*impl_->image, impl_->image_drops, "image", impl_->image_topic, false));
   impl_->connected = true;
 }
 
@@ -409,11 +448,11 @@ SensorData TeoDriver::perceive() {
   out.joint_names = d.joint_names;
   out.joint_positions = d.current_positions(&out.time_s);
   if (d.wrench) {
-    const auto w = d.fresh(*d.wrench, d.wrench_topic, "wrench", "wrench", "sample");
+    const auto w = d.fresh(*d.wrench, d.wrench_drops, d.wrench_topic, "wrench", "wrench", "sample");
     out.wrench = wrench_of(w.data, d.wrench_topic);
   }
   if (d.image) {
-    const auto frame = d.fresh(*d.image, d.image_topic, "image", "camera", "frame");
+    const auto frame = d.fresh(*d.image, d.image_drops, d.image_topic, "image", "camera", "frame");
     out.image = image_of(frame.data, d.image_topic);
   }
   return out;

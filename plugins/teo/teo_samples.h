@@ -16,11 +16,17 @@
 
 namespace cgda::teo {
 
-// Why a sample is malformed (empty: it is fine). The subscriber drops and
-// counts such a sample, with a warning; the readers below refuse it.
-std::string check_state(const std::vector<std::string>& joints, const msg::JointState& s);
-std::string check_wrench(const msg::Wrench& w);
-std::string check_image(const msg::Image& f);
+// Why a sample is malformed: `cause`, a few fixed words that the driver
+// counts dropped samples by ("with a position not finite"), and `text`,
+// this sample's detail; both empty when it is fine. The subscriber drops
+// such a sample, with a warning; the readers below refuse it.
+struct SampleFault {
+  std::string cause;
+  std::string text;
+};
+SampleFault check_state(const std::vector<std::string>& joints, const msg::JointState& s);
+SampleFault check_wrench(const msg::Wrench& w);
+SampleFault check_image(const msg::Image& f);
 
 // The positions [rad] of `joints`, in that order, matched by name in `state`.
 std::vector<double> state_positions(const msg::JointState& state, const std::vector<std::string>& joints,

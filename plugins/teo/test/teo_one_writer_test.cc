@@ -137,7 +137,9 @@ TEST(TeoDriver, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFail
     }
   }
   EXPECT_THAT(error, AllOf(HasSubstr("'teo/rightArm/state' went quiet: last valid sample"),
-                           HasSubstr("malformed sample(s) dropped, the last: a state without joint 'r_elbow_pitch'")))
+                           testing::ContainsRegex("malformed sample\\(s\\) dropped \\(1 with a position not finite, "
+                                                  "[1-9][0-9]* without a joint of the part\\), the last: a state "
+                                                  "without joint 'r_elbow_pitch'")))
       << error;
 }
 

@@ -269,8 +269,9 @@ TEST(TeoDriver, AStopEndsTheStartUpWait) {
 }
 
 // A robot side that runs but sends only states this driver cannot take
-// (one position for three joints): the start-up timeout says what came and
-// why it was dropped, not "is the robot side running?".
+// (one joint of three, or three names with two positions): the start-up
+// timeout says what came, counted by cause, and why the last was dropped,
+// not "is the robot side running?".
 TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
   auto o = options(kOnlyMalformed);
   o.startup_timeout_s = 1.0;
@@ -280,12 +281,17 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
   dds::Publisher<msg::JointState> states(robot, dds::topics::joint_state("teo", "rightArm"), dds::Qos::sensor());
   std::atomic<bool> done{false};
   std::thread sender([&] {
-    while (!done) {
+    for (int k = 0; !done; ++k) {
       msg::JointState wrong;
       wrong.stamp(dds::now_stamp());
       wrong.part("rightArm");
-      wrong.names({"r_shoulder_pitch"});
-      wrong.positions({0.0});
+      if (k % 2 == 0) {
+        wrong.names({"r_shoulder_pitch"});
+        wrong.positions({0.0});
+      } else {
+        wrong.names(kRightArm);
+        wrong.positions({0.0, 0.0});
+      }
       states.write(wrong);
       std::this_thread::sleep_for(10ms);
     }
@@ -300,7 +306,9 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
   done = true;
   sender.join();
   EXPECT_THAT(error, AllOf(HasSubstr("no valid joint state on 'teo/rightArm/state' within startup_timeout_s = 1 s"),
-                           HasSubstr("sample(s) arrived and were dropped as malformed, the last: "),
+                           testing::ContainsRegex("sample\\(s\\) arrived and were dropped as malformed \\([1-9][0-9]* "
+                                                  "with names and positions of different lengths, [1-9][0-9]* "
+                                                  "without a joint of the part\\), the last: "),
                            testing::Not(HasSubstr("is the robot side running"))));
 }
 
