@@ -7,13 +7,13 @@
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/dds/participant_qos.h"
 #include "cgda/dds/wire_text.h"
@@ -172,28 +172,28 @@ void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*, rtps:
   names_->set(prefix, info.info.m_participantName.to_string());
 }
 
+namespace {
+// A GUID prefix as Fast DDS prints one: 12 bytes in hex, dot-separated.
+std::string prefix_text(const ParticipantNames::Prefix& prefix) {
+  std::string hex;
+  for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
+  return hex;
+}
+}  // namespace
+
 std::vector<std::string> ParticipantNames::all() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> out;
-  for (const auto& [prefix, name] : names_) {
-    if (!name.empty()) {
-      out.push_back(name);
-      continue;
-    }
-    std::string hex;
-    for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
-    out.push_back(hex);
-  }
+  for (const auto& [prefix, name] : names_) out.push_back(name.empty() ? prefix_text(prefix) : name);
   std::sort(out.begin(), out.end());
   return out;
 }
 
 void ParticipantNames::refused(const Prefix& prefix) {
-  std::string hex;
-  for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
+  const std::string text = "participant " + prefix_text(prefix) + " failed DDS Security authentication";
   std::lock_guard lock(mutex_);
   ++refusals_;
-  last_refused_ = "participant " + hex + " failed DDS Security authentication";
+  last_refused_ = text;
 }
 
 #if HAVE_SECURITY
