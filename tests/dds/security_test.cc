@@ -609,7 +609,8 @@ TEST(DdsSecurityLink, SecurityOnOneSideOnlyIsNamedAtTheStartUpTimeout) {
     EXPECT_NE(host.exit_code, 0) << host.output;
     EXPECT_THAT(host.output,
                 AllOf(HasSubstr("no joint state on 'teo/trunk/state' within startup_timeout_s = 4 s: "),
-                      testing::ContainsRegex("[1-9][0-9]* participant\\(s\\) failed DDS Security authentication, "
+                      testing::ContainsRegex("[1-9][0-9]* participant\\(s\\) on DDS domain " + std::to_string(domain) +
+                                             " failed DDS Security authentication, "
                                              "the last: participant [0-9a-f.]+ failed"),
                       Not(HasSubstr("is the robot side running"))))
         << host.output;
@@ -626,7 +627,7 @@ TEST(DdsSecurityLink, SecurityOnOneSideOnlyIsNamedAtTheStartUpTimeout) {
     EXPECT_NE(host.exit_code, 0) << host.output;
     EXPECT_THAT(host.output,
                 AllOf(HasSubstr("no joint state on 'teo/trunk/state' within startup_timeout_s = 4 s: "
-                                "participants on the domain: 'cgda_world'"),
+                                "participants on DDS domain " + std::to_string(domain) + ": 'cgda_world'"),
                       HasSubstr("none writing it (DDS Security on one side only"),
                       Not(HasSubstr("is the robot side running"))))
         << host.output;

@@ -258,16 +258,16 @@ std::string Participant::unauthenticated_participant() const { return impl_->nam
 
 std::string what_discovery_saw(const Participant& participant) {
   if (const auto refused = participant.unauthenticated_participants(); refused > 0)
-    return fmt::format("{} participant(s) failed DDS Security authentication, the last: {} (a peer without DDS "
-                       "Security, or with credentials of another CA?)",
-                       refused, participant.unauthenticated_participant());
+    return fmt::format("{} participant(s) on DDS domain {} failed DDS Security authentication, the last: {} (a "
+                       "peer without DDS Security, or with credentials of another CA?)",
+                       refused, participant.domain_id(), participant.unauthenticated_participant());
   const auto seen = participant.discovered_participants();
   if (seen.empty()) return {};
   std::vector<std::string> shown;
   for (std::size_t i = 0; i < seen.size() && i < 5; ++i) shown.push_back("'" + wire_text(seen[i]) + "'");
-  return fmt::format("participants on the domain: {}{}, none writing it (DDS Security on one side only, or "
+  return fmt::format("participants on DDS domain {}: {}{}, none writing it (DDS Security on one side only, or "
                      "another robot name?)",
-                     fmt::join(shown, ", "), seen.size() > 5 ? fmt::format(" and {} more", seen.size() - 5) : "");
+                     participant.domain_id(), fmt::join(shown, ", "), seen.size() > 5 ? fmt::format(" and {} more", seen.size() - 5) : "");
 }
 
 Participant::Participant(ParticipantOptions options) : impl_(std::make_shared<Impl>()) {

@@ -237,7 +237,7 @@ TEST(Ros2Robot, NoRobotIsAnErrorNamingTheTopicAndTheDomain) {
 // (hold(), as the host calls it from its signal thread) ends the wait with
 // the stop's error, not the start-up timeout's 30 s later.
 TEST(Ros2Robot, AStopEndsTheStartUpWait) {
-  auto o = options(test_domain::kNoRobot);
+  auto o = options(test_domain::kStopsTheWait);
   o.startup_timeout_s = 30;
   Ros2Robot driver(o);
   std::thread stopper([&] {

@@ -38,6 +38,7 @@ constexpr int kNoRobot = 154;
 constexpr int kPlugin = 155;
 constexpr int kPerceive = 156;
 constexpr int kOnlyMalformed = 157;
+constexpr int kStopsTheWait = 158;  // apart from kNoRobot: ctest runs the two at once
 constexpr int kHold = 43;  // the orderly stops' range, 40..49 (docs/topics.md)
 
 const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
@@ -247,7 +248,7 @@ TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
 // as the host calls it from its signal thread) ends the wait with the
 // stop's error, not the start-up timeout's 30 s later.
 TEST(TeoDriver, AStopEndsTheStartUpWait) {
-  auto o = options(kNoRobot);
+  auto o = options(kStopsTheWait);
   o.startup_timeout_s = 30;
   TeoDriver driver(o);
   const auto started = std::chrono::steady_clock::now();
