@@ -48,8 +48,9 @@ foreach(app_src IN LISTS CGDA_APPS)
 endforeach()
 
 add_subdirectory(plot)
+add_subdirectory(experiment)
 if(TARGET cgda-experiment)
-  target_link_libraries(cgda-experiment PRIVATE cgda_plot)
+  target_link_libraries(cgda-experiment PRIVATE cgda_experiment)
 endif()
 
 # The DDS transport (Fast DDS) is a library of its own so that no DDS type

@@ -3,7 +3,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/*_test.cc)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
-  cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus cgda_plot opencv_imgcodecs fmt::fmt)
+  cgda_add_test(${_name} SOURCES ${_src} LIBS tomlplusplus::tomlplusplus cgda_plot opencv_imgcodecs fmt::fmt
+                nlohmann_json::nlohmann_json)
 endforeach()
 # tools_test runs every tool (framework/apps, framework/dds/apps, the DDS benchmark) and checks --version.
 target_compile_definitions(tools_test PRIVATE CGDA_VERSION="${PROJECT_VERSION}")

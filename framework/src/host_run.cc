@@ -8,6 +8,8 @@
 #include <limits>
 #include <mutex>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -198,6 +200,7 @@ RunReport Host::run() {
     check_stop();  // asked before the run started (while the plugins loaded)
     result = strategy_->run(context);
   } catch (const std::exception& e) {
+    const std::string message = e.what();
     // The record of what was done: the steps so far, every evaluation the
     // optimizer was told, the last move's fitness, the goals executed.
     robot_->hold();
@@ -222,7 +225,11 @@ RunReport Host::run() {
                                 strategy_name_, stop_requested() ? "stopped" : "failed", report.steps.size(),
                                 report.evaluations, report.wall_time_s)
                  << std::endl;
-    throw;
+    // Thrown again as libcgda's own, never as itself: it may have been made
+    // by a plugin whose library goes with this host, and a caller that
+    // reads it after the host has gone would call into unloaded code.
+    if (dynamic_cast<const Error*>(&e) != nullptr) throw Error(message);
+    throw std::runtime_error(message);
   }
   report.complete = true;
   report.evaluations = result.evaluations;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <gmock/gmock.h>
+#include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
 
 #include "cgda/action_model.h"
@@ -533,4 +534,99 @@ TEST_F(Experiment, FeaturesNamesTheColumns) {
 }
 
 }  // namespace
+// What a report holds that depends on time, not on the run's seed.
+void erase_times(nlohmann::json& j) {
+  if (j.is_object()) {
+    for (const char* key : {"rit_s", "rit_mean_s", "rit_median_s", "wall_time_s"}) j.erase(key);
+    for (auto& [key, value] : j.items()) erase_times(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) erase_times(value);
+  }
+}
+
+// --jobs: runs side by side, each on its own host, give the table, the CSV
+// and every report of one run after another, times aside. On the shipped
+// paint (the Simbody simulator, the virtual camera and its detector, DE and
+// OET's evolution), two strategies and two seeds.
+TEST_F(Experiment, JobsGiveTheTableAndReportsOfOneRunAfterAnother) {
+  const std::string config = (kRepo / "configs" / "paint.toml").string();
+  for (const char* jobs : {"1", "3"}) {
+    const Result r = run("cgda-experiment",
+                         {"--config", config, "--strategies", "fte,oet", "-r", "2", "--quiet", "--jobs", jobs, "--out",
+                          std::string("out") + jobs},
+                         tmp_.path());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  for (const char* name : {"fte-1.json", "fte-2.json", "oet-1.json", "oet-2.json"}) {
+    auto one = nlohmann::json::parse(read_file(tmp_.path() / "out1" / "runs" / name));
+    auto three = nlohmann::json::parse(read_file(tmp_.path() / "out3" / "runs" / name));
+    EXPECT_EQ(one.at("complete"), true) << name;
+    EXPECT_GT(one.at("steps").size(), 1u) << name;
+    erase_times(one);
+    erase_times(three);
+    EXPECT_EQ(one, three) << name;
+  }
+  // The CSV: every column but the RIT's, and those are there.
+  const std::string one = read_file(tmp_.path() / "out1" / "table.csv");
+  const std::string three = read_file(tmp_.path() / "out3" / "table.csv");
+  const auto header = csv_row(one, 0);
+  ASSERT_EQ(header, csv_row(three, 0));
+  for (int row = 1; row <= 2; ++row) {
+    const auto a = csv_row(one, row), b = csv_row(three, row);
+    ASSERT_EQ(a.size(), header.size());
+    ASSERT_EQ(b.size(), header.size());
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (!header[c].starts_with("rit_")) {
+        EXPECT_EQ(a[c], b[c]) << header[c] << " of row " << row;
+      }
+  }
+  EXPECT_EQ(csv_row(one, 1)[0], "fte");
+  EXPECT_EQ(csv_row(three, 2)[0], "oet");
+}
+
+// Side by side for real: with each move taking 0.3 s, the second run has
+// begun before the first one ends; each progress line names its run.
+TEST_F(Experiment, JobsRunSideBySideAndNameEachLine) {
+  const fs::path config = write_config();
+  std::string text = read_file(config);
+  text.replace(text.find("[robot]\n"), 8, "[robot]\nmove_s = 0.3\n");
+  write("toy.toml", text);
+  const Result r = run("cgda-experiment",
+                       {"--config", config.string(), "--strategies", "teststrategy", "-r", "2", "--jobs", "2", "--out",
+                        "out"},
+                       tmp_.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto second_began = r.err.find("== reach teststrategy run 2/2 (seed 2)");
+  const auto first_ended = r.err.find("== teststrategy run 1/2 finished");
+  ASSERT_NE(second_began, std::string::npos) << r.err;
+  ASSERT_NE(first_ended, std::string::npos) << r.err;
+  EXPECT_LT(second_began, first_ended) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("[teststrategy run 1/2] "));
+  EXPECT_THAT(r.err, HasSubstr("[teststrategy run 2/2] "));
+  EXPECT_THAT(read_file(tmp_.path() / "out" / "table.md"), HasSubstr("| TESTSTRATEGY |"));
+}
+
+// A run that fails stops the runs beside it and starts no other: no table
+// is written, and the failed run's report is kept with its error. The
+// error is read after the failed run's host, and the plugin that threw it,
+// have gone (it once crashed there).
+TEST_F(Experiment, AFailedRunWritesNoTableAndKeepsItsReport) {
+  const fs::path config = write_config();
+  for (const char* jobs : {"1", "2"}) {
+    const std::string out = std::string("out") + jobs;
+    const Result r = run("cgda-experiment",
+                         {"--config", config.string(), "--strategies", "teststrategy", "-r", "3", "--jobs", jobs,
+                          "--set", "robot.fail_after=1", "--out", out},
+                         tmp_.path());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("cgda-experiment: error: testrobot: motor execution 2 failed (fail_after = 1)"));
+    EXPECT_FALSE(fs::exists(tmp_.path() / out / "table.md"));
+    EXPECT_FALSE(fs::exists(tmp_.path() / out / "table.csv"));
+    const auto report = nlohmann::json::parse(read_file(tmp_.path() / out / "runs" / "teststrategy-1.json"));
+    EXPECT_EQ(report.at("complete"), false);
+    EXPECT_THAT(report.at("error").get<std::string>(), HasSubstr("motor execution 2 failed"));
+    EXPECT_FALSE(fs::exists(tmp_.path() / out / "runs" / "teststrategy-3.json")) << r.err;
+  }
+}
+
 }  // namespace cgda
