@@ -45,9 +45,10 @@ int main(int argc, char** argv) {
       "Generalizes demonstrations into an action model: n intermediate goals in feature space\n"
       "(docs/algorithms.md §2, paper eq. 1-2). Each demonstration's time is normalised to [0, 1];\n"
       "n = floor(D_time / T_min), where D_time is the mean over the demonstrations of the first\n"
-      "SOURCE of their durations rounded up to whole seconds; goal j is the mean of all samples,\n"
-      "pooled over the demonstrations, whose normalised time is in [j/n, (j+1)/n). Every SOURCE is\n"
-      "sliced into the same n and their columns are concatenated in the order given.",
+      "SOURCE of their durations rounded up to whole seconds (--duration-rounding none: as they\n"
+      "are); goal j is the mean of all samples, pooled over the demonstrations, whose normalised\n"
+      "time is in [j/n, (j+1)/n). Every SOURCE is sliced into the same n and their columns are\n"
+      "concatenated in the order given.",
       "cgda-generalize"};
   cgda::cli::setup(app, "cgda-generalize");
   double t_min_s = 0.0;
@@ -63,6 +64,12 @@ int main(int argc, char** argv) {
   app.add_option("--names", names_list,
                  "Feature names, one a column, comma-separated (e.g. ee_x,ee_y,ee_z,fz); written as the\n"
                  "model's '# features:' line");
+  std::string rounding = "ceil";
+  app.add_option("--duration-rounding", rounding,
+                 "ceil: each duration rounded up to whole seconds before the mean that gives n (the\n"
+                 "reference code's, and the shipped models'); none: the plain mean (the paper's equations)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ceil", "none"}));
   std::string data_dir;
   app.add_option("--data-dir", data_dir,
                  "Folder the GLOBs are relative to (default: env CGDA_DATA, else the current directory),\n"
@@ -111,7 +118,9 @@ int main(int argc, char** argv) {
     int n = 0;
     double d_time_s = 0.0;
     int demonstrations = 0;
-    cgda::ActionModel model = cgda::generalize_action(sources, t_min_s, &n, &d_time_s, &demonstrations);
+    cgda::ActionModel model =
+        cgda::generalize_action(sources, t_min_s, &n, &d_time_s, &demonstrations,
+                                rounding == "none" ? cgda::DurationRounding::none : cgda::DurationRounding::ceil);
     if (!names.empty()) {
       cgda::require(static_cast<int>(names.size()) == model.m(),
                     "--names: " + std::to_string(names.size()) + " names given for " +
@@ -122,6 +131,7 @@ int main(int argc, char** argv) {
     // The comment records how the model was made, so that it can be remade
     // (--out is left out: it does not change the model).
     std::string command = "cgda-generalize --tmin " + shortest(t_min_s);
+    if (rounding != "ceil") command += " --duration-rounding " + rounding;
     if (!names.empty()) {
       command += " --names ";
       for (std::size_t k = 0; k < names.size(); ++k) command += (k > 0 ? "," : "") + names[k];

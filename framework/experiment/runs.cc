@@ -262,7 +262,7 @@ Outcome Runner::run() {
       return;
     }
     result.report = std::move(report);
-    if (side_by_side) d.say(fmt::format("== {} finished\n", name));
+    if (side_by_side && p.progress != nullptr) d.say(fmt::format("== {} finished\n", name));
   };
   // A run that fails stops the others (their reports kept) and no other
   // starts; the first failure is thrown again once they have ended.

@@ -56,12 +56,12 @@ struct CompensatedSum {
   double value() const { return sum + compensation; }
 };
 
-double mean_ceiled_duration(const std::vector<Demonstration>& demos) {
+double mean_duration(const std::vector<Demonstration>& demos, DurationRounding rounding) {
   require(!demos.empty(), "intermediate goal count: no demonstrations given");
   double sum = 0.0;
   for (const Demonstration& demo : demos) {
     require(!demo.time_s.empty(), name_of(demo.file) + ": demonstration has no samples");
-    sum += std::ceil(demo.duration_s());
+    sum += rounding == DurationRounding::ceil ? std::ceil(demo.duration_s()) : demo.duration_s();
   }
   return sum / static_cast<double>(demos.size());
 }
@@ -77,13 +77,14 @@ std::string list_files(const std::vector<Demonstration>& demos) {
 
 }  // namespace
 
-int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s) {
+int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s, DurationRounding rounding) {
   require(std::isfinite(t_min_s) && t_min_s > 0.0,
           "T_min: expected a positive number of seconds, found " + internal::format_double(t_min_s));
-  const double mean = mean_ceiled_duration(demos);
+  const double mean = mean_duration(demos, rounding);
   const double ratio = std::floor(mean / t_min_s);
-  require(ratio >= 1.0, "demonstrations shorter than T_min: the mean of their durations rounded up "
-                        "to whole seconds is " + internal::format_double(mean) + " s, T_min is " +
+  require(ratio >= 1.0, std::string("demonstrations shorter than T_min: the mean of their durations") +
+                            (rounding == DurationRounding::ceil ? " rounded up to whole seconds" : "") + " is " +
+                            internal::format_double(mean) + " s, T_min is " +
                             internal::format_double(t_min_s) + " s, so n = floor(" +
                             internal::format_double(mean) + " / " + internal::format_double(t_min_s) +
                             ") = 0; expected n >= 1 (files: " + list_files(demos) + ")");
@@ -148,7 +149,7 @@ Eigen::MatrixXd generalize(const std::vector<Demonstration>& demos, int n) {
 }
 
 ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, double t_min_s, int* n_out,
-                              double* mean_duration_s, int* demos_read) {
+                              double* mean_duration_s, int* demos_read, DurationRounding rounding) {
   require(!sources.empty(), "generalize: no demonstration sources given; expected at least one GLOB:FIELDS");
   // Validate T_min before reading anything so a typo is reported first.
   require(std::isfinite(t_min_s) && t_min_s > 0.0,
@@ -158,7 +159,7 @@ ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, d
   for (const DemonstrationSource& source : sources) per_source.push_back(read_demonstrations(source));
 
   // n and D_time come from the first source; the others are sliced into the same n.
-  const int n = intermediate_goal_count(per_source.front(), t_min_s);
+  const int n = intermediate_goal_count(per_source.front(), t_min_s, rounding);
   Eigen::Index m = 0;
   std::vector<Eigen::MatrixXd> parts;
   for (std::size_t k = 0; k < sources.size(); ++k) {
@@ -177,7 +178,7 @@ ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, d
     col += part.cols();
   }
   if (n_out != nullptr) *n_out = n;
-  if (mean_duration_s != nullptr) *mean_duration_s = mean_ceiled_duration(per_source.front());
+  if (mean_duration_s != nullptr) *mean_duration_s = mean_duration(per_source.front(), rounding);
   if (demos_read != nullptr) *demos_read = static_cast<int>(per_source.front().size());
   return model;
 }

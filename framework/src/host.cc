@@ -15,10 +15,33 @@
 
 #include "cgda/checked_optimizer.h"
 #include "cgda/error.h"
+#include "cgda/options.h"
 #include "host_stop.h"
 
 namespace cgda {
 namespace {
+
+// The [action] keys that say how distances and the goal count are
+// computed, declared once (cgda/options.h): their defaults, choices and
+// meanings live here and nowhere else.
+struct ActionChoices {
+  std::string dtw = "independent";
+  std::string point_metric = "l2";
+  std::string duration_rounding = "ceil";
+  void visit(Keys& k) {
+    k("dtw", dtw, "DTW per feature, summed (the paper's), or one DTW over the scaled Euclidean distance",
+      {.choices = {"independent", "multivariate"}});
+    k("point_metric", point_metric,
+      "the fitness of a candidate move towards one goal in IE, IET and OET: l2, the scaled Euclidean distance "
+      "(the reference code's), or l1, the scaled sum of |differences|, the recognition of that one point under "
+      "independent DTW (the paper's)",
+      {.choices = {"l2", "l1"}});
+    k("duration_rounding", duration_rounding,
+      "with sources: each demonstration's duration rounded up to whole seconds before the mean that gives n "
+      "(ceil, the reference code's) or not (none, the paper's plain mean)",
+      {.choices = {"ceil", "none"}});
+  }
+};
 
 // The states a feature's two paths (the simulator's state, the plugin) are
 // compared in at assembly: the initial one and kProbeStates - 1 after it.
@@ -123,6 +146,12 @@ Host Host::from_config(Config config, const HostOptions& options) {
     action.fail(has_model ? "sources" : "",
                 has_model ? "expected either 'model' or 'sources', found both"
                           : "expected 'model' (an action model file) or 'sources' + 't_min_s' (demonstrations)");
+  const auto choices = read_keys<ActionChoices>(action);
+  // A model file's n was fixed when cgda-generalize made it (its
+  // --duration-rounding): the key would change nothing, so it is refused.
+  if (has_model && action.has("duration_rounding"))
+    action.fail("duration_rounding", "applies to 'sources' only; the model file's goal count was fixed by "
+                                     "cgda-generalize (--duration-rounding) when it was made");
   if (has_model) {
     const fs::path model_file = action.get_path("model");
     host.model_ = at_key(action, "model", [&] { return read_action_model(model_file); });
@@ -145,7 +174,10 @@ Host Host::from_config(Config config, const HostOptions& options) {
       sources.push_back(std::move(s));
     }
     int n = 0, demos = 0;
-    host.model_ = at_key(action, "sources", [&] { return generalize_action(sources, t_min_s, &n, nullptr, &demos); });
+    const DurationRounding rounding =
+        choices.duration_rounding == "none" ? DurationRounding::none : DurationRounding::ceil;
+    host.model_ = at_key(action, "sources",
+                         [&] { return generalize_action(sources, t_min_s, &n, nullptr, &demos, rounding); });
     host.model_origin_ = fmt::format("generalized from {} demonstrations", demos);
   }
   // Two goals at least: X_1, where the world starts, and one to go to; with
@@ -235,9 +267,8 @@ Host Host::from_config(Config config, const HostOptions& options) {
                                        join(names), units.size()));
     host.units_ = units;
   }
-  host.dtw_mode_ = action.get_choice("dtw", "independent", {"independent", "multivariate"}) == "multivariate"
-                       ? DtwMode::multivariate
-                       : DtwMode::independent;
+  host.dtw_mode_ = choices.dtw == "multivariate" ? DtwMode::multivariate : DtwMode::independent;
+  host.point_metric_ = choices.point_metric == "l1" ? PointMetric::l1 : PointMetric::l2;
 
   // The mental model (in-process) and the real world (robot).
   const Config sim_table = config.section("simulator");

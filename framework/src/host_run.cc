@@ -122,6 +122,7 @@ RunReport Host::run() {
   context.model = &model_;
   context.scales = scales_;
   context.dtw_mode = dtw_mode_;
+  context.point_metric = point_metric_;
   context.genes = &genes_;
   context.optimizer = optimizer_.get();
   context.seed = seed_;

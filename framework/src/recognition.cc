@@ -128,7 +128,7 @@ double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals
 }
 
 double point_distance(const Eigen::VectorXd& observation, const Eigen::VectorXd& goal,
-                      const Eigen::VectorXd& scales) {
+                      const Eigen::VectorXd& scales, PointMetric metric) {
   require(observation.size() == goal.size(), "point distance: the observation has " +
                                                  std::to_string(observation.size()) + " features, the goal " +
                                                  std::to_string(goal.size()) + "; expected the same");
@@ -137,9 +137,9 @@ double point_distance(const Eigen::VectorXd& observation, const Eigen::VectorXd&
   double sum = 0.0;
   for (Eigen::Index i = 0; i < goal.size(); ++i) {
     const double d = (observation[i] - goal[i]) / scale_of(scales, i);
-    sum += d * d;
+    sum += metric == PointMetric::l1 ? std::abs(d) : d * d;
   }
-  const double distance = std::sqrt(sum);
+  const double distance = metric == PointMetric::l1 ? sum : std::sqrt(sum);
   if (!std::isfinite(distance)) {
     const Eigen::MatrixXd o = observation.transpose(), x = goal.transpose();
     fail_non_finite({{&o, "observation", true}, {&x, "goal", true}}, "point distance");

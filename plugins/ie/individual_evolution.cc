@@ -24,7 +24,7 @@ RunResult IndividualEvolution::run(Context& context) {
   const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), options_.reinitialise,
                                         [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
                                           mental->simulator().reset();
-                                          return point_distance(mental->move(genes, u), goal, context.scales);
+                                          return point_distance(mental->move(genes, u), goal, context.scales, context.point_metric);
                                         });
   return execute_plan(context, plan, "ie");
 }

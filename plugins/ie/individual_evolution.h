@@ -7,7 +7,7 @@
 // Config keys ([strategy], or [strategy.ie] for IE's own): tc (300), tcf
 // (75), target_fitness (0),
 // scale_by (default n: per goal, tc / scale_by and tcf / scale_by
-// generations, integer division but at least 1, as the paper does for IET),
+// generations, rounded up, at least 1, as the paper does for IET),
 // reinitialise (false: the population is initialised once and carried over
 // between goals, as in Alg. 2; true: drawn anew for every goal).
 //

@@ -32,7 +32,8 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   const Plan plan = evolve_goal_by_goal(
       context, termination(model.n()), options_.reinitialise,
       [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-        return point_distance(MentalExecution::restart(candidate, *prefix).move(genes, u), goal, context.scales);
+        return point_distance(MentalExecution::restart(candidate, *prefix).move(genes, u), goal, context.scales,
+                              context.point_metric);
       },
       [&](const Eigen::VectorXd& chosen) {
         // The prefix moves on so that goal j+1's candidates start after U_j.

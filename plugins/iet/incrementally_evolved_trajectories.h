@@ -9,7 +9,7 @@
 //
 // Config keys ([strategy], or [strategy.iet] for IET's own): tc (300), tcf
 // (75), target_fitness (0), scale_by (default n: per goal tc / scale_by and
-// tcf / scale_by generations, integer division but at least 1; paper §V),
+// tcf / scale_by generations, rounded up, at least 1; paper §V),
 // reinitialise (false: one population carried over between goals, as in
 // Alg. 3).
 //

@@ -111,12 +111,15 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       context.optimizer->retarget(options_.reinitialise || (options_.reinitialise_on_retry && retry));
     const Eigen::VectorXd goal = model.goal(j + 1);
     const Fitness fitness = [&](const Eigen::VectorXd& u) {
-      return point_distance(MentalExecution::restart(candidate, *synced).move(genes, u), goal, context.scales);
+      return point_distance(MentalExecution::restart(candidate, *synced).move(genes, u), goal, context.scales,
+                            context.point_metric);
     };
     // persist_to_goal: a best move nearer X_{j+1} than half the way from X_j
     // is nearer X_{j+1} than X_j (triangle inequality), so localization
     // will say it reached its goal; until then tcf does not end the step.
-    const double half_way = 0.5 * point_distance(model.goal(j), goal, context.scales);
+    // (Under point_metric l1 the half way is measured in l1 too, and
+    // localization's l2 may then still see X_j as nearer.)
+    const double half_way = 0.5 * point_distance(model.goal(j), goal, context.scales, context.point_metric);
     const auto reaches = [half_way](double best) { return best < half_way; };
     const EvolutionResult evolved =
         options_.persist_to_goal ? minimize(*context.optimizer, fitness, per_step, reaches)
@@ -128,7 +131,9 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     // cell) is not executed; the next step searches again from the same
     // perception. Every executed move adds a row to the achieved trajectory,
     // so a futile one only adds to its DTW discrepancy.
-    if (options_.skip_futile_moves && evolved.fitness >= point_distance(perception.features, goal, context.scales)) continue;
+    if (options_.skip_futile_moves &&
+        evolved.fitness >= point_distance(perception.features, goal, context.scales, context.point_metric))
+      continue;
 
     Move move;
     move.goal = j + 1;

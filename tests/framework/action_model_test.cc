@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using test::error_of;
 using test::TempDir;
 
@@ -232,6 +233,16 @@ TEST(IntermediateGoalCount, HandMadeDataset) {
   EXPECT_EQ(intermediate_goal_count(source_a(), 4.0), 1);
   // Source B: 3 s and 3 s.
   EXPECT_EQ(intermediate_goal_count(source_b(), 1.25), 2);  // floor(2.4)
+}
+
+// The paper's plain mean against the reference's rounding up: source A's
+// durations 6, 3, 2.25 s give a mean of 3.75 s as they are, 4 s rounded.
+TEST(IntermediateGoalCount, WithoutRoundingTheMeanIsPlain) {
+  EXPECT_EQ(intermediate_goal_count(source_a(), 1.0, DurationRounding::none), 3);   // floor(3.75)
+  EXPECT_EQ(intermediate_goal_count(source_a(), 1.0, DurationRounding::ceil), 4);   // floor(4)
+  EXPECT_EQ(intermediate_goal_count(source_a(), 1.25, DurationRounding::none), 3);  // floor(3)
+  EXPECT_THAT(error_of([] { intermediate_goal_count(source_a(), 3.8, DurationRounding::none); }),
+              AllOf(HasSubstr("the mean of their durations is 3.75 s"), Not(HasSubstr("rounded up"))));
 }
 
 TEST(IntermediateGoalCount, ShorterThanTmin) {

@@ -4,6 +4,7 @@
 #include "cgda/host.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cgda/action_model.h"
 #include "cgda/error.h"
 #include "cgda/host_report.h"
 #include "cgda/recognition.h"
@@ -290,6 +292,75 @@ TEST_F(HostTest, GeneralizesDemonstrationsAtStartUp) {
   dir_.write("toy.toml", config);
   EXPECT_THAT(error_of([&] { Host::from_config(dir_.path() / "toy.toml"); }),
               AllOf(HasSubstr("key 'action.sources'"), HasSubstr("iron/none")));
+}
+
+// [action] duration_rounding: the iron arm's demonstrations give the
+// paper's n = 9 with the reference's rounding up (T_min = 3 s) and 8 with
+// the plain mean, as the durations computed here from the files say.
+TEST_F(HostTest, DurationRoundingChoosesHowTheGoalCountIsMade) {
+  const fs::path data = fs::path(CGDA_SHARED_DIR) / "datasets/icra2018";
+  const auto demos = read_demonstrations(DemonstrationSource::parse((data / "iron/teo/rightArm/*.csv").string() + ":2"));
+  ASSERT_EQ(demos.size(), 4u);
+  double plain = 0, ceiled = 0;
+  for (const auto& d : demos) {
+    plain += (d.time_s.back() - d.time_s.front()) / 4;
+    ceiled += std::ceil(d.time_s.back() - d.time_s.front()) / 4;
+  }
+  std::string config = read_file(write_config());
+  const std::string model_line = "model = \"model.txt\"\nscales = [0.1]\n";
+  config.replace(config.find(model_line), model_line.size(),
+                 "sources = [\"iron/teo/rightArm/*.csv:2\"]\nt_min_s = 3.0\ndata_dir = \"" + data.string() + "\"\n");
+  dir_.write("toy.toml", config);
+  for (const char* rounding : {"ceil", "none"}) {
+    HostOptions options;
+    options.overrides = {std::string("action.duration_rounding=\"") + rounding + "\""};
+    const Host h = Host::from_config(dir_.path() / "toy.toml", options);
+    const double mean = std::string(rounding) == "ceil" ? ceiled : plain;
+    EXPECT_EQ(h.model().n(), static_cast<int>(std::floor(mean / 3.0))) << rounding;
+    EXPECT_EQ(h.model().n(), std::string(rounding) == "ceil" ? 9 : 8) << rounding;
+  }
+  // A model file's n was fixed when it was made: the key is refused there.
+  HostOptions options;
+  options.overrides = {"action.duration_rounding=\"none\""};
+  EXPECT_THAT(error_of([&] { Host::from_config(write_config(), options); }),
+              AllOf(HasSubstr("action.duration_rounding"), HasSubstr("applies to 'sources' only")));
+}
+
+// [action] point_metric reaches the strategies: IET's fitness of each move
+// is the distance of the mind's prediction to its goal, in the metric asked
+// for (two features, so l1 and l2 differ).
+TEST_F(HostTest, PointMetricIsTheCandidateFitnessOfIet) {
+  std::string config = read_file(write_config());
+  const auto swap = [&config](const std::string& from, const std::string& to) {
+    const auto at = config.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    config.replace(at, from.size(), to);
+  };
+  swap("model = \"model.txt\"\nscales = [0.1]\n", "model = \"model2.txt\"\nscales = [0.1, 0.1]\n");
+  swap("plugin = \"testfeature\"\n", "plugin = \"testfeature\"\nnames = [\"reach\", \"first\"]\n");
+  swap("plugin = \"teststrategy\"\ntc = 30\ntcf = 8\ntarget = 0.05\n", "plugin = \"iet\"\ntc = 60\ntcf = 20\n");
+  dir_.write("toy.toml", config);
+  const Eigen::Vector2d scales(0.1, 0.1);
+  for (const PointMetric metric : {PointMetric::l1, PointMetric::l2}) {
+    HostOptions options;
+    options.overrides = {metric == PointMetric::l1 ? "action.point_metric=\"l1\"" : "action.point_metric=\"l2\""};
+    Host h = Host::from_config(dir_.path() / "toy.toml", options);
+    const RunReport r = h.run();
+    ASSERT_EQ(r.steps.size(), 2u);
+    int differs = 0;
+    for (const StepRecord& step : r.steps) {
+      const Eigen::VectorXd goal = h.model().goal(step.move.goal);
+      ASSERT_EQ(step.move.predicted.size(), 2);
+      EXPECT_NEAR(step.move.fitness, point_distance(step.move.predicted, goal, scales, metric), 1e-12);
+      const PointMetric other = metric == PointMetric::l1 ? PointMetric::l2 : PointMetric::l1;
+      if (std::abs(step.move.fitness - point_distance(step.move.predicted, goal, scales, other)) > 1e-9) ++differs;
+    }
+    EXPECT_GT(differs, 0);
+  }
+  HostOptions bad;
+  bad.overrides = {"action.point_metric=\"l3\""};
+  EXPECT_THAT(error_of([&] { Host::from_config(dir_.path() / "toy.toml", bad); }),
+              AllOf(HasSubstr("action.point_metric"), HasSubstr("expected one of 'l2', 'l1', found \"l3\"")));
 }
 
 TEST_F(HostTest, RobotJointsMustBeKnown) {

@@ -1,7 +1,8 @@
 // configs/paint-paper.toml and configs/iron-paper.toml: OET's plain loop of
 // the paper (Alg. 7), the rows "OET (paper's loop)" of docs/results.md. Every
-// OET option that is not in the paper is off or absent, the rest of each
-// config is its shipped twin's.
+// OET option that is not in the paper is off or absent, the candidate
+// fitness is the paper's (point_metric l1), the rest of each config is its
+// shipped twin's.
 #include <filesystem>
 #include <string>
 
@@ -33,6 +34,8 @@ TEST_P(PaperConfig, EveryOetOptionNotInThePaperIsOff) {
   EXPECT_EQ(oet.get_int("otc", 30), 30);
   EXPECT_EQ(oet.get_int("tc"), 300);
   EXPECT_EQ(oet.get_int("tcf"), 75);
+  // The paper's candidate fitness: the recognition of one point, L1.
+  EXPECT_EQ(Config::load(kConfigs / GetParam()).section("action").get_string("point_metric"), "l1");
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, PaperConfig, ::testing::Values("paint-paper.toml", "iron-paper.toml"),
@@ -43,6 +46,8 @@ INSTANTIATE_TEST_SUITE_P(Configs, PaperConfig, ::testing::Values("paint-paper.to
 TEST(PaperConfig, TheShippedConfigsSetOptions) {
   EXPECT_TRUE(oet_table("paint.toml").get_bool("skip_futile_moves", false));
   EXPECT_TRUE(oet_table("iron.toml").has("max_move_deg"));
+  for (const char* file : {"paint.toml", "iron.toml"})
+    EXPECT_FALSE(Config::load(kConfigs / file).section("action").has("point_metric")) << file;
 }
 
 // iron-paper.toml is written whole (a variant cannot remove a key): apart
@@ -52,7 +57,12 @@ TEST(PaperConfig, IronPaperIsIronWithoutItsOetTable) {
   const toml::table paper = toml::parse_file((kConfigs / "iron-paper.toml").string());
   ASSERT_TRUE(shipped["strategy"]["oet"].is_table());
   shipped["strategy"].as_table()->erase("oet");
-  EXPECT_EQ(shipped, paper);
+  // ... and its point_metric: l1 there, the reference's l2 (the default) here.
+  EXPECT_FALSE(shipped["action"]["point_metric"]);
+  toml::table paper_l2 = paper;
+  ASSERT_EQ(paper_l2["action"]["point_metric"].value_or(std::string()), "l1");
+  paper_l2["action"].as_table()->erase("point_metric");
+  EXPECT_EQ(shipped, paper_l2);
 }
 
 }  // namespace

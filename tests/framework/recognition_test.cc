@@ -198,6 +198,21 @@ TEST(PointDistance, ScaledEuclidean) {
                    point_distance(Eigen::Vector4d(0, 0, 0, 30), Eigen::Vector4d::Zero(), scales));
 }
 
+// l1, the paper's candidate fitness: the sum of the scaled |differences|,
+// which is the recognition (independent DTW) of a one-point trajectory.
+TEST(PointDistance, L1IsTheRecognitionOfOnePoint) {
+  const Eigen::Vector3d o(1, 2, 3), x(0, 4, 3), s(1, 2, 1);
+  EXPECT_EQ(point_distance(o, x, s, PointMetric::l1), 2.0);  // |1|/1 + |-2|/2 + 0
+  EXPECT_DOUBLE_EQ(point_distance(o, x, s, PointMetric::l2), std::sqrt(2.0));
+  EXPECT_EQ(point_distance(o, x, s), point_distance(o, x, s, PointMetric::l2));  // l2 unless asked
+  const Eigen::Vector4d scales(1, 1, 1, 300), a(0.31, -0.2, 0.9, 12), b(0.35, -0.25, 0.82, -18);
+  EXPECT_NEAR(point_distance(a, b, scales, PointMetric::l1),
+              discrepancy(a.transpose(), b.transpose(), scales, DtwMode::independent), 1e-15);
+  // One feature: the same number either way (paint).
+  EXPECT_EQ(point_distance(Eigen::VectorXd::Constant(1, 3), Eigen::VectorXd::Constant(1, 7.5), {}, PointMetric::l1),
+            point_distance(Eigen::VectorXd::Constant(1, 3), Eigen::VectorXd::Constant(1, 7.5)));
+}
+
 TEST(PointDistance, RejectsBadInput) {
   EXPECT_THAT(error_of([] { point_distance(Eigen::Vector2d(0, 0), Eigen::Vector3d(0, 0, 0)); }),
               HasSubstr("the observation has 2 features, the goal 3"));

@@ -43,8 +43,16 @@ Demonstration read_demonstration(const std::filesystem::path& file, const std::v
 // A glob matching nothing is an error naming the glob.
 std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source);
 
-// n = floor(mean_k(ceil(duration_k)) / T_min)  (docs/algorithms.md §2).
-int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s);
+// How demonstration durations enter the mean that gives n: each rounded up
+// to whole seconds first (the reference code's np.ceil, which gives the
+// paper's n = 13 for paint and 9 for iron), or as they are (the paper's
+// equations: a plain mean).
+enum class DurationRounding { ceil, none };
+
+// n = floor(mean_k(ceil(duration_k)) / T_min), or with `none`
+// floor(mean_k(duration_k) / T_min)  (docs/algorithms.md §2).
+int intermediate_goal_count(const std::vector<Demonstration>& demos, double t_min_s,
+                            DurationRounding rounding = DurationRounding::ceil);
 
 // x_ij = mean of all samples, pooled over demonstrations, whose normalised
 // time lies in [j/n, (j+1)/n). Returns an n x fields matrix (goal per row).
@@ -63,9 +71,10 @@ struct ActionModel {
 
 // Several sources are one action: all sliced into the same n (computed from
 // the first source), columns concatenated in the order given.
+// mean_duration_s: the mean the count came from (rounded as `rounding` says).
 ActionModel generalize_action(const std::vector<DemonstrationSource>& sources, double t_min_s,
                               int* n_out = nullptr, double* mean_duration_s = nullptr,
-                              int* demos_read = nullptr);
+                              int* demos_read = nullptr, DurationRounding rounding = DurationRounding::ceil);
 
 // Model file: optional '#' comment lines (a "# features: a b c" line names the
 // features), then one row per goal, one column per feature, space-separated,

@@ -141,6 +141,7 @@ class Host {
   // run per feature; empty: never.
   Eigen::VectorXd divergence_warn_;
   DtwMode dtw_mode_ = DtwMode::independent;
+  PointMetric point_metric_ = PointMetric::l2;
   std::vector<std::shared_ptr<Feature>> features_;
   std::vector<int> feature_width_;  // names().size() of each feature plugin
   std::vector<MentalFeature> mind_features_;  // the feature plugins that serve the mind themselves

@@ -21,9 +21,15 @@ enum class DtwMode {
 double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals,
                    const Eigen::VectorXd& scales = {}, DtwMode mode = DtwMode::independent);
 
-// sqrt(sum_i ((o_i - x_i) / s_i)^2)
+// The distance of one observation to one goal. l2: the scaled Euclidean
+// norm sqrt(sum_i ((o_i - x_i) / s_i)^2), localization's (eq. 5) and the
+// reference code's candidate fitness; l1: sum_i |o_i - x_i| / s_i, the
+// recognition (eq. 3) of that one point under independent DTW, the
+// paper's candidate fitness of IE, IET and OET (docs/algorithms.md §3).
+enum class PointMetric { l2, l1 };
+
 double point_distance(const Eigen::VectorXd& observation, const Eigen::VectorXd& goal,
-                      const Eigen::VectorXd& scales = {});
+                      const Eigen::VectorXd& scales = {}, PointMetric metric = PointMetric::l2);
 
 // Eq. 5: j = argmin over j in [from, min(n-1, from+window)] of
 // point_distance(perception, X_j). window = nullopt: up to n-1. Ties go to

@@ -107,6 +107,9 @@ struct Context {
   const ActionModel* model = nullptr;
   Eigen::VectorXd scales;                    // m feature scales
   DtwMode dtw_mode = DtwMode::independent;
+  // The fitness of a candidate move towards one goal X_j: IE, IET and OET's
+  // point_distance(O_j, X_j, scales, point_metric) ([action] point_metric).
+  PointMetric point_metric = PointMetric::l2;
   const GeneMap* genes = nullptr;
   Optimizer* optimizer = nullptr;
   std::uint64_t seed = 1;
