@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -38,6 +39,51 @@ std::vector<std::string> split(const std::string& s, char sep) {
   for (std::string item; std::getline(in, item, sep);)
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// --grid, with or without --select-seeds and --report-seeds
+// (cgda::experiment::run_grid); a signal stops the combination running.
+int run_grid(const cgda::experiment::Plan& plan, const std::vector<std::string>& grid_args,
+             const std::string& select_arg, const std::string& report_arg, const std::string& select_by,
+             const CLI::App& app, cgda::cli::SignalStop& signals) {
+  namespace ex = cgda::experiment;
+  if (grid_args.empty()) throw cgda::Error("--select-seeds and --report-seeds choose among a --grid; give --grid");
+  if (select_arg.empty() != report_arg.empty())
+    throw cgda::Error(select_arg.empty() ? "--report-seeds needs --select-seeds: the seeds the choice is made on"
+                                         : "--select-seeds needs --report-seeds: the seeds the choice is reported on");
+  if (!report_arg.empty() && (app.count("--first-seed") > 0 || app.count("--repetitions") > 0))
+    throw cgda::Error("--report-seeds gives the table's seeds; leave out --first-seed and --repetitions");
+  if (!plan.intervention.empty() && select_arg.empty())
+    throw cgda::Error("--intervention goes with --select-seeds (its runs take the chosen options), not a bare --grid");
+  ex::GridPlan grid;
+  grid.plan = plan;
+  for (const auto& arg : grid_args) grid.axes.push_back(ex::GridAxis::parse(arg));
+  if (!select_arg.empty()) {
+    grid.select = ex::Seeds::parse(select_arg, "--select-seeds");
+    grid.report = ex::Seeds::parse(report_arg, "--report-seeds");
+  }
+  grid.criterion = ex::parse_criterion(select_by);
+  std::mutex mutex;
+  ex::Runner* running = nullptr;
+  signals.on_stop([&](const std::string& reason) {
+    std::lock_guard lock(mutex);
+    if (running != nullptr) running->request_stop(reason);
+  });
+  const auto result = ex::run_grid(grid, [&](ex::Runner* runner) {
+    std::lock_guard lock(mutex);
+    running = runner;
+    if (runner != nullptr && signals.signal() != 0) runner->request_stop(cgda::cli::SignalStop::name(signals.signal()));
+  });
+  signals.on_stop(nullptr);
+  if (!result.complete) {
+    std::cerr << fmt::format("cgda-experiment: stopped by {}: the reports of the runs so far are kept in {}; no {} "
+                             "written\n",
+                             result.stop_reason, plan.out.string(), select_arg.empty() ? "grid.md" : "table.md");
+    return 128 + signals.signal();
+  }
+  std::cout << result.table;
+  std::cerr << fmt::format("wrote {}/{}\n", plan.out.string(), fmt::join(result.written, ", "));
+  return 0;
 }
 
 }  // namespace
@@ -70,6 +116,20 @@ int main(int argc, char** argv) {
                  "runs at once, each on its own host (the table and reports are those of --jobs 1, times aside)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  std::vector<std::string> grid_args;
+  std::string select_arg, report_arg, select_by = "discrepancy";
+  app.add_option("--grid", grid_args,
+                 "KEY=V1,V2,...: run every combination of these values (repeatable; e.g. "
+                 "strategy.oet.max_move_deg=4,6,10)");
+  app.add_option("--select-seeds", select_arg,
+                 "FIRST-LAST: with --grid, run every combination on these seeds and choose one per strategy");
+  app.add_option("--report-seeds", report_arg,
+                 "FIRST-LAST: with --select-seeds, the seeds the chosen combination is reported on (no overlap)");
+  app.add_option("--select-by", select_by,
+                 "what --select-seeds chooses by: the lowest mean discrepancy, the fewest evaluations, or the most "
+                 "goals reached")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"discrepancy", "evaluations", "goals_reached"}));
   app.add_flag("--quiet,-q", quiet, "no progress lines, only the table");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
 
@@ -105,6 +165,8 @@ int main(int argc, char** argv) {
     cgda::cli::SignalStop signals("cgda-experiment",
                                   "stopping (the runs in progress end, their reports kept; the table is made of "
                                   "the runs finished; send it again to exit at once)");
+    if (!grid_args.empty() || !select_arg.empty() || !report_arg.empty())
+      return run_grid(plan, grid_args, select_arg, report_arg, select_by, app, signals);
     ex::Runner runner(plan);  // every strategy, feature and output checked: exit 2 before any run
     signals.on_stop([&runner](const std::string& reason) { runner.request_stop(reason); });
     const ex::Outcome outcome = runner.run();

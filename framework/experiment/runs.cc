@@ -116,7 +116,11 @@ struct Runner::Impl {
   HostOptions options_for(const Job& job, std::ostream* progress) const {
     HostOptions options;
     options.overrides = plan.overrides;
-    if (!job.disturbed()) options.overrides.push_back("strategy.plugin=" + job.strategy);
+    if (!job.disturbed()) {
+      options.overrides.push_back("strategy.plugin=" + job.strategy);
+      if (const auto it = plan.strategy_overrides.find(job.strategy); it != plan.strategy_overrides.end())
+        options.overrides.insert(options.overrides.end(), it->second.begin(), it->second.end());
+    }
     options.seed = plan.first_seed + static_cast<std::uint64_t>(job.repetition);
     options.progress = progress;
     return options;

@@ -201,6 +201,10 @@ Table tabulate(const Plan& plan, const Outcome& outcome) {
                     "`{}`{}.\n",
                     seeds, plan.first_seed, plan.repetitions, plan.config.string(),
                     plan.overrides.empty() ? "" : fmt::format(", with `--set {}`", join(plan.overrides, "`, `--set ")));
+  for (const auto& [strategy, sets] : plan.strategy_overrides)
+    if (!sets.empty())
+      md << fmt::format("{} with `--set {}`.\n", display_name(strategy), join(sets, "`, `--set "));
+  if (!plan.note.empty()) md << "\n" << plan.note << "\n";
   md << "\nRIT: mean (and median) Real Iteration Time of a run's planning gaps (the time before a motor "
         "execution that evaluations were spent on), motion time excluded, averaged over the runs. DTW "
         "discrepancy: DTW of the perceived feature trajectory against the action model. Fitness f: what the "

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
@@ -584,12 +585,12 @@ TEST_F(Experiment, JobsGiveTheTableAndReportsOfOneRunAfterAnother) {
   EXPECT_EQ(csv_row(three, 2)[0], "oet");
 }
 
-// Side by side for real: with each move taking 0.3 s, the second run has
+// Side by side for real: with each move taking 0.5 s, the second run has
 // begun before the first one ends; each progress line names its run.
 TEST_F(Experiment, JobsRunSideBySideAndNameEachLine) {
   const fs::path config = write_config();
   std::string text = read_file(config);
-  text.replace(text.find("[robot]\n"), 8, "[robot]\nmove_s = 0.3\n");
+  text.replace(text.find("[robot]\n"), 8, "[robot]\nmove_s = 0.5\n");
   write("toy.toml", text);
   const Result r = run("cgda-experiment",
                        {"--config", config.string(), "--strategies", "teststrategy", "-r", "2", "--jobs", "2", "--out",
@@ -622,11 +623,127 @@ TEST_F(Experiment, AFailedRunWritesNoTableAndKeepsItsReport) {
     EXPECT_THAT(r.err, HasSubstr("cgda-experiment: error: testrobot: motor execution 2 failed (fail_after = 1)"));
     EXPECT_FALSE(fs::exists(tmp_.path() / out / "table.md"));
     EXPECT_FALSE(fs::exists(tmp_.path() / out / "table.csv"));
-    const auto report = nlohmann::json::parse(read_file(tmp_.path() / out / "runs" / "teststrategy-1.json"));
-    EXPECT_EQ(report.at("complete"), false);
-    EXPECT_THAT(report.at("error").get<std::string>(), HasSubstr("motor execution 2 failed"));
+    // One after another, run 1 fails and no other starts. Side by side,
+    // runs 1 and 2 are handed out together: the first to fail stops the
+    // other (which may not have begun, and then has no report).
+    int failed = 0;
+    for (int rep = 1; rep <= 2; ++rep) {
+      const fs::path file = tmp_.path() / out / "runs" / fmt::format("teststrategy-{}.json", rep);
+      if (!fs::exists(file)) {
+        EXPECT_TRUE(std::string(jobs) == "2" || rep == 2) << file;
+        continue;
+      }
+      EXPECT_TRUE(std::string(jobs) == "2" || rep == 1) << file;
+      const auto report = nlohmann::json::parse(read_file(file));
+      EXPECT_EQ(report.at("complete"), false) << file;
+      const std::string error = report.at("error").get<std::string>();
+      if (error.find("motor execution 2 failed") != std::string::npos)
+        ++failed;
+      else
+        EXPECT_THAT(error, HasSubstr("stopped by the failure of teststrategy run")) << file;
+    }
+    EXPECT_GE(failed, 1);
+    EXPECT_TRUE(fs::exists(tmp_.path() / out / "runs" / "teststrategy-1.json") ||
+                fs::exists(tmp_.path() / out / "runs" / "teststrategy-2.json"));
     EXPECT_FALSE(fs::exists(tmp_.path() / out / "runs" / "teststrategy-3.json")) << r.err;
   }
+}
+
+// The mean DTW discrepancy of the reports in a folder.
+double mean_discrepancy(const fs::path& runs) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(runs)) {
+    const auto report = nlohmann::json::parse(read_file(entry.path()));
+    sum += report.at("discrepancy").get<double>();
+    ++n;
+  }
+  EXPECT_GT(n, 0) << runs;
+  return sum / n;
+}
+
+// --grid with --select-seeds and --report-seeds: every combination runs on
+// the selection seeds only, the one with the lowest mean discrepancy there
+// (recomputed here from its reports) is chosen, and the table reports it
+// on the report seeds only, saying how it was chosen.
+TEST_F(Experiment, AGridIsChosenOnSelectionSeedsAndReportedOnOthers) {
+  const Result r = run("cgda-experiment",
+                       {"--config", write_config().string(), "--strategies", "teststrategy", "--grid",
+                        "strategy.tc=2,30", "--grid", "strategy.tcf=2,8", "--select-seeds", "3-5", "--report-seeds",
+                        "1-2", "--jobs", "2", "--quiet", "--out", "out"},
+                       tmp_.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path out = tmp_.path() / "out";
+  // Four combinations, the last axis fastest, each on seeds 3, 4 and 5.
+  std::size_t best = 0;
+  double best_value = 0;
+  for (std::size_t k = 1; k <= 4; ++k) {
+    const fs::path runs = out / "selection" / std::to_string(k) / "runs";
+    for (int rep = 1; rep <= 3; ++rep) {
+      const auto report = nlohmann::json::parse(read_file(runs / fmt::format("teststrategy-{}.json", rep)));
+      EXPECT_EQ(report.at("seed"), 2 + rep);
+    }
+    const double d = mean_discrepancy(runs);
+    if (best == 0 || d < best_value) best = k, best_value = d;
+  }
+  const char* combos[] = {"", "strategy.tc=2`, `--set strategy.tcf=2", "strategy.tc=2`, `--set strategy.tcf=8",
+                          "strategy.tc=30`, `--set strategy.tcf=2", "strategy.tc=30`, `--set strategy.tcf=8"};
+  const std::string selection = read_file(out / "selection.md");
+  EXPECT_THAT(selection, HasSubstr("chosen by the lowest mean DTW discrepancy"));
+  EXPECT_THAT(selection, HasSubstr("| " + std::to_string(best) + " |"));
+  EXPECT_EQ(std::count(selection.begin(), selection.end(), '*'), 4) << selection;  // one **chosen**
+  const auto chosen_row = csv_row(read_file(out / "selection.csv"), static_cast<int>(best));
+  EXPECT_EQ(chosen_row.back(), "1");
+  // The table: the report seeds only, with the choice.
+  const std::string md = read_file(out / "table.md");
+  EXPECT_THAT(md, HasSubstr("Runs: seeds 1–2"));
+  EXPECT_THAT(md, HasSubstr(std::string("TESTSTRATEGY with `--set ") + combos[best] + "`."));
+  EXPECT_THAT(md, HasSubstr("Options chosen on other seeds"));
+  EXPECT_THAT(md, HasSubstr("This table reports those choices on seeds 1–2 only."));
+  EXPECT_EQ(r.out, md);
+  for (int rep = 1; rep <= 2; ++rep)
+    EXPECT_EQ(nlohmann::json::parse(read_file(out / "runs" / fmt::format("teststrategy-{}.json", rep))).at("seed"),
+              rep);
+  EXPECT_FALSE(fs::exists(out / "runs" / "teststrategy-3.json"));
+}
+
+// A grid alone: every combination on the table's seeds, side by side.
+TEST_F(Experiment, AGridAloneTabulatesEveryCombination) {
+  const Result r = run("cgda-experiment",
+                       {"--config", write_config().string(), "--strategies", "teststrategy", "-r", "2", "--grid",
+                        "strategy.tc=2,30", "--quiet", "--out", "out"},
+                       tmp_.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string grid = read_file(tmp_.path() / "out" / "grid.md");
+  EXPECT_THAT(grid, HasSubstr("| # | `strategy.tc` | Strategy | Evaluations | DTW discrepancy | Goals reached |\n"));
+  EXPECT_THAT(grid, HasSubstr("| 1 | 2 | TESTSTRATEGY |"));
+  EXPECT_THAT(grid, HasSubstr("| 2 | 30 | TESTSTRATEGY |"));
+  EXPECT_THAT(grid, Not(HasSubstr("chosen")));
+  EXPECT_TRUE(fs::exists(tmp_.path() / "out" / "grid" / "2" / "table.md"));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "table.md"));
+}
+
+// Seeds chosen on are never the seeds reported on, and the flags go together.
+TEST_F(Experiment, GridMistakesAreRefusedBeforeAnyRun) {
+  const fs::path config = write_config();
+  const auto refused = [&](std::vector<std::string> args, const std::string& why) {
+    args.insert(args.begin(), {"--config", config.string(), "--strategies", "teststrategy", "--out", "out"});
+    const Result r = run("cgda-experiment", args, tmp_.path());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(why));
+    EXPECT_FALSE(fs::exists(tmp_.path() / "out")) << why;
+  };
+  refused({"--grid", "strategy.tc=2,30", "--select-seeds", "1-20", "--report-seeds", "15-30"},
+          "--select-seeds 1-20 and --report-seeds 15-30 overlap");
+  refused({"--select-seeds", "21-40", "--report-seeds", "1-20"}, "give --grid");
+  refused({"--grid", "strategy.tc=2,30", "--select-seeds", "21-40"}, "--select-seeds needs --report-seeds");
+  refused({"--grid", "strategy.tc=2,30", "--select-seeds", "21-40", "--report-seeds", "1-20", "-r", "5"},
+          "leave out --first-seed and --repetitions");
+  refused({"--grid", "strategy.tc"}, "--grid strategy.tc: expected KEY=V1,V2,...");
+  refused({"--grid", "strategy.tc=2,,3"}, "value 2 of 'strategy.tc' is empty");
+  refused({"--grid", "strategy.tc=2,30", "--select-seeds", "40-21", "--report-seeds", "1-20"},
+          "the last seed 21 comes before the first 40");
+  refused({"--grid", "strategy.tcc=2,30"}, "strategy.tcc");
 }
 
 }  // namespace cgda

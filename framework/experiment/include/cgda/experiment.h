@@ -8,8 +8,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@ struct Plan {
   int repetitions = 3;                       // runs per strategy
   std::uint64_t first_seed = 1;              // repetition r has seed first_seed + r
   std::vector<std::string> overrides;        // KEY=VALUE for every run (as --set)
+  // KEY=VALUE for one strategy's runs, after `overrides` (a grid's choice).
+  std::map<std::string, std::vector<std::string>> strategy_overrides;
+  std::string note;                          // a paragraph the table adds (how its options were chosen)
   std::filesystem::path intervention;        // a config disturbed mid-run; empty: none
   std::vector<std::string> features;         // the features to tabulate and plot; empty: all
   std::filesystem::path out;                 // the output folder
@@ -89,5 +94,75 @@ Table tabulate(const Plan& plan, const Outcome& outcome);
 // goals.{png,svg}, mind.{png,svg} and, with an intervention config whose
 // runs all finished, intervention.{png,svg}; gives the names written.
 std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome);
+
+// ---------------------------------------------------------------- grids
+
+// One axis of a grid of options, `--grid KEY=V1,V2,...`: the runs take
+// KEY=V1, then KEY=V2, ... (each VALUE as --set takes it).
+struct GridAxis {
+  std::string key;
+  std::vector<std::string> values;
+  static GridAxis parse(const std::string& text);  // throws cgda::Error naming --grid
+};
+
+// Every combination of the axes, the last axis fastest: each a list of
+// KEY=VALUE overrides, one per axis.
+std::vector<std::vector<std::string>> combinations(const std::vector<GridAxis>& axes);
+
+// A range of seeds, "21-40" (or one seed, "7").
+struct Seeds {
+  std::uint64_t first = 1;
+  int count = 1;
+  static Seeds parse(const std::string& text, const std::string& flag);  // throws cgda::Error naming flag
+  std::uint64_t last() const { return first + static_cast<std::uint64_t>(count) - 1; }
+  bool overlaps(const Seeds& other) const { return first <= other.last() && other.first <= last(); }
+};
+
+// What a combination is chosen by, over a strategy's finished runs on the
+// selection seeds: the lowest mean DTW discrepancy, the fewest mean
+// evaluations, or the most goals reached on average. Ties go to the
+// combination that comes first in the grid.
+enum class Criterion { discrepancy, evaluations, goals_reached };
+Criterion parse_criterion(const std::string& name);  // throws cgda::Error
+std::string describe(Criterion criterion);           // "the lowest mean DTW discrepancy"
+// The criterion's mean over the strategy's finished runs (NaN: none has it).
+double criterion_value(const Outcome& outcome, const std::string& strategy, Criterion criterion);
+
+// The runs of one combination of a grid, as tabulated side by side.
+struct GridRow {
+  std::vector<std::string> overrides;  // the combination, KEY=VALUE
+  const Outcome* outcome = nullptr;
+};
+// grid.md / selection.md and its CSV: a row per combination and strategy
+// (the mean ± sd of evaluations, discrepancy and goals reached), the
+// chosen combination of each strategy marked when `chosen` has it.
+Table grid_table(const Plan& plan, const std::vector<GridAxis>& axes, const std::vector<GridRow>& rows,
+                 const std::map<std::string, std::size_t>& chosen, const std::string& title);
+
+// A grid experiment. Without `select`: every combination on plan's seeds,
+// each in out/grid/K/ (its table, plots and reports), and out/grid.md and
+// grid.csv side by side. With `select` and `report`: every combination on
+// the selection seeds (out/selection/K/, out/selection.md and .csv), one
+// chosen per strategy by `criterion`, and that choice run on the report
+// seeds alone: out/table.md, table.csv, the plots and runs/, as a plain
+// experiment writes them, saying how the options were chosen.
+struct GridPlan {
+  Plan plan;  // its seeds are the grid's without `select`
+  std::vector<GridAxis> axes;
+  std::optional<Seeds> select, report;
+  Criterion criterion = Criterion::discrepancy;
+};
+
+struct GridResult {
+  bool complete = true;              // false: a stop cut it short (reports kept, no summary of the cut part)
+  std::string stop_reason;
+  std::string table;                 // what to print: the final table, or the grid's
+  std::vector<std::string> written;  // files and folders written, relative to out
+};
+
+// Checks the whole grid first (every combination makes its hosts). Each
+// Runner is handed to `current` before it runs and nullptr after, so that
+// a signal can stop the one running.
+GridResult run_grid(const GridPlan& grid, const std::function<void(Runner*)>& current);
 
 }  // namespace cgda::experiment
