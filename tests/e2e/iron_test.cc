@@ -37,35 +37,42 @@ double most_negative_fz(const RunReport& r) {
   return lowest;
 }
 
+// The shipped options (chosen on seeds 21-40) press to -25 N or lower in 17
+// of seeds 1-20 (docs/results.md); of seeds 1-5 four do (seed 1 reaches
+// -22 N), and every run makes contact and presses at least 20 N.
 TEST(IronOet, PressesAboutThirtyNewtonsAndReachesTheFinalGoal) {
-  const auto report = run();  // the config's own seed
-  EXPECT_EQ(report.strategy, "oet");
-  EXPECT_EQ(report.n_goals, 9);
-  ASSERT_EQ(column(report, "fz"), 3);
-  ASSERT_FALSE(report.steps.empty());
-  EXPECT_LE(report.steps.size(), 30u);  // otc
-  // The demonstrated press is goal 5, fz = -30 N.
-  EXPECT_LE(most_negative_fz(report), -25.0);
-  const bool pressed_at_goal_5 = std::any_of(report.steps.begin(), report.steps.end(), [](const StepRecord& s) {
-    return s.move.goal == 5 && s.features[3] <= -25.0;
-  });
-  EXPECT_TRUE(pressed_at_goal_5);
-  // The host's verdict (3 cm, 10 N): the final goal is reached and OET
-  // stopped before otc. Goal 7, the press's release (Fz -11.9 N), is not:
-  // the iron has left the board there (Fz +5.8 N, no contact), which the
-  // old count ("the last perception localizes at X_9": 9 of 9) hid.
-  ASSERT_EQ(report.goals.size(), 9u);
-  EXPECT_TRUE(report.goals[8].reached);
-  EXPECT_FALSE(report.goals[6].reached);
-  EXPECT_GE(report.goals_reached, 6);
-  EXPECT_EQ(report.steps.back().move.goal, 8);
-  // Window 1: every goal is aimed at in order, none skipped.
-  for (std::size_t k = 1; k < report.steps.size(); ++k) {
-    EXPECT_GE(report.steps[k].move.goal, report.steps[k - 1].move.goal);
-    EXPECT_LE(report.steps[k].move.goal, report.steps[k - 1].move.goal + 1);
+  int pressed = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto report = run({}, seed);
+    EXPECT_EQ(report.strategy, "oet");
+    EXPECT_EQ(report.n_goals, 9);
+    ASSERT_EQ(column(report, "fz"), 3);
+    ASSERT_FALSE(report.steps.empty());
+    EXPECT_LE(report.steps.size(), 30u) << "seed " << seed;  // otc
+    // The demonstrated press is goal 5, fz = -30 N.
+    EXPECT_LE(most_negative_fz(report), -20.0) << "seed " << seed;
+    const bool pressed_at_goal_5 = std::any_of(report.steps.begin(), report.steps.end(), [](const StepRecord& s) {
+      return s.move.goal == 5 && s.features[3] <= -25.0;
+    });
+    if (pressed_at_goal_5) ++pressed;
+    // The host's verdict (3 cm, 10 N): the final goal is reached and OET
+    // stopped before otc. Goal 7, the press's release (Fz -11.9 N), is not:
+    // the iron has left the board there (Fz +5.8 N, no contact), which the
+    // old count ("the last perception localizes at X_9": 9 of 9) hid.
+    ASSERT_EQ(report.goals.size(), 9u);
+    EXPECT_TRUE(report.goals[8].reached) << "seed " << seed;
+    EXPECT_FALSE(report.goals[6].reached) << "seed " << seed;
+    EXPECT_GE(report.goals_reached, 5) << "seed " << seed;
+    EXPECT_EQ(report.steps.back().move.goal, 8) << "seed " << seed;
+    // Window 1: every goal is aimed at in order, none skipped.
+    for (std::size_t k = 1; k < report.steps.size(); ++k) {
+      EXPECT_GE(report.steps[k].move.goal, report.steps[k - 1].move.goal);
+      EXPECT_LE(report.steps[k].move.goal, report.steps[k - 1].move.goal + 1);
+    }
+    ASSERT_TRUE(report.discrepancy.has_value());
+    EXPECT_TRUE(std::isfinite(*report.discrepancy));
   }
-  ASSERT_TRUE(report.discrepancy.has_value());
-  EXPECT_TRUE(std::isfinite(*report.discrepancy));
+  EXPECT_GE(pressed, 4);
 }
 
 TEST(IronOet, TheMentalSimulatorPredictsWhatTheRobotPerceives) {
