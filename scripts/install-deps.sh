@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev iproute2 util-linux
   cyclonedds-tools cyclonedds-dev
   openssl
+  # cgda-experiment's MPI path (runs spread over the ranks of mpirun).
+  libopenmpi-dev openmpi-bin
   # scripts/fuzz.sh: clang++ and libFuzzer with its sanitizer runtimes
   # (libclang_rt.fuzzer and .asan are in libclang-rt-14-dev).
   clang clang-14 libclang-rt-14-dev

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -89,6 +90,15 @@ int run_grid(const cgda::experiment::Plan& plan, const std::vector<std::string>&
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun (or srun) the runs are spread over the ranks; rank 0
+  // writes what one process would (cgda/experiment.h, Spread).
+  std::unique_ptr<cgda::experiment::Spread> spread;
+  try {
+    spread = cgda::experiment::spread_over_mpi(&argc, &argv);
+  } catch (const cgda::Error& e) {
+    std::cerr << "cgda-experiment: error: " << e.what() << "\n";
+    return 2;
+  }
   CLI::App app{"cgda-experiment: run strategies repeatedly on one action and tabulate them (the paper's "
                "Tables I and II, Fig. 4)"};
   cgda::cli::setup(app, "cgda-experiment");
@@ -113,7 +123,8 @@ int main(int argc, char** argv) {
                  "comma-separated features of the action to tabulate (final value, one column each) and to "
                  "plot with --intervention; default: all");
   app.add_option("--jobs,-j", jobs,
-                 "runs at once, each on its own host (the table and reports are those of --jobs 1, times aside)")
+                 "runs at once, each on its own host (the table and reports are those of --jobs 1, times aside); "
+                 "under mpirun, in each rank")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   std::vector<std::string> grid_args;
@@ -146,6 +157,7 @@ int main(int argc, char** argv) {
     plan.out = out_dir;
     plan.jobs = jobs;
     plan.progress = quiet ? nullptr : &std::cerr;
+    plan.spread = spread.get();
     if (plan.strategies.empty()) throw cgda::Error("--strategies: expected at least one strategy, found none");
     // A strategy named twice would be two rows of the same runs.
     for (std::size_t i = 0; i < plan.strategies.size(); ++i)
@@ -165,12 +177,15 @@ int main(int argc, char** argv) {
     cgda::cli::SignalStop signals("cgda-experiment",
                                   "stopping (the runs in progress end, their reports kept; the table is made of "
                                   "the runs finished; send it again to exit at once)");
+    if (spread && spread->size() > 1 && (!grid_args.empty() || !select_arg.empty()))
+      throw cgda::Error("--grid over MPI ranks is not supported yet: run it with --jobs N in one process");
     if (!grid_args.empty() || !select_arg.empty() || !report_arg.empty())
       return run_grid(plan, grid_args, select_arg, report_arg, select_by, app, signals);
     ex::Runner runner(plan);  // every strategy, feature and output checked: exit 2 before any run
     signals.on_stop([&runner](const std::string& reason) { runner.request_stop(reason); });
     const ex::Outcome outcome = runner.run();
     signals.on_stop(nullptr);
+    if (outcome.elsewhere) return 0;  // another rank's process: rank 0 writes the table
     const std::string reason = cgda::cli::SignalStop::name(signals.signal());
     const std::size_t finished = outcome.finished();
     if (finished == 0) {

@@ -108,6 +108,12 @@ struct Job {
 struct Runner::Impl {
   Plan plan;
   std::vector<std::string> features;
+  // What the configs say, read by the checking hosts: the same for every
+  // run, and so known to every process whatever runs it ran.
+  ActionModel model;
+  std::string action;
+  std::vector<std::string> units, disturbed_units;
+  std::vector<int> moments;
   std::mutex mutex;  // guards what follows
   std::set<Host*> running;
   std::string stop_reason;
@@ -165,11 +171,18 @@ Runner::Runner(Plan plan) : impl_(std::make_unique<Impl>()) {
   // moved by making one); the runs make their own.
   for (const auto& strategy : p.strategies) {
     const auto host = Host::from_config(p.config, d.options_for({strategy, 0}, nullptr));
-    if (d.features.empty()) d.features = internal::shown_features(p.features, host.model().feature_names, p.config);
+    if (d.features.empty()) {
+      d.features = internal::shown_features(p.features, host.model().feature_names, p.config);
+      d.model = host.model();
+      d.action = host.action_name();
+      d.units = host.units();
+    }
   }
   if (!p.intervention.empty()) {
     const auto host = Host::from_config(p.intervention, d.options_for({"", 0}, nullptr));
     internal::shown_features(p.features, host.model().feature_names, p.intervention);
+    d.disturbed_units = host.units();
+    d.moments = intervention_moments(host.config());
   }
   // Every file those hosts read (the model, the world, the URDF, ...): no
   // output may be one of them either.
@@ -197,10 +210,7 @@ Outcome Runner::run() {
   struct Result {
     std::optional<RunReport> report;  // finished
     bool cut = false;                 // started and stopped
-    std::vector<std::string> units;
-    std::vector<int> moments;
-    ActionModel model;
-    std::string action;
+    std::string json;                 // spread: the report to ship (finished or cut)
   };
   std::vector<Result> results(jobs.size());
   // The first failure, as text: the exception itself may belong to a
@@ -208,7 +218,12 @@ Outcome Runner::run() {
   std::optional<std::pair<bool, std::string>> failure;  // (a cgda::Error?, its message)
   std::mutex failure_mutex;
 
-  const bool side_by_side = p.jobs > 1;
+  // Spread over processes, this one runs every size()-th run from its rank.
+  const bool spread = p.spread != nullptr && p.spread->size() > 1;
+  const auto mine = [&](std::size_t i) {
+    return !spread || static_cast<int>(i % static_cast<std::size_t>(p.spread->size())) == p.spread->rank();
+  };
+  const bool side_by_side = p.jobs > 1 || spread;
   const auto run_one = [&](std::size_t i) {
     const Job& job = jobs[i];
     const std::string name = d.name_of(job);
@@ -224,11 +239,7 @@ Outcome Runner::run() {
     const HostOptions options = d.options_for(job, progress);
     auto host = Host::from_config(job.disturbed() ? p.intervention : p.config, options);
     Result& result = results[i];
-    result.units = host.units();
-    result.model = host.model();
-    result.action = host.action_name();
     if (job.disturbed()) {
-      result.moments = intervention_moments(host.config());
       d.say(fmt::format("== {} {} with interventions (seed {}, {}/{})\n", host.action_name(), host.strategy_name(),
                         *options.seed, job.repetition + 1, p.repetitions));
     } else {
@@ -251,13 +262,18 @@ Outcome Runner::run() {
       std::lock_guard lock(d.mutex);
       d.running.erase(&host);
     }
-    // Made once the first run has a record to keep: a refused config
-    // leaves no empty output folders behind.
-    fs::create_directories(p.out / "runs");
     const fs::path file = d.report_of(job);
-    // Cut short or failed: its record is kept (marked incomplete, with the
-    // error), not tabulated.
-    write_report(report ? *report : host.report(), file);
+    if (spread) {
+      // Rank 0 writes every report: a rank may run where out/ is not.
+      result.json = to_json(report ? *report : host.report());
+    } else {
+      // Made once the first run has a record to keep: a refused config
+      // leaves no empty output folders behind.
+      fs::create_directories(p.out / "runs");
+      // Cut short or failed: its record is kept (marked incomplete, with
+      // the error), not tabulated.
+      write_report(report ? *report : host.report(), file);
+    }
     if (failed) std::rethrow_exception(failed);
     if (!report) {
       result.cut = true;
@@ -270,10 +286,12 @@ Outcome Runner::run() {
   };
   // A run that fails stops the others (their reports kept) and no other
   // starts; the first failure is thrown again once they have ended.
+  std::vector<std::optional<std::string>> failures(jobs.size());  // spread: each run's, to ship
   const auto failed = [&](std::size_t i, bool error, const std::string& message) {
     {
       std::lock_guard lock(failure_mutex);
       if (!failure) failure.emplace(error, message);
+      failures[i] = message;
     }
     request_stop("the failure of " + d.name_of(jobs[i]));
   };
@@ -290,34 +308,83 @@ Outcome Runner::run() {
   // The intervention runs start once every table run has finished unstopped,
   // as one after another they would: a stop in the table leaves them out.
   const auto run_range = [&](std::size_t from, std::size_t to) {
-    if (!side_by_side) {
-      for (std::size_t i = from; i < to && !d.stopping(); ++i) guarded(i);
+    std::vector<std::size_t> here;
+    for (std::size_t i = from; i < to; ++i)
+      if (mine(i)) here.push_back(i);
+    if (p.jobs == 1) {
+      for (std::size_t k = 0; k < here.size() && !d.stopping(); ++k) guarded(here[k]);
       return;
     }
     tbb::task_arena arena(p.jobs);
     arena.execute([&] {
-      std::size_t next = from;
+      std::size_t next = 0;
       tbb::parallel_pipeline(
           static_cast<std::size_t>(p.jobs),
           tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
                                               [&](tbb::flow_control& control) -> std::size_t {
-                                                if (next == to || d.stopping()) {
+                                                if (next == here.size() || d.stopping()) {
                                                   control.stop();
                                                   return 0;
                                                 }
-                                                return next++;
+                                                return here[next++];
                                               }) &
               tbb::make_filter<std::size_t, void>(tbb::filter_mode::parallel, guarded));
     });
   };
   run_range(0, table_jobs);
-  if (!d.stopping()) run_range(table_jobs, jobs.size());
-  if (failure && failure->first) throw Error(failure->second);
-  if (failure) throw std::runtime_error(failure->second);
+  // Spread, the intervention's runs start whatever the other processes'
+  // table runs did: a stop in one process is not seen by the others.
+  if (!d.stopping() || spread) run_range(table_jobs, jobs.size());
 
   Outcome outcome;
+  if (spread) {
+    std::vector<Shipped> here;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (!mine(i)) continue;
+      const auto job = static_cast<std::uint32_t>(i);
+      if (failures[i]) here.push_back({job, Shipped::State::failed, *failures[i]});
+      else if (results[i].report) here.push_back({job, Shipped::State::finished, std::move(results[i].json)});
+      else if (results[i].cut) here.push_back({job, Shipped::State::cut, std::move(results[i].json)});
+      if (failures[i] && !results[i].json.empty()) here.push_back({job, Shipped::State::cut, results[i].json});
+    }
+    const std::vector<Shipped> all = p.spread->gather(std::move(here));
+    if (p.spread->rank() != 0) {
+      outcome.elsewhere = true;
+      return outcome;
+    }
+    // Rank 0: every process's reports written, tabulated as if run here;
+    // the first failure (by the runs' order) is the experiment's.
+    std::optional<std::size_t> first_failure;
+    std::string failure_text;
+    for (const Shipped& s : all) {
+      require(s.job < jobs.size(), fmt::format("{}: a result for run {} of {}", p.spread->describe(), s.job,
+                                               jobs.size()));
+      const Job& job = jobs[s.job];
+      if (s.state == Shipped::State::failed) {
+        if (!first_failure || s.job < *first_failure) first_failure = s.job, failure_text = s.text;
+        continue;
+      }
+      fs::create_directories(p.out / "runs");
+      write_file_atomically(d.report_of(job), s.text, "the run report");
+      results[s.job] = {};
+      if (s.state == Shipped::State::finished)
+        results[s.job].report = parse_report(s.text, d.name_of(job));
+      else
+        results[s.job].cut = true;
+    }
+    if (first_failure) throw Error(fmt::format("{}: {}", d.name_of(jobs[*first_failure]), failure_text));
+  } else {
+    if (failure && failure->first) throw Error(failure->second);
+    if (failure) throw std::runtime_error(failure->second);
+  }
+
   outcome.features = d.features;
   outcome.asked = table_jobs;
+  outcome.model = d.model;
+  outcome.action = d.action;
+  outcome.units = d.units;
+  outcome.disturbed_units = d.disturbed_units;
+  outcome.moments = d.moments;
   {
     std::lock_guard lock(d.mutex);
     outcome.stop_reason = d.stop_reason;
@@ -326,17 +393,13 @@ Outcome Runner::run() {
     Result& result = results[i];
     if (result.cut) outcome.stopped.push_back(d.name_of(jobs[i]));
     if (!result.report) continue;
-    if (jobs[i].disturbed()) {
-      outcome.disturbed_units = result.units;
-      outcome.moments = result.moments;
+    if (jobs[i].disturbed())
       outcome.disturbed.push_back(std::move(*result.report));
-    } else {
-      outcome.model = result.model;
-      outcome.units = result.units;
-      outcome.action = result.action;
+    else
       outcome.runs[jobs[i].strategy].push_back(std::move(*result.report));
-    }
   }
+  // Spread, a stop in another process shows as runs cut short there.
+  if (spread && outcome.stop_reason.empty() && !outcome.stopped.empty()) outcome.stop_reason = "a stop in another process";
   return outcome;
 }
 

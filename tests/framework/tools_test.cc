@@ -746,4 +746,88 @@ TEST_F(Experiment, GridMistakesAreRefusedBeforeAnyRun) {
   refused({"--grid", "strategy.tcc=2,30"}, "strategy.tcc");
 }
 
+#ifdef CGDA_MPIEXEC
+// cgda-experiment under `mpirun -np 3`, in a private network namespace with
+// loopback only, bounded in time (Open MPI as root needs its two consent
+// variables). `args` are cgda-experiment's, shell-quoted here.
+test::CommandResult mpirun(const fs::path& dir, const std::vector<std::string>& args) {
+  std::string inner = "ip link set lo up && exec timeout 120 " + std::string(CGDA_MPIEXEC) +
+                      " --oversubscribe -np 3 --mca btl self,vader --mca oob_tcp_if_include lo " +
+                      test::shell_quote((kBin / "cgda-experiment").string());
+  for (const auto& a : args) inner += " " + test::shell_quote(a);
+  return test::run_command("cd " + test::shell_quote(dir.string()) +
+                               " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 unshare -n sh -c " +
+                               test::shell_quote(inner),
+                           dir);
+}
+
+bool can_unshare_the_network() { return std::system("unshare -n true >/dev/null 2>&1") == 0; }
+
+// Spread over three ranks, the runs give the reports and the table of one
+// process, times aside; rank 0 writes them all.
+TEST_F(Experiment, OverMpiRanksTheRunsGiveTheTableOfOneProcess) {
+  if (!can_unshare_the_network()) GTEST_SKIP() << "unshare -n is not permitted here";
+  const std::string config = (kRepo / "configs" / "paint.toml").string();
+  const auto spread =
+      mpirun(tmp_.path(), {"--config", config, "--strategies", "fte,oet", "-r", "2", "--out", "mpi"});
+  ASSERT_EQ(spread.status, 0) << spread.err << spread.out;
+  const Result alone = run("cgda-experiment", {"--config", config, "--strategies", "fte,oet", "-r", "2", "--quiet",
+                                               "--out", "one"}, tmp_.path());
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  // Each rank ran its share: runs 1..4 are fte-1, fte-2, oet-1, oet-2, and
+  // rank k runs those i with i % 3 == k.
+  EXPECT_THAT(spread.err, HasSubstr("[fte run 1/2]"));
+  EXPECT_THAT(spread.err, HasSubstr("[oet run 2/2]"));
+  for (const char* name : {"fte-1.json", "fte-2.json", "oet-1.json", "oet-2.json"}) {
+    auto one = nlohmann::json::parse(read_file(tmp_.path() / "one" / "runs" / name));
+    auto mpi = nlohmann::json::parse(read_file(tmp_.path() / "mpi" / "runs" / name));
+    erase_times(one);
+    erase_times(mpi);
+    EXPECT_EQ(one, mpi) << name;
+  }
+  const std::string a = read_file(tmp_.path() / "one" / "table.csv");
+  const std::string b = read_file(tmp_.path() / "mpi" / "table.csv");
+  const auto header = csv_row(a, 0);
+  for (int row = 1; row <= 2; ++row)
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (!header[c].starts_with("rit_")) {
+        EXPECT_EQ(csv_row(a, row)[c], csv_row(b, row)[c]) << header[c];
+      }
+  // The table is printed once, by rank 0.
+  const std::string md = read_file(tmp_.path() / "mpi" / "table.md");
+  EXPECT_EQ(spread.out, md);
+}
+
+// A rank that dies (here rank 1, aborting at its run's second move) fails
+// the whole job: a non-zero exit, Open MPI's word on which rank, and no
+// table that looks complete.
+TEST_F(Experiment, OverMpiARankThatDiesFailsTheJobAndLeavesNoTable) {
+  if (!can_unshare_the_network()) GTEST_SKIP() << "unshare -n is not permitted here";
+  const auto r = mpirun(tmp_.path(), {"--config", write_config().string(), "--strategies", "teststrategy", "-r",
+                                      "3", "--set", "robot.die_after=1", "--set", "robot.die_in_rank=1", "--out",
+                                      "out", "--quiet"});
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, AllOf(HasSubstr("process rank 1"), HasSubstr("exited on signal 6")));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "table.md"));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "table.csv"));
+}
+
+// A run that fails in one rank is the job's error, said by rank 0, with
+// every rank's report kept.
+TEST_F(Experiment, OverMpiAFailedRunIsTheJobsErrorAndEveryReportIsKept) {
+  if (!can_unshare_the_network()) GTEST_SKIP() << "unshare -n is not permitted here";
+  const auto r = mpirun(tmp_.path(), {"--config", write_config().string(), "--strategies", "teststrategy", "-r",
+                                      "3", "--set", "robot.fail_after=1", "--out", "out", "--quiet"});
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cgda-experiment: error: teststrategy run 1/3: testrobot: motor execution 2 failed"));
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "table.md"));
+  for (int rep = 1; rep <= 3; ++rep) {
+    const auto report =
+        nlohmann::json::parse(read_file(tmp_.path() / "out" / "runs" / fmt::format("teststrategy-{}.json", rep)));
+    EXPECT_EQ(report.at("complete"), false);
+    EXPECT_THAT(report.at("error").get<std::string>(), HasSubstr("motor execution 2 failed")) << rep;
+  }
+}
+#endif
+
 }  // namespace cgda

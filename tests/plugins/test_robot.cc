@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "cgda/robot.h"
@@ -19,6 +20,8 @@ class TestRobot final : public Robot {
       : joints_(config.has("joints") ? config.get_strings("joints")
                                      : std::vector<std::string>{"j1", "j2", "j3"}),
         fail_after_(config.get_int("fail_after", -1, -1, 1000000)),
+        die_after_(config.get_int("die_after", -1, -1, 1000000)),
+        die_in_rank_(config.get_int("die_in_rank", -1, -1, 1000000)),
         move_s_(config.get_number("move_s", 0.0, 0.0, 60.0)) {
     position_.assign(joints_.size(), 0.0);
   }
@@ -26,13 +29,21 @@ class TestRobot final : public Robot {
     return {"An ideal robot of the toy world (test-only)",
             {{"joints", "strings", "", "", "its joints (default [\"j1\", \"j2\", \"j3\"])", false},
              {"fail_after", "integer", "-1", "", "motor execution fails after this many moves (-1: never)", false},
-             {"move_s", "number", "0", "0 to 60", "seconds each motor execution takes", false}},
+             {"move_s", "number", "0", "0 to 60", "seconds each motor execution takes", false},
+             {"die_after", "integer", "-1", "",
+              "the process aborts after this many moves (-1: never): a process that dies", false},
+             {"die_in_rank", "integer", "-1", "",
+              "die_after only in the MPI rank OMPI_COMM_WORLD_RANK names (-1: in every process)", false}},
             {}};
   }
   const std::vector<std::string>& joint_names() const override { return joints_; }
   void execute(std::span<const double> target, std::uint32_t /*move*/) override {
     require(target.size() == joints_.size(),
             fmt::format("testrobot: expected {} joint targets, found {}", joints_.size(), target.size()));
+    if (die_after_ >= 0 && moves_ >= die_after_) {
+      const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+      if (die_in_rank_ < 0 || (rank != nullptr && std::atoi(rank) == die_in_rank_)) std::abort();
+    }
     if (fail_after_ >= 0 && moves_ >= fail_after_)
       throw Error(fmt::format("testrobot: motor execution {} failed (fail_after = {})", moves_ + 1, fail_after_));
     for (std::size_t i = 0; i < target.size(); ++i) {
@@ -53,6 +64,8 @@ class TestRobot final : public Robot {
  private:
   std::vector<std::string> joints_;
   std::int64_t fail_after_;
+  std::int64_t die_after_;
+  std::int64_t die_in_rank_;
   double move_s_;
   std::int64_t moves_ = 0;
   std::vector<double> position_;

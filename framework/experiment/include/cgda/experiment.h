@@ -21,6 +21,8 @@
 
 namespace cgda::experiment {
 
+class Spread;
+
 struct Plan {
   std::filesystem::path config;              // the table's runs
   std::vector<std::string> strategies;       // strategy plugins, one row each
@@ -35,7 +37,45 @@ struct Plan {
   std::filesystem::path out;                 // the output folder
   int jobs = 1;                              // runs at once (1: one after another, in order)
   std::ostream* progress = nullptr;          // progress lines; nullptr: silent
+  Spread* spread = nullptr;                  // the runs spread over processes (MPI); nullptr: all here
 };
+
+// ---------------------------------------------------------------- processes
+
+// A run's result as it crosses from one process to another.
+struct Shipped {
+  enum class State : int { finished = 0, cut = 1, failed = 2 };
+  std::uint32_t job = 0;  // its index in the plan's runs
+  State state = State::finished;
+  std::string text;       // the report's JSON (finished, cut) or the error's message (failed)
+};
+
+// The runs of a plan spread over `size()` processes that all run the same
+// plan (MPI's ranks): this one runs the runs i with i % size() == rank(),
+// `jobs` at a time, and gather() brings every process's results to rank 0,
+// which writes every report, the table and the plots. The others write
+// nothing.
+class Spread {
+ public:
+  virtual ~Spread() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  virtual std::string describe() const = 0;  // "MPI rank 1 of 3 on host"
+  // Collective: every process calls it once per plan with its own results;
+  // rank 0 gets everyone's (its own first), the others an empty list.
+  virtual std::vector<Shipped> gather(std::vector<Shipped> mine) = 0;
+};
+
+// The processes of the MPI job this one was started in (mpirun, srun), or
+// nullptr when it was started alone. MPI is initialized here and finalized
+// when the result goes; throws cgda::Error when started by mpirun but built
+// without MPI.
+std::unique_ptr<Spread> spread_over_mpi(int* argc, char*** argv);
+bool built_with_mpi();
+
+// A report's JSON (cgda::to_json) read back: the same report, numbers to the
+// last bit. Throws cgda::Error naming `what` when it is not one.
+RunReport parse_report(const std::string& json, const std::string& what);
 
 // What the runs gave. The reports of the runs finished, in seed order; a
 // run cut short by a stop has its report written (marked incomplete) but
@@ -52,6 +92,7 @@ struct Outcome {
   std::vector<std::string> stopped;                    // the runs a stop cut short: "oet run 2/3"
   std::string stop_reason;                             // "SIGINT", once stopped
   std::size_t asked = 0;                               // table runs asked for
+  bool elsewhere = false;                              // spread and not rank 0: rank 0 has the results
 
   bool complete() const { return stopped.empty() && stop_reason.empty(); }
   std::size_t finished() const;                        // table runs finished
