@@ -749,9 +749,14 @@ TEST_F(Experiment, GridMistakesAreRefusedBeforeAnyRun) {
 #ifdef CGDA_MPIEXEC
 // cgda-experiment under `mpirun -np 3`, in a private network namespace with
 // loopback only, bounded in time (Open MPI as root needs its two consent
-// variables). `args` are cgda-experiment's, shell-quoted here.
+// variables). `args` are cgda-experiment's, shell-quoted here. Under
+// scripts/sanitize.sh the ranks keep every ASan check but the leak check:
+// Open MPI leaves allocations at MPI_Finalize in components it has already
+// unloaded, whose stacks name no module a suppression could match. The
+// same runs in one process (every other Experiment case) are leak-checked.
 test::CommandResult mpirun(const fs::path& dir, const std::vector<std::string>& args) {
-  std::string inner = "ip link set lo up && exec timeout 120 " + std::string(CGDA_MPIEXEC) +
+  std::string inner = "export ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" && ip link set lo up && exec timeout 120 " +
+                      std::string(CGDA_MPIEXEC) +
                       " --oversubscribe -np 3 --mca btl self,vader --mca oob_tcp_if_include lo " +
                       test::shell_quote((kBin / "cgda-experiment").string());
   for (const auto& a : args) inner += " " + test::shell_quote(a);
