@@ -3,6 +3,7 @@
 // against the world (mind.png, .svg) and, with an intervention config, its
 // features over the moves against an undisturbed run (intervention.png, .svg).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -39,17 +40,28 @@ std::vector<std::optional<double>> at_goals(const RunReport& report, int f, int 
   return out;
 }
 
-// A run's retries, as rings: the moves that did not advance the goal (the
-// next move aimed at the same goal), feature f after each, at x_of(move).
+// A run's retries, as rings added to the chart: the moves that did not
+// advance the goal (the next move aimed at the same goal), feature f after
+// each, at x_of(move); nothing when the run made none.
 template <class X>
-plot::Series retries(const RunReport& report, int f, X x_of) {
-  plot::Series s{"", {}, {}, plot::color(0), true, false};
+void add_retries(plot::Chart& chart, const RunReport& report, int f, X x_of, const std::string& label,
+                 const std::array<unsigned char, 3>& colour) {
+  plot::Series s{label + " retries", {}, {}, colour, true, false};
   s.line = false;
   s.hollow = true;
   for (std::size_t i = 0; i + 1 < report.steps.size(); ++i)
     if (report.steps[i + 1].move.goal == report.steps[i].move.goal)
       s.x.push_back(x_of(i, report.steps[i])), s.y.push_back(report.steps[i].features[f]);
-  return s;
+  if (!s.x.empty()) chart.series.push_back(std::move(s));
+}
+
+// The charts as NAME.png (a preview) and NAME.svg (the figure to print),
+// their names added to `written`.
+void write_charts(const std::vector<plot::Chart>& charts, const std::filesystem::path& out, const std::string& name,
+                  std::vector<std::string>& written) {
+  plot::write_png(charts, out / (name + ".png"));
+  plot::write_svg(charts, out / (name + ".svg"));
+  written.insert(written.end(), {name + ".png", name + ".svg"});
 }
 
 }  // namespace
@@ -98,24 +110,16 @@ std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome) {
         if (values[static_cast<std::size_t>(j)])
           line.x.push_back(j + 1), line.y.push_back(*values[static_cast<std::size_t>(j)]);
       chart.series.push_back(line);
-      plot::Series rings = retries(first, f, [](std::size_t i, const StepRecord& step) {
-        (void)i;
-        return static_cast<double>(step.move.goal + 1);
-      });
-      if (!rings.x.empty()) {
-        rings.name = shown + " retries";
-        rings.rgb = colour;
-        chart.series.push_back(rings);
-      }
+      add_retries(
+          chart, first, f, [](std::size_t, const StepRecord& step) { return static_cast<double>(step.move.goal + 1); },
+          shown, colour);
     }
     chart.note = fmt::format("Bands: mean ± sd over {} (the feature after the last move aimed at each goal); "
                              "lines: seed {}; rings: its retries.",
                              seeds, plan.first_seed);
     charts.push_back(chart);
   }
-  plot::write_png(charts, plan.out / "goals.png");
-  plot::write_svg(charts, plan.out / "goals.svg");
-  written.insert(written.end(), {"goals.png", "goals.svg"});
+  write_charts(charts, plan.out, "goals", written);
 
   // The mind against the world: per feature, every move's prediction
   // (x) against what was perceived after it (y), over every run; on the
@@ -149,9 +153,7 @@ std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome) {
     mind_charts.push_back(std::move(chart));
   }
   if (!mind_charts.empty()) {
-    plot::write_png(mind_charts, plan.out / "mind.png");
-    plot::write_svg(mind_charts, plan.out / "mind.svg");
-    written.insert(written.end(), {"mind.png", "mind.svg"});
+    write_charts(mind_charts, plan.out, "mind", written);
   }
 
   // The intervention plot, of every seed's disturbed run.
@@ -188,13 +190,9 @@ std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome) {
         for (std::size_t i = 0; i < r.steps.size(); ++i)
           s.x.push_back(static_cast<double>(i + 1)), s.y.push_back(r.steps[i].features[g]);
         chart.series.push_back(s);
-        plot::Series rings =
-            retries(r, g, [](std::size_t i, const StepRecord&) { return static_cast<double>(i + 1); });
-        if (!rings.x.empty()) {
-          rings.name = label + " retries";
-          rings.rgb = plot::color(c);
-          chart.series.push_back(rings);
-        }
+        add_retries(
+            chart, r, g, [](std::size_t i, const StepRecord&) { return static_cast<double>(i + 1); }, label,
+            plot::color(c));
       };
       if (undisturbed_it != outcome.runs.end())
         add(undisturbed_it->second, display_name(disturbed.strategy) + " undisturbed", 2);
@@ -208,9 +206,7 @@ std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome) {
                                seeds, plan.first_seed);
       intervention_charts.push_back(chart);
     }
-    plot::write_png(intervention_charts, plan.out / "intervention.png");
-    plot::write_svg(intervention_charts, plan.out / "intervention.svg");
-    written.insert(written.end(), {"intervention.png", "intervention.svg"});
+    write_charts(intervention_charts, plan.out, "intervention", written);
   }
   return written;
 }
