@@ -28,7 +28,6 @@
 
 #include "cli.h"
 #include "signal_stop.h"
-#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/experiment.h"
 
@@ -194,11 +193,8 @@ int main(int argc, char** argv) {
                                reason);
       return 128 + signals.signal();
     }
-    const ex::Table table = ex::tabulate(plan, outcome);
-    cgda::write_file_atomically(plan.out / "table.md", table.markdown, "the table");
-    cgda::write_file_atomically(plan.out / "table.csv", table.csv, "the table");
-    const auto plots = ex::write_plots(plan, outcome);
-    std::cout << table.markdown;
+    const ex::Written written = ex::write_outputs(plan, outcome);
+    std::cout << written.table.markdown;
     if (!outcome.complete()) {
       const bool table_cut = finished < outcome.asked;
       std::cerr << fmt::format("cgda-experiment: stopped by {} {}: wrote {}/table.md{}, table.csv and the plots of "
@@ -210,8 +206,7 @@ int main(int argc, char** argv) {
                                table_cut ? "" : " (no intervention plot)");
       return 128 + signals.signal();
     }
-    std::cerr << fmt::format("wrote {}/table.md, table.csv, {} and runs/*.json\n", out_dir,
-                             fmt::join(plots, ", "));
+    std::cerr << fmt::format("wrote {}/{} and runs/*.json\n", out_dir, fmt::join(written.files, ", "));
     return 0;
   } catch (const cgda::Error& e) {
     std::cerr << "cgda-experiment: error: " << e.what() << "\n";

@@ -214,12 +214,7 @@ GridResult run_grid(const GridPlan& grid, const std::function<void(Runner*)>& cu
     current(runners[k].get());
     Outcome outcome = runners[k]->run();
     current(nullptr);
-    if (outcome.finished() > 0) {
-      const Table table = tabulate(plans[k], outcome);
-      write_file_atomically(plans[k].out / "table.md", table.markdown, "the table");
-      write_file_atomically(plans[k].out / "table.csv", table.csv, "the table");
-      write_plots(plans[k], outcome);
-    }
+    if (outcome.finished() > 0) write_outputs(plans[k], outcome);
     if (!outcome.complete()) {
       result.complete = false;
       result.stop_reason = outcome.stop_reason;
@@ -289,13 +284,10 @@ GridResult run_grid(const GridPlan& grid, const std::function<void(Runner*)>& cu
     result.stop_reason = outcome.stop_reason;
     if (outcome.finished() == 0) return result;
   }
-  const Table table = tabulate(final_plan, outcome);
-  write_file_atomically(final_plan.out / "table.md", table.markdown, "the table");
-  write_file_atomically(final_plan.out / "table.csv", table.csv, "the table");
-  for (const auto& name : write_plots(final_plan, outcome)) result.written.push_back(name);
-  result.written.insert(result.written.begin(), {"table.md", "table.csv"});
+  Written written = write_outputs(final_plan, outcome);
+  result.written.insert(result.written.begin(), written.files.begin(), written.files.end());
   result.written.push_back("runs/");
-  result.table = table.markdown;
+  result.table = std::move(written.table.markdown);
   return result;
 }
 

@@ -76,6 +76,15 @@ class PrefixedLines : public std::streambuf {
   std::string prefix_, line_;
 };
 
+// The report of repetition r (0-based) of `strategy`, or of the
+// intervention config's (strategy empty): the first seed's as
+// intervention.json, the others beside it.
+fs::path report_file(const Plan& plan, const std::string& strategy, int r) {
+  if (strategy.empty())
+    return plan.out / "runs" / (r == 0 ? std::string("intervention.json") : fmt::format("intervention-{}.json", r + 1));
+  return plan.out / "runs" / fmt::format("{}-{}.json", strategy, r + 1);
+}
+
 }  // namespace
 
 std::vector<fs::path> outputs(const Plan& plan) {
@@ -83,11 +92,9 @@ std::vector<fs::path> outputs(const Plan& plan) {
   for (const char* name : {"table.md", "table.csv", "goals.png", "goals.svg", "mind.png", "mind.svg",
                            "intervention.png", "intervention.svg"})
     out.push_back(plan.out / name);
-  out.push_back(plan.out / "runs" / "intervention.json");
-  for (int r = 1; r < plan.repetitions; ++r) out.push_back(plan.out / "runs" / fmt::format("intervention-{}.json", r + 1));
+  for (int r = 0; r < plan.repetitions; ++r) out.push_back(report_file(plan, "", r));
   for (const auto& strategy : plan.strategies)
-    for (int r = 0; r < plan.repetitions; ++r)
-      out.push_back(plan.out / "runs" / fmt::format("{}-{}.json", strategy, r + 1));
+    for (int r = 0; r < plan.repetitions; ++r) out.push_back(report_file(plan, strategy, r));
   return out;
 }
 
@@ -135,13 +142,7 @@ struct Runner::Impl {
     return job.disturbed() ? fmt::format("intervention run {}/{}", job.repetition + 1, plan.repetitions)
                            : fmt::format("{} run {}/{}", job.strategy, job.repetition + 1, plan.repetitions);
   }
-  fs::path report_of(const Job& job) const {
-    if (job.disturbed())
-      return plan.out / "runs" /
-             (job.repetition == 0 ? std::string("intervention.json")
-                                  : fmt::format("intervention-{}.json", job.repetition + 1));
-    return plan.out / "runs" / fmt::format("{}-{}.json", job.strategy, job.repetition + 1);
-  }
+  fs::path report_of(const Job& job) const { return report_file(plan, job.strategy, job.repetition); }
   bool stopping() {
     std::lock_guard lock(mutex);
     return !stop_reason.empty();

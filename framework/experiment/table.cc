@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/experiment.h"
 #include "experiment_internal.h"
@@ -213,6 +214,14 @@ Table tabulate(const Plan& plan, const Outcome& outcome) {
         "all within the action's tolerance of them (docs/algorithms.md §7). Mean and max \\|error\\|: a "
         "feature's |perceived - goal| over the goals a move aimed at, per run.\n";
   return {md.str(), csv.str()};
+}
+
+Written write_outputs(const Plan& plan, const Outcome& outcome) {
+  Written out{tabulate(plan, outcome), {"table.md", "table.csv"}};
+  write_file_atomically(plan.out / "table.md", out.table.markdown, "the table");
+  write_file_atomically(plan.out / "table.csv", out.table.csv, "the table");
+  for (auto& name : write_plots(plan, outcome)) out.files.push_back(std::move(name));
+  return out;
 }
 
 }  // namespace cgda::experiment

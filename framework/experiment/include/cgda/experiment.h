@@ -136,6 +136,14 @@ Table tabulate(const Plan& plan, const Outcome& outcome);
 // runs all finished, intervention.{png,svg}; gives the names written.
 std::vector<std::string> write_plots(const Plan& plan, const Outcome& outcome);
 
+// The table and the plots written to plan.out: table.md and table.csv
+// (atomically), then write_plots(); gives the table and every name written.
+struct Written {
+  Table table;
+  std::vector<std::string> files;
+};
+Written write_outputs(const Plan& plan, const Outcome& outcome);
+
 // ---------------------------------------------------------------- grids
 
 // One axis of a grid of options, `--grid KEY=V1,V2,...`: the runs take
