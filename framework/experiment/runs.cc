@@ -342,11 +342,12 @@ Outcome Runner::run() {
     std::vector<Shipped> here;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       if (!mine(i)) continue;
+      // Every report made (a failed run's too, incomplete), then the failure.
       const auto job = static_cast<std::uint32_t>(i);
+      if (!results[i].json.empty())
+        here.push_back({job, results[i].report ? Shipped::State::finished : Shipped::State::cut,
+                        std::move(results[i].json)});
       if (failures[i]) here.push_back({job, Shipped::State::failed, *failures[i]});
-      else if (results[i].report) here.push_back({job, Shipped::State::finished, std::move(results[i].json)});
-      else if (results[i].cut) here.push_back({job, Shipped::State::cut, std::move(results[i].json)});
-      if (failures[i] && !results[i].json.empty()) here.push_back({job, Shipped::State::cut, results[i].json});
     }
     const std::vector<Shipped> all = p.spread->gather(std::move(here));
     if (p.spread->rank() != 0) {
