@@ -18,9 +18,12 @@ foreach(_dir IN LISTS CGDA_INTERFACE_DIRS)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_interface_files})
 endforeach()
 cgda_write_abi_header(${PROJECT_BINARY_DIR}/generated/include/cgda/abi.h ${CGDA_INTERFACE_DIRS})
+# TBB: the threads that evaluate a generation's candidates at once
+# (cgda/evolution.h, [optimizer] threads).
+find_package(TBB REQUIRED)
 target_link_libraries(cgda
   PUBLIC Eigen3::Eigen Boost::headers Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads
-  PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt ${urdfdom_LIBRARIES})
+  PRIVATE cgda_warnings tomlplusplus::tomlplusplus fmt::fmt TBB::tbb ${urdfdom_LIBRARIES})
 # urdfdom stays private: cgda/kinematics.h only forward-declares its types.
 target_include_directories(cgda SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(cgda PRIVATE

@@ -171,6 +171,7 @@ void print_check(const std::string& config_file, const cgda::Host& host) {
                                                  : fmt::format("by feature plugin '{}' from the sensed {}", f.plugin, reads),
                              f.table);
   }
+  std::cout << fmt::format("  threads    {} evaluating a generation's candidates  [optimizer]\n", host.threads());
   std::cout << fmt::format("  seed       {}\n", host.seed());
 }
 

@@ -43,6 +43,19 @@ struct ActionChoices {
   }
 };
 
+// The [optimizer] key the host reads itself, beside the plugin's: how many
+// threads evaluate a batch of candidates (cgda/evolution.h). Any optimizer
+// gains from it as far as its ask() gives more than one candidate.
+struct EvaluationChoices {
+  int threads = 1;
+  void visit(Keys& k) {
+    k("threads", threads,
+      "threads that evaluate the candidates of one generation at once, each on a clone of the mental simulator "
+      "(DE's whole population, SST's first); the results are the same for every count",
+      {.min = 1, .max = 256});
+  }
+};
+
 // The states a feature's two paths (the simulator's state, the plugin) are
 // compared in at assembly: the initial one and kProbeStates - 1 after it.
 constexpr int kProbeStates = 8;
@@ -95,10 +108,7 @@ auto at_key(const Config& config, std::string_view key, F&& f) {
 // sub-table ([strategy] + [strategy.oet]): see plugin_table().
 template <class T>
 std::shared_ptr<T> make_plugin(const PluginLoader& loader, const Config& table, std::vector<LoadedPlugin>& loaded) {
-  // The host's own keys of a [[features]] table: how the feature serves the mind.
-  static const std::vector<std::string> host_keys =
-      KindOf<T>::value == PluginKind::feature ? std::vector<std::string>{"mind"} : std::vector<std::string>{};
-  const Config own = plugin_table(loader, KindOf<T>::value, table, host_keys);
+  const Config own = plugin_table(loader, KindOf<T>::value, table, host_table_keys(KindOf<T>::value));
   const std::string name = table.get_string("plugin");
   std::shared_ptr<T> object = at_key(table, "plugin", [&] { return loader.create<T>(name, own); });
   loaded.push_back({KindOf<T>::value, name, "", {}, table.prefix()});
@@ -106,6 +116,13 @@ std::shared_ptr<T> make_plugin(const PluginLoader& loader, const Config& table, 
 }
 
 }  // namespace
+
+const std::vector<std::string>& host_table_keys(PluginKind kind) {
+  // A [[features]] table's `mind` (how the feature serves the mind) and
+  // [optimizer]'s `threads` (EvaluationChoices).
+  static const std::vector<std::string> feature{"mind"}, optimizer{"threads"}, none;
+  return kind == PluginKind::feature ? feature : kind == PluginKind::optimizer ? optimizer : none;
+}
 
 std::vector<fs::path> plugin_search_paths(const Config& config) {
   std::vector<fs::path> out;
@@ -427,6 +444,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
 
   // Every optimizer plugin behind the one check of its ask/tell contract.
   // And behind the stop token, checked before every generation.
+  host.threads_ = read_keys<EvaluationChoices>(config.section("optimizer")).threads;
   host.checked_ = std::make_shared<CheckedOptimizer>(
       make_plugin<Optimizer>(loader, config.section("optimizer"), host.loaded_),
       fmt::format("optimizer '{}'", config.section("optimizer").get_string("plugin")));

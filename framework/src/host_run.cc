@@ -126,6 +126,7 @@ RunReport Host::run() {
   context.genes = &genes_;
   context.optimizer = optimizer_.get();
   context.seed = seed_;
+  context.threads = threads_;
   context.mental = [this, &clone_mutex] {
     std::shared_ptr<Simulator> copy;
     {

@@ -16,10 +16,18 @@ void GoalByGoalOptions::visit(Keys& keys) {
 
 Termination GoalByGoalOptions::per_goal(int n) const { return termination.divided_by(scale_by.value_or(n)); }
 
-Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
+Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise,
+                         const GoalFitnessFactory& make_fitness,
                          const std::function<void(const Eigen::VectorXd& genes)>& chosen) {
   const ActionModel& model = *context.model;
   Plan plan;
+  Eigen::VectorXd goal;  // X_j, the goal every worker's fitness aims at
+  BatchEvaluator evaluator(
+      [&]() -> Fitness {
+        GoalFitness fitness = make_fitness();
+        return [&goal, fitness](const Eigen::VectorXd& u) { return fitness(goal, u); };
+      },
+      context.threads);
   for (int j = 0; j < model.n(); ++j) {
     // One optimizer for the whole plan: each goal is a new fitness for the
     // population the previous goal left (unless reinitialise).
@@ -27,9 +35,8 @@ Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool rei
       context.optimizer->start(context.genes->bounds(), context.seed);
     else
       context.optimizer->retarget(reinitialise);
-    const Eigen::VectorXd goal = model.goal(j);
-    const Fitness goal_fitness = [&](const Eigen::VectorXd& u) { return fitness(goal, u); };
-    const EvolutionResult evolved = minimize(*context.optimizer, goal_fitness, per_goal);
+    goal = model.goal(j);
+    const EvolutionResult evolved = minimize(*context.optimizer, evaluator, per_goal);
     plan.evaluations += evolved.evaluations;
     plan.genes.push_back(evolved.best);
     plan.fitness.push_back(evolved.fitness);

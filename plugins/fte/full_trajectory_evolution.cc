@@ -1,5 +1,7 @@
 #include "full_trajectory_evolution.h"
 
+#include <memory>
+
 #include "cgda/plan.h"
 #include "cgda/recognition.h"
 
@@ -31,17 +33,23 @@ RunResult FullTrajectoryEvolution::run(Context& context) {
   }
   context.optimizer->start(bounds, context.seed);
 
-  // Mental execution from the initial state, then mental recognition (eq. 3).
-  auto mental = context.mental();
-  Eigen::MatrixXd observed(n, model.m());
-  const Fitness fitness = [&](const Eigen::VectorXd& u) {
-    mental->simulator().reset();
-    for (int j = 0; j < n; ++j)
-      observed.row(j) = mental->move(genes, std::span<const double>(u.data() + j * dof, static_cast<std::size_t>(dof)))
-                            .transpose();
-    return discrepancy(observed, model.goals, context.scales, context.dtw_mode);
-  };
-  const EvolutionResult evolved = minimize(*context.optimizer, fitness, termination_);
+  // Mental execution from the initial state, then mental recognition (eq. 3),
+  // on each worker's own mental execution and trajectory.
+  BatchEvaluator evaluator(
+      [&]() -> Fitness {
+        std::shared_ptr<MentalExecution> mental = context.mental();
+        auto observed = std::make_shared<Eigen::MatrixXd>(n, model.m());
+        return [&, mental, observed](const Eigen::VectorXd& u) {
+          mental->simulator().reset();
+          for (int j = 0; j < n; ++j)
+            observed->row(j) =
+                mental->move(genes, std::span<const double>(u.data() + j * dof, static_cast<std::size_t>(dof)))
+                    .transpose();
+          return discrepancy(*observed, model.goals, context.scales, context.dtw_mode);
+        };
+      },
+      context.threads);
+  const EvolutionResult evolved = minimize(*context.optimizer, evaluator, termination_);
 
   // Motor execution of the planned U: the one evolved vector cut into the
   // genes of its n goals, each move reported with the whole trajectory's

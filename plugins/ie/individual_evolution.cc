@@ -1,5 +1,7 @@
 #include "individual_evolution.h"
 
+#include <memory>
+
 #include "cgda/plan.h"
 #include "cgda/recognition.h"
 
@@ -19,13 +21,15 @@ RunResult IndividualEvolution::run(Context& context) {
   const GeneMap& genes = *context.genes;
 
   // Every candidate: mental execution from the initial state, mental
-  // recognition against X_j.
-  auto mental = context.mental();
-  const Plan plan = evolve_goal_by_goal(context, termination(context.model->n()), options_.reinitialise,
-                                        [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-                                          mental->simulator().reset();
-                                          return point_distance(mental->move(genes, u), goal, context.scales, context.point_metric);
-                                        });
+  // recognition against X_j; each worker on a mental execution of its own.
+  const Plan plan = evolve_goal_by_goal(
+      context, termination(context.model->n()), options_.reinitialise, [&]() -> GoalFitness {
+        std::shared_ptr<MentalExecution> mental = context.mental();
+        return [&, mental](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
+          mental->simulator().reset();
+          return point_distance(mental->move(genes, u), goal, context.scales, context.point_metric);
+        };
+      });
   return execute_plan(context, plan, "ie");
 }
 

@@ -24,16 +24,18 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
   const GeneMap& genes = *context.genes;
 
   // `prefix` has executed the chosen U_0 .. U_{j-1}; every candidate starts
-  // from a copy of its state in `candidate` (a clone made once, then
-  // restarted from `prefix`), which it outlives (and so keeps the
-  // simulator's library loaded).
+  // from a copy of its state in its worker's `candidate` (a clone made
+  // once, then restarted from `prefix`), which it outlives (and so keeps
+  // the simulator's library loaded). Workers only read `prefix`.
   auto prefix = context.mental();
-  std::unique_ptr<MentalExecution> candidate;
   const Plan plan = evolve_goal_by_goal(
       context, termination(model.n()), options_.reinitialise,
-      [&](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-        return point_distance(MentalExecution::restart(candidate, *prefix).move(genes, u), goal, context.scales,
-                              context.point_metric);
+      [&]() -> GoalFitness {
+        auto candidate = std::make_shared<std::unique_ptr<MentalExecution>>();
+        return [&, candidate](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
+          return point_distance(MentalExecution::restart(*candidate, *prefix).move(genes, u), goal, context.scales,
+                                context.point_metric);
+        };
       },
       [&](const Eigen::VectorXd& chosen) {
         // The prefix moves on so that goal j+1's candidates start after U_j.

@@ -82,10 +82,21 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
   const Termination per_step = termination();
 
   // `synced` holds the perceived world; every candidate starts from a copy
-  // of its state in `candidate` (made once, a clone, then restarted from
-  // `synced`), destroyed before it.
+  // of its state in its worker's `candidate` (made once, a clone, then
+  // restarted from `synced`), destroyed before it. Workers only read
+  // `synced`; each step aims them at `goal`, X_{j+1}.
   auto synced = context.mental();
-  std::unique_ptr<MentalExecution> candidate;
+  std::unique_ptr<MentalExecution> candidate;  // the chosen move's prediction
+  Eigen::VectorXd goal;
+  BatchEvaluator evaluator(
+      [&]() -> Fitness {
+        auto slot = std::make_shared<std::unique_ptr<MentalExecution>>();
+        return [&, slot](const Eigen::VectorXd& u) {
+          return point_distance(MentalExecution::restart(*slot, *synced).move(genes, u), goal, context.scales,
+                                context.point_metric);
+        };
+      },
+      context.threads);
   std::vector<Eigen::VectorXd> achieved;
   RunResult result;
 
@@ -109,11 +120,7 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       context.optimizer->start(genes.bounds(), context.seed);
     else
       context.optimizer->retarget(options_.reinitialise || (options_.reinitialise_on_retry && retry));
-    const Eigen::VectorXd goal = model.goal(j + 1);
-    const Fitness fitness = [&](const Eigen::VectorXd& u) {
-      return point_distance(MentalExecution::restart(candidate, *synced).move(genes, u), goal, context.scales,
-                            context.point_metric);
-    };
+    goal = model.goal(j + 1);
     // persist_to_goal: a best move nearer X_{j+1} than half the way from X_j
     // is nearer X_{j+1} than X_j (triangle inequality), so localization
     // will say it reached its goal; until then tcf does not end the step.
@@ -122,8 +129,8 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
     const double half_way = 0.5 * point_distance(model.goal(j), goal, context.scales, context.point_metric);
     const auto reaches = [half_way](double best) { return best < half_way; };
     const EvolutionResult evolved =
-        options_.persist_to_goal ? minimize(*context.optimizer, fitness, per_step, reaches)
-                         : minimize(*context.optimizer, fitness, per_step);
+        options_.persist_to_goal ? minimize(*context.optimizer, evaluator, per_step, reaches)
+                                 : minimize(*context.optimizer, evaluator, per_step);
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;
     // Optional, not in the paper: a move the mental model predicts to end no

@@ -203,6 +203,7 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
   state_ = shared_->initial_state;
   simbody_->state = shared_->multibody->default_state();
   simbody_->displacements.assign(shared_->contact_bodies, Eigen::Vector3d::Zero());
+  if (world.camera) simbody_->camera_noise = world.camera->noise_start();
   if (check && world.reach) check_reach();
 }
 
@@ -249,6 +250,9 @@ bool SimbodySimulator::copy_state_from(const Simulator& other) {
   // The Simbody state is realized again from q_ and the object states when
   // asked (as after sync()): copying a SimTK::State would allocate.
   simbody_->valid = false;
+  // The noise too: a frame depends on the state copied, not on this
+  // instance's earlier frames.
+  if (shared_->world.camera && shared_->world.camera->noisy()) simbody_->camera_noise = o->simbody_->camera_noise;
   return true;
 }
 
@@ -319,6 +323,8 @@ void SimbodySimulator::reset() {
   q_ = shared_->initial;
   std::copy(shared_->initial_state.begin(), shared_->initial_state.end(), state_.begin());
   simbody_->valid = false;
+  if (shared_->world.camera && shared_->world.camera->noisy())
+    simbody_->camera_noise = shared_->world.camera->noise_start();
 }
 
 void SimbodySimulator::sync(const SensorData& perceived) {
@@ -471,7 +477,7 @@ void SimbodySimulator::sense(const SensorRequest& request, SensorData& d) const 
                        o.watched});
     }
     std::vector<Sight> sights;
-    d.image = shared_->world.camera->render(drawn, &sights);
+    d.image = shared_->world.camera->render(drawn, simbody_->camera_noise, &sights);
     check_sights(sights);
   } else {
     d.image.reset();

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,9 @@ struct SimbodySimulator::SimbodyState {
   bool valid = false;
   Wrench wrench{};
   std::vector<Eigen::Vector3d> displacements;  // of each world body, reused
+  // The camera's noise generator: this instance's own, part of its state
+  // (VirtualCamera::noise_start()); unused without a noisy camera.
+  std::mt19937_64 camera_noise;
 };
 
 // An object's contact shape in a frame, as the multibody takes it.

@@ -147,7 +147,8 @@ std::vector<Sight> VirtualCamera::sights(std::span<const DrawnObject> objects,
   return out;
 }
 
-Image VirtualCamera::render(std::span<const DrawnObject> objects, std::vector<Sight>* sights_out) const {
+Image VirtualCamera::render(std::span<const DrawnObject> objects, std::mt19937_64& noise_rng,
+                            std::vector<Sight>* sights_out) const {
   Image img;
   img.width = width_;
   img.height = height_;
@@ -161,7 +162,7 @@ Image VirtualCamera::render(std::span<const DrawnObject> objects, std::vector<Si
   depth.assign(pixels, std::numeric_limits<double>::infinity());
   // One draw from the generator per frame, before the objects: the noise of
   // frame k depends only on the seed and k.
-  std::uint64_t state = rng_() | 1;  // never 0: xorshift would stay there
+  std::uint64_t state = noise_rng() | 1;  // never 0: xorshift would stay there
   for (const DrawnObject& o : objects) o.object->draw(view(o.root_to_object), o.state, img, depth);
   if (sights_out) *sights_out = sights(objects, depth);
   if (noise_table_.empty()) return img;

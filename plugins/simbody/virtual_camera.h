@@ -64,11 +64,20 @@ class VirtualCamera {
   // What the camera sees in an object's frame.
   CameraView view(const Eigen::Isometry3d& root_to_object) const;
 
-  // Renders the objects over the background. Each call draws fresh noise
-  // from the camera's own generator (repeatable from the seed). With
-  // `sights`, one entry per watched object. Where other objects draw too,
-  // that costs one more draw of each object.
-  Image render(std::span<const DrawnObject> objects, std::vector<Sight>* sights = nullptr) const;
+  // Where the camera's noise starts: the generator seeded from `seed`,
+  // past the draws that made the noise table. Each simulator keeps its own
+  // copy (clones, copied states and resets take it with the rest of the
+  // state), so that no two threads share one and a frame's noise does not
+  // depend on what another clone rendered before it.
+  const std::mt19937_64& noise_start() const { return rng_; }
+  bool noisy() const { return !noise_table_.empty(); }  // without noise, frames never depend on the generator
+  // Renders the objects over the background. Each call takes one draw from
+  // `noise` (the caller's, begun at noise_start()) for the frame's noise:
+  // frame k of a generator depends only on the seed and k. With `sights`,
+  // one entry per watched object. Where other objects draw too, that costs
+  // one more draw of each object.
+  Image render(std::span<const DrawnObject> objects, std::mt19937_64& noise,
+               std::vector<Sight>* sights = nullptr) const;
 
   // Whether the object draws anything at all, seen from the eight corners of
   // a 3 m cube around its frame's origin (wide angle, low resolution): an
@@ -83,10 +92,10 @@ class VirtualCamera {
   int width_ = 0, height_ = 0;
   double fx_ = 1, cx_ = 0, cy_ = 0;
   Eigen::Isometry3d camera_to_root_ = Eigen::Isometry3d::Identity();
-  mutable std::mt19937_64 rng_{1};
+  std::mt19937_64 rng_{1};  // after the table's draws: noise_start()
   // Pixel noise: N(0, sigma) drawn once into a table (rounded to whole
-  // levels), indexed per channel by a cheap generator reseeded from rng_
-  // every frame; empty without noise. A fresh normal sample per channel
+  // levels), indexed per channel by a cheap generator reseeded from the
+  // caller's generator every frame; empty without noise. A fresh normal sample per channel
   // (230,400 a 320x240 frame) cost more than the rest of the render.
   std::vector<int> noise_table_;
 

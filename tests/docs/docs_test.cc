@@ -31,6 +31,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cgda/host.h"
 #include "cgda/plugin.h"
 #include "test_files.h"
 
@@ -263,6 +264,19 @@ std::string base_type(const std::string& asked) {
   return asked.substr(0, asked.find(' '));
 }
 
+// Whether the host reads `rest` of plugin table `table` itself (cgda::host_table_keys).
+bool is_host_key(const std::string& table, const std::string& rest) {
+  static const std::map<std::string, cgda::PluginKind> kinds{{"features[]", cgda::PluginKind::feature},
+                                                             {"simulator", cgda::PluginKind::simulator},
+                                                             {"robot", cgda::PluginKind::robot},
+                                                             {"optimizer", cgda::PluginKind::optimizer},
+                                                             {"strategy", cgda::PluginKind::strategy}};
+  const auto it = kinds.find(table);
+  if (it == kinds.end()) return false;
+  const auto& own = cgda::host_table_keys(it->second);
+  return std::find(own.begin(), own.end(), rest) != own.end();
+}
+
 // Whether `key`, asked by the code, lies in the table of a plugin of the
 // check (`at_table`), and so must be one of its declared keys (reported in
 // `errors` when it is not, or when its type or default differ). A key inside
@@ -272,9 +286,10 @@ bool declared_by_plugin(const Key& key, const std::map<std::string, std::set<std
                         const std::map<std::string, cgda::PluginDescription>& declared,
                         std::vector<std::string>* errors) {
   for (const auto& [table, names] : at_table) {
-    // `plugin`, and a [[features]] table's `mind`, are the host's keys.
-    if (key.key.rfind(table + ".", 0) != 0 || key.key == table + ".plugin" || key.key == "features[].mind") continue;
+    if (key.key.rfind(table + ".", 0) != 0 || key.key == table + ".plugin") continue;
     const std::string rest = key.key.substr(table.size() + 1);
+    // The host's own keys of the table ([[features]]'s mind, [optimizer]'s threads).
+    if (is_host_key(table, rest)) continue;
     for (const auto& name : names) {
       auto it = declared.find(name);
       if (it == declared.end()) continue;

@@ -108,5 +108,18 @@ TEST(IronOffline, FteAndIetRunTheSameConfig) {
   EXPECT_GT(fte.rit_s.front(), 0.0);
 }
 
+// DE's whole population evaluated on two threads at once (fte_bench
+// measures what that saves): the same plan as on one.
+TEST(IronOffline, FteWithDeOnTwoThreadsPlansWhatOneThreadPlans) {
+  const auto one = run({"strategy.plugin=fte", "optimizer.plugin=de"});
+  const auto two = run({"strategy.plugin=fte", "optimizer.plugin=de", "optimizer.threads=2"});
+  EXPECT_EQ(one.evaluations, 3010);
+  EXPECT_EQ(two.evaluations, one.evaluations);
+  EXPECT_EQ(two.discrepancy, one.discrepancy);
+  ASSERT_EQ(two.steps.size(), one.steps.size());
+  for (std::size_t i = 0; i < one.steps.size(); ++i)
+    EXPECT_EQ(two.steps[i].move.joints_rad, one.steps[i].move.joints_rad) << "move " << i + 1;
+}
+
 }  // namespace
 }  // namespace cgda

@@ -150,6 +150,25 @@ TEST(Mind, PaintedAreaInTheMindSeesWhatTheSimulatorCounts) {
   EXPECT_EQ(*a.discrepancy, *b.discrepancy);
 }
 
+// Vision in the mind on three threads: each worker's clone renders with
+// noise of its own, restarted with the state it copies, so the run is the
+// one of one thread (with a shared generator it would depend on which
+// clone rendered first).
+TEST(Mind, VisionInTheMindOnThreeThreadsGivesTheRunOfOne) {
+  for (const char* strategy : {"oet"}) {
+    const std::string s = std::string("strategy.plugin=") + strategy;
+    const RunReport one = host("paint-de.toml", {s, "features[0].mind=plugin"}).run();
+    const RunReport three = host("paint-de.toml", {s, "features[0].mind=plugin", "optimizer.threads=3"}).run();
+    EXPECT_GT(one.evaluations, 100) << strategy;
+    EXPECT_EQ(three.evaluations, one.evaluations) << strategy;
+    ASSERT_EQ(three.steps.size(), one.steps.size()) << strategy;
+    for (std::size_t i = 0; i < one.steps.size(); ++i)
+      EXPECT_EQ(three.steps[i].move.joints_rad, one.steps[i].move.joints_rad) << strategy << " move " << i + 1;
+    ASSERT_TRUE(one.discrepancy && three.discrepancy);
+    EXPECT_EQ(*three.discrepancy, *one.discrepancy) << strategy;
+  }
+}
+
 // A vision plugin that misreads paint (it never finds a cell saturated
 // enough) agrees with the simulator on a clean wall and disagrees as soon
 // as the brush paints: the probe's moves are chosen to paint, so it is

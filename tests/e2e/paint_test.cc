@@ -86,6 +86,27 @@ TEST(Paint, TheSameSeedRepeatsTheRun) {
   EXPECT_EQ(a.evaluations, b.evaluations);
 }
 
+// [optimizer] threads: a generation's candidates evaluated at once on
+// clones give the run of one thread, move for move, for every strategy and
+// both optimizers (DE asks for its whole population; SST for its first
+// population, then two children at a time).
+TEST(Paint, AnyNumberOfEvaluationThreadsGivesTheSameRun) {
+  for (const std::string strategy : {"fte", "ie", "iet", "oet"})
+    for (const std::string config : {"paint.toml", "paint-de.toml"}) {
+      SCOPED_TRACE(strategy + " on " + config);
+      const auto one = run(config, 2, {"strategy.plugin=" + strategy});
+      const auto three = run(config, 2, {"strategy.plugin=" + strategy, "optimizer.threads=3"});
+      EXPECT_GT(one.evaluations, 100);
+      EXPECT_EQ(three.evaluations, one.evaluations);
+      EXPECT_EQ(three.discrepancy, one.discrepancy);
+      ASSERT_EQ(three.steps.size(), one.steps.size());
+      for (std::size_t i = 0; i < one.steps.size(); ++i) {
+        EXPECT_EQ(three.steps[i].move.joints_rad, one.steps[i].move.joints_rad) << "move " << i + 1;
+        EXPECT_EQ(three.steps[i].features, one.steps[i].features) << "move " << i + 1;
+      }
+    }
+}
+
 TEST(Paint, TheReportHasEveryField) {
   const auto report = run("paint.toml", 1);
   const auto json = nlohmann::json::parse(to_json(report));

@@ -1,7 +1,16 @@
 #include "cgda/evolution.h"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
 #include <random>
+#include <thread>
+
+#include <fmt/format.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -138,6 +147,127 @@ TEST(Minimize, ANonFiniteFitnessIsAnErrorNamingTheGenes) {
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("not finite"));
+  }
+}
+
+// Batch evaluation (BatchEvaluator): shares of one ask() on workers of their own.
+
+std::vector<Eigen::VectorXd> candidates(int count) {
+  std::vector<Eigen::VectorXd> out;
+  for (int i = 0; i < count; ++i) out.push_back(Eigen::VectorXd::Constant(2, 0.5 * i));
+  return out;
+}
+
+// A worker that notices being used by two threads at once, and knows which
+// candidates it evaluated.
+struct Worker {
+  std::atomic<bool> busy{false};
+  std::atomic<int> overlaps{0};
+  std::vector<double> seen;
+};
+
+TEST(BatchEvaluator, EachWorkerTakesOneContiguousShareAndTheScoresAreInOrder) {
+  for (const int threads : {1, 2, 3, 8}) {
+    std::vector<std::shared_ptr<Worker>> made;
+    BatchEvaluator evaluate(
+        [&]() -> Fitness {
+          auto w = std::make_shared<Worker>();
+          made.push_back(w);
+          return [w](const Eigen::VectorXd& u) {
+            if (w->busy.exchange(true)) ++w->overlaps;
+            w->seen.push_back(u[0]);
+            const double f = u.squaredNorm();
+            w->busy = false;
+            return f;
+          };
+        },
+        threads);
+    std::vector<double> scores;
+    for (int batch = 0; batch < 3; ++batch) {
+      evaluate.evaluate(candidates(10), scores);
+      ASSERT_EQ(scores.size(), 10u);
+      for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(scores[static_cast<std::size_t>(i)], 2 * 0.25 * i * i);
+    }
+    // At most one worker per candidate, made once and kept.
+    ASSERT_EQ(made.size(), static_cast<std::size_t>(std::min(threads, 10))) << threads << " threads";
+    std::vector<double> all;
+    for (const auto& w : made) {
+      EXPECT_EQ(w->overlaps, 0) << "a worker was used by two threads at once";
+      // Three batches of the same share: each share is contiguous.
+      const std::size_t share = w->seen.size() / 3;
+      ASSERT_EQ(w->seen.size(), 3 * share);
+      for (std::size_t k = 1; k < share; ++k) EXPECT_DOUBLE_EQ(w->seen[k], w->seen[k - 1] + 0.5);
+      all.insert(all.end(), w->seen.begin(), w->seen.begin() + static_cast<std::ptrdiff_t>(share));
+    }
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(all.size(), 10u) << "every candidate evaluated once per batch";
+    for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(all[static_cast<std::size_t>(i)], 0.5 * i);
+  }
+}
+
+TEST(BatchEvaluator, TwoThreadsEvaluateAtOnce) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: nothing runs at once";
+  // Each of the two shares waits until both are inside: only two threads at
+  // once get past it. A bounded wait, so that a serial evaluation fails the
+  // test instead of hanging it.
+  std::mutex m;
+  std::condition_variable cv;
+  int inside = 0;
+  bool timed_out = false;
+  BatchEvaluator evaluate(
+      [&]() -> Fitness {
+        return [&](const Eigen::VectorXd& u) {
+          std::unique_lock lock(m);
+          ++inside;
+          cv.notify_all();
+          if (!cv.wait_for(lock, std::chrono::seconds(30), [&] { return inside >= 2; })) timed_out = true;
+          return u[0];
+        };
+      },
+      2);
+  std::vector<double> scores;
+  evaluate.evaluate(candidates(2), scores);
+  EXPECT_FALSE(timed_out) << "the two candidates were not evaluated at once";
+  EXPECT_EQ(inside, 2);
+}
+
+TEST(BatchEvaluator, TheErrorOfTheFirstFailingCandidateIsRethrown) {
+  for (const int threads : {1, 3}) {
+    BatchEvaluator evaluate(
+        [] {
+          return Fitness([](const Eigen::VectorXd& u) -> double {
+            if (u[0] == 1.0 || u[0] == 4.0) throw Error(fmt::format("candidate at {}", u[0]));
+            return 0.0;
+          });
+        },
+        threads);
+    std::vector<double> scores;
+    try {
+      evaluate.evaluate(candidates(10), scores);
+      FAIL() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_STREQ(e.what(), "candidate at 1") << threads << " threads";
+    }
+  }
+  EXPECT_THROW(BatchEvaluator([] { return Fitness([](const Eigen::VectorXd&) { return 0.0; }); }, 0), Error);
+}
+
+TEST(BatchEvaluator, MinimizeGivesTheSameRunOnAnyNumberOfThreads) {
+  const auto run = [](int threads) {
+    RandomSearch opt(12);
+    opt.start(box(3, -1, 1), 7);
+    BatchEvaluator evaluate([] { return Fitness([](const Eigen::VectorXd& u) { return (u.array() - 0.3).abs().sum(); }); },
+                            threads);
+    return minimize(opt, evaluate, {.max_generations = 20, .max_stagnation = 5});
+  };
+  const EvolutionResult one = run(1);
+  EXPECT_GT(one.evaluations, 12);
+  for (const int threads : {2, 4}) {
+    const EvolutionResult many = run(threads);
+    EXPECT_EQ(many.evaluations, one.evaluations);
+    EXPECT_EQ(many.generations, one.generations);
+    EXPECT_EQ(many.fitness, one.fitness);
+    EXPECT_EQ(many.best, one.best);
   }
 }
 

@@ -61,6 +61,10 @@ struct FeaturePath {
   bool mind_by_simulator = true;
 };
 
+// The keys of a plugin's table that the host reads itself, besides
+// `plugin`: the rest of the table is the plugin's.
+const std::vector<std::string>& host_table_keys(PluginKind kind);
+
 // [plugins] paths of a config (relative ones against the config's folder):
 // searched before CGDA_PLUGIN_PATH and the built-in folders.
 std::vector<std::filesystem::path> plugin_search_paths(const Config& config);
@@ -105,6 +109,7 @@ class Host {
   const std::string& action_name() const { return action_; }
   const std::string& strategy_name() const { return strategy_name_; }
   std::uint64_t seed() const { return seed_; }
+  int threads() const { return threads_; }  // [optimizer] threads
   const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
   // One per [[features]] table, in order: which path serves the mind.
   const std::vector<FeaturePath>& feature_paths() const { return feature_paths_; }
@@ -154,6 +159,7 @@ class Host {
   GeneMap genes_;
   std::vector<int> robot_index_;  // robot joint k = gene-map joint robot_index_[k]
   std::uint64_t seed_ = 1;
+  int threads_ = 1;  // [optimizer] threads: Context::threads
   std::ostream* progress_ = nullptr;
   std::vector<int> progress_features_;  // model columns the progress line shows ([run] progress)
   std::vector<LoadedPlugin> loaded_;

@@ -29,6 +29,9 @@ struct Plan {
 // The fitness of candidate genes `u` for the intermediate goal X_j (`goal`):
 // mental execution, then mental recognition against X_j.
 using GoalFitness = std::function<double(const Eigen::VectorXd& goal, const Eigen::VectorXd& u)>;
+// Makes one worker's GoalFitness, with a mental execution of its own
+// (cgda/evolution.h, BatchEvaluator).
+using GoalFitnessFactory = std::function<GoalFitness()>;
 
 // IE and IET's keys, read by each of the two plugins from its own table:
 // the termination keys, scale_by (default n: per goal, tc / scale_by and
@@ -54,8 +57,10 @@ struct GoalByGoalOptions {
 // last one carried over (the paper's Alg. 2 and 3). `chosen(U_j)`, when
 // given, runs once U_j is chosen, before goal j+1 is evolved: where IET
 // moves its mental prefix on, so that the next goal's candidates start
-// after U_0 .. U_j.
-Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise, const GoalFitness& fitness,
+// after U_0 .. U_j. Candidates are evaluated on context.threads workers,
+// each made by `make_fitness` once for the whole plan.
+Plan evolve_goal_by_goal(Context& context, const Termination& per_goal, bool reinitialise,
+                         const GoalFitnessFactory& make_fitness,
                          const std::function<void(const Eigen::VectorXd& genes)>& chosen = {});
 
 // Motor execution of `plan`: one move per goal in order, the planning's

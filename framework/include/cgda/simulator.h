@@ -1,5 +1,9 @@
 // Simulator plugin: the robot's "mental" model of itself and the world.
-// One instance per thread; copies by clone(); deterministic.
+// One instance per thread; copies by clone(); deterministic. Under
+// [optimizer] threads, several threads at once call clone() on one instance
+// and copy_state_from() from it while nothing moves it: those two only read
+// it, and clones share nothing that any of them writes (noise generators
+// included), so that a copy behaves the same whatever the other copies do.
 #pragma once
 
 #include <memory>

@@ -113,8 +113,13 @@ struct Context {
   const GeneMap* genes = nullptr;
   Optimizer* optimizer = nullptr;
   std::uint64_t seed = 1;
-  // A fresh mental simulator in its initial state (one per thread).
+  // A fresh mental simulator in its initial state (one per thread; safe to
+  // call from any thread).
   std::function<std::unique_ptr<MentalExecution>()> mental;
+  // How many threads evaluate the candidates of one ask() ([optimizer]
+  // threads): a strategy gives a BatchEvaluator (cgda/evolution.h) a
+  // FitnessFactory whose every worker has a mental execution of its own.
+  int threads = 1;
   // Sensor perception P_t (eq. 4).
   std::function<Perception()> perceive;
   // Motor execution, then perception. The host measures RIT (time since the

@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
@@ -388,6 +389,35 @@ TEST(SimbodyPaint, SenseRendersTheCameraImage) {
   EXPECT_EQ(d.image->rgb.size(), 320u * 240u * 3u);
   EXPECT_FALSE(d.wrench.has_value());
   EXPECT_EQ(d.joint_positions, sim.joint_positions());
+}
+
+// The camera's noise is each instance's own, part of its state: a clone,
+// a copied state and a reset see the frames the original would see from
+// that state, whatever other instances rendered meanwhile (so that
+// candidates evaluated on clones in other threads give the same frames).
+TEST(SimbodyCamera, EachInstanceHasItsOwnNoiseCarriedByCloneCopyAndReset) {
+  SimbodySimulator sim(kUrdf, kPaint);  // noise_sigma = 12
+  const auto frame = [](const Simulator& s) { return s.sense_sensors().image->rgb; };
+  const std::unique_ptr<Simulator> early = sim.clone();
+  const auto first = frame(sim), second = frame(sim);
+  ASSERT_NE(first, second) << "a noisy camera draws fresh noise per frame";
+  EXPECT_EQ(frame(*early), first) << "the clone's generator did not move with the original's frames";
+  EXPECT_EQ(frame(*early), second);
+  const std::unique_ptr<Simulator> copy = sim.clone();
+  ASSERT_TRUE(copy->copy_state_from(*early));  // early has drawn two frames: the third is next
+  const auto third = frame(sim);
+  EXPECT_EQ(frame(*copy), third);
+  EXPECT_EQ(frame(*early), third);
+  sim.reset();
+  EXPECT_EQ(frame(sim), first) << "reset starts the noise over";
+  // Two clones rendering in two threads at once give the frames each would alone.
+  std::vector<std::uint8_t> a, b;
+  const std::unique_ptr<Simulator> left = early->clone(), right = early->clone();
+  std::thread ta([&] { for (int k = 0; k < 20; ++k) a = frame(*left); });
+  std::thread tb([&] { for (int k = 0; k < 20; ++k) b = frame(*right); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, b);
 }
 
 // --- iron ----------------------------------------------------------------------
