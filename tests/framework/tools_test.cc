@@ -754,8 +754,14 @@ TEST_F(Experiment, GridMistakesAreRefusedBeforeAnyRun) {
 // Open MPI leaves allocations at MPI_Finalize in components it has already
 // unloaded, whose stacks name no module a suppression could match. The
 // same runs in one process (every other Experiment case) are leak-checked.
+// The bound ends with a SIGKILL (-k): after a rank has died, Debian's
+// Open MPI launcher sometimes deadlocks inside PMIx_server_finalize, after
+// it has said which rank died, with the ranks' zombies never reaped (2
+// jobs in 40 under load here; a SIGTERM does not end it). A job takes
+// about 2 s, so 60 s only ever ends such a hang.
 test::CommandResult mpirun(const fs::path& dir, const std::vector<std::string>& args) {
-  std::string inner = "export ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" && ip link set lo up && exec timeout 120 " +
+  std::string inner = "export ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" && ip link set lo up && "
+                      "exec timeout -k 10 60 " +
                       std::string(CGDA_MPIEXEC) +
                       " --oversubscribe -np 3 --mca btl self,vader --mca oob_tcp_if_include lo " +
                       test::shell_quote((kBin / "cgda-experiment").string());
