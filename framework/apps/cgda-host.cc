@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -213,9 +214,54 @@ cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
   return out;
 }
 
+// --timings: where the process's time went, phase by phase, on stderr
+// when main returns (declared first in main, so destroyed last: after the
+// host and the DDS participants, whose teardown it times too).
+class Timings {
+ public:
+  using Clock = std::chrono::steady_clock;
+  Timings() {
+    rusage u{};
+    ::getrusage(RUSAGE_SELF, &u);
+    before_main_ = seconds(u.ru_utime) + seconds(u.ru_stime);
+  }
+  Timings(const Timings&) = delete;
+  Timings& operator=(const Timings&) = delete;
+  ~Timings() {
+    if (!on) return;
+    mark("teardown: the host, its plugins, DDS");
+    std::cerr << fmt::format("cgda-host: timings\n  {:<44} {:8.1f} ms\n", "before main (CPU: loading the libraries)",
+                             1e3 * before_main_);
+    double total = 0;
+    for (const auto& [what, s] : phases_) {
+      std::cerr << fmt::format("  {:<44} {:8.1f} ms\n", what, 1e3 * s);
+      total += s;
+    }
+    std::cerr << fmt::format("  {:<44} {:8.1f} ms\n", "total from main", 1e3 * total);
+  }
+  void mark(const std::string& what) {
+    const auto now = Clock::now();
+    phases_.emplace_back(what, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  // Phases measured elsewhere (the host's), taken as this one's.
+  void add(const std::vector<std::pair<std::string, double>>& phases, const std::string& prefix) {
+    for (const auto& [what, s] : phases) phases_.emplace_back(prefix + what, s);
+    last_ = Clock::now();
+  }
+  bool on = false;
+
+ private:
+  static double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
+  double before_main_ = 0;
+  Clock::time_point last_ = Clock::now();
+  std::vector<std::pair<std::string, double>> phases_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  Timings timings;
   CLI::App app{
       "Runs a Continuous Goal-Directed Action: loads the plugins named in a config (features,\n"
       "simulator, robot, optimizer, strategy), reads the action model (or generalizes the\n"
@@ -257,6 +303,9 @@ int main(int argc, char** argv) {
                  "Append one JSON line per motor execution to FILE as it happens, each on disk before the\n"
                  "next move (JSON Lines, docs/cli.md): a crash loses at most the step in progress");
   app.add_flag("--quiet,-q", quiet, "No progress lines or summary (errors still go to stderr)");
+  app.add_flag("--timings", timings.on,
+               "At exit, print on stderr where the process's time went: before main, reading the config,\n"
+               "each phase of assembling the host, DDS, the run, the report, the teardown");
   bool list_keys = false;
   app.add_flag("--list-keys", list_keys,
                "With --check: also print every config key the host and the plugins asked for, present or\n"
@@ -349,7 +398,9 @@ int main(int argc, char** argv) {
     }
     participant_options = dds_options(config);
     if (domain) participant_options.domain_id = domain;
+    timings.mark("command line and config read");
     host.emplace(cgda::Host::from_config(config, options));
+    timings.add(host->timings(), "host: ");
   } catch (const cgda::Error& e) {
     if (list_keys) print_keys();
     return error(kConfigError, e.what());
@@ -434,6 +485,7 @@ int main(int argc, char** argv) {
   // not), the summary on DDS, and only then the status.
   int status = 0;
   std::string failure;
+  timings.mark(no_dds ? "outputs opened (no DDS)" : "outputs opened, DDS participant");
   try {
     started = std::chrono::steady_clock::now();
     host->run();
@@ -444,6 +496,7 @@ int main(int argc, char** argv) {
   }
   // No stop may reach the host once it is being torn down.
   signals->on_stop(nullptr);
+  timings.mark("the run");
   const cgda::RunReport& report = host->report();
   if (!failure.empty()) {
     status = signals->signal() != 0 && host->stop_requested() ? 128 + signals->signal() : kRunFailed;
@@ -474,6 +527,7 @@ int main(int argc, char** argv) {
       if (status == 0) status = kRunFailed;
     }
   }
+  timings.mark("summary and report");
   // Returning (not exit()) destroys the DDS participants, the host's and
   // the robot driver's, which removes their shared-memory files.
   return status;

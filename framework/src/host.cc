@@ -111,7 +111,10 @@ std::shared_ptr<T> make_plugin(const PluginLoader& loader, const Config& table, 
   const Config own = plugin_table(loader, KindOf<T>::value, table, host_table_keys(KindOf<T>::value));
   const std::string name = table.get_string("plugin");
   std::shared_ptr<T> object = at_key(table, "plugin", [&] { return loader.create<T>(name, own); });
-  loaded.push_back({KindOf<T>::value, name, "", {}, table.prefix()});
+  // Its version and library, for --check and the logs: the library create()
+  // used (loaded already), not a scan of every plugin on the path.
+  const FoundPlugin found = loader.find(KindOf<T>::value, name);
+  loaded.push_back({KindOf<T>::value, name, found.version, found.library, table.prefix()});
   return object;
 }
 
@@ -143,6 +146,13 @@ Host Host::from_config(const fs::path& file, const HostOptions& options) {
 
 Host Host::from_config(Config config, const HostOptions& options) {
   Host host;
+  // --timings: each phase's time since the previous mark.
+  auto last = Clock::now();
+  const auto mark = [&host, &last](const char* what) {
+    const auto now = Clock::now();
+    host.timings_.emplace_back(what, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   host.progress_ = options.progress;
   config.apply_sets(options.overrides);
   if (options.seed) config.set("run.seed", std::to_string(*options.seed));
@@ -206,6 +216,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
                             host.model_.n(), host.model_.n() == 1 ? "" : "s", host.model_.m(),
                             host.model_.m() == 1 ? "" : "s"));
 
+  mark("action model");
   // Features, in the model's column order: each plugin's names() concatenated.
   std::vector<std::string> names;
   const auto feature_tables = config.get_tables("features");
@@ -287,11 +298,14 @@ Host Host::from_config(Config config, const HostOptions& options) {
   host.dtw_mode_ = choices.dtw == "multivariate" ? DtwMode::multivariate : DtwMode::independent;
   host.point_metric_ = choices.point_metric == "l1" ? PointMetric::l1 : PointMetric::l2;
 
+  mark("features");
   // The mental model (in-process) and the real world (robot).
   const Config sim_table = config.section("simulator");
   host.simulator_ = make_plugin<Simulator>(loader, sim_table, host.loaded_);
+  mark("simulator");
   const Config robot_table = config.section("robot");
   host.robot_ = make_plugin<Robot>(loader, robot_table, host.loaded_);
+  mark("robot");
 
   host.genes_ = at_key(config, "genes", [&] { return GeneMap(config.section("genes"), host.simulator_->joint_names()); });
   if (host.genes_.size() < 1) config.fail("genes", "expected at least one joint driven by a gene, found none");
@@ -431,6 +445,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
     first += static_cast<int>(path.names.size());
     host.feature_paths_.push_back(std::move(path));
   }
+  mark("feature paths checked");
   // A mental execution must compute every model feature: once here, on a
   // clone in the initial state, so that a feature that fails in the mind
   // fails before the run.
@@ -442,6 +457,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
     return 0;
   });
 
+  mark("the mind checked");
   // Every optimizer plugin behind the one check of its ask/tell contract.
   // And behind the stop token, checked before every generation.
   host.threads_ = read_keys<EvaluationChoices>(config.section("optimizer")).threads;
@@ -489,16 +505,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
   }
 
   config.check_all_used();
-
-  // Versions and libraries of what was loaded, for --check and the logs.
-  const auto found = loader.list();
-  for (auto& l : host.loaded_)
-    for (const auto& f : found)
-      if (f.name == l.name && f.info.kind == l.kind) {
-        l.version = f.version;
-        l.library = f.library;
-        break;
-      }
+  mark("optimizer, strategy and run keys");
   return host;
 }
 

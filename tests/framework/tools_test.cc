@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -228,6 +229,42 @@ TEST_F(Tools, GeneralizeRefusesToWriteOverAnInput) {
   const Result ok = run("cgda-generalize", {"--tmin", "1", "--out", "model.txt", "in/*.txt:2"}, tmp_.path());
   EXPECT_EQ(ok.status, 0) << ok.err;
   EXPECT_TRUE(fs::is_regular_file(tmp_.path() / "model.txt"));
+}
+
+// --timings says where a run's time went, each phase once, in order, on
+// stderr (stdout stays the run's), and the phases add up to the total.
+TEST_F(Tools, HostTimingsNameEveryPhaseAndAddUp) {
+  const std::string config = (kRepo / "configs" / "paint.toml").string();
+  const Result r = run("cgda-host", {"--config", config, "--no-dds", "--quiet", "--timings"}, tmp_.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  const std::vector<std::string> phases = {"before main", "config read", "host: action model", "host: features",
+                                           "host: simulator", "host: robot", "host: feature paths checked",
+                                           "host: the mind checked", "outputs opened", "the run",
+                                           "summary and report", "teardown", "total from main"};
+  std::size_t at = 0;
+  for (const auto& p : phases) {
+    const std::size_t found = r.err.find(p, at);
+    ASSERT_NE(found, std::string::npos) << "no phase '" << p << "' after the previous one in:\n" << r.err;
+    at = found;
+  }
+  // Every line after the first is "  WHAT  N ms"; all but before-main and
+  // the total add up to the total (to the printed rounding).
+  std::istringstream lines(r.err);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "cgda-host: timings");
+  double sum = 0, total = -1;
+  const std::regex row(R"(^  (.+?) +([0-9]+\.[0-9]) ms$)");
+  while (std::getline(lines, line)) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(line, m, row)) << line;
+    const double ms = std::stod(m[2]);
+    if (m[1] == "total from main") total = ms;
+    else if (m[1].str().rfind("before main", 0) != 0) sum += ms;
+  }
+  EXPECT_GT(total, 0);
+  EXPECT_NEAR(sum, total, 0.1 * 14);
 }
 
 // cgda-host checks its outputs before it loads or runs anything: a

@@ -117,6 +117,9 @@ class Host {
   // What the config asked for but was adjusted (e.g. gene bounds narrowed
   // to the joint limits), one message each, naming the config position.
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // Where from_config()'s time went, phase by phase in order (cgda-host
+  // --timings): {what, seconds}.
+  const std::vector<std::pair<std::string, double>>& timings() const { return timings_; }
   // What the action model was made from ("models/paint.txt" or "generalized
   // from N demonstrations").
   const std::string& model_origin() const { return model_origin_; }
@@ -165,6 +168,7 @@ class Host {
   std::vector<LoadedPlugin> loaded_;
   std::vector<std::filesystem::path> plugin_paths_;
   std::vector<std::string> warnings_;
+  std::vector<std::pair<std::string, double>> timings_;
   std::vector<std::function<void(const StepRecord&)>> observers_;
   RunReport report_;
   struct StopState;  // shared with the thread that asks to stop (atomic flag, reason)
