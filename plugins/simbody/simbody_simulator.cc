@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
 
 #include "cgda/error.h"
+#include "cgda/input_file.h"
 #include "multibody.h"
 #include "simbody_state.h"
 #include "virtual_camera.h"
@@ -109,9 +112,54 @@ SimbodySimulator::SimbodySimulator(const Config& config) : SimbodySimulator(read
 
 SimbodySimulator::SimbodySimulator(const Options& keys) : SimbodySimulator(keys.model, keys.world, keys.check_reach) {}
 
+namespace {
+
+// What makes two simulators' read-only part the same: the same URDF and
+// world files, read to the same bytes, and the same reach check.
+struct WorldKey {
+  std::filesystem::path model, world;
+  std::string model_text, world_text;
+  bool check = true;
+  auto operator<=>(const WorldKey&) const = default;
+};
+
+// The worlds built in this process, while a simulator still holds them.
+std::mutex world_cache_mutex;
+std::map<WorldKey, std::weak_ptr<const void>> world_cache;
+
+// The key of these files, or none when one of them cannot be read (then
+// the simulator is built, and fails, the usual way, with its own message).
+std::optional<WorldKey> world_key(const std::filesystem::path& model, const std::filesystem::path& world, bool check) {
+  try {
+    std::error_code ec;
+    WorldKey key{std::filesystem::weakly_canonical(model, ec), std::filesystem::weakly_canonical(world, ec),
+                 read_input(model, "the robot model", kMaxModelBytes),
+                 read_input(world, "the world file", kMaxConfigBytes), check};
+    return key;
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
 SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, const std::filesystem::path& world_file,
                                    bool check)
     : simbody_(std::make_unique<SimbodyState>()) {
+  // One world per process for the same files: the mind and the simulated
+  // robot name the same URDF and world, and share its read-only part, as
+  // clones do, instead of building and reach-checking it twice. (A world a
+  // file `extends` is taken as unchanged while the process runs.)
+  const std::optional<WorldKey> key = world_key(model_file, world_file, check);
+  if (key) {
+    std::lock_guard lock(world_cache_mutex);
+    if (auto it = world_cache.find(*key); it != world_cache.end())
+      if (auto built = it->second.lock()) {
+        shared_ = std::static_pointer_cast<const Shared>(built);
+        start_instance();
+        return;
+      }
+  }
   auto shared = std::make_shared<Shared>();
   shared->model = RobotModel::load(model_file);
   shared->world = WorldDescription::load(world_file);
@@ -199,12 +247,21 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
   shared->contact_bodies = contact.bodies.size();
   shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.robot.root_offset, contact);
   shared_ = shared;
+  start_instance();
+  if (check && world.reach) check_reach();
+  if (key) {
+    std::lock_guard lock(world_cache_mutex);
+    std::erase_if(world_cache, [](const auto& entry) { return entry.second.expired(); });
+    world_cache[*key] = shared_;
+  }
+}
+
+void SimbodySimulator::start_instance() {
   q_ = shared_->initial;
   state_ = shared_->initial_state;
   simbody_->state = shared_->multibody->default_state();
   simbody_->displacements.assign(shared_->contact_bodies, Eigen::Vector3d::Zero());
-  if (world.camera) simbody_->camera_noise = world.camera->noise_start();
-  if (check && world.reach) check_reach();
+  if (shared_->world.camera) simbody_->camera_noise = shared_->world.camera->noise_start();
 }
 
 SimbodySimulator::~SimbodySimulator() = default;

@@ -107,6 +107,7 @@ class SimbodySimulator final : public Simulator {
 
  private:
   struct Shared;
+  void start_instance();  // this instance's state, at the shared world's start
   void check_reach() const;
   void check_sights(const std::vector<Sight>& sights) const;
   void realize_contact() const;

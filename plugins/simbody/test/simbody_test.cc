@@ -357,7 +357,29 @@ TEST(SimbodyCopyState, BehavesAsACloneAndRefusesAnotherWorld) {
   }
   SimbodySimulator paint(kUrdf, kPaint), iron(kUrdf, kIron);
   EXPECT_FALSE(paint.copy_state_from(iron));
-  EXPECT_FALSE(paint.copy_state_from(SimbodySimulator(kUrdf, kPaint)));  // loaded apart: not one family
+}
+
+// The mind and the simulated robot load the same files: one world is built
+// (and reach-checked) for both, and each has a state of its own. Files that
+// read otherwise, even under the same name, make another world.
+TEST(SimbodyCopyState, SimulatorsOfTheSameFilesShareOneWorldAndNothingElse) {
+  SimbodySimulator mind(kUrdf, kPaint), robot(kUrdf, kPaint);
+  EXPECT_EQ(&mind.world(), &robot.world()) << "the same files: one world";
+  robot.sync(SensorData{0, robot.joint_names(), arm(robot, -30, -5, 60), {}, {}, {}});
+  robot.move(arm(robot, -30, -65, 60));  // a sweep across the wall
+  ASSERT_FALSE(painted(robot).empty());
+  EXPECT_TRUE(painted(mind).empty()) << "each has its own state";
+  ASSERT_TRUE(mind.copy_state_from(robot));
+  EXPECT_EQ(painted(mind), painted(robot));
+  EXPECT_EQ(mind.joint_positions(), robot.joint_positions());
+  SimbodySimulator unchecked(kUrdf, kPaint, /*check_reach=*/false);
+  EXPECT_NE(&unchecked.world(), &mind.world()) << "a world not reach-checked is not the checked one";
+  const auto file = variant(kPaint, "rewritten.toml", "noise_sigma = 12.0", "noise_sigma = 12.0");
+  SimbodySimulator before(kUrdf, file);
+  variant(kPaint, "rewritten.toml", "noise_sigma = 12.0", "noise_sigma = 0.0");
+  SimbodySimulator after(kUrdf, file);
+  EXPECT_NE(&after.world(), &before.world()) << "the file changed: another world";
+  EXPECT_FALSE(after.copy_state_from(before));
 }
 
 TEST(SimbodyPaint, InterventionsPaintCellsAndPushJoints) {
