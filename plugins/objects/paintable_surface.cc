@@ -174,9 +174,31 @@ class PaintableSurface final : public WorldObject {
     // d is affine in (col, row): one row's part once, then one column's term
     // a pixel.
     const Eigen::Vector3d r0 = r.col(0), r1 = r.col(1), r2 = r.col(2);
-    for (int row = 0; row < height_px; ++row) {
+    // Only the pixels whose rays can hit the wall: with its four corners in
+    // front of the camera, its image is the convex quadrilateral of theirs,
+    // inside their bounding box (a pixel of margin for rounding). Every
+    // pixel outside it would miss the wall in the test below anyway, so the
+    // image is the same, at the cost of the wall's pixels alone.
+    int row_begin = 0, row_end = height_px, col_begin = 0, col_end = width;
+    {
+      double lo_c = 1e300, hi_c = -1e300, lo_r = 1e300, hi_r = -1e300;
+      bool in_front = true;
+      for (const double y : {-half_w, half_w})
+        for (const double z : {-half_h, half_h}) {
+          const Eigen::Vector3d p = r.transpose() * (Eigen::Vector3d(0, y, z) - o);  // camera frame
+          if (!(p.z() > 1e-9)) in_front = false;
+          const double c = cx + fx * p.x() / p.z() - 0.5, rr = cy + fx * p.y() / p.z() - 0.5;
+          lo_c = std::min(lo_c, c), hi_c = std::max(hi_c, c), lo_r = std::min(lo_r, rr), hi_r = std::max(hi_r, rr);
+        }
+      if (in_front) {
+        const auto clamp_to = [](double v, int n) { return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(n))); };
+        col_begin = clamp_to(std::floor(lo_c) - 1, width), col_end = clamp_to(std::ceil(hi_c) + 2, width);
+        row_begin = clamp_to(std::floor(lo_r) - 1, height_px), row_end = clamp_to(std::ceil(hi_r) + 2, height_px);
+      }
+    }
+    for (int row = row_begin; row < row_end; ++row) {
       const Eigen::Vector3d row_part = ((row + 0.5 - cy) / fx) * r1 + r2;
-      for (int col = 0; col < width; ++col) {
+      for (int col = col_begin; col < col_end; ++col) {
         const Eigen::Vector3d d = ((col + 0.5 - cx) / fx) * r0 + row_part;
         if (!(std::abs(d.x()) > 1e-12)) continue;
         const double t = -o.x() / d.x();  // hit the plane x = 0, t = depth along the camera's z
