@@ -61,10 +61,9 @@ WriterId writer_id(const fdds::InstanceHandle_t& handle) {
 }
 
 std::string guid_text(const WriterId& id) {
-  std::string out;
-  for (std::size_t i = 0; i < id.size(); ++i) out += fmt::format("{}{:02x}", i == 0 || i == 12 ? "" : ".", id[i]);
   // As Fast DDS prints a GUID: prefix|entity id.
-  return out.substr(0, 35) + "|" + out.substr(35);
+  const std::span<const std::uint8_t> bytes(id);
+  return dotted_hex(bytes.first(12)) + "|" + dotted_hex(bytes.subspan(12));
 }
 
 // Matched-count bookkeeping shared by both endpoint kinds.

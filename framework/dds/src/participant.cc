@@ -172,25 +172,22 @@ void DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*, rtps:
   names_->set(prefix, info.info.m_participantName.to_string());
 }
 
-namespace {
-// A GUID prefix as Fast DDS prints one: 12 bytes in hex, dot-separated.
-std::string prefix_text(const ParticipantNames::Prefix& prefix) {
+std::string dotted_hex(std::span<const std::uint8_t> bytes) {
   std::string hex;
-  for (const auto byte : prefix) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
+  for (const auto byte : bytes) hex += fmt::format("{}{:02x}", hex.empty() ? "" : ".", byte);
   return hex;
 }
-}  // namespace
 
 std::vector<std::string> ParticipantNames::all() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> out;
-  for (const auto& [prefix, name] : names_) out.push_back(name.empty() ? prefix_text(prefix) : name);
+  for (const auto& [prefix, name] : names_) out.push_back(name.empty() ? dotted_hex(prefix) : name);
   std::sort(out.begin(), out.end());
   return out;
 }
 
 void ParticipantNames::refused(const Prefix& prefix) {
-  const std::string text = "participant " + prefix_text(prefix) + " failed DDS Security authentication";
+  const std::string text = "participant " + dotted_hex(prefix) + " failed DDS Security authentication";
   std::lock_guard lock(mutex_);
   ++refusals_;
   last_refused_ = text;

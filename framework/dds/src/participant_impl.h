@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,10 @@
 #include "cgda/dds/participant.h"
 
 namespace cgda::dds {
+
+// Bytes in hex, dot-separated, as Fast DDS prints a GUID prefix
+// ("01.0f.a3...."); a whole GUID is its prefix's, '|', its entity id's.
+std::string dotted_hex(std::span<const std::uint8_t> bytes);
 
 // The names of the participants discovered, by GUID prefix (12 bytes): a
 // reader that meets a second writer names both writers' participants.
