@@ -29,22 +29,60 @@ PluginDescription PaintedArea::describe() {
           {"painted_percent"}};
 }
 
-std::vector<double> PaintedArea::painted_cells(const Image& image) const {
+namespace {
+
+// The bounding box, grown by `margin` and cut to the frame, of the pixels
+// whose brightest channel exceeds `level`; empty when there is none.
+cv::Rect bright_region(const Image& image, int level, int margin) {
+  const int w = image.width, h = image.height;
+  int lo_x = w, hi_x = -1, lo_y = h, hi_y = -1;
+  const std::uint8_t* px = image.rgb.data();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x, px += 3)
+      if (std::max({px[0], px[1], px[2]}) > level) {
+        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+        lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+      }
+  if (hi_x < 0) return {};
+  const int x0 = std::max(0, lo_x - margin), y0 = std::max(0, lo_y - margin);
+  const int x1 = std::min(w, hi_x + 1 + margin), y1 = std::min(h, hi_y + 1 + margin);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
+std::vector<double> PaintedArea::painted_cells(const Image& image, bool whole_frame) const {
   require(image.width > 0 && image.height > 0 &&
               image.rgb.size() == static_cast<std::size_t>(image.width) * image.height * 3,
           fmt::format("painted_area: image of {} x {} pixels has {} bytes, expected width * height * 3", image.width,
                       image.height, image.rgb.size()));
   const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  // The region a wall pixel can be in. A 5 x 5 smoothing is an average, so
+  // a smoothed channel is no brighter than the brightest raw one within 2
+  // pixels: a pixel 8 levels below the threshold everywhere around cannot
+  // pass it (8 levels: room for the smoothing's fixed-point rounding). The
+  // margin holds the smoothing's reach (2) and the opening's (1), with
+  // room; the smoothing reads the pixels around the region from the frame
+  // itself (an OpenCV region of a larger image is filtered with its
+  // neighbours), so every value in it is the whole frame's.
+  const cv::Rect all(0, 0, image.width, image.height);
+  const cv::Rect region =
+      whole_frame ? all : bright_region(image, static_cast<int>(options_.brightness_threshold) - 8, 6);
   // Smooth the pixel noise away before any decision.
-  cv::Mat smooth;
-  cv::GaussianBlur(rgb, smooth, cv::Size(5, 5), 0);
-  std::vector<cv::Mat> ch;
-  cv::split(smooth, ch);
-  cv::Mat brightest;
-  cv::max(ch[0], ch[1], brightest);
-  cv::max(brightest, ch[2], brightest);
-  cv::Mat mask;
-  cv::threshold(brightest, mask, options_.brightness_threshold, 255, cv::THRESH_BINARY);
+  cv::Mat smooth = whole_frame ? cv::Mat() : cv::Mat::zeros(rgb.size(), rgb.type());
+  cv::Mat mask = cv::Mat::zeros(rgb.size(), CV_8UC1);
+  if (!region.empty()) {
+    cv::Mat smooth_region = whole_frame ? cv::Mat() : smooth(region);
+    cv::GaussianBlur(rgb(region), smooth_region, cv::Size(5, 5), 0);
+    if (whole_frame) smooth = smooth_region;
+    std::vector<cv::Mat> ch;
+    cv::split(smooth_region, ch);
+    cv::Mat brightest;
+    cv::max(ch[0], ch[1], brightest);
+    cv::max(brightest, ch[2], brightest);
+    cv::Mat mask_region = mask(region);
+    cv::threshold(brightest, mask_region, options_.brightness_threshold, 255, cv::THRESH_BINARY);
+  }
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   // Grid lines split the wall into cells: take the hull of every bright
   // pixel. The outlines of the bright regions have the same hull as all

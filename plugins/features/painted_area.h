@@ -42,7 +42,12 @@ class PaintedArea final : public Feature {
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
   // The cells (0/1, row-major) seen in an image; throws when no wall is found.
-  std::vector<double> painted_cells(const Image& image) const;
+  // The smoothing and thresholding run only on the region that can hold a
+  // wall pixel: around every pixel whose brightest channel is within 8 levels
+  // of the threshold (smoothing only averages, so no other pixel can pass
+  // it). `whole_frame` runs them on every pixel instead: the same cells,
+  // for the test that says so.
+  std::vector<double> painted_cells(const Image& image, bool whole_frame = false) const;
 
  private:
   PaintedAreaOptions options_;

@@ -61,6 +61,9 @@ void expect_camera_path_agrees(sim::SimbodySimulator& sim, std::uint32_t seed) {
     WorldEstimate world;
     feature.extract(seen, std::span<double>(&percent, 1), world);
     EXPECT_DOUBLE_EQ(percent, painted) << "trial " << trial;
+    // Working on the wall's region alone sees what the whole frame shows.
+    EXPECT_EQ(feature.painted_cells(*seen.image), feature.painted_cells(*seen.image, /*whole_frame=*/true))
+        << "trial " << trial;
     ASSERT_EQ(world["painted_cells"].size(), 64u);
     const auto wall = sim.object_state("wall");
     for (int c = 0; c < 64; ++c)
