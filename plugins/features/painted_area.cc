@@ -69,12 +69,11 @@ std::vector<double> PaintedArea::painted_cells(const Image& image, bool whole_fr
   const cv::Rect region =
       whole_frame ? all : bright_region(image, static_cast<int>(options_.brightness_threshold) - 8, 6);
   // Smooth the pixel noise away before any decision.
-  cv::Mat smooth = whole_frame ? cv::Mat() : cv::Mat::zeros(rgb.size(), rgb.type());
+  cv::Mat smooth = cv::Mat::zeros(rgb.size(), rgb.type());
   cv::Mat mask = cv::Mat::zeros(rgb.size(), CV_8UC1);
   if (!region.empty()) {
-    cv::Mat smooth_region = whole_frame ? cv::Mat() : smooth(region);
+    cv::Mat smooth_region = smooth(region);
     cv::GaussianBlur(rgb(region), smooth_region, cv::Size(5, 5), 0);
-    if (whole_frame) smooth = smooth_region;
     std::vector<cv::Mat> ch;
     cv::split(smooth_region, ch);
     cv::Mat brightest;
