@@ -21,12 +21,6 @@ if(CGDA_BUILD_TESTS)
     cgda_plugin_simbody)  # its worlds are made of object plugins
 endif()
 
-if(CGDA_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(features_bench bench/features_bench.cc)
-  target_link_libraries(features_bench PRIVATE cgda_features_core cgda_simbody_core cgda_warnings benchmark::benchmark)
-  target_compile_definitions(features_bench PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(features_bench cgda_plugin_simbody)  # its world is made of object plugins
-  # Benchmarks are for developers, not tools: build/bench/, not bin/.
-  set_target_properties(features_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-endif()
+# Its world is made of object plugins.
+cgda_add_benchmark(features_bench SOURCES bench/features_bench.cc LIBS cgda_features_core cgda_simbody_core
+                   DEPENDS cgda_plugin_simbody)

@@ -65,12 +65,4 @@ if(CGDA_BUILD_TESTS)
   add_dependencies(simbody_test cgda_plugin_simbody)
 endif()
 
-if(CGDA_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(simbody_bench bench/simbody_bench.cc)
-  target_link_libraries(simbody_bench PRIVATE cgda_simbody_core cgda_warnings benchmark::benchmark)
-  target_compile_definitions(simbody_bench PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(simbody_bench cgda_plugin_simbody)
-  # Benchmarks are for developers, not tools: build/bench/, not bin/.
-  set_target_properties(simbody_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-endif()
+cgda_add_benchmark(simbody_bench SOURCES bench/simbody_bench.cc LIBS cgda_simbody_core DEPENDS cgda_plugin_simbody)
