@@ -52,6 +52,7 @@ endforeach()
 
 add_subdirectory(plot)
 add_subdirectory(experiment)
+add_subdirectory(view)
 if(TARGET cgda-experiment)
   target_link_libraries(cgda-experiment PRIVATE cgda_experiment)
 endif()

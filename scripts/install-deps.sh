@@ -16,6 +16,8 @@ packages=(
   # scripts/fuzz.sh: clang++ and libFuzzer with its sanitizer runtimes
   # (libclang_rt.fuzzer and .asan are in libclang-rt-14-dev).
   clang clang-14 libclang-rt-14-dev
+  # cgda-view: three.js for its page, and Chromium that tests the page.
+  libjs-three chromium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -5,7 +5,7 @@
 // Hunt–Crossley dissipation), so the force is physical, not a lookup.
 //
 // State: one value, how far the board was raised [m] along the root's z
-// (intervention move_board, world estimate "board_offset_m"). Not drawn:
+// (intervention move_board, world estimate "board_offset_m"). Not drawn for the camera (cgda-view shows it as the default square of WorldObject::shapes):
 // an unbounded plane would fill the image.
 #include <cmath>
 

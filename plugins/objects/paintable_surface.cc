@@ -220,6 +220,24 @@ class PaintableSurface final : public WorldObject {
     }
   }
 
+  // One cells shape on the wall plane: its x runs along the rows from the
+  // robot's left end (-y here), its y down the wall (-z), so that cell
+  // (row, col) is state[row * cols + col] as in the estimate's order.
+  void shapes(std::span<const double> state, std::vector<SceneShape>& out) const override {
+    SceneShape s;
+    s.kind = SceneShape::Kind::cells;
+    Eigen::Matrix3d axes;
+    axes.col(0) = -Eigen::Vector3d::UnitY(), axes.col(1) = -Eigen::Vector3d::UnitZ(), axes.col(2) = Eigen::Vector3d::UnitX();
+    s.pose.linear() = axes;
+    s.half_extents = Eigen::Vector3d(width_m() / 2, height_m() / 2, 0);
+    s.rows = rows_, s.cols = cols_;
+    s.on.reserve(state.size());
+    for (double v : state) s.on.push_back(v > 0.5 ? 1 : 0);
+    s.rgb = {kWall[0] / 255.0, kWall[1] / 255.0, kWall[2] / 255.0};
+    s.on_rgb = {kPaint[0] / 255.0, kPaint[1] / 255.0, kPaint[2] / 255.0};
+    out.push_back(std::move(s));
+  }
+
   void estimate(std::span<const double> state, WorldEstimate& out) const override {
     out["painted_cells"].assign(state.begin(), state.end());
   }

@@ -55,6 +55,15 @@ class RigidBox final : public WorldObject {
   }
 
   std::vector<ContactSurface> contact_surfaces() const override { return {box_}; }
+  // The viewer draws it in its camera colour.
+  void shapes(std::span<const double>, std::vector<SceneShape>& out) const override {
+    SceneShape s;
+    s.kind = SceneShape::Kind::box;
+    s.pose = box_.pose;
+    s.half_extents = box_.half_extents_m;
+    for (int k = 0; k < 3; ++k) s.rgb[static_cast<std::size_t>(k)] = colour_[k] / 255.0;
+    out.push_back(std::move(s));
+  }
 
   // Per pixel, the ray's entry into the box (slab method, object frame).
   void draw(const CameraView& camera, std::span<const double>, Image& image,

@@ -67,6 +67,9 @@ class SimbodySimulator final : public Simulator {
   // push_joint {joint, delta_deg}; any other is passed to the objects that
   // take it (`object = "name"` picks one of them).
   void intervene(const std::string& what, const Config& params) override;
+  // The links as capsules along the URDF chain, the objects' shapes where
+  // the state has them, the camera (simbody_scene.cc).
+  Scene scene() const override;
   std::unique_ptr<Simulator> clone() const override;
   bool copy_state_from(const Simulator& other) override;  // another SimbodySimulator of the same model and world
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cgda/plugin.h"
+#include "cgda/scene.h"
 #include "cgda/sensors.h"
 
 namespace cgda {
@@ -62,6 +63,15 @@ class Simulator {
   // moving the board, pushing a joint). `what` names the intervention and
   // `params` holds its keys; unknown names are a cgda::Error.
   virtual void intervene(const std::string& what, const Config& params) = 0;
+
+  // What a viewer draws of this state (cgda/scene.h): the robot's links,
+  // the tool point, the world's objects and camera. The default gives the
+  // joints alone: a simulator that draws nothing.
+  virtual Scene scene() const {
+    Scene s;
+    s.joints = joint_positions();
+    return s;
+  }
 
   virtual std::unique_ptr<Simulator> clone() const = 0;
   // Makes this simulator's state (joints, world) equal to `other`'s, reusing

@@ -23,12 +23,14 @@
 
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "cgda/config.h"
 #include "cgda/plugin.h"
+#include "cgda/scene.h"
 #include "cgda/sensors.h"
 
 namespace cgda {
@@ -101,6 +103,32 @@ class WorldObject {
   virtual void draw(const CameraView& camera, std::span<const double> state, Image& image,
                     std::vector<double>& depth_m) const {
     (void)camera, (void)state, (void)image, (void)depth_m;
+  }
+
+  // What a viewer draws of the object in this state (cgda/scene.h), in
+  // the object's frame, displacement() not applied: the simulator places
+  // the shapes as it places the contact shapes. The default draws the
+  // contact shapes: a box or a sphere as it is, a half-space as a square
+  // of 1 m on its plane (a board's top). Override to show state (painted
+  // cells) or shapes the physics does not need.
+  virtual void shapes(std::span<const double> state, std::vector<SceneShape>& out) const {
+    (void)state;
+    for (const ContactSurface& c : contact_surfaces()) {
+      SceneShape s;
+      s.pose = c.pose;
+      switch (c.shape) {
+        case ContactSurface::Shape::box:
+          s.kind = SceneShape::Kind::box, s.half_extents = c.half_extents_m;
+          break;
+        case ContactSurface::Shape::sphere:
+          s.kind = SceneShape::Kind::sphere, s.radius = c.radius_m;
+          break;
+        case ContactSurface::Shape::half_space:
+          s.kind = SceneShape::Kind::plane, s.half_extents = Eigen::Vector3d(0.5, 0.5, 0);
+          break;
+      }
+      out.push_back(std::move(s));
+    }
   }
 
   // World estimates of the state by name (e.g. "painted_cells"), what a

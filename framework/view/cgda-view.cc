@@ -1,0 +1,122 @@
+// cgda-view: a run in the browser (docs/viewer.md). Replays a report's moves
+// in the config's mental simulation and serves the page that draws them on
+// 127.0.0.1, or writes one frame as a PNG (--snapshot).
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cgda/atomic_file.h"
+#include "cgda/error.h"
+#include "cgda/host.h"
+#include "cgda/input_file.h"
+#include "cli.h"
+#include "replay.h"
+#include "server.h"
+#include "signal_stop.h"
+#include "snapshot.h"
+
+namespace {
+
+constexpr int kFailed = 1;
+
+bool is_loopback(const std::string& address) {
+  return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost";
+}
+
+std::filesystem::path first_folder(std::initializer_list<const char*> candidates) {
+  for (const char* c : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(c, ec)) return c;
+  }
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Replays a finished run (cgda-host --report) in the config's mental simulation and shows it in a "
+               "browser: the arm, the world's objects, the camera image, the action goal by goal. Serves on "
+               "127.0.0.1 only unless --address says otherwise. With --snapshot, writes one frame as a PNG and "
+               "exits."};
+  cgda::cli::setup(app, "cgda-view");
+  std::string config, report, snapshot, address = "127.0.0.1", web_root, three_root;
+  int port = 8765, frame = -1, frames_per_move = 8, width = 960, height = 720;
+  app.add_option("--config", config, "The config the run was made with (e.g. configs/paint.toml)")->required();
+  app.add_option("--report", report, "The run's report (cgda-host --report FILE)")->required();
+  app.add_option("--port", port, "TCP port of the page (0: any free port, printed)")->check(CLI::Range(0, 65535));
+  app.add_option("--address", address,
+                 "Address to listen on; anything but a loopback address lets other machines see the run (warned)");
+  app.add_option("--snapshot", snapshot, "Write one frame as a PNG to this file and exit (no server)");
+  app.add_option("--frame", frame, "The frame --snapshot draws (default: the last)")->check(CLI::Range(0, 1 << 30));
+  app.add_option("--size", width, "--snapshot's width in pixels (height: 3/4 of it)")->check(CLI::Range(160, 4096));
+  app.add_option("--frames-per-move", frames_per_move, "Frames along each move")->check(CLI::Range(1, 100));
+  app.add_option("--web-root", web_root, "The page's files (default: the installed or the source tree's)");
+  app.add_option("--three-root", three_root, "Three.js (default: Debian's libjs-three, /usr/share/javascript/three)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  height = width * 3 / 4;
+
+  try {
+    cgda::cli::SignalStop signals("cgda-view", "stopping");
+    const cgda::Host host = cgda::Host::from_config(config);
+    const nlohmann::json run = cgda::view::read_report(report);
+    cgda::view::ReplayOptions replay_options;
+    replay_options.frames_per_move = frames_per_move;
+    replay_options.camera_images = snapshot.empty();
+    std::cerr << fmt::format("cgda-view: replaying {} moves of {} in the mind\n", run["steps"].size(),
+                             host.action_name());
+    const cgda::view::Replay replay = cgda::view::build_replay(host, run, report, replay_options);
+    for (const std::string& w : replay.warnings) std::cerr << "cgda-view: warning: " << w << "\n";
+
+    if (!snapshot.empty()) {
+      cgda::check_not_an_input(snapshot, cgda::inputs_read(), "--snapshot");
+      const auto png = cgda::view::snapshot_png(replay, {width, height, frame});
+      cgda::write_file_atomically(snapshot, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      std::cerr << fmt::format("cgda-view: wrote {} ({}x{})\n", snapshot, width, height);
+      return 0;
+    }
+
+    cgda::view::ServerOptions options;
+    options.address = address;
+    options.port = static_cast<std::uint16_t>(port);
+    options.web_root = !web_root.empty() ? std::filesystem::path(web_root)
+                                         : first_folder({CGDA_VIEW_SOURCE_WEB, CGDA_VIEW_INSTALLED_WEB});
+    options.three_root = !three_root.empty() ? std::filesystem::path(three_root)
+                                             : first_folder({"/usr/share/javascript/three"});
+    if (options.web_root.empty() || !std::filesystem::exists(options.web_root / "index.html"))
+      throw cgda::Error("the page's files (index.html) are found neither installed nor in the source tree: give "
+                        "--web-root");
+    if (options.three_root.empty() || !std::filesystem::exists(options.three_root / "build" / "three.module.js"))
+      throw cgda::Error("three.js is not installed (Debian's libjs-three, scripts/install-deps.sh): give --three-root");
+    if (!is_loopback(address))
+      std::cerr << fmt::format("cgda-view: warning: listening on {}: other machines can see this run\n", address);
+
+    const std::string session = nlohmann::json{{"mode", "replay"}}.dump();
+    const std::string document = replay.document.dump();
+    cgda::view::Server server(options, [&](const std::string& name) -> std::optional<cgda::view::Response> {
+      if (name == "session") return cgda::view::Response{200, "application/json", session};
+      if (name == "replay") return cgda::view::Response{200, "application/json", document};
+      if (name.rfind("camera/", 0) == 0 && name.size() > 11 && name.ends_with(".png")) {
+        const std::string digits = name.substr(7, name.size() - 11);
+        if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos)
+          return std::nullopt;
+        const std::size_t k = std::stoul(digits);
+        if (k >= replay.camera_png.size() || replay.camera_png[k].empty()) return std::nullopt;
+        return cgda::view::Response{200, "image/png", replay.camera_png[k]};
+      }
+      return std::nullopt;
+    });
+    signals.on_stop([&](const std::string&) { server.stop(); });
+    std::cout << "cgda-view: serving " << server.url() << " (Ctrl-C stops)" << std::endl;
+    server.run();
+    return signals.signal() != 0 ? 128 + signals.signal() : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cgda-view: error: " << e.what() << "\n";
+    return kFailed;
+  }
+}

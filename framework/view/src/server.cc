@@ -1,0 +1,217 @@
+#include "server.h"
+
+#include <sys/socket.h>
+#include <sys/time.h>
+
+#include <condition_variable>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <utility>  // before Boost.Asio 1.74, which uses std::exchange without it
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <fmt/format.h>
+
+#include "cgda/error.h"
+
+namespace cgda::view {
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+using tcp = asio::ip::tcp;
+
+constexpr std::uintmax_t kMaxFileBytes = 16u << 20;
+constexpr int kIdleSeconds = 20;  // a connection that sends nothing for this long is closed
+
+// The file under `root` that `relative` names, or nullopt when it is not a
+// regular file inside root (no "..", no way out by a link).
+std::optional<std::filesystem::path> file_under(const std::filesystem::path& root, const std::string& relative) {
+  if (root.empty() || relative.find("..") != std::string::npos || relative.find('\\') != std::string::npos ||
+      relative.find('%') != std::string::npos)
+    return std::nullopt;
+  std::error_code ec;
+  const auto base = std::filesystem::canonical(root, ec);
+  if (ec) return std::nullopt;
+  const auto file = std::filesystem::canonical(base / relative, ec);
+  if (ec || !std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  const std::string b = base.string() + "/", f = file.string();
+  if (f.compare(0, b.size(), b) != 0) {
+    // Debian's libjs-three links its files into its own folder tree: a link
+    // is taken when it stays in /usr/share/javascript.
+    if (f.rfind("/usr/share/javascript/", 0) != 0) return std::nullopt;
+  }
+  if (std::filesystem::file_size(file, ec) > kMaxFileBytes) return std::nullopt;
+  return file;
+}
+
+std::string read_all(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+std::string content_type_of(const std::filesystem::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".json") return "application/json";
+  if (ext == ".png") return "image/png";
+  if (ext == ".svg") return "image/svg+xml";
+  return "application/octet-stream";
+}
+
+struct Server::Impl {
+  ServerOptions options;
+  std::function<std::optional<Response>(const std::string&)> api;
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  std::uint16_t port = 0;
+  std::mutex mutex;
+  std::condition_variable idle;
+  int connections = 0;
+
+  bool host_allowed(const std::string& host) const {
+    const std::string p = std::to_string(port);
+    return host == options.address + ":" + p || host == "localhost:" + p || host == "127.0.0.1:" + p;
+  }
+  bool origin_allowed(const std::string& origin) const {
+    const std::string p = std::to_string(port);
+    return origin == "http://" + options.address + ":" + p || origin == "http://localhost:" + p ||
+           origin == "http://127.0.0.1:" + p;
+  }
+
+  Response answer(const http::request<http::string_body>& req) const {
+    if (req.method() != http::verb::get && req.method() != http::verb::head)
+      return {405, "text/plain", "only GET and HEAD\n"};
+    const std::string host(req[http::field::host]);
+    if (!host_allowed(host)) return {403, "text/plain", "this viewer answers only for its own address\n"};
+    if (req.count(http::field::origin) && !origin_allowed(std::string(req[http::field::origin])))
+      return {403, "text/plain", "requests from other origins are refused\n"};
+    std::string target(req.target());
+    if (const auto q = target.find('?'); q != std::string::npos) target.resize(q);
+    if (target.rfind("/api/", 0) == 0) {
+      if (auto r = api(target.substr(5))) return *r;
+      return {404, "text/plain", "no such data\n"};
+    }
+    std::optional<std::filesystem::path> file;
+    if (target == "/" || target == "/index.html") file = file_under(options.web_root, "index.html");
+    else if (target.rfind("/three/", 0) == 0) file = file_under(options.three_root, target.substr(7));
+    else if (target.size() > 1) file = file_under(options.web_root, target.substr(1));
+    if (!file) return {404, "text/plain", "not found\n"};
+    return {200, content_type_of(*file), read_all(*file)};
+  }
+
+  void serve(tcp::socket socket) {
+    try {
+      timeval tv{kIdleSeconds, 0};
+      setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+      setsockopt(socket.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+      beast::flat_buffer buffer;
+      for (;;) {
+        http::request_parser<http::string_body> parser;
+        parser.header_limit(16 * 1024);
+        parser.body_limit(64 * 1024);
+        beast::error_code ec;
+        http::read(socket, buffer, parser, ec);
+        if (ec) break;
+        const auto& req = parser.get();
+        const Response r = answer(req);
+        http::response<http::string_body> res{static_cast<http::status>(r.status), req.version()};
+        res.set(http::field::server, "cgda-view");
+        res.set(http::field::content_type, r.content_type);
+        res.set(http::field::cache_control, "no-store");
+        res.set("X-Content-Type-Options", "nosniff");
+        res.set("Content-Security-Policy",
+                "default-src 'self'; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'");
+        res.keep_alive(req.keep_alive());
+        if (req.method() == http::verb::head) {
+          res.content_length(r.body.size());
+        } else {
+          res.body() = r.body;
+          res.prepare_payload();
+        }
+        http::write(socket, res, ec);
+        if (ec || !res.keep_alive()) break;
+      }
+      beast::error_code ignored;
+      socket.shutdown(tcp::socket::shutdown_both, ignored);
+    } catch (...) {
+      // A connection's failure ends that connection only.
+    }
+    std::lock_guard lock(mutex);
+    --connections;
+    idle.notify_all();
+  }
+
+  void accept_next() {
+    acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
+      if (ec) return;  // closed by stop()
+      {
+        std::lock_guard lock(mutex);
+        if (connections >= options.max_connections) {
+          beast::error_code ignored;
+          socket.close(ignored);
+          accept_next();
+          return;
+        }
+        ++connections;
+      }
+      std::thread([this, s = std::move(socket)]() mutable { serve(std::move(s)); }).detach();
+      accept_next();
+    });
+  }
+};
+
+Server::Server(ServerOptions options, std::function<std::optional<Response>(const std::string&)> api)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  impl_->api = std::move(api);
+  beast::error_code ec;
+  const auto address = asio::ip::make_address(impl_->options.address, ec);
+  if (ec) throw Error(fmt::format("--address '{}': not an IP address", impl_->options.address));
+  const tcp::endpoint endpoint(address, impl_->options.port);
+  impl_->acceptor.open(endpoint.protocol(), ec);
+  if (!ec) impl_->acceptor.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) impl_->acceptor.bind(endpoint, ec);
+  if (!ec) impl_->acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec)
+    throw Error(fmt::format("cannot listen on {}:{}: {} (--port picks another port; 0 takes any free one)",
+                            impl_->options.address, impl_->options.port, ec.message()));
+  impl_->port = impl_->acceptor.local_endpoint().port();
+}
+
+Server::~Server() {
+  stop();
+  std::unique_lock lock(impl_->mutex);
+  impl_->idle.wait_for(lock, std::chrono::seconds(kIdleSeconds + 5), [&] { return impl_->connections == 0; });
+}
+
+std::uint16_t Server::port() const { return impl_->port; }
+std::string Server::url() const {
+  const std::string host = impl_->options.address.find(':') != std::string::npos ? "[" + impl_->options.address + "]"
+                                                                                   : impl_->options.address;
+  return fmt::format("http://{}:{}/", host, impl_->port);
+}
+
+void Server::run() {
+  impl_->accept_next();
+  impl_->io.run();
+}
+
+void Server::stop() {
+  asio::post(impl_->io, [this] {
+    beast::error_code ignored;
+    impl_->acceptor.close(ignored);
+    impl_->io.stop();
+  });
+}
+
+}  // namespace cgda::view

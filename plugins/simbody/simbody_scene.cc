@@ -1,0 +1,66 @@
+// SimbodySimulator::scene(): what cgda-view draws of the mental state. The
+// links come from the URDF's joint origins (TEO's model has no <visual>
+// geometry): a capsule from each joint to the next, so what is drawn is the
+// same chain the tool's path is computed on.
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "simbody_simulator.h"
+#include "simbody_state.h"
+
+namespace cgda::sim {
+namespace {
+
+// Joints closer than this to their parent's frame draw no segment (TEO's
+// wrist joints share one origin).
+constexpr double kShortestLink = 1e-3;  // [m]
+constexpr double kLinkRadius = 0.025;   // [m]
+
+}  // namespace
+
+Scene SimbodySimulator::scene() const {
+  const RobotModel& model = shared_->model;
+  const WorldDescription& world = shared_->world;
+  Scene s;
+  s.joints = q_;
+  s.tool = tool_position();
+
+  // Link poses in the root frame, parents first (the model's joint order).
+  std::vector<Eigen::Isometry3d> link_pose(model.links().size(), Eigen::Isometry3d::Identity());
+  link_pose[0] = Eigen::Translation3d(world.robot.root_offset);
+  for (const ModelJoint& j : model.joints()) {
+    const int parent = model.link_index(j.parent_link, "scene"), child = model.link_index(j.child_link, "scene");
+    Eigen::Isometry3d pose = link_pose[static_cast<std::size_t>(parent)] * j.origin;
+    if (j.movable) pose.rotate(Eigen::AngleAxisd(q_[static_cast<std::size_t>(j.index)], j.axis));
+    link_pose[static_cast<std::size_t>(child)] = pose;
+    const Eigen::Vector3d a = link_pose[static_cast<std::size_t>(parent)].translation(), b = pose.translation();
+    if ((b - a).norm() >= kShortestLink) s.links.push_back({j.child_link, a, b, kLinkRadius});
+  }
+  // The tool: from its link's origin to the tool point.
+  const Eigen::Vector3d tool_link = link_pose[static_cast<std::size_t>(shared_->tool_link)].translation();
+  if ((s.tool - tool_link).norm() >= kShortestLink) s.links.push_back({"tool", tool_link, s.tool, kLinkRadius * 0.6});
+
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
+    const ObjectSlot& o = shared_->objects[k];
+    const std::span<const double> state = state_of(k);
+    SceneObject obj;
+    obj.name = o.entry->name;
+    obj.type = o.entry->type;
+    o.entry->object->shapes(state, obj.shapes);
+    const Eigen::Isometry3d root_from_object =
+        o.on_link ? o.chain.pose(q_)
+                  : Eigen::Translation3d(o.entry->object->displacement(state)) * o.entry->pose;
+    for (SceneShape& shape : obj.shapes) shape.pose = root_from_object * shape.pose;
+    s.objects.push_back(std::move(obj));
+  }
+
+  if (world.camera) {
+    const CameraView v = world.camera->view(Eigen::Isometry3d::Identity());
+    s.has_camera = true;
+    s.camera = {v.width, v.height, v.fx, v.cx, v.cy, v.camera_to_object};
+  }
+  return s;
+}
+
+}  // namespace cgda::sim
