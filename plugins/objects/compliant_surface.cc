@@ -5,8 +5,9 @@
 // Hunt–Crossley dissipation), so the force is physical, not a lookup.
 //
 // State: one value, how far the board was raised [m] along the root's z
-// (intervention move_board, world estimate "board_offset_m"). Not drawn for the camera (cgda-view shows it as the default square of WorldObject::shapes):
-// an unbounded plane would fill the image.
+// (intervention move_board, world estimate "board_offset_m"). Not drawn for
+// the camera: an unbounded plane would fill the image (cgda-view shows the
+// default square of WorldObject::shapes).
 #include <cmath>
 
 #include <fmt/format.h>

@@ -41,6 +41,7 @@ Scene SimbodySimulator::scene() const {
   const Eigen::Vector3d tool_link = link_pose[static_cast<std::size_t>(shared_->tool_link)].translation();
   if ((s.tool - tool_link).norm() >= kShortestLink) s.links.push_back({"tool", tool_link, s.tool, kLinkRadius * 0.6});
 
+  const Eigen::Vector3d tool_start = shared_->tool_chain.position(shared_->initial);
   for (std::size_t k = 0; k < shared_->objects.size(); ++k) {
     const ObjectSlot& o = shared_->objects[k];
     const std::span<const double> state = state_of(k);
@@ -51,7 +52,15 @@ Scene SimbodySimulator::scene() const {
     const Eigen::Isometry3d root_from_object =
         o.on_link ? o.chain.pose(q_)
                   : Eigen::Translation3d(o.entry->object->displacement(state)) * o.entry->pose;
-    for (SceneShape& shape : obj.shapes) shape.pose = root_from_object * shape.pose;
+    for (SceneShape& shape : obj.shapes) {
+      shape.pose = root_from_object * shape.pose;
+      // A plane stands for an unbounded surface (a board's top): its patch
+      // is drawn where the tool works, under the tool's start.
+      if (shape.kind == SceneShape::Kind::plane) {
+        const Eigen::Vector3d n = shape.pose.linear().col(2), at = shape.pose.translation();
+        shape.pose.translation() = tool_start - n * n.dot(tool_start - at);
+      }
+    }
     s.objects.push_back(std::move(obj));
   }
 

@@ -462,10 +462,10 @@ TEST(ConfigReference, HoldsEveryReferencePluginsDeclaredKeys) {
 }
 
 // Every tool: framework/apps/*.cc, framework/dds/apps/*.cc, framework/dds/bench/*.cc,
-// and the tools a plugin ships (plugins/simbody/probe/*.cc).
+// framework/view/*.cc, and the tools a plugin ships (plugins/simbody/probe/*.cc).
 std::vector<std::string> tools() {
   std::vector<std::string> out;
-  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench", "plugins/simbody/probe"}) {
+  for (const char* dir : {"framework/apps", "framework/dds/apps", "framework/dds/bench", "framework/view", "plugins/simbody/probe"}) {
     if (!fs::is_directory(kRepo / dir)) continue;
     for (const auto& e : fs::directory_iterator(kRepo / dir))
       if (e.path().extension() == ".cc") out.push_back(e.path().stem().string());

@@ -9,6 +9,9 @@ import { OrbitControls } from '/three/examples/jsm/controls/OrbitControls.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
+// ?bare=1: the 3D view alone at the page's top left, nothing over it (the
+// screenshot test compares it with the world camera's own image).
+if (params.get('bare') === '1') document.body.classList.add('bare');
 
 // ---------------------------------------------------------------- state ----
 
