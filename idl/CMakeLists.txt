@@ -7,7 +7,7 @@ find_program(CGDA_FASTDDSGEN fastddsgen REQUIRED)
 
 set(CGDA_IDL_NAMES
   stamp joint_state joint_command wrench image feature_vector
-  execution_progress run_summary action_model emergency_stop
+  execution_progress run_summary action_model emergency_stop world_state move_target
   # ROS 2 standard messages (type names <package>::msg::dds_::<Type>_)
   ros2_builtin_interfaces ros2_std_msgs ros2_geometry_msgs ros2_sensor_msgs
   ros2_trajectory_msgs)

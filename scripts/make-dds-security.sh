@@ -12,7 +12,8 @@
 #                                         host, world, tool, operator
 # DIR/NAME.permissions.xml, .p7s          what NAME may publish and subscribe:
 #   host   publishes commands (*/*/command) and cgda/* (progress, summary, model, features)
-#   world  publishes joint states, wrenches and camera images (*/*/state, */*/wrench, */*/rgb)
+#   world  publishes joint states, wrenches, camera images and its drawable state
+#          (*/*/state, */*/wrench, */*/rgb, */world)
 #   tool   publishes nothing; host, world and tool may subscribe to every topic
 #   operator  publishes the e-stop (*/estop, cgda-estop --identity operator) and
 #          subscribes to nothing: it can stop the arm, never move it or read it
@@ -208,7 +209,7 @@ EOF
 }
 
 host_topics='*/*/command */estop cgda/* rt/cgda/*'
-world_topics='*/*/state */*/wrench */*/rgb'
+world_topics='*/*/state */*/wrench */*/rgb */world'
 
 make_ca "$dir" "cgda test CA"
 write_governance "$dir"

@@ -470,6 +470,15 @@ int main(int argc, char** argv) {
       signals->on_stop(nullptr);
       return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
     }
+    host->move_observers().push_back([&dds, &host](std::uint32_t move, const cgda::Move& target) {
+      if (dds.failed) return;
+      try {
+        dds.publisher->publish_target(move, target, host->genes().joint_names());
+      } catch (const std::exception& e) {
+        dds.failed = true;
+        std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
+      }
+    });
     host->observers().push_back([&dds](const cgda::StepRecord& step) {
       if (dds.failed) return;
       try {

@@ -304,7 +304,10 @@ Host Host::from_config(Config config, const HostOptions& options) {
   host.simulator_ = make_plugin<Simulator>(loader, sim_table, host.loaded_);
   mark("simulator");
   const Config robot_table = config.section("robot");
-  host.robot_ = make_plugin<Robot>(loader, robot_table, host.loaded_);
+  if (options.mind_only)
+    config.mark_read("robot");
+  else
+    host.robot_ = make_plugin<Robot>(loader, robot_table, host.loaded_);
   mark("robot");
 
   host.genes_ = at_key(config, "genes", [&] { return GeneMap(config.section("genes"), host.simulator_->joint_names()); });
@@ -316,7 +319,7 @@ Host Host::from_config(Config config, const HostOptions& options) {
     host.warnings_.push_back(fmt::format("{}: {}", config.where("genes"), w));
   // The robot may order (or name a subset of) the same joints differently.
   const auto& sim_joints = host.simulator_->joint_names();
-  for (const auto& joint : host.robot_->joint_names()) {
+  for (const auto& joint : host.robot_ ? host.robot_->joint_names() : sim_joints) {
     auto it = std::find(sim_joints.begin(), sim_joints.end(), joint);
     if (it == sim_joints.end())
       robot_table.fail("plugin", fmt::format("the robot has joint '{}', which the simulator does not know; simulator "
@@ -330,7 +333,8 @@ Host Host::from_config(Config config, const HostOptions& options) {
   // senses. And the ports: what each feature reads must be there, in the
   // robot's perception and, on the feature path, in the mental simulator.
   const auto sim_names = host.simulator_->feature_names();
-  const SensorRequest robot_gives = host.robot_->provides();
+  // Without a robot (mind_only), what a simulated one would give.
+  const SensorRequest robot_gives = host.robot_ ? host.robot_->provides() : SensorRequest{true, true, false};
   const SensorRequest mind_gives = host.simulator_->provides();
   int first = 0;
   for (std::size_t i = 0; i < feature_tables.size(); ++i) {

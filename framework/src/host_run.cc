@@ -72,7 +72,7 @@ void Host::request_stop(const std::string& reason) noexcept {
   } catch (...) {
     stop_->requested.store(true);  // no memory for the reason: stop all the same
   }
-  robot_->hold();
+  if (robot_) robot_->hold();  // none in a host of the mind only
 }
 
 bool Host::stop_requested() const { return stop_->requested.load(); }
@@ -103,6 +103,7 @@ void Host::finish_report() {
 }
 
 RunReport Host::run() {
+  require(robot_ != nullptr, "this host was built for the mind only (HostOptions::mind_only): it has no robot to run");
   report_ = RunReport{};
   RunReport& report = report_;
   report.action = action_;
@@ -156,7 +157,9 @@ RunReport Host::run() {
     check_stop();  // no motion once a stop was asked for
     // The host's move number goes with the move (cgda/robot.h): the robot
     // side's count, its interventions and its log follow it.
-    robot_->execute(robot_target, static_cast<std::uint32_t>(report.steps.size() + 1));
+    const auto move_number = static_cast<std::uint32_t>(report.steps.size() + 1);
+    for (const auto& observer : move_observers_) observer(move_number, move);
+    robot_->execute(robot_target, move_number);
     // RIT (docs/algorithms.md §7): from the end of one motor execution to the start of the
     // next; the motion itself is excluded, perception and planning are not.
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();

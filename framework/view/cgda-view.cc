@@ -1,6 +1,7 @@
 // cgda-view: a run in the browser (docs/viewer.md). Replays a report's moves
-// in the config's mental simulation and serves the page that draws them on
-// 127.0.0.1, or writes one frame as a PNG (--snapshot).
+// in the config's mental simulation, or follows a run over DDS (--live), and
+// serves the page that draws them on 127.0.0.1, or writes one frame of a
+// replay as a PNG (--snapshot).
 #include <iostream>
 #include <optional>
 #include <string>
@@ -12,10 +13,12 @@
 #include "cgda/host.h"
 #include "cgda/input_file.h"
 #include "cli.h"
+#include "live.h"
 #include "replay.h"
 #include "server.h"
 #include "signal_stop.h"
 #include "snapshot.h"
+#include "tool_participant.h"
 
 namespace {
 
@@ -36,15 +39,25 @@ std::filesystem::path first_folder(std::initializer_list<const char*> candidates
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Replays a finished run (cgda-host --report) in the config's mental simulation and shows it in a "
-               "browser: the arm, the world's objects, the camera image, the action goal by goal. Serves on "
-               "127.0.0.1 only unless --address says otherwise. With --snapshot, writes one frame as a PNG and "
-               "exits."};
+  CLI::App app{"Shows a run in a browser: the arm, the world's objects, the camera image, the action goal by goal. "
+               "--report replays a finished run (cgda-host --report) in the config's mental simulation; --live "
+               "follows one over DDS as it goes, reading only. Serves on 127.0.0.1 only unless --address says "
+               "otherwise. With --snapshot, writes one frame of a replay as a PNG and exits."};
   cgda::cli::setup(app, "cgda-view");
   std::string config, report, snapshot, address = "127.0.0.1", web_root, three_root;
   int port = 8765, frame = -1, frames_per_move = 8, width = 960, height = 720;
   app.add_option("--config", config, "The config the run was made with (e.g. configs/paint.toml)")->required();
-  app.add_option("--report", report, "The run's report (cgda-host --report FILE)")->required();
+  bool live = false;
+  std::optional<int> domain;
+  std::string security_dir, identity;
+  auto* report_option = app.add_option("--report", report, "The run's report (cgda-host --report FILE): replay it");
+  auto* live_option = app.add_flag("--live", live,
+                                   "Follow a run over DDS as it goes: the robot's joint states, the world's state, the "
+                                   "camera, the host's progress and chosen moves (read only)");
+  report_option->excludes(live_option);
+  app.add_option("--domain", domain, "DDS domain of --live (default: the config's [dds], env CGDA_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
+  cgda::dds::tools::add_security_options(app, security_dir, identity, "the config's [dds.security]", "tool");
   app.add_option("--port", port, "TCP port of the page (0: any free port, printed)")->check(CLI::Range(0, 65535));
   app.add_option("--address", address,
                  "Address to listen on; anything but a loopback address lets other machines see the run (warned)");
@@ -60,22 +73,33 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   height = width * 3 / 4;
+  if (report.empty() && !live) return cgda::cli::usage_error(app, "give --report FILE (a replay) or --live");
+  if (live && !snapshot.empty()) return cgda::cli::usage_error(app, "--snapshot draws a replay: give --report");
 
   try {
     cgda::cli::SignalStop signals("cgda-view", "stopping");
-    const cgda::Host host = cgda::Host::from_config(config);
-    const nlohmann::json run = cgda::view::read_report(report);
-    cgda::view::ReplayOptions replay_options;
-    replay_options.frames_per_move = frames_per_move;
-    replay_options.camera_images = snapshot.empty();
-    std::cerr << fmt::format("cgda-view: replaying {} moves of {} in the mind\n", run["steps"].size(),
-                             host.action_name());
-    const cgda::view::Replay replay = cgda::view::build_replay(host, run, report, replay_options);
-    for (const std::string& w : replay.warnings) std::cerr << "cgda-view: warning: " << w << "\n";
+    cgda::HostOptions host_options;
+    host_options.mind_only = true;  // never a robot's participant or command writer
+    const cgda::Host host = cgda::Host::from_config(config, host_options);
+    std::optional<cgda::view::Replay> replayed;
+    std::unique_ptr<cgda::view::Live> following;
+    if (live) {
+      following = std::make_unique<cgda::view::Live>(
+          host, cgda::dds::tools::participant_options(config, domain, security_dir, identity, "tool"));
+    } else {
+      const nlohmann::json run = cgda::view::read_report(report);
+      cgda::view::ReplayOptions replay_options;
+      replay_options.frames_per_move = frames_per_move;
+      replay_options.camera_images = snapshot.empty();
+      std::cerr << fmt::format("cgda-view: replaying {} moves of {} in the mind\n", run["steps"].size(),
+                               host.action_name());
+      replayed.emplace(cgda::view::build_replay(host, run, report, replay_options));
+      for (const std::string& w : replayed->warnings) std::cerr << "cgda-view: warning: " << w << "\n";
+    }
 
     if (!snapshot.empty()) {
       cgda::check_not_an_input(snapshot, cgda::inputs_read(), "--snapshot");
-      const auto png = cgda::view::snapshot_png(replay, {width, height, frame});
+      const auto png = cgda::view::snapshot_png(*replayed, {width, height, frame});
       cgda::write_file_atomically(snapshot, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
       std::cerr << fmt::format("cgda-view: wrote {} ({}x{})\n", snapshot, width, height);
       return 0;
@@ -96,10 +120,17 @@ int main(int argc, char** argv) {
     if (!is_loopback(address))
       std::cerr << fmt::format("cgda-view: warning: listening on {}: other machines can see this run\n", address);
 
-    const std::string session = nlohmann::json{{"mode", "replay"}}.dump();
-    const std::string document = replay.document.dump();
+    const std::string session = nlohmann::json{{"mode", live ? "live" : "replay"}}.dump();
+    const std::string document = replayed ? replayed->document.dump() : std::string();
     cgda::view::Server server(options, [&](const std::string& name) -> std::optional<cgda::view::Response> {
       if (name == "session") return cgda::view::Response{200, "application/json", session};
+      if (following) {
+        if (name != "camera/live.png") return std::nullopt;
+        auto png = following->camera_png();
+        if (!png) return std::nullopt;
+        return cgda::view::Response{200, "image/png", std::move(*png)};
+      }
+      const cgda::view::Replay& replay = *replayed;
       if (name == "replay") return cgda::view::Response{200, "application/json", document};
       if (name.rfind("camera/", 0) == 0 && name.size() > 11 && name.ends_with(".png")) {
         const std::string digits = name.substr(7, name.size() - 11);
@@ -111,7 +142,11 @@ int main(int argc, char** argv) {
       }
       return std::nullopt;
     });
-    signals.on_stop([&](const std::string&) { server.stop(); });
+    if (following) server.on_live([&](const cgda::view::Server::Send& send) { following->stream(send); });
+    signals.on_stop([&](const std::string&) {
+      if (following) following->stop();
+      server.stop();
+    });
     std::cout << "cgda-view: serving " << server.url() << " (Ctrl-C stops)" << std::endl;
     server.run();
     return signals.signal() != 0 ? 128 + signals.signal() : 0;

@@ -2,7 +2,15 @@
 // move, its tool point), the server answers only its own page, and the page,
 // drawn by headless Chromium, shows what the report says and puts the wall
 // where the world's camera sees it.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <set>
 
 #include <cmath>
 #include <string>
@@ -12,16 +20,23 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cgda/dds/participant.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/topics.h"
+#include "cgda/dds/types.h"
 #include "cgda/host.h"
 #include "replay.h"
 #include "server.h"
 #include "snapshot.h"
 #include "test_files.h"
+
+extern char** environ;
 
 namespace {
 
@@ -224,6 +239,186 @@ TEST(ViewPage, TheCameraViewPutsTheWallWhereTheWorldCameraSeesIt) {
   ASSERT_GT(either, 320 * 240 / 5);  // the wall fills much of the frame
   std::cout << "wall pixels in both: " << both << " of " << either << "\n";
   EXPECT_GT(static_cast<double>(both) / either, 0.9) << both << " of " << either;
+}
+
+// A child with stdout and stderr in `log`.
+pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// The exit status of `pid` within `seconds`, or -1 (then it is killed).
+int wait_exit(pid_t pid, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+constexpr int kLiveDomain = 181;
+constexpr int kLivePort = 18401;
+
+// Inside the namespace: cgda-world, cgda-view --live and a paint run over
+// DDS; this process reads the page's stream (the WebSocket the page reads)
+// and the joint states on DDS, and compares them.
+void live_case() {
+  cgda::test::TempDir dir;
+  const std::string bin = std::string(CGDA_BINARY_DIR) + "/bin/", configs = kSource + "/configs/";
+  const std::string domain = std::to_string(kLiveDomain);
+  const pid_t world = spawn_logged({bin + "cgda-world", "--config", configs + "paint-world.toml", "--domain", domain},
+                                   dir.path() / "world.log");
+  const pid_t viewer = spawn_logged({bin + "cgda-view", "--live", "--config", configs + "paint-teo.toml", "--domain",
+                                     domain, "--port", std::to_string(kLivePort)},
+                                    dir.path() / "view.log");
+  ASSERT_GT(world, 0);
+  ASSERT_GT(viewer, 0);
+  for (int i = 0; i < 400 && cgda::test::read_file(dir.path() / "view.log").find("serving") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  ASSERT_NE(cgda::test::read_file(dir.path() / "view.log").find("serving"), std::string::npos)
+      << cgda::test::read_file(dir.path() / "view.log");
+
+  // The joint states on DDS, as this process receives them.
+  using Clock = std::chrono::steady_clock;
+  std::mutex mutex;
+  std::vector<std::pair<Clock::time_point, std::vector<double>>> states;
+  cgda::dds::ParticipantOptions options;
+  options.domain_id = kLiveDomain;
+  cgda::dds::Participant participant(options);
+  cgda::dds::Subscriber<cgda::msg::JointState> arm(
+      participant, cgda::dds::topics::joint_state("teo", "rightArm"), cgda::dds::Qos::sensor(),
+      [&](const cgda::dds::Received<cgda::msg::JointState>& s) {
+        std::lock_guard lock(mutex);
+        states.emplace_back(s.arrival, s.data.positions());
+      });
+
+  // The page's stream.
+  namespace websocket = boost::beast::websocket;
+  boost::asio::io_context io;
+  websocket::stream<boost::asio::ip::tcp::socket> ws(io);
+  ws.next_layer().connect({boost::asio::ip::make_address("127.0.0.1"), kLivePort});
+  ws.handshake(fmt::format("127.0.0.1:{}", kLivePort), "/api/live");
+  std::vector<std::pair<Clock::time_point, json>> messages;
+  std::atomic<bool> reading{true};
+  std::thread reader([&] {
+    boost::beast::flat_buffer buffer;
+    boost::beast::error_code ec;
+    while (reading) {
+      buffer.clear();
+      ws.read(buffer, ec);
+      if (ec) return;
+      const auto now = Clock::now();
+      std::lock_guard lock(mutex);
+      messages.emplace_back(now, json::parse(boost::beast::buffers_to_string(buffer.data())));
+    }
+  });
+
+  const auto report_file = dir.path() / "run.json";
+  const pid_t host = spawn_logged({bin + "cgda-host", "--config", configs + "paint-teo.toml", "--domain", domain,
+                                   "--report", report_file.string(), "--quiet"},
+                                  dir.path() / "host.log");
+  const int host_exit = wait_exit(host, 120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last frames
+  reading = false;
+  boost::beast::error_code ignored;
+  ws.next_layer().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ignored);
+  reader.join();
+  kill(viewer, SIGTERM);
+  kill(world, SIGTERM);
+  EXPECT_EQ(wait_exit(viewer, 20), 128 + SIGTERM) << cgda::test::read_file(dir.path() / "view.log");
+  wait_exit(world, 20);
+  ASSERT_EQ(host_exit, 0) << cgda::test::read_file(dir.path() / "host.log");
+  const json report = json::parse(cgda::test::read_file(report_file));
+
+  std::lock_guard lock(mutex);
+  ASSERT_FALSE(messages.empty());
+  const json& doc = messages.front().second;
+  EXPECT_EQ(doc["action"], "paint");
+  EXPECT_EQ(doc["goals"].size(), 13u);
+  std::vector<json> steps, frames;
+  std::vector<Clock::time_point> frame_arrivals;
+  for (std::size_t k = 1; k < messages.size(); ++k) {
+    if (messages[k].second.contains("step")) steps.push_back(messages[k].second["step"]);
+    if (messages[k].second.contains("frame")) {
+      frames.push_back(messages[k].second["frame"]);
+      frame_arrivals.push_back(messages[k].first);
+    }
+  }
+  // Every motor execution, as the report has it.
+  ASSERT_EQ(steps.size(), report["steps"].size());
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_EQ(steps[k]["goal"], report["steps"][k]["goal"]) << "step " << k;
+    EXPECT_EQ(steps[k]["features"], report["steps"][k]["features"]) << "step " << k;
+  }
+  // The world's state: the last frame's wall is the run's final one.
+  ASSERT_GT(frames.size(), 10u);
+  EXPECT_DOUBLE_EQ(cells_on(frames.back()) * 100.0 / 64, report["steps"].back()["features"][0].get<double>());
+  // The mind's chosen move was shown while a move was under way, and is gone once the last was perceived.
+  EXPECT_TRUE(std::any_of(frames.begin(), frames.end(), [](const json& f) { return f["ghost"].is_array(); }));
+  EXPECT_TRUE(frames.back()["ghost"].is_null());
+
+  // The arm moved in the page as on DDS: every frame's arm joints are a
+  // state that was on DDS before it; how long after, measured.
+  const auto names = doc["joint_names"].get<std::vector<std::string>>();
+  const std::vector<std::string> arm_joints = {"r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw",
+                                               "r_elbow_pitch",    "r_wrist_yaw",     "r_wrist_pitch"};
+  // Timed from the pose's first state on DDS to the first frame that shows
+  // it (later frames of a still arm show an old pose).
+  std::vector<double> delays_ms, previous;
+  std::set<std::vector<double>> poses;
+  std::size_t new_poses = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const auto joints = frames[f]["joints"].get<std::vector<double>>();
+    std::vector<double> arm_pose;
+    for (const auto& j : arm_joints)
+      arm_pose.push_back(joints[static_cast<std::size_t>(std::find(names.begin(), names.end(), j) - names.begin())]);
+    poses.insert(arm_pose);
+    if (arm_pose == previous) continue;
+    previous = arm_pose;
+    ++new_poses;
+    for (const auto& [arrival, positions] : states)
+      if (positions == arm_pose) {
+        delays_ms.push_back(std::chrono::duration<double, std::milli>(frame_arrivals[f] - arrival).count());
+        break;
+      }
+  }
+  EXPECT_GT(poses.size(), 20u) << "the arm hardly moved in the stream";
+  EXPECT_GT(delays_ms.size(), new_poses * 8 / 10) << "frames whose arm pose was never on DDS";
+  std::sort(delays_ms.begin(), delays_ms.end());
+  if (!delays_ms.empty())
+    std::cout << fmt::format("live: {} frames ({} new poses), {} states; DDS state to frame: median {:.1f} ms, 95th "
+                             "{:.1f} ms, max {:.1f} ms\n",
+                             frames.size(), new_poses, states.size(), delays_ms[delays_ms.size() / 2],
+                             delays_ms[delays_ms.size() * 95 / 100], delays_ms.back());
+}
+
+TEST(ViewLive, FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn) {
+  if (std::getenv("CGDA_VIEW_IN_NAMESPACE") != nullptr) {
+    live_case();
+    return;
+  }
+  if (!can_unshare_the_network()) GTEST_SKIP() << "unshare -n is not permitted here";
+  cgda::test::TempDir dir;
+  const auto r = cgda::test::run_command(
+      "CGDA_VIEW_IN_NAMESPACE=1 timeout -k 5 180 unshare -n sh -c 'ip link set lo up; exec " +
+          std::filesystem::read_symlink("/proc/self/exe").string() +
+          " --gtest_filter=ViewLive.FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn'",
+      dir.path());
+  std::cout << r.out;
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ const std::map<std::string, MakeEcho>& printers() {
   static const std::map<std::string, MakeEcho> table = {
       entry<msg::JointState>(),        entry<msg::JointCommand>(), entry<msg::Wrench>(),
       entry<msg::Image>(),             entry<msg::FeatureVector>(), entry<msg::ExecutionProgress>(),
-      entry<msg::RunSummary>(),        entry<msg::ActionModel>(),
+      entry<msg::RunSummary>(),        entry<msg::ActionModel>(),  entry<msg::MoveTarget>(),
+      entry<msg::WorldState>(),
       // ROS 2's standard messages (idl/ros2_*.idl)
       entry<ros2_msg::JointState>(),   entry<ros2_msg::Image>(),   entry<ros2_msg::WrenchStamped>(),
       entry<ros2_msg::JointTrajectory>(), entry<ros2_msg::String>(),
@@ -118,6 +119,7 @@ std::optional<std::string> type_by_topic_name(const std::string& topic) {
   if (topic == topics::kSummary) return type_name<msg::RunSummary>();
   if (topic == topics::kActionModel) return type_name<msg::ActionModel>();
   if (topic == topics::kFeatures) return type_name<msg::FeatureVector>();
+  if (topic == topics::kTarget) return type_name<msg::MoveTarget>();
   if (topic == topics::kRos2Progress || topic == topics::kRos2Summary) return type_name<cgda::dds::ros2_msg::String>();
   const auto slash = topic.rfind('/');
   const std::string last = slash == std::string::npos ? topic : topic.substr(slash + 1);
@@ -125,6 +127,7 @@ std::optional<std::string> type_by_topic_name(const std::string& topic) {
   if (last == "command") return type_name<msg::JointCommand>();
   if (last == "wrench") return type_name<msg::Wrench>();
   if (last == "rgb") return type_name<msg::Image>();
+  if (last == "world") return type_name<msg::WorldState>();
   return std::nullopt;
 }
 

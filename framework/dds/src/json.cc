@@ -62,6 +62,17 @@ void to_json(nlohmann::json& j, const ExecutionProgress& v) {
        {"divergence", numbers(v.divergence())}};
 }
 
+void to_json(nlohmann::json& j, const MoveTarget& v) {
+  j = {{"stamp", v.stamp()}, {"move", v.move()}, {"goal", v.goal()}, {"names", v.names()},
+       {"positions", numbers(v.positions())}};
+}
+
+void to_json(nlohmann::json& j, const WorldState& v) {
+  nlohmann::json estimates = nlohmann::json::object();
+  for (const auto& e : v.estimates()) estimates[e.name()] = numbers(e.values());
+  j = {{"stamp", v.stamp()}, {"estimates", std::move(estimates)}};
+}
+
 void to_json(nlohmann::json& j, const FinalFeature& v) {
   j = {{"name", v.name()}, {"value", number(v.value())}, {"goal", number(v.goal())}};
 }

@@ -26,7 +26,8 @@ struct ProgressPublisher::Impl {
         progress_writer(participant, std::string(topics::kProgress), topics::qos_for(topics::kProgress)),
         summary_writer(participant, std::string(topics::kSummary), topics::qos_for(topics::kSummary)),
         ros2_progress_writer(participant, std::string(topics::kRos2Progress), topics::qos_for(topics::kRos2Progress)),
-        ros2_summary_writer(participant, std::string(topics::kRos2Summary), topics::qos_for(topics::kRos2Summary)) {}
+        ros2_summary_writer(participant, std::string(topics::kRos2Summary), topics::qos_for(topics::kRos2Summary)),
+        target_writer(participant, std::string(topics::kTarget), topics::qos_for(topics::kTarget)) {}
 
   // The sample's JSON line (cgda-echo's) as a std_msgs/String, for ROS 2 tools.
   template <class T>
@@ -41,6 +42,7 @@ struct ProgressPublisher::Impl {
   Publisher<msg::RunSummary> summary_writer;
   Publisher<ros2_msg::String> ros2_progress_writer;
   Publisher<ros2_msg::String> ros2_summary_writer;
+  Publisher<msg::MoveTarget> target_writer;
   std::string action;
   std::string strategy;
   std::vector<std::string> feature_names;
@@ -87,6 +89,21 @@ ProgressPublisher::ProgressPublisher(const Participant& participant, std::string
 }
 
 ProgressPublisher::~ProgressPublisher() = default;
+
+void ProgressPublisher::publish_target(std::uint32_t move, const Move& target,
+                                       const std::vector<std::string>& joint_names) {
+  require(target.joints_rad.size() == joint_names.size(),
+          "progress publisher: expected " + std::to_string(joint_names.size()) + " joint targets, found " +
+              std::to_string(target.joints_rad.size()));
+  for (std::size_t i = 0; i < joint_names.size(); ++i) require_finite(target.joints_rad[i], "target of " + joint_names[i]);
+  msg::MoveTarget t;
+  t.stamp(now_stamp());
+  t.move(move);
+  t.goal(target.goal + 1);
+  t.names(joint_names);
+  t.positions(target.joints_rad);
+  require(impl_->target_writer.write(t), "progress publisher: DDS refused the sample on 'cgda/target'");
+}
 
 void ProgressPublisher::publish_step(const StepRecord& step) {
   const auto m = static_cast<long>(impl_->feature_names.size());

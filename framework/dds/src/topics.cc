@@ -43,13 +43,19 @@ std::string estop(std::string_view robot) {
   return std::string(robot) + "/estop";
 }
 
+std::string world_state(std::string_view robot) {
+  check_segment(robot, "the robot name");
+  return std::string(robot) + "/world";
+}
+
 Qos qos_for(std::string_view topic) {
   const auto slash = topic.rfind('/');
   const std::string_view last = slash == std::string_view::npos ? topic : topic.substr(slash + 1);
   if (last == "command") return Qos::command();
   if (last == "estop") return Qos::estop();
   if (topic == kProgress || topic == kRos2Progress) return Qos::latched(kProgressDepth);
-  if (topic == kSummary || topic == kRos2Summary || topic == kActionModel) return Qos::latched(1);
+  if (topic == kSummary || topic == kRos2Summary || topic == kActionModel || topic == kTarget || last == "world")
+    return Qos::latched(1);
   return Qos::sensor();
 }
 

@@ -32,6 +32,7 @@
 #include "ros2_world.h"
 #include "world_commands.h"
 #include "world_hold.h"
+#include "world_state_writer.h"
 
 namespace cgda::dds {
 
@@ -362,6 +363,7 @@ struct WorldServer::Impl {
       state_writers_[p]->write(state);
     }
     if (ros2_) ros2_->publish_joint_states(stamp, q_, velocity_);
+    world_state_.tick(*sim_, moved || intervened, now);
     published_.add(now, q_);
     ++window_.states;
     ++ticks_;
@@ -499,6 +501,7 @@ struct WorldServer::Impl {
   PublishedPositions published_;  // before the readers, which use it
   // The e-stop and the watch on the controllers (before the readers).
   world::Hold hold_;
+  world::WorldStateWriter world_state_{participant_, o_.link.robot};
   std::vector<std::unique_ptr<Publisher<msg::JointState>>> state_writers_;
   std::vector<std::unique_ptr<Subscriber<msg::JointCommand>>> command_readers_;
   std::unique_ptr<Publisher<msg::Image>> image_writer_;

@@ -38,6 +38,11 @@ struct HostOptions {
   std::vector<std::string> overrides;  // "a.b=VALUE", as given to --set
   std::optional<std::uint64_t> seed;   // --seed: replaces run.seed
   std::ostream* progress = nullptr;    // progress lines and summary; nullptr: silent
+  // Everything but the robot: its table is taken as read and no robot is
+  // made (no DDS participant, no command writer), so a tool that reads only
+  // the mind (cgda-view, cgda-probe) never joins a robot's link. run()
+  // throws.
+  bool mind_only = false;
 };
 
 // One plugin the host constructed, for --check and logs.
@@ -96,6 +101,10 @@ class Host {
 
   // Called after every motor execution, in order (e.g. a DDS progress publisher).
   std::vector<std::function<void(const StepRecord&)>>& observers() { return observers_; }
+  // Called with the move number (1-based) and the chosen move before each
+  // motor execution starts (cgda/target: a viewer's ghost arm). The move's
+  // joints are in genes().joint_names() order.
+  std::vector<std::function<void(std::uint32_t, const Move&)>>& move_observers() { return move_observers_; }
 
   const ActionModel& model() const { return model_; }
   // [action] scales (1 where none is given) and units ("" where none is
@@ -103,6 +112,8 @@ class Host {
   // the model, read once here.
   const Eigen::VectorXd& scales() const { return scales_; }
   const std::vector<std::string>& units() const { return units_; }
+  // [action] tolerance, per feature in the model's order (a goal is reached within it).
+  const Eigen::VectorXd& tolerance() const { return tolerance_; }
   // The config the host was made from, --set applied (what a tool needs of
   // a plugin's own tables, read from there rather than from the file again).
   const Config& config() const { return config_; }
@@ -170,6 +181,7 @@ class Host {
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, double>> timings_;
   std::vector<std::function<void(const StepRecord&)>> observers_;
+  std::vector<std::function<void(std::uint32_t, const Move&)>> move_observers_;
   RunReport report_;
   struct StopState;  // shared with the thread that asks to stop (atomic flag, reason)
   std::shared_ptr<StopState> stop_;

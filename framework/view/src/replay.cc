@@ -43,6 +43,24 @@ json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data()
 
 }  // namespace
 
+json action_document(const Host& host, const std::vector<std::string>& joint_names, const Scene& start) {
+  const ActionModel& model = host.model();
+  json goals = json::array();
+  for (int j = 0; j < model.n(); ++j) goals.push_back(vector_json(model.goal(j)));
+  return {{"config", host.config().source()},
+          {"action", host.action_name()},
+          {"strategy", host.strategy_name()},
+          {"feature_names", model.feature_names},
+          {"units", host.units()},
+          {"goals", std::move(goals)},
+          {"tolerance", vector_json(host.tolerance())},
+          {"joint_names", joint_names},
+          {"camera", camera_json(start)},
+          {"warnings", json::array()},
+          {"steps", json::array()},
+          {"frames", json::array()}};
+}
+
 json read_report(const std::filesystem::path& file) {
   const std::string text = read_input(file, "the run report", kMaxConfigBytes * 4);
   json r = json::parse(text, nullptr, false);
@@ -161,25 +179,15 @@ Replay build_replay(const Host& host, const json& report, const std::string& rep
                                             "has no clock; its moves are shown without it",
                                             i.where));
 
-  const ActionModel& model = host.model();
-  json goals = json::array();
-  for (int j = 0; j < model.n(); ++j) goals.push_back(vector_json(model.goal(j)));
-  const Scene start = replay.scenes.front();
-  replay.document = {{"config", host.config().source()},
-                     {"report", report_name},
-                     {"action", host.action_name()},
-                     {"strategy", report["strategy"]},
-                     {"seed", report.value("seed", json(nullptr))},
-                     {"complete", report.value("complete", json(nullptr))},
-                     {"feature_names", model.feature_names.empty() ? report.value("feature_names", json::array()) : json(model.feature_names)},
-                     {"units", host.units()},
-                     {"goals", std::move(goals)},
-                     {"tolerance", report.value("tolerance", json::array())},
-                     {"joint_names", sim_joints},
-                     {"camera", camera_json(start)},
-                     {"warnings", replay.warnings},
-                     {"steps", std::move(steps)},
-                     {"frames", std::move(frames)}};
+  replay.document = action_document(host, sim_joints, replay.scenes.front());
+  replay.document["report"] = report_name;
+  replay.document["strategy"] = report["strategy"];
+  replay.document["seed"] = report.value("seed", json(nullptr));
+  replay.document["complete"] = report.value("complete", json(nullptr));
+  if (replay.document["feature_names"].empty()) replay.document["feature_names"] = report.value("feature_names", json::array());
+  replay.document["warnings"] = replay.warnings;
+  replay.document["steps"] = std::move(steps);
+  replay.document["frames"] = std::move(frames);
   return replay;
 }
 

@@ -28,6 +28,11 @@ struct Replay {
   std::vector<std::string> warnings;    // what could not be replayed as it ran
 };
 
+// What the page knows of the action before any frame (GET /api/replay,
+// and a live stream's first message): the config, the action's goals and
+// units, the joints, the world's camera; `steps` and `frames` empty.
+nlohmann::json action_document(const Host& host, const std::vector<std::string>& joint_names, const Scene& start);
+
 // The report of cgda-host --report, checked for what a replay reads: every
 // error is a cgda::Error naming the file and the key.
 nlohmann::json read_report(const std::filesystem::path& file);

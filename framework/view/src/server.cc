@@ -14,6 +14,7 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 #include <fmt/format.h>
 
 #include "cgda/error.h"
@@ -24,6 +25,7 @@ namespace {
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
+namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
 constexpr std::uintmax_t kMaxFileBytes = 16u << 20;
@@ -71,6 +73,7 @@ std::string content_type_of(const std::filesystem::path& file) {
 struct Server::Impl {
   ServerOptions options;
   std::function<std::optional<Response>(const std::string&)> api;
+  std::function<void(const Send&)> live;
   asio::io_context io;
   tcp::acceptor acceptor{io};
   std::uint16_t port = 0;
@@ -88,13 +91,19 @@ struct Server::Impl {
            origin == "http://127.0.0.1:" + p;
   }
 
-  Response answer(const http::request<http::string_body>& req) const {
+  // Why a request is refused whatever it asks for, or nullopt.
+  std::optional<Response> refusal(const http::request<http::string_body>& req) const {
     if (req.method() != http::verb::get && req.method() != http::verb::head)
-      return {405, "text/plain", "only GET and HEAD\n"};
+      return Response{405, "text/plain", "only GET and HEAD\n"};
     const std::string host(req[http::field::host]);
-    if (!host_allowed(host)) return {403, "text/plain", "this viewer answers only for its own address\n"};
+    if (!host_allowed(host)) return Response{403, "text/plain", "this viewer answers only for its own address\n"};
     if (req.count(http::field::origin) && !origin_allowed(std::string(req[http::field::origin])))
-      return {403, "text/plain", "requests from other origins are refused\n"};
+      return Response{403, "text/plain", "requests from other origins are refused\n"};
+    return std::nullopt;
+  }
+
+  Response answer(const http::request<http::string_body>& req) const {
+    if (auto refused = refusal(req)) return *refused;
     std::string target(req.target());
     if (const auto q = target.find('?'); q != std::string::npos) target.resize(q);
     if (target.rfind("/api/", 0) == 0) {
@@ -123,6 +132,10 @@ struct Server::Impl {
         http::read(socket, buffer, parser, ec);
         if (ec) break;
         const auto& req = parser.get();
+        if (websocket::is_upgrade(req) && req.target() == "/api/live" && live && !refusal(req)) {
+          stream_live(std::move(socket), req);
+          break;  // the socket is the WebSocket's now
+        }
         const Response r = answer(req);
         http::response<http::string_body> res{static_cast<http::status>(r.status), req.version()};
         res.set(http::field::server, "cgda-view");
@@ -149,6 +162,20 @@ struct Server::Impl {
     std::lock_guard lock(mutex);
     --connections;
     idle.notify_all();
+  }
+
+  void stream_live(tcp::socket socket, const http::request<http::string_body>& req) {
+    websocket::stream<tcp::socket> ws(std::move(socket));
+    beast::error_code ec;
+    ws.accept(req, ec);
+    if (ec) return;
+    ws.text(true);
+    live([&](const std::string& message) {
+      beast::error_code write_error;
+      ws.write(asio::buffer(message), write_error);
+      return !write_error;
+    });
+    ws.close(websocket::close_code::going_away, ec);
   }
 
   void accept_next() {
@@ -193,6 +220,8 @@ Server::~Server() {
   std::unique_lock lock(impl_->mutex);
   impl_->idle.wait_for(lock, std::chrono::seconds(kIdleSeconds + 5), [&] { return impl_->connections == 0; });
 }
+
+void Server::on_live(std::function<void(const Send&)> stream) { impl_->live = std::move(stream); }
 
 std::uint16_t Server::port() const { return impl_->port; }
 std::string Server::url() const {

@@ -40,6 +40,12 @@ class Server {
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
 
+  // A WebSocket at /api/live (same Host and Origin rules): `stream` runs on
+  // the connection's own thread with a `send` that writes one text message
+  // and returns false once the page is gone; it returns when it is done.
+  using Send = std::function<bool(const std::string&)>;
+  void on_live(std::function<void(const Send&)> stream);
+
   std::uint16_t port() const;
   std::string url() const;  // http://ADDRESS:PORT/
   // Serves until stop() (thread-safe) is called.

@@ -73,6 +73,8 @@ function publishState() {
     ghost: c.ghost,
     trail: c.trail,
     camera_view: app.cameraView,
+    steps: steps().length,
+    joints: f && Array.isArray(f.joints) ? f.joints : [],
   });
 }
 
@@ -453,8 +455,11 @@ function drawFrame(f) {
   c.trail = showTrail(app.mode === 'live' ? trailCount : (trailIndexOfFrame[app.index] || 0));
 
   const step = currentStep();
-  const showGhost = !!(step && Array.isArray(step.ghost) && step.ghost.length && typeof f.t === 'number' && f.t < 1);
-  const nGhost = showGhost ? ghostPool.set(step.ghost) : ghostPool.set([]);
+  // Replay: the step's ghost while its move is under way; live: the frame
+  // carries the mind's chosen move until the move is perceived.
+  const ghostLinks = Array.isArray(f.ghost) ? f.ghost : (step && typeof f.t === 'number' && f.t < 1 ? step.ghost : null);
+  const showGhost = !!(Array.isArray(ghostLinks) && ghostLinks.length);
+  const nGhost = showGhost ? ghostPool.set(ghostLinks) : ghostPool.set([]);
   ghostGroup.visible = showGhost && nGhost > 0;
   c.ghost = ghostGroup.visible;
 

@@ -112,7 +112,9 @@ int probe_pose(const std::string& config_file, const std::string& joints_text, b
   std::optional<cgda::Host> host;
   std::optional<cgda::sim::SimbodySimulator> simbody;
   try {
-    host.emplace(cgda::Host::from_config(config_file));
+    cgda::HostOptions options;
+    options.mind_only = true;  // the mind alone: no robot link is joined
+    host.emplace(cgda::Host::from_config(config_file, options));
     simbody.emplace(simbody_of(cgda::Config::load(config_file)));
   } catch (const std::exception& e) {
     return error(kUsage, e.what());

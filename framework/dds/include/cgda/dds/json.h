@@ -19,6 +19,8 @@ void to_json(nlohmann::json& j, const ExecutionProgress& v);
 void to_json(nlohmann::json& j, const FinalFeature& v);
 void to_json(nlohmann::json& j, const RunSummary& v);
 void to_json(nlohmann::json& j, const ActionModel& v);
+void to_json(nlohmann::json& j, const MoveTarget& v);
+void to_json(nlohmann::json& j, const WorldState& v);
 
 }  // namespace cgda::msg
 

@@ -1,13 +1,15 @@
 // Publishes a run as it goes, for tools that join at any time (cgda-echo,
 // dashboards, another vendor's DDS): the action model once, one progress
 // sample per motor execution, and the run summary at the end, on
-// cgda/action_model, cgda/progress, cgda/summary (latched QoS, see
+// cgda/action_model, cgda/progress, cgda/summary, and the chosen move
+// before each motor execution on cgda/target (latched QoS, see
 // docs/topics.md), and progress and summary again as std_msgs/String JSON
 // lines on rt/cgda/progress and rt/cgda/summary for ROS 2's tools
 // (docs/ros2.md). Plain C++ in, so the host never sees a DDS type.
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +51,10 @@ class ProgressPublisher {
   // Features must have model.m() finite values; fitness and RIT finite.
   void publish_step(const StepRecord& step);
   void publish_summary(const RunSummaryRecord& summary);
+  // The mind's chosen move, before the motor execution `move` (1-based)
+  // starts, on cgda/target: its goal (0-based, as Move's; published 1-based)
+  // and its joint targets by name. Non-finite targets are a cgda::Error.
+  void publish_target(std::uint32_t move, const Move& target, const std::vector<std::string>& joint_names);
   // Waits (at most `timeout`) until the readers matched now acknowledged
   // every sample so far: call before the process exits, so that a tool that
   // is following the run also gets the summary. False on timeout.

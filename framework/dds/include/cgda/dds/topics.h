@@ -24,6 +24,7 @@ inline constexpr std::string_view kProgress = "cgda/progress";
 inline constexpr std::string_view kSummary = "cgda/summary";
 inline constexpr std::string_view kActionModel = "cgda/action_model";
 inline constexpr std::string_view kFeatures = "cgda/features";
+inline constexpr std::string_view kTarget = "cgda/target";  // the mind's chosen move (MoveTarget)
 // The same samples as JSON lines in std_msgs/String, on ROS 2's "rt/" topics.
 inline constexpr std::string_view kRos2Progress = "rt/cgda/progress";
 inline constexpr std::string_view kRos2Summary = "rt/cgda/summary";
@@ -36,6 +37,7 @@ std::string joint_command(std::string_view robot, std::string_view part);
 std::string wrench(std::string_view robot, std::string_view sensor);  // teo/jr3/wrench
 std::string image(std::string_view robot, std::string_view camera);   // teo/camera/rgb
 std::string estop(std::string_view robot);                            // teo/estop
+std::string world_state(std::string_view robot);                      // teo/world
 
 // The QoS the project uses for a topic of the scheme above: command QoS for
 // ".../command", e-stop QoS for ".../estop", latched for cgda/progress, cgda/summary, cgda/action_model

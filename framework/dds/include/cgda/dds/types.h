@@ -16,11 +16,15 @@
 #include <cgda/msg/joint_commandPubSubTypes.h>
 #include <cgda/msg/joint_state.h>
 #include <cgda/msg/joint_statePubSubTypes.h>
+#include <cgda/msg/move_target.h>
+#include <cgda/msg/move_targetPubSubTypes.h>
 #include <cgda/msg/run_summary.h>
 #include <cgda/msg/run_summaryPubSubTypes.h>
 #include <cgda/msg/stamp.h>
 #include <cgda/msg/wrench.h>
 #include <cgda/msg/wrenchPubSubTypes.h>
+#include <cgda/msg/world_state.h>
+#include <cgda/msg/world_statePubSubTypes.h>
 
 namespace cgda::dds {
 
@@ -33,6 +37,8 @@ template <class T> struct PubSubTypeOf;
   }
 CGDA_DDS_PUBSUB(JointState);
 CGDA_DDS_PUBSUB(JointCommand);
+CGDA_DDS_PUBSUB(MoveTarget);
+CGDA_DDS_PUBSUB(WorldState);
 CGDA_DDS_PUBSUB(Wrench);
 CGDA_DDS_PUBSUB(Image);
 CGDA_DDS_PUBSUB(FeatureVector);

@@ -1,0 +1,250 @@
+#include "live.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cgda/dds/robot_table.h"
+#include "cgda/dds/subscriber.h"
+#include "cgda/dds/topics.h"
+#include "cgda/dds/types.h"
+#include "cgda/error.h"
+#include "replay.h"
+#include "scene_json.h"
+
+namespace cgda::view {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+constexpr auto kFramePeriod = std::chrono::milliseconds(15);
+
+}  // namespace
+
+struct Live::Impl {
+  Impl(const Host& host, const dds::ParticipantOptions& options) : participant(options) {
+    MentalExecution mind = host.mind();
+    sim = mind.simulator().clone();
+    ghost_sim = sim->clone();
+    const Config robot = host.config().section("robot");
+    const std::string plugin = robot.get_string("plugin");
+    if (plugin != "teo")
+      throw Error(fmt::format("{}: cgda-view --live follows a robot on cgda's DDS topics ([robot] plugin = \"teo\", "
+                              "the host against cgda-world); this config's robot is '{}'",
+                              robot.where("plugin"), plugin));
+    const dds::RobotLink link = dds::RobotLink::from_config(robot, {"", "camera"});
+    document = action_document(host, sim->joint_names(), sim->scene());
+    joint_names = sim->joint_names();
+    positions = sim->joint_positions();
+
+    for (const dds::RobotPart& part : link.parts)
+      states.push_back(std::make_unique<dds::Subscriber<msg::JointState>>(
+          participant, part.state_topic, dds::Qos::sensor(), [this](const dds::Received<msg::JointState>& s) {
+            std::lock_guard lock(mutex);
+            for (std::size_t k = 0; k < s.data.names().size() && k < s.data.positions().size(); ++k)
+              for (std::size_t i = 0; i < joint_names.size(); ++i)
+                if (joint_names[i] == s.data.names()[k]) positions[i] = s.data.positions()[k];
+            changed = true;
+            wake.notify_all();
+          }));
+    world = std::make_unique<dds::Subscriber<msg::WorldState>>(
+        participant, dds::topics::world_state(link.robot), dds::topics::qos_for(dds::topics::world_state(link.robot)),
+        [this](const dds::Received<msg::WorldState>& s) {
+          std::lock_guard lock(mutex);
+          estimates.clear();
+          for (const auto& e : s.data.estimates()) estimates[e.name()] = e.values();
+          changed = true;
+          wake.notify_all();
+        });
+    target = std::make_unique<dds::Subscriber<msg::MoveTarget>>(
+        participant, std::string(dds::topics::kTarget), dds::topics::qos_for(dds::topics::kTarget),
+        [this](const dds::Received<msg::MoveTarget>& s) {
+          std::lock_guard lock(mutex);
+          target_move = s.data.move();
+          target_names = s.data.names();
+          target_positions = s.data.positions();
+          changed = true;
+          wake.notify_all();
+        });
+    progress = std::make_unique<dds::Subscriber<msg::ExecutionProgress>>(
+        participant, std::string(dds::topics::kProgress), dds::topics::qos_for(dds::topics::kProgress),
+        [this](const dds::Received<msg::ExecutionProgress>& s) {
+          const auto& p = s.data;
+          std::vector<double> predicted;
+          if (p.divergence().size() == p.features().size())
+            for (std::size_t k = 0; k < p.features().size(); ++k) predicted.push_back(p.features()[k] - p.divergence()[k]);
+          std::lock_guard lock(mutex);
+          const bool retry = !steps.empty() && steps.back()["goal"] == p.goal();
+          steps.push_back({{"goal", p.goal()},
+                           {"retry", retry},
+                           {"features", p.features()},
+                           {"predicted", predicted},
+                           {"rit_s", p.rit_s()},
+                           {"evaluations", p.step_evaluations()}});
+          perceived_move = p.step();
+          changed = true;
+          wake.notify_all();
+        });
+    if (!link.image_topic.empty())
+      image = std::make_unique<dds::Subscriber<msg::Image>>(participant, link.image_topic, dds::Qos::sensor(),
+                                                            [this](const dds::Received<msg::Image>&) {
+                                                              std::lock_guard lock(mutex);
+                                                              ++images;
+                                                              changed = true;
+                                                              wake.notify_all();
+                                                            });
+    producer = std::thread([this] { produce(); });
+  }
+
+  ~Impl() {
+    {
+      std::lock_guard lock(mutex);
+      stopping = true;
+    }
+    wake.notify_all();
+    if (producer.joinable()) producer.join();
+  }
+
+  // Makes the newest frame whenever something arrived, at most every kFramePeriod.
+  void produce() {
+    SensorData sensed;
+    sensed.joint_names = joint_names;
+    for (;;) {
+      std::unique_lock lock(mutex);
+      wake.wait(lock, [&] { return stopping || changed; });
+      if (stopping) return;
+      changed = false;
+      sensed.joint_positions = positions;
+      sensed.world.clear();
+      for (const auto& [name, values] : estimates) sensed.world[name] = values;
+      const bool show_ghost = target_move > perceived_move && !target_names.empty();
+      std::vector<std::string> ghost_names = target_names;
+      std::vector<double> ghost_positions = target_positions;
+      const long step_index = static_cast<long>(steps.size()) - 1;
+      const long image_count = images;
+      lock.unlock();
+
+      json frame;
+      try {
+        sim->sync(sensed);
+        frame = frame_json(sim->scene());
+        if (show_ghost) {
+          SensorData g;
+          g.joint_names = std::move(ghost_names);
+          g.joint_positions = std::move(ghost_positions);
+          ghost_sim->sync(g);
+          frame["ghost"] = links_json(ghost_sim->scene());
+        } else {
+          frame["ghost"] = nullptr;
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard relock(mutex);
+        last_error = e.what();
+        continue;
+      }
+      frame["step"] = step_index, frame["t"] = 1.0;
+      frame["camera_image"] = image_count > 0 ? json(fmt::format("/api/camera/live.png?n={}", image_count)) : json(nullptr);
+      {
+        std::lock_guard relock(mutex);
+        latest_frame = frame.dump();
+        ++version;
+        ++frame_count;
+      }
+      frames_ready.notify_all();
+      std::this_thread::sleep_for(kFramePeriod);
+    }
+  }
+
+  void stream(const Server::Send& send) {
+    std::unique_lock lock(mutex);
+    json doc = document;
+    doc["steps"] = steps;
+    std::size_t sent_steps = steps.size();
+    lock.unlock();
+    if (!send(doc.dump())) return;
+    long seen = 0;
+    for (;;) {
+      lock.lock();
+      frames_ready.wait_for(lock, std::chrono::milliseconds(500), [&] { return stopping || version != seen; });
+      if (stopping) return;
+      std::vector<std::string> out;
+      for (; sent_steps < steps.size(); ++sent_steps) out.push_back(json{{"step", steps[sent_steps]}}.dump());
+      if (version != seen && !latest_frame.empty()) out.push_back("{\"frame\":" + latest_frame + "}");
+      seen = version;
+      lock.unlock();
+      for (const std::string& m : out)
+        if (!send(m)) return;
+    }
+  }
+
+  dds::Participant participant;
+  std::unique_ptr<Simulator> sim, ghost_sim;
+  json document;
+  std::vector<std::string> joint_names;
+
+  mutable std::mutex mutex;
+  std::condition_variable wake, frames_ready;
+  bool stopping = false, changed = true;
+  std::vector<double> positions;
+  std::map<std::string, std::vector<double>> estimates;
+  std::uint32_t target_move = 0, perceived_move = 0;
+  std::vector<std::string> target_names;
+  std::vector<double> target_positions;
+  std::vector<json> steps;
+  long images = 0;
+  std::string latest_frame, last_error;
+  long version = 0, frame_count = 0;
+
+  std::vector<std::unique_ptr<dds::Subscriber<msg::JointState>>> states;
+  std::unique_ptr<dds::Subscriber<msg::WorldState>> world;
+  std::unique_ptr<dds::Subscriber<msg::MoveTarget>> target;
+  std::unique_ptr<dds::Subscriber<msg::ExecutionProgress>> progress;
+  std::unique_ptr<dds::Subscriber<msg::Image>> image;
+  std::thread producer;
+};
+
+Live::Live(const Host& host, const dds::ParticipantOptions& participant)
+    : impl_(std::make_unique<Impl>(host, participant)) {}
+Live::~Live() = default;
+
+void Live::stream(const Server::Send& send) { impl_->stream(send); }
+
+std::optional<std::string> Live::camera_png() const {
+  if (!impl_->image) return std::nullopt;
+  const auto latest = impl_->image->latest();
+  if (!latest) return std::nullopt;
+  const msg::Image& im = latest->data;
+  if (im.encoding() != "rgb8" || im.data().size() != static_cast<std::size_t>(im.width()) * im.height() * 3)
+    return std::nullopt;
+  const cv::Mat rgb(static_cast<int>(im.height()), static_cast<int>(im.width()), CV_8UC3,
+                    const_cast<unsigned char*>(im.data().data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> bytes;
+  cv::imencode(".png", bgr, bytes);
+  return std::string(bytes.begin(), bytes.end());
+}
+
+void Live::stop() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  impl_->wake.notify_all();
+  impl_->frames_ready.notify_all();
+}
+
+long Live::frames() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->frame_count;
+}
+
+}  // namespace cgda::view
