@@ -269,6 +269,60 @@ int wait_exit(pid_t pid, double seconds) {
   return -1;
 }
 
+// Chromium's DevTools protocol over its WebSocket: what the page's
+// #cgda-state says now.
+class DevTools {
+ public:
+  explicit DevTools(int port) : ws_(io_) {
+    std::string target;
+    for (int attempt = 0; attempt < 200 && target.empty(); ++attempt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      try {
+        namespace http = boost::beast::http;
+        boost::asio::ip::tcp::socket socket(io_);
+        socket.connect({boost::asio::ip::make_address("127.0.0.1"), static_cast<std::uint16_t>(port)});
+        http::request<http::empty_body> req{http::verb::get, "/json/list", 11};
+        req.set(http::field::host, fmt::format("127.0.0.1:{}", port));
+        http::write(socket, req);
+        boost::beast::flat_buffer buffer;
+        http::response<http::string_body> res;
+        http::read(socket, buffer, res);
+        for (const json& t : json::parse(res.body()))
+          if (t["type"] == "page" && t["url"].get<std::string>().find("/api") == std::string::npos) {
+            const std::string url = t["webSocketDebuggerUrl"];
+            target = url.substr(url.find("/devtools/"));
+          }
+      } catch (const std::exception&) {
+        // not up yet
+      }
+    }
+    if (target.empty()) throw std::runtime_error("no Chromium page on the DevTools port");
+    ws_.next_layer().connect({boost::asio::ip::make_address("127.0.0.1"), static_cast<std::uint16_t>(port)});
+    ws_.handshake(fmt::format("127.0.0.1:{}", port), target);
+  }
+  json state() {
+    const int id = ++id_;
+    ws_.write(boost::asio::buffer(json{{"id", id},
+                                       {"method", "Runtime.evaluate"},
+                                       {"params",
+                                        {{"expression", "document.getElementById('cgda-state').textContent"},
+                                         {"returnByValue", true}}}}
+                                      .dump()));
+    for (;;) {
+      boost::beast::flat_buffer buffer;
+      ws_.read(buffer);
+      const json reply = json::parse(boost::beast::buffers_to_string(buffer.data()));
+      if (reply.value("id", 0) != id) continue;
+      return json::parse(reply["result"]["result"].value("value", std::string("{}")), nullptr, false);
+    }
+  }
+
+ private:
+  boost::asio::io_context io_;
+  boost::beast::websocket::stream<boost::asio::ip::tcp::socket> ws_;
+  int id_ = 0;
+};
+
 constexpr int kLiveDomain = 181;
 constexpr int kLivePort = 18401;
 
@@ -326,12 +380,48 @@ void live_case() {
     }
   });
 
+  // The page itself, in headless Chromium, polled every 20 ms.
+  std::vector<std::pair<Clock::time_point, json>> page_states;
+  pid_t browser = -1;
+  std::unique_ptr<DevTools> devtools;
+  if (has_chromium()) {
+    browser = spawn_logged({"/usr/bin/chromium", "--headless=new", "--no-sandbox", "--use-gl=angle",
+                            "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--remote-debugging-port=18402",
+                            "--user-data-dir=" + (dir.path() / "chromium").string(), "--window-size=1280,800",
+                            fmt::format("http://127.0.0.1:{}/", kLivePort)},
+                           dir.path() / "chromium.log");
+    devtools = std::make_unique<DevTools>(18402);
+  }
+  std::atomic<bool> polling{devtools != nullptr};
+  std::thread poller([&] {
+    while (polling) {
+      json state;
+      try {
+        state = devtools->state();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "DevTools: " << e.what();
+        return;
+      }
+      {
+        std::lock_guard lock(mutex);
+        page_states.emplace_back(Clock::now(), std::move(state));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+
   const auto report_file = dir.path() / "run.json";
   const pid_t host = spawn_logged({bin + "cgda-host", "--config", configs + "paint-teo.toml", "--domain", domain,
                                    "--report", report_file.string(), "--quiet"},
                                   dir.path() / "host.log");
   const int host_exit = wait_exit(host, 120);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last frames
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // the last frames
+  polling = false;
+  poller.join();
+  if (browser > 0) {
+    kill(browser, SIGTERM);
+    wait_exit(browser, 20);
+  }
   reading = false;
   boost::beast::error_code ignored;
   ws.next_layer().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ignored);
@@ -396,6 +486,47 @@ void live_case() {
       }
   }
   EXPECT_GT(poses.size(), 20u) << "the arm hardly moved in the stream";
+
+  // The page: it drew the arm moving, with poses that were on DDS, and the
+  // goals advancing to the run's last.
+  if (devtools) {
+    std::vector<double> page_delays_ms, last_page;
+    std::size_t page_poses = 0;
+    int most_steps = 0;
+    json last_state;
+    for (const auto& [when, state] : page_states) {
+      if (!state.is_object() || state.value("ready", false) != true) continue;
+      last_state = state;
+      most_steps = std::max(most_steps, state.value("steps", 0));
+      std::vector<double> arm_pose;
+      const auto joints = state["joints"].get<std::vector<double>>();
+      if (joints.size() != names.size()) continue;
+      for (const auto& j : arm_joints)
+        arm_pose.push_back(joints[static_cast<std::size_t>(std::find(names.begin(), names.end(), j) - names.begin())]);
+      if (arm_pose == last_page) continue;
+      last_page = arm_pose;
+      ++page_poses;
+      for (const auto& [arrival, positions] : states)
+        if (positions == arm_pose) {
+          page_delays_ms.push_back(std::chrono::duration<double, std::milli>(when - arrival).count());
+          break;
+        }
+    }
+    EXPECT_EQ(last_state.value("mode", std::string()), "live") << last_state;
+    EXPECT_EQ(most_steps, static_cast<int>(report["steps"].size())) << last_state;
+    EXPECT_EQ(last_state["goal"], report["steps"].back()["goal"]) << last_state;
+    EXPECT_EQ(last_state["links"], 5);
+    EXPECT_GT(page_poses, 10u) << "the arm hardly moved in the page";
+    EXPECT_GT(page_delays_ms.size(), page_poses * 8 / 10) << "page poses that were never on DDS";
+    std::sort(page_delays_ms.begin(), page_delays_ms.end());
+    if (!page_delays_ms.empty())
+      std::cout << fmt::format("page: {} polls, {} new poses; DDS state to the page's state (polled every 20 ms): "
+                               "median {:.1f} ms, 95th {:.1f} ms, max {:.1f} ms\n",
+                               page_states.size(), page_poses, page_delays_ms[page_delays_ms.size() / 2],
+                               page_delays_ms[page_delays_ms.size() * 95 / 100], page_delays_ms.back());
+  } else {
+    std::cout << "page: chromium is not installed; the page was not tried\n";
+  }
   EXPECT_GT(delays_ms.size(), new_poses * 8 / 10) << "frames whose arm pose was never on DDS";
   std::sort(delays_ms.begin(), delays_ms.end());
   if (!delays_ms.empty())
