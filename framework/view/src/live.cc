@@ -119,7 +119,9 @@ struct Live::Impl {
     sensed.joint_names = joint_names;
     for (;;) {
       std::unique_lock lock(mutex);
-      wake.wait(lock, [&] { return stopping || changed; });
+      // Frames only while a page is open: a viewer nobody looks at costs
+      // the run nothing but its DDS readers.
+      wake.wait(lock, [&] { return stopping || (changed && pages > 0); });
       if (stopping) return;
       changed = false;
       sensed.joint_positions = positions;
@@ -164,6 +166,21 @@ struct Live::Impl {
   }
 
   void stream(const Server::Send& send) {
+    // Counted as open for as long as this call lasts (taken before `lock`,
+    // so released after it).
+    struct Open {
+      Impl& impl;
+      explicit Open(Impl& i) : impl(i) {
+        std::lock_guard l(impl.mutex);
+        ++impl.pages;
+        impl.changed = true;  // a frame for the new page at once
+        impl.wake.notify_all();
+      }
+      ~Open() {
+        std::lock_guard l(impl.mutex);
+        --impl.pages;
+      }
+    } open(*this);
     std::unique_lock lock(mutex);
     json doc = document;
     doc["steps"] = steps;
@@ -193,6 +210,7 @@ struct Live::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake, frames_ready;
   bool stopping = false, changed = true;
+  int pages = 0;  // pages streaming now
   std::vector<double> positions;
   std::map<std::string, std::vector<double>> estimates;
   std::uint32_t target_move = 0, perceived_move = 0;
