@@ -4,6 +4,7 @@
 #include <sys/time.h>
 
 #include <condition_variable>
+#include <map>
 #include <fstream>
 #include <iterator>
 #include <mutex>
@@ -80,6 +81,9 @@ struct Server::Impl {
   std::mutex mutex;
   std::condition_variable idle;
   int connections = 0;
+  std::map<std::uint64_t, int> open_sockets;  // connection -> its socket, shut down by stop()
+  std::uint64_t next_connection = 0;
+  bool stopped = false;
 
   bool host_allowed(const std::string& host) const {
     const std::string p = std::to_string(port);
@@ -119,6 +123,14 @@ struct Server::Impl {
   }
 
   void serve(tcp::socket socket) {
+    const int fd = socket.native_handle();
+    std::uint64_t id = 0;
+    {
+      std::lock_guard lock(mutex);
+      id = ++next_connection;
+      if (!stopped) open_sockets.emplace(id, fd);
+      else ::shutdown(fd, SHUT_RDWR);
+    }
     try {
       timeval tv{kIdleSeconds, 0};
       setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
@@ -160,6 +172,7 @@ struct Server::Impl {
       // A connection's failure ends that connection only.
     }
     std::lock_guard lock(mutex);
+    open_sockets.erase(id);
     --connections;
     idle.notify_all();
   }
@@ -236,6 +249,13 @@ void Server::run() {
 }
 
 void Server::stop() {
+  {
+    // A page keeps its connections open: end them, so that what they wait
+    // for returns now rather than at the idle timeout.
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopped = true;
+    for (const auto& [id, fd] : impl_->open_sockets) ::shutdown(fd, SHUT_RDWR);
+  }
   asio::post(impl_->io, [this] {
     beast::error_code ignored;
     impl_->acceptor.close(ignored);
