@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
                                    "Follow a run over DDS as it goes: the robot's joint states, the world's state, the "
                                    "camera, the host's progress and chosen moves (read only)");
   report_option->excludes(live_option);
+  std::string world_topic;
+  app.add_option("--world-topic", world_topic,
+                 "--live: the world's drawable state (default: ROBOT/world for a teo robot, none for ros2: a real "
+                 "world's state is what the camera shows; cgda-world playing a ROS 2 robot publishes teo/world)");
   app.add_option("--domain", domain, "DDS domain of --live (default: the config's [dds], env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
   cgda::dds::tools::add_security_options(app, security_dir, identity, "the config's [dds.security]", "tool");
@@ -85,7 +89,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<cgda::view::Live> following;
     if (live) {
       following = std::make_unique<cgda::view::Live>(
-          host, cgda::dds::tools::participant_options(config, domain, security_dir, identity, "tool"));
+          host, cgda::dds::tools::participant_options(config, domain, security_dir, identity, "tool"), world_topic);
     } else {
       const nlohmann::json run = cgda::view::read_report(report);
       cgda::view::ReplayOptions replay_options;

@@ -27,6 +27,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cgda/dds/participant.h"
+#include "cgda/dds/ros2.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/dds/types.h"
@@ -329,15 +330,25 @@ constexpr int kLivePort = 18401;
 // Inside the namespace: cgda-world, cgda-view --live and a paint run over
 // DDS; this process reads the page's stream (the WebSocket the page reads)
 // and the joint states on DDS, and compares them.
-void live_case() {
+// The robot side and the run: cgda's own topics (teo), or ROS 2's (the
+// world playing a ros2_control robot, the host's `ros2` robot).
+struct LiveRun {
+  std::string world_config, run_config;
+  std::vector<std::string> viewer_flags;
+  bool ros2 = false;
+  bool page = true;
+};
+
+void live_case(const LiveRun& run) {
   cgda::test::TempDir dir;
   const std::string bin = std::string(CGDA_BINARY_DIR) + "/bin/", configs = kSource + "/configs/";
   const std::string domain = std::to_string(kLiveDomain);
-  const pid_t world = spawn_logged({bin + "cgda-world", "--config", configs + "paint-world.toml", "--domain", domain},
+  const pid_t world = spawn_logged({bin + "cgda-world", "--config", configs + run.world_config, "--domain", domain},
                                    dir.path() / "world.log");
-  const pid_t viewer = spawn_logged({bin + "cgda-view", "--live", "--config", configs + "paint-teo.toml", "--domain",
-                                     domain, "--port", std::to_string(kLivePort)},
-                                    dir.path() / "view.log");
+  std::vector<std::string> viewer_args = {bin + "cgda-view", "--live", "--config", configs + run.run_config,
+                                          "--domain", domain, "--port", std::to_string(kLivePort)};
+  viewer_args.insert(viewer_args.end(), run.viewer_flags.begin(), run.viewer_flags.end());
+  const pid_t viewer = spawn_logged(viewer_args, dir.path() / "view.log");
   ASSERT_GT(world, 0);
   ASSERT_GT(viewer, 0);
   for (int i = 0; i < 400 && cgda::test::read_file(dir.path() / "view.log").find("serving") == std::string::npos; ++i)
@@ -348,16 +359,38 @@ void live_case() {
   // The joint states on DDS, as this process receives them.
   using Clock = std::chrono::steady_clock;
   std::mutex mutex;
+  const std::vector<std::string> arm_joints = {"r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw",
+                                               "r_elbow_pitch",    "r_wrist_yaw",     "r_wrist_pitch"};
+  // The arm's pose in a sample that names its joints (cgda's part, or ROS 2's every joint).
+  auto arm_pose_of = [&](const std::vector<std::string>& names, const std::vector<double>& values) {
+    std::vector<double> pose;
+    for (const auto& j : arm_joints) {
+      const auto at = std::find(names.begin(), names.end(), j);
+      if (at == names.end() || static_cast<std::size_t>(at - names.begin()) >= values.size()) return std::vector<double>{};
+      pose.push_back(values[static_cast<std::size_t>(at - names.begin())]);
+    }
+    return pose;
+  };
   std::vector<std::pair<Clock::time_point, std::vector<double>>> states;
   cgda::dds::ParticipantOptions options;
   options.domain_id = kLiveDomain;
   cgda::dds::Participant participant(options);
-  cgda::dds::Subscriber<cgda::msg::JointState> arm(
-      participant, cgda::dds::topics::joint_state("teo", "rightArm"), cgda::dds::Qos::sensor(),
-      [&](const cgda::dds::Received<cgda::msg::JointState>& s) {
-        std::lock_guard lock(mutex);
-        states.emplace_back(s.arrival, s.data.positions());
-      });
+  std::unique_ptr<cgda::dds::Subscriber<cgda::msg::JointState>> arm;
+  std::unique_ptr<cgda::dds::Subscriber<cgda::dds::ros2_msg::JointState>> ros2_arm;
+  if (run.ros2)
+    ros2_arm = std::make_unique<cgda::dds::Subscriber<cgda::dds::ros2_msg::JointState>>(
+        participant, "rt/joint_states", cgda::dds::ros2::sensor_data_qos(),
+        [&](const cgda::dds::Received<cgda::dds::ros2_msg::JointState>& s) {
+          std::lock_guard lock(mutex);
+          states.emplace_back(s.arrival, arm_pose_of(s.data.name(), s.data.position()));
+        });
+  else
+    arm = std::make_unique<cgda::dds::Subscriber<cgda::msg::JointState>>(
+        participant, cgda::dds::topics::joint_state("teo", "rightArm"), cgda::dds::Qos::sensor(),
+        [&](const cgda::dds::Received<cgda::msg::JointState>& s) {
+          std::lock_guard lock(mutex);
+          states.emplace_back(s.arrival, arm_pose_of(s.data.names(), s.data.positions()));
+        });
 
   // The page's stream.
   namespace websocket = boost::beast::websocket;
@@ -384,7 +417,7 @@ void live_case() {
   std::vector<std::pair<Clock::time_point, json>> page_states;
   pid_t browser = -1;
   std::unique_ptr<DevTools> devtools;
-  if (has_chromium()) {
+  if (run.page && has_chromium()) {
     browser = spawn_logged({"/usr/bin/chromium", "--headless=new", "--no-sandbox", "--use-gl=angle",
                             "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--remote-debugging-port=18402",
                             "--user-data-dir=" + (dir.path() / "chromium").string(), "--window-size=1280,800",
@@ -411,7 +444,7 @@ void live_case() {
   });
 
   const auto report_file = dir.path() / "run.json";
-  const pid_t host = spawn_logged({bin + "cgda-host", "--config", configs + "paint-teo.toml", "--domain", domain,
+  const pid_t host = spawn_logged({bin + "cgda-host", "--config", configs + run.run_config, "--domain", domain,
                                    "--report", report_file.string(), "--quiet"},
                                   dir.path() / "host.log");
   const int host_exit = wait_exit(host, 120);
@@ -463,8 +496,6 @@ void live_case() {
   // The arm moved in the page as on DDS: every frame's arm joints are a
   // state that was on DDS before it; how long after, measured.
   const auto names = doc["joint_names"].get<std::vector<std::string>>();
-  const std::vector<std::string> arm_joints = {"r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw",
-                                               "r_elbow_pitch",    "r_wrist_yaw",     "r_wrist_pitch"};
   // Timed from the pose's first state on DDS to the first frame that shows
   // it (later frames of a still arm show an old pose).
   std::vector<double> delays_ms, previous;
@@ -525,7 +556,7 @@ void live_case() {
                                page_states.size(), page_poses, page_delays_ms[page_delays_ms.size() / 2],
                                page_delays_ms[page_delays_ms.size() * 95 / 100], page_delays_ms.back());
   } else {
-    std::cout << "page: chromium is not installed; the page was not tried\n";
+    std::cout << (run.page ? "page: chromium is not installed; the page was not tried\n" : "");
   }
   EXPECT_GT(delays_ms.size(), new_poses * 8 / 10) << "frames whose arm pose was never on DDS";
   std::sort(delays_ms.begin(), delays_ms.end());
@@ -536,20 +567,31 @@ void live_case() {
                              delays_ms[delays_ms.size() * 95 / 100], delays_ms.back());
 }
 
-TEST(ViewLive, FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn) {
-  if (std::getenv("CGDA_VIEW_IN_NAMESPACE") != nullptr) {
-    live_case();
-    return;
-  }
+// Runs `name` again in a network namespace of its own, where it calls
+// live_case() (CGDA_VIEW_IN_NAMESPACE set).
+void in_namespace(const std::string& name) {
   if (!can_unshare_the_network()) GTEST_SKIP() << "unshare -n is not permitted here";
   cgda::test::TempDir dir;
   const auto r = cgda::test::run_command(
       "CGDA_VIEW_IN_NAMESPACE=1 timeout -k 5 180 unshare -n sh -c 'ip link set lo up; exec " +
-          std::filesystem::read_symlink("/proc/self/exe").string() +
-          " --gtest_filter=ViewLive.FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn'",
+          std::filesystem::read_symlink("/proc/self/exe").string() + " --gtest_filter=" + name + "'",
       dir.path());
   std::cout << r.out;
   EXPECT_EQ(r.status, 0) << r.out << r.err;
+}
+
+bool inside() { return std::getenv("CGDA_VIEW_IN_NAMESPACE") != nullptr; }
+
+TEST(ViewLive, FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn) {
+  if (inside()) return live_case({"paint-world.toml", "paint-teo.toml", {}, false, true});
+  in_namespace("ViewLive.FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn");
+}
+
+// A ros2_control robot: the joints on rt/joint_states (cgda-world plays the
+// robot on ROS 2's topics, and publishes its drawable state on teo/world).
+TEST(ViewLive, FollowsAPaintRunOnRos2TopicsInANetworkNamespaceOfItsOwn) {
+  if (inside()) return live_case({"paint-world-ros2.toml", "paint-ros2.toml", {"--world-topic", "teo/world"}, true, false});
+  in_namespace("ViewLive.FollowsAPaintRunOnRos2TopicsInANetworkNamespaceOfItsOwn");
 }
 
 }  // namespace

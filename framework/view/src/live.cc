@@ -13,6 +13,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cgda/dds/robot_table.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/ros2_samples.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/dds/types.h"
@@ -30,40 +32,63 @@ constexpr auto kFramePeriod = std::chrono::milliseconds(15);
 }  // namespace
 
 struct Live::Impl {
-  Impl(const Host& host, const dds::ParticipantOptions& options) : participant(options) {
+  Impl(const Host& host, const dds::ParticipantOptions& options, const std::string& world_topic)
+      : participant(options) {
     MentalExecution mind = host.mind();
     sim = mind.simulator().clone();
     ghost_sim = sim->clone();
-    const Config robot = host.config().section("robot");
-    const std::string plugin = robot.get_string("plugin");
-    if (plugin != "teo")
-      throw Error(fmt::format("{}: cgda-view --live follows a robot on cgda's DDS topics ([robot] plugin = \"teo\", "
-                              "the host against cgda-world); this config's robot is '{}'",
-                              robot.where("plugin"), plugin));
-    const dds::RobotLink link = dds::RobotLink::from_config(robot, {"", "camera"});
     document = action_document(host, sim->joint_names(), sim->scene());
     joint_names = sim->joint_names();
     positions = sim->joint_positions();
-
-    for (const dds::RobotPart& part : link.parts)
-      states.push_back(std::make_unique<dds::Subscriber<msg::JointState>>(
-          participant, part.state_topic, dds::Qos::sensor(), [this](const dds::Received<msg::JointState>& s) {
+    const Config robot = host.config().section("robot");
+    const std::string plugin = robot.get_string("plugin");
+    std::string world_name = world_topic;
+    if (plugin == "teo") {
+      const dds::RobotLink link = dds::RobotLink::from_config(robot, {"", "camera"});
+      for (const dds::RobotPart& part : link.parts)
+        states.push_back(std::make_unique<dds::Subscriber<msg::JointState>>(
+            participant, part.state_topic, dds::Qos::sensor(), [this](const dds::Received<msg::JointState>& s) {
+              take_joints(s.data.names(), s.data.positions());
+            }));
+      if (!link.image_topic.empty())
+        image = std::make_unique<dds::Subscriber<msg::Image>>(
+            participant, link.image_topic, dds::Qos::sensor(), [this](const dds::Received<msg::Image>& s) {
+              const msg::Image& im = s.data;
+              if (im.encoding() != "rgb8" || im.data().size() != std::size_t{im.width()} * im.height() * 3) return;
+              take_image(Image{static_cast<int>(im.width()), static_cast<int>(im.height()), im.data()});
+            });
+      if (world_name.empty()) world_name = dds::topics::world_state(link.robot);
+    } else if (plugin == "ros2") {
+      // ROS 2's own topics (docs/ros2.md): joint states and the camera.
+      const std::string joints_topic =
+          dds::ros2::wire_topic(robot.get_string("joint_states_topic", std::string("/joint_states")));
+      ros2_states = std::make_unique<dds::Subscriber<dds::ros2_msg::JointState>>(
+          participant, joints_topic, dds::ros2::sensor_data_qos(),
+          [this](const dds::Received<dds::ros2_msg::JointState>& s) {
+            if (dds::ros2::joint_state_problem(s.data).empty()) take_joints(s.data.name(), s.data.position());
+          });
+      const std::string image_topic = robot.get_string("image_topic", std::string());
+      if (!image_topic.empty())
+        ros2_image = std::make_unique<dds::Subscriber<dds::ros2_msg::Image>>(
+            participant, dds::ros2::wire_topic(image_topic), dds::ros2::sensor_data_qos(),
+            [this](const dds::Received<dds::ros2_msg::Image>& s) {
+              std::string problem;
+              if (auto im = dds::ros2::image_of(s.data, problem)) take_image(std::move(*im));
+            });
+    } else {
+      throw Error(fmt::format("{}: cgda-view --live follows a robot on cgda's DDS topics (plugin \"teo\") or on "
+                              "ROS 2's (plugin \"ros2\"); this config's robot is '{}'",
+                              robot.where("plugin"), plugin));
+    }
+    if (!world_name.empty())
+      world = std::make_unique<dds::Subscriber<msg::WorldState>>(
+          participant, world_name, dds::topics::qos_for(world_name), [this](const dds::Received<msg::WorldState>& s) {
             std::lock_guard lock(mutex);
-            for (std::size_t k = 0; k < s.data.names().size() && k < s.data.positions().size(); ++k)
-              for (std::size_t i = 0; i < joint_names.size(); ++i)
-                if (joint_names[i] == s.data.names()[k]) positions[i] = s.data.positions()[k];
+            estimates.clear();
+            for (const auto& e : s.data.estimates()) estimates[e.name()] = e.values();
             changed = true;
             wake.notify_all();
-          }));
-    world = std::make_unique<dds::Subscriber<msg::WorldState>>(
-        participant, dds::topics::world_state(link.robot), dds::topics::qos_for(dds::topics::world_state(link.robot)),
-        [this](const dds::Received<msg::WorldState>& s) {
-          std::lock_guard lock(mutex);
-          estimates.clear();
-          for (const auto& e : s.data.estimates()) estimates[e.name()] = e.values();
-          changed = true;
-          wake.notify_all();
-        });
+          });
     target = std::make_unique<dds::Subscriber<msg::MoveTarget>>(
         participant, std::string(dds::topics::kTarget), dds::topics::qos_for(dds::topics::kTarget),
         [this](const dds::Received<msg::MoveTarget>& s) {
@@ -93,15 +118,23 @@ struct Live::Impl {
           changed = true;
           wake.notify_all();
         });
-    if (!link.image_topic.empty())
-      image = std::make_unique<dds::Subscriber<msg::Image>>(participant, link.image_topic, dds::Qos::sensor(),
-                                                            [this](const dds::Received<msg::Image>&) {
-                                                              std::lock_guard lock(mutex);
-                                                              ++images;
-                                                              changed = true;
-                                                              wake.notify_all();
-                                                            });
     producer = std::thread([this] { produce(); });
+  }
+
+  void take_joints(const std::vector<std::string>& names, const std::vector<double>& values) {
+    std::lock_guard lock(mutex);
+    for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
+      for (std::size_t i = 0; i < joint_names.size(); ++i)
+        if (joint_names[i] == names[k]) positions[i] = values[k];
+    changed = true;
+    wake.notify_all();
+  }
+  void take_image(Image im) {
+    std::lock_guard lock(mutex);
+    latest_image = std::move(im);
+    ++images;
+    changed = true;
+    wake.notify_all();
   }
 
   ~Impl() {
@@ -226,24 +259,26 @@ struct Live::Impl {
   std::unique_ptr<dds::Subscriber<msg::MoveTarget>> target;
   std::unique_ptr<dds::Subscriber<msg::ExecutionProgress>> progress;
   std::unique_ptr<dds::Subscriber<msg::Image>> image;
+  std::unique_ptr<dds::Subscriber<dds::ros2_msg::JointState>> ros2_states;
+  std::unique_ptr<dds::Subscriber<dds::ros2_msg::Image>> ros2_image;
+  std::optional<Image> latest_image;
   std::thread producer;
 };
 
-Live::Live(const Host& host, const dds::ParticipantOptions& participant)
-    : impl_(std::make_unique<Impl>(host, participant)) {}
+Live::Live(const Host& host, const dds::ParticipantOptions& participant, const std::string& world_topic)
+    : impl_(std::make_unique<Impl>(host, participant, world_topic)) {}
 Live::~Live() = default;
 
 void Live::stream(const Server::Send& send) { impl_->stream(send); }
 
 std::optional<std::string> Live::camera_png() const {
-  if (!impl_->image) return std::nullopt;
-  const auto latest = impl_->image->latest();
-  if (!latest) return std::nullopt;
-  const msg::Image& im = latest->data;
-  if (im.encoding() != "rgb8" || im.data().size() != static_cast<std::size_t>(im.width()) * im.height() * 3)
-    return std::nullopt;
-  const cv::Mat rgb(static_cast<int>(im.height()), static_cast<int>(im.width()), CV_8UC3,
-                    const_cast<unsigned char*>(im.data().data()));
+  std::optional<Image> im;
+  {
+    std::lock_guard lock(impl_->mutex);
+    im = impl_->latest_image;
+  }
+  if (!im) return std::nullopt;
+  const cv::Mat rgb(im->height, im->width, CV_8UC3, im->rgb.data());
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> bytes;

@@ -1,5 +1,6 @@
 // A run followed as it goes (cgda-view --live): the robot's joint states
-// (ROBOT/PART/state, the config's [robot] parts), the world's drawable state
+// (ROBOT/PART/state, the config's [robot] parts, or ROS 2's
+// rt/joint_states), the world's drawable state
 // (ROBOT/world, from cgda-world), the camera (ROBOT/CAMERA/rgb), the mind's
 // chosen move (cgda/target) and the host's progress (cgda/progress), read
 // over DDS, never written. A frame is the config's mental simulator synced
@@ -21,9 +22,11 @@ namespace cgda::view {
 class Live {
  public:
   // `host` is of the run's config (HostOptions::mind_only); its [robot]
-  // table names the topics. cgda::Error for a robot whose streams this
-  // viewer cannot read.
-  Live(const Host& host, const dds::ParticipantOptions& participant);
+  // table names the topics: a `teo` robot's ROBOT/PART/state and camera, or
+  // a `ros2` robot's joint_states_topic and image_topic. `world_topic`: the
+  // world's drawable state (default: ROBOT/world for `teo`, none for
+  // `ros2`, whose worlds are real). cgda::Error for another robot.
+  Live(const Host& host, const dds::ParticipantOptions& participant, const std::string& world_topic = {});
   ~Live();
   Live(const Live&) = delete;
   Live& operator=(const Live&) = delete;
