@@ -18,6 +18,8 @@
 #include "server.h"
 #include "signal_stop.h"
 #include "snapshot.h"
+#include "cgda/dds/ros2.h"
+#include "cgda/dds/security.h"
 #include "tool_participant.h"
 
 namespace {
@@ -82,14 +84,35 @@ int main(int argc, char** argv) {
 
   try {
     cgda::cli::SignalStop signals("cgda-view", "stopping");
+    // The run's [dds] as the host reads it (the viewer's own participant,
+    // for --live), then --domain and the security options over it.
+    cgda::Config loaded = cgda::Config::load(config);
+    cgda::dds::ParticipantOptions participant;
+    if (auto table = loaded.optional_section("dds")) participant = cgda::dds::ParticipantOptions::from_config(*table);
+    if (auto robot = loaded.optional_section("robot"); robot && robot->get_string("plugin", "") == "ros2")
+      participant.domain_id = cgda::dds::ros2::resolve_domain_id(participant.domain_id);  // as the ros2 robot's
+    if (domain) participant.domain_id = domain;
+    if (auto security = cgda::dds::SecurityFiles::from_options(security_dir, identity, "tool")) {
+      participant.security = security;
+    } else if (participant.security) {
+      // The viewer only reads: under the config's [dds.security] (the
+      // host's identity, which may command the arm) it joins with the same
+      // folder's read-only tool identity.
+      participant.security =
+          cgda::dds::SecurityFiles::in_folder(participant.security->identity_certificate.parent_path(), "tool");
+      participant.security->check(config + ": [dds.security], with the viewer's identity 'tool'");
+    }
+    participant.name = "cgda_view";
     cgda::HostOptions host_options;
     host_options.mind_only = true;  // never a robot's participant or command writer
-    const cgda::Host host = cgda::Host::from_config(config, host_options);
+    const cgda::Host host = cgda::Host::from_config(std::move(loaded), host_options);
     std::optional<cgda::view::Replay> replayed;
     std::unique_ptr<cgda::view::Live> following;
     if (live) {
-      following = std::make_unique<cgda::view::Live>(
-          host, cgda::dds::tools::participant_options(config, domain, security_dir, identity, "tool"), world_topic);
+      following = std::make_unique<cgda::view::Live>(host, participant, world_topic);
+      std::cerr << fmt::format("cgda-view: following the run over DDS{}, reading only\n",
+                               participant.security ? " as the security identity '" + participant.security->identity + "'"
+                                                    : std::string());
     } else {
       const nlohmann::json run = cgda::view::read_report(report);
       cgda::view::ReplayOptions replay_options;

@@ -28,6 +28,7 @@
 
 #include "cgda/dds/participant.h"
 #include "cgda/dds/ros2.h"
+#include "cgda/dds/security.h"
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 #include "cgda/dds/types.h"
@@ -337,12 +338,19 @@ struct LiveRun {
   std::vector<std::string> viewer_flags;
   bool ros2 = false;
   bool page = true;
+  bool secure = false;  // DDS Security: files made by make-dds-security.sh, the test reads as `tool`
 };
 
 void live_case(const LiveRun& run) {
   cgda::test::TempDir dir;
   const std::string bin = std::string(CGDA_BINARY_DIR) + "/bin/", configs = kSource + "/configs/";
   const std::string domain = std::to_string(kLiveDomain);
+  const auto certs = dir.path() / "certs";
+  if (run.secure) {
+    const auto made = cgda::test::run_command(kSource + "/scripts/make-dds-security.sh " + certs.string(), dir.path());
+    ASSERT_EQ(made.status, 0) << made.out << made.err;
+    ::setenv("CGDA_SECURITY_DIR", certs.c_str(), 1);  // for the children, as the configs ask
+  }
   const pid_t world = spawn_logged({bin + "cgda-world", "--config", configs + run.world_config, "--domain", domain},
                                    dir.path() / "world.log");
   std::vector<std::string> viewer_args = {bin + "cgda-view", "--live", "--config", configs + run.run_config,
@@ -355,6 +363,9 @@ void live_case(const LiveRun& run) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   ASSERT_NE(cgda::test::read_file(dir.path() / "view.log").find("serving"), std::string::npos)
       << cgda::test::read_file(dir.path() / "view.log");
+  if (run.secure)  // the read-only identity, not the config's (the host's, which may command the arm)
+    EXPECT_NE(cgda::test::read_file(dir.path() / "view.log").find("as the security identity 'tool'"), std::string::npos)
+        << cgda::test::read_file(dir.path() / "view.log");
 
   // The joint states on DDS, as this process receives them.
   using Clock = std::chrono::steady_clock;
@@ -374,6 +385,7 @@ void live_case(const LiveRun& run) {
   std::vector<std::pair<Clock::time_point, std::vector<double>>> states;
   cgda::dds::ParticipantOptions options;
   options.domain_id = kLiveDomain;
+  if (run.secure) options.security = cgda::dds::SecurityFiles::in_folder(certs, "tool");
   cgda::dds::Participant participant(options);
   std::unique_ptr<cgda::dds::Subscriber<cgda::msg::JointState>> arm;
   std::unique_ptr<cgda::dds::Subscriber<cgda::dds::ros2_msg::JointState>> ros2_arm;
@@ -592,6 +604,14 @@ TEST(ViewLive, FollowsAPaintRunOverDdsInANetworkNamespaceOfItsOwn) {
 TEST(ViewLive, FollowsAPaintRunOnRos2TopicsInANetworkNamespaceOfItsOwn) {
   if (inside()) return live_case({"paint-world-ros2.toml", "paint-ros2.toml", {"--world-topic", "teo/world"}, true, false});
   in_namespace("ViewLive.FollowsAPaintRunOnRos2TopicsInANetworkNamespaceOfItsOwn");
+}
+
+// Under DDS Security: the secured world and run, the viewer on the
+// config's security folder with the read-only tool identity.
+TEST(ViewLive, FollowsASecuredPaintRunAsTheReadOnlyToolInANetworkNamespaceOfItsOwn) {
+  if (inside())
+    return live_case({"paint-world-secure.toml", "paint-teo-secure.toml", {}, false, false, true});
+  in_namespace("ViewLive.FollowsASecuredPaintRunAsTheReadOnlyToolInANetworkNamespaceOfItsOwn");
 }
 
 }  // namespace
