@@ -363,9 +363,10 @@ void live_case(const LiveRun& run) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   ASSERT_NE(cgda::test::read_file(dir.path() / "view.log").find("serving"), std::string::npos)
       << cgda::test::read_file(dir.path() / "view.log");
-  if (run.secure)  // the read-only identity, not the config's (the host's, which may command the arm)
+  if (run.secure) {  // the read-only identity, not the config's (the host's, which may command the arm)
     EXPECT_NE(cgda::test::read_file(dir.path() / "view.log").find("as the security identity 'tool'"), std::string::npos)
         << cgda::test::read_file(dir.path() / "view.log");
+  }
 
   // The joint states on DDS, as this process receives them.
   using Clock = std::chrono::steady_clock;
