@@ -24,7 +24,7 @@
 
 namespace {
 
-constexpr int kFailed = 1;
+constexpr int kFailed = 1;  // the server could not start (a port in use)
 
 bool is_loopback(const std::string& address) {
   return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost";
@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   if (report.empty() && !live) return cgda::cli::usage_error(app, "give --report FILE (a replay) or --live");
   if (live && !snapshot.empty()) return cgda::cli::usage_error(app, "--snapshot draws a replay: give --report");
 
+  bool inputs_read = false;  // before: an error is the config's, the report's or an option's (exit 2)
   try {
     cgda::cli::SignalStop signals("cgda-view", "stopping");
     // The run's [dds] as the host reads it (the viewer's own participant,
@@ -132,6 +133,7 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    inputs_read = true;
     cgda::view::ServerOptions options;
     options.address = address;
     options.port = static_cast<std::uint16_t>(port);
@@ -179,6 +181,6 @@ int main(int argc, char** argv) {
     return signals.signal() != 0 ? 128 + signals.signal() : 0;
   } catch (const std::exception& e) {
     std::cerr << "cgda-view: error: " << e.what() << "\n";
-    return kFailed;
+    return inputs_read ? kFailed : cgda::cli::kUsageError;
   }
 }

@@ -222,6 +222,38 @@ std::vector<Case> cli_cases() {
   c.push_back(Case{"report_onto_the_urdf", "cgda-host",
                    {"--check", "--config", "configs/paint.toml", "--report", "configs/teo/teo.urdf"}, 2,
                    R"(configs/teo/teo.urdf: cannot write the run report: it is the input)", with_configs});
+  // cgda-view's report and still: refused by kind, by content, and never
+  // written over an input.
+  c.push_back(Case{"view_report_is_dev_zero", "cgda-view",
+                   {"--config", "configs/paint.toml", "--report", "/dev/zero", "--snapshot", "out.png"}, 2,
+                   R"(/dev/zero: cannot read the run report: it is a character device)", with_configs});
+  c.push_back(Case{"view_report_is_a_fifo", "cgda-view",
+                   {"--config", "configs/paint.toml", "--report", "pipe", "--snapshot", "out.png"}, 2,
+                   R"(pipe: cannot read the run report: it is a FIFO)", [pipe](const fs::path& dir) {
+                     with_configs(dir);
+                     pipe(dir);
+                   }});
+  c.push_back(Case{"view_report_is_not_json", "cgda-view",
+                   {"--config", "configs/paint.toml", "--report", "r.json", "--snapshot", "out.png"}, 2,
+                   R"(r.json: not a JSON document)", [](const fs::path& dir) {
+                     with_configs(dir);
+                     write(dir, "r.json", "{\"action\": ");
+                   }});
+  c.push_back(Case{"view_report_joint_is_nan", "cgda-view",
+                   {"--config", "configs/paint.toml", "--report", "r.json", "--snapshot", "out.png"}, 2,
+                   R"(r.json: key 'steps\[0\].joints_rad\[2\]': expected a finite number)", [](const fs::path& dir) {
+                     with_configs(dir);
+                     write(dir, "r.json",
+                           R"({"action":"paint","strategy":"oet","steps":[{"goal":1,"joints_rad":[0,0,"nan",0,0,0,0,0]}]})");
+                   }});
+  c.push_back(Case{"view_snapshot_onto_the_urdf", "cgda-view",
+                   {"--config", "configs/paint.toml", "--report", "r.json", "--snapshot", "configs/teo/teo.urdf"}, 2,
+                   R"(configs/teo/teo.urdf: cannot write --snapshot: it is the input)", [](const fs::path& dir) {
+                     with_configs(dir);
+                     write(dir, "r.json", R"({"action":"paint","strategy":"oet","steps":[]})");
+                   }});
+  c.push_back(Case{"view_neither_report_nor_live", "cgda-view", {"--config", "configs/paint.toml"}, 2,
+                   R"(give --report FILE \(a replay\) or --live)", with_configs});
   return c;
 }
 
