@@ -241,6 +241,55 @@ TEST(ViewPage, TheCameraViewPutsTheWallWhereTheWorldCameraSeesIt) {
   ASSERT_GT(either, 320 * 240 / 5);  // the wall fills much of the frame
   std::cout << "wall pixels in both: " << both << " of " << either << "\n";
   EXPECT_GT(static_cast<double>(both) / either, 0.9) << both << " of " << either;
+
+  // The arm, where the camera's own projection puts it (its pose and
+  // intrinsics, computed here, not by three.js): at the end of the move
+  // that brings most link midpoints into view, each such midpoint is drawn
+  // in the robot's blue-grey (the wall is white, grey or red, the
+  // background dark).
+  const json& doc = replay.document;
+  const json& cam = doc["camera"];
+  Eigen::Matrix4d pose;
+  for (int k = 0; k < 16; ++k) pose.data()[k] = cam["pose"][static_cast<std::size_t>(k)].get<double>();
+  const Eigen::Isometry3d root_to_camera = Eigen::Isometry3d(pose).inverse();
+  const double fx = cam["fx"], cx = cam["cx"], cy = cam["cy"];
+  auto project = [&](const json& a, const json& b, cv::Point& px) {
+    const Eigen::Vector3d mid = (Eigen::Vector3d(a[0], a[1], a[2]) + Eigen::Vector3d(b[0], b[1], b[2])) / 2;
+    const Eigen::Vector3d c = root_to_camera * mid;
+    if (!(c.z() > 0.05)) return false;
+    px = cv::Point(static_cast<int>(std::lround(cx + fx * c.x() / c.z() - 0.5)),
+                   static_cast<int>(std::lround(cy + fx * c.y() / c.z() - 0.5)));
+    return px.x >= 3 && px.x < 317 && px.y >= 3 && px.y < 237;
+  };
+  std::size_t best = 0, best_in_view = 0;
+  for (std::size_t f = 0; f < doc["frames"].size(); ++f) {
+    std::size_t in_view = 0;
+    for (const json& l : doc["frames"][f]["links"]) {
+      cv::Point px;
+      in_view += project(l["a"], l["b"], px);
+    }
+    if (in_view > best_in_view) best = f, best_in_view = in_view;
+  }
+  ASSERT_GE(best_in_view, 2u) << "no frame shows the arm to the camera";
+  const std::string arm_shot = (dir.path() / "arm.png").string();
+  page(dir, file, fmt::format("?frame={}&view=camera&bare=1", best), "--window-size=320,240 --screenshot=" + arm_shot);
+  const cv::Mat arm_image = cv::imread(arm_shot, cv::IMREAD_COLOR);
+  ASSERT_EQ(arm_image.size(), cv::Size(320, 240));
+  std::size_t drawn = 0;
+  for (const json& l : doc["frames"][best]["links"]) {
+    cv::Point px;
+    if (!project(l["a"], l["b"], px)) continue;
+    bool robot = false;  // blue-grey within two pixels of the projected midpoint
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const auto p = arm_image.at<cv::Vec3b>(px.y + dy, px.x + dx);  // BGR
+        robot = robot || (p[0] > 90 && p[0] >= p[2] + 12);
+      }
+    drawn += robot;
+    EXPECT_TRUE(robot) << "link " << l["name"] << " at pixel " << px.x << "," << px.y << " of frame " << best;
+  }
+  std::cout << "arm: " << drawn << " of " << best_in_view << " link midpoints in view drawn in the robot's colour, frame "
+            << best << "\n";
 }
 
 // A child with stdout and stderr in `log`.
