@@ -100,6 +100,46 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
       i << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
       l.inertia = o.linear() * i * o.linear().transpose();
     }
+    for (const auto& visual : link->visual_array) {
+      if (!visual || !visual->geometry) continue;
+      ModelVisual v;
+      v.origin = to_isometry(visual->origin);
+      const auto bad = [&](const std::string& what) {
+        return fmt::format("{}: link '{}': <visual> {}", file, link->name, what);
+      };
+      require(v.origin.matrix().allFinite(), bad("<origin> is not finite"));
+      const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
+      switch (visual->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& d = static_cast<const urdf::Box&>(*visual->geometry).dim;
+          v.shape = ModelVisual::Shape::box, v.size = Eigen::Vector3d(d.x, d.y, d.z);
+          require(positive(d.x) && positive(d.y) && positive(d.z),
+                  bad(fmt::format("<box size> must be three finite lengths > 0 [m], found {} {} {}", d.x, d.y, d.z)));
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(*visual->geometry);
+          v.shape = ModelVisual::Shape::cylinder, v.radius = c.radius, v.length = c.length;
+          require(positive(c.radius) && positive(c.length),
+                  bad(fmt::format("<cylinder> radius and length must be finite and > 0 [m], found {} and {}",
+                                  c.radius, c.length)));
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          v.shape = ModelVisual::Shape::sphere, v.radius = static_cast<const urdf::Sphere&>(*visual->geometry).radius;
+          require(positive(v.radius), bad(fmt::format("<sphere radius> must be finite and > 0 [m], found {}", v.radius)));
+          break;
+        }
+        default:
+          continue;  // a mesh: not drawn (docs/viewer.md)
+      }
+      if (visual->material) {
+        const auto& c = visual->material->color;
+        if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && (c.r > 0 || c.g > 0 || c.b > 0))
+          v.rgb = {std::clamp<double>(c.r, 0, 1), std::clamp<double>(c.g, 0, 1), std::clamp<double>(c.b, 0, 1)};
+      }
+      l.visuals.push_back(v);
+    }
     model.links_.push_back(l);
   };
   struct Frame {

@@ -34,9 +34,27 @@ Scene SimbodySimulator::scene() const {
     Eigen::Isometry3d pose = link_pose[static_cast<std::size_t>(parent)] * j.origin;
     if (j.movable) pose.rotate(Eigen::AngleAxisd(q_[static_cast<std::size_t>(j.index)], j.axis));
     link_pose[static_cast<std::size_t>(child)] = pose;
+    // A link with <visual> shapes is drawn as them; one without, as a
+    // capsule from its parent's joint to its own.
+    if (!model.links()[static_cast<std::size_t>(child)].visuals.empty()) continue;
     const Eigen::Vector3d a = link_pose[static_cast<std::size_t>(parent)].translation(), b = pose.translation();
     if ((b - a).norm() >= kShortestLink) s.links.push_back({j.child_link, a, b, kLinkRadius});
   }
+  for (std::size_t k = 0; k < model.links().size(); ++k)
+    for (const ModelVisual& v : model.links()[k].visuals) {
+      SceneShape shape;
+      shape.pose = link_pose[k] * v.origin;
+      shape.rgb = v.rgb;
+      switch (v.shape) {
+        case ModelVisual::Shape::box: shape.kind = SceneShape::Kind::box, shape.half_extents = v.size / 2; break;
+        case ModelVisual::Shape::cylinder:
+          shape.kind = SceneShape::Kind::cylinder, shape.radius = v.radius;
+          shape.half_extents = Eigen::Vector3d(v.radius, v.radius, v.length / 2);
+          break;
+        case ModelVisual::Shape::sphere: shape.kind = SceneShape::Kind::sphere, shape.radius = v.radius; break;
+      }
+      s.visuals.push_back(std::move(shape));
+    }
   // The tool: from its link's origin to the tool point.
   const Eigen::Vector3d tool_link = link_pose[static_cast<std::size_t>(shared_->tool_link)].translation();
   if ((s.tool - tool_link).norm() >= kShortestLink) s.links.push_back({"tool", tool_link, s.tool, kLinkRadius * 0.6});

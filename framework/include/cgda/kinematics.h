@@ -7,6 +7,7 @@
 // one model.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <span>
@@ -34,8 +35,21 @@ struct ModelJoint {
   int index = -1;                                            // into the joint vector, -1 if fixed
 };
 
+// A link's <visual> shape: what a viewer draws (cgda-view); the simulator
+// never reads it. Meshes are not taken (a link with only meshes is drawn
+// from the chain, as one without <visual>).
+struct ModelVisual {
+  enum class Shape { box, cylinder, sphere };
+  Shape shape = Shape::box;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link frame
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();            // box: edge lengths [m]
+  double radius = 0, length = 0;                             // cylinder (along z), sphere [m]
+  std::array<double, 3> rgb{0.66, 0.72, 0.79};               // its <material> <color>, when given
+};
+
 struct ModelLink {
   std::string name;
+  std::vector<ModelVisual> visuals;
   double mass = 0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();             // link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         // about the COM, link axes

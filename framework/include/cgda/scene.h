@@ -22,7 +22,8 @@ struct SceneShape {
   // rows x cols cells, row r from y = -hy + r * 2hy / rows upwards, column c
   // from x = -hx + c * 2hx / cols, `on` holding one 0/1 per cell, row-major
   // (1 drawn in on_rgb).
-  enum class Kind { box, sphere, plane, cells };
+  // cylinder: of radius about the pose's z axis, |z| <= half_extents.z.
+  enum class Kind { box, sphere, plane, cells, cylinder };
   Kind kind = Kind::box;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // object frame until the simulator places it
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
@@ -55,7 +56,8 @@ struct SceneCamera {
 struct Scene {
   std::vector<double> joints;  // [rad], the simulator's joint order
   Eigen::Vector3d tool = Eigen::Vector3d::Zero();
-  std::vector<SceneLink> links;
+  std::vector<SceneLink> links;      // a capsule per link drawn from the chain (one without <visual>)
+  std::vector<SceneShape> visuals;   // the URDF's <visual> shapes of the other links, root frame
   std::vector<SceneObject> objects;
   bool has_camera = false;
   SceneCamera camera;

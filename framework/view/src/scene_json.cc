@@ -21,6 +21,7 @@ const char* kind_name(SceneShape::Kind k) {
     case SceneShape::Kind::sphere: return "sphere";
     case SceneShape::Kind::plane: return "plane";
     case SceneShape::Kind::cells: return "cells";
+    case SceneShape::Kind::cylinder: return "cylinder";
   }
   return "box";
 }
@@ -29,6 +30,9 @@ nlohmann::json shape_json(const SceneShape& s) {
   nlohmann::json j{{"kind", kind_name(s.kind)}, {"pose", pose(s.pose)}, {"color", rgb(s.rgb)}};
   switch (s.kind) {
     case SceneShape::Kind::sphere: j["radius"] = s.radius; break;
+    case SceneShape::Kind::cylinder:
+      j["radius"] = s.radius, j["half_extents"] = vec(s.half_extents);
+      break;
     case SceneShape::Kind::cells: {
       std::string on(s.on.size(), '0');
       for (std::size_t k = 0; k < s.on.size(); ++k) on[k] = s.on[k] ? '1' : '0';
@@ -56,7 +60,13 @@ nlohmann::json frame_json(const Scene& scene) {
     for (const SceneShape& s : o.shapes) shapes.push_back(shape_json(s));
     objects.push_back({{"name", o.name}, {"type", o.type}, {"shapes", std::move(shapes)}});
   }
-  return {{"joints", scene.joints}, {"tool", vec(scene.tool)}, {"links", links_json(scene)}, {"objects", std::move(objects)}};
+  nlohmann::json visuals = nlohmann::json::array();
+  for (const SceneShape& s : scene.visuals) visuals.push_back(shape_json(s));
+  return {{"joints", scene.joints},
+          {"tool", vec(scene.tool)},
+          {"links", links_json(scene)},
+          {"visuals", std::move(visuals)},
+          {"objects", std::move(objects)}};
 }
 
 nlohmann::json camera_json(const Scene& scene) {

@@ -72,6 +72,14 @@ void add_shape(std::vector<Item>& items, const SceneShape& s, const Eigen::Vecto
           add_quad(items, face, -h[u], h[u], -h[v], h[v], side * h[axis], s.rgb, light);
         }
       break;
+    case SceneShape::Kind::cylinder: {  // drawn as its axis, as thick as it is
+      Item it;
+      it.a = s.pose * Eigen::Vector3d(0, 0, -h.z()), it.b = s.pose * Eigen::Vector3d(0, 0, h.z());
+      it.radius = s.radius;
+      it.bgr = bgr_of(s.rgb);
+      items.push_back(std::move(it));
+      break;
+    }
     case SceneShape::Kind::sphere: {
       Item it;
       it.a = it.b = s.pose.translation();
@@ -89,6 +97,7 @@ Eye eye_for(const std::vector<Scene>& scenes, int width, int height) {
   Eigen::AlignedBox3d box;
   for (const Scene& s : scenes) {
     for (const SceneLink& l : s.links) box.extend(l.a), box.extend(l.b);
+    for (const SceneShape& v : s.visuals) box.extend(v.pose.translation());
     for (const SceneObject& o : s.objects)
       for (const SceneShape& sh : o.shapes) {
         const double r = std::max({sh.half_extents.norm(), sh.radius, 0.01});
@@ -132,6 +141,7 @@ std::vector<unsigned char> snapshot_png(const Replay& replay, const SnapshotOpti
   std::vector<Item> items;
   for (const SceneObject& o : scene.objects)
     for (const SceneShape& s : o.shapes) add_shape(items, s, light);
+  for (const SceneShape& v : scene.visuals) add_shape(items, v, light);
   for (const SceneLink& l : scene.links) {
     Item it;
     it.a = l.a, it.b = l.b, it.radius = l.radius;

@@ -66,6 +66,7 @@ function publishState() {
     goal: currentGoal(),
     n_goals: goals().length,
     links: c.links,
+    visuals: c.visuals || 0,
     objects: c.objects,
     shapes: c.shapes,
     cells_on: c.cells_on,
@@ -251,6 +252,13 @@ function buildShape(s) {
         new THREE.LineBasicMaterial({ color: 0x000000, transparent: true, opacity: 0.35 })));
       break;
     }
+    case 'cylinder': {  // along the pose's z (three's cylinders stand along y)
+      const r = s.radius > 0 ? s.radius : 0.005;
+      const geo = new THREE.CylinderBufferGeometry(r, r, 2 * (he[2] || 0), 24);
+      geo.rotateX(Math.PI / 2);
+      obj = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ color, metalness: 0.15, roughness: 0.55 }));
+      break;
+    }
     case 'sphere': {
       const r = s.radius > 0 ? s.radius : 0.005;
       obj = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 24, 16),
@@ -350,6 +358,33 @@ function disposeObject(obj) {
   });
 }
 
+// The URDF's <visual> shapes of the robot (links without any are capsules).
+const visualCache = new Map();
+function drawVisuals(visuals) {
+  const seen = new Set();
+  let n = 0;
+  (visuals || []).forEach((s, i) => {
+    if (!s) return;
+    const key = String(i);
+    const sig = shapeSignature(s);
+    let entry = visualCache.get(key);
+    if (!entry || entry.sig !== sig) {
+      if (entry) { robotGroup.remove(entry.obj); disposeObject(entry.obj); visualCache.delete(key); }
+      entry = buildShape(s);
+      if (!entry) return;
+      entry.sig = sig;
+      visualCache.set(key, entry);
+      robotGroup.add(entry.obj);
+    }
+    seen.add(key);
+    n++;
+  });
+  for (const [key, entry] of visualCache) {
+    if (!seen.has(key)) { robotGroup.remove(entry.obj); disposeObject(entry.obj); visualCache.delete(key); }
+  }
+  return n;
+}
+
 function drawObjects(objects) {
   const seen = new Set();
   let nObjects = 0, nShapes = 0, cellsOn = 0, cells = 0;
@@ -443,6 +478,7 @@ function drawFrame(f) {
   app.frame = f;
   const c = app.counts;
   c.links = robotPool.set(f.links);
+  c.visuals = drawVisuals(f.visuals);
   Object.assign(c, drawObjects(f.objects));
 
   if (isVec3(f.tool)) {

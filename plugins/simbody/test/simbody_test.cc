@@ -897,5 +897,67 @@ TEST(SimbodyPlugin, LoadsThroughThePluginLoader) {
   c.check_all_used();
 }
 
+// What cgda-view draws of the arm: a link with <visual> shapes as them, in
+// the pose the URDF chain gives the link (KinematicChain, computed apart
+// from the scene's own walk over the joints); a link without, as a capsule.
+TEST(SimbodyScene, VisualShapesStandWhereTheChainPutsTheirLinks) {
+  std::string urdf = read(kUrdf);
+  const auto add_visual = [&](const std::string& link, const std::string& visual) {
+    const std::string open = "<link name=\"" + link + "\">";
+    const auto at = urdf.find(open);
+    ASSERT_NE(at, std::string::npos) << link;
+    urdf.insert(at + open.size(), "\n    <visual>" + visual + "</visual>");
+  };
+  add_visual("r_elbow_pitch_link",
+             R"(<origin xyz="0 0 -0.1" rpy="0 0 0"/><geometry><box size="0.06 0.05 0.2"/></geometry>)"
+             R"(<material name="m"><color rgba="0.2 0.4 0.6 1"/></material>)");
+  add_visual("r_shoulder_roll_link", R"(<geometry><cylinder radius="0.04" length="0.3"/></geometry>)");
+  add_visual("r_wrist_pitch_link", R"(<origin xyz="0 0 -0.05"/><geometry><sphere radius="0.03"/></geometry>)");
+  std::filesystem::create_directories(kTemp);
+  const auto file = kTemp / fmt::format("visuals_{}.urdf", ::getpid());
+  std::ofstream(file) << urdf;
+
+  SimbodySimulator sim(file, kPaint, false);
+  const SimbodySimulator plain(kUrdf, kPaint, false);
+  std::vector<double> q = sim.joint_positions();
+  for (std::size_t k = 0; k < q.size(); ++k) q[k] += 0.1 * static_cast<double>(k % 3) - 0.05;
+  sim.move(q);
+  const Scene scene = sim.scene();
+  ASSERT_EQ(scene.visuals.size(), 3u);
+  EXPECT_EQ(scene.visuals[0].kind, SceneShape::Kind::cylinder);  // the model's link order: the shoulder first
+  EXPECT_EQ(scene.visuals[1].kind, SceneShape::Kind::box);
+  EXPECT_EQ(scene.visuals[2].kind, SceneShape::Kind::sphere);
+  EXPECT_NEAR(scene.visuals[1].rgb[1], 0.4, 1e-6);  // urdfdom keeps colours as float
+  EXPECT_DOUBLE_EQ(scene.visuals[0].half_extents.z(), 0.15);
+  EXPECT_DOUBLE_EQ(scene.visuals[1].half_extents.x(), 0.03);
+  const Eigen::Isometry3d base(Eigen::Translation3d(sim.world().robot.root_offset));
+  const auto chain_pose = [&](const std::string& link, const Eigen::Vector3d& offset) {
+    return sim.model().chain(link, Eigen::Isometry3d(Eigen::Translation3d(offset)), base).pose(sim.joint_positions());
+  };
+  EXPECT_TRUE(scene.visuals[0].pose.isApprox(chain_pose("r_shoulder_roll_link", Eigen::Vector3d::Zero()), 1e-12));
+  EXPECT_TRUE(scene.visuals[1].pose.isApprox(chain_pose("r_elbow_pitch_link", {0, 0, -0.1}), 1e-12));
+  EXPECT_TRUE(scene.visuals[2].pose.isApprox(chain_pose("r_wrist_pitch_link", {0, 0, -0.05}), 1e-12));
+  // Those links are no capsules any more; TEO's own model has none drawn so.
+  EXPECT_TRUE(plain.scene().visuals.empty());
+  EXPECT_LT(scene.links.size(), plain.scene().links.size());
+  for (const SceneLink& l : scene.links)
+    EXPECT_TRUE(l.name != "r_elbow_pitch_link" && l.name != "r_shoulder_roll_link" && l.name != "r_wrist_pitch_link")
+        << l.name;
+
+  // A visual that cannot be drawn is an error naming the file and the link.
+  std::string broken = read(kUrdf);
+  broken.insert(broken.find("<link name=\"r_elbow_pitch_link\">") + 32,
+                R"(<visual><geometry><cylinder radius="-0.04" length="0.3"/></geometry></visual>)");
+  const auto bad = kTemp / fmt::format("bad_visual_{}.urdf", ::getpid());
+  std::ofstream(bad) << broken;
+  const std::string e = error_of([&] { SimbodySimulator s(bad, kPaint, false); });
+  EXPECT_NE(e.find(bad.string() + ": link 'r_elbow_pitch_link': <visual> <cylinder> radius and length must be finite "
+                   "and > 0 [m], found -0.04 and 0.3"),
+            std::string::npos)
+      << e;
+  std::filesystem::remove(file);
+  std::filesystem::remove(bad);
+}
+
 }  // namespace
 }  // namespace cgda::sim
