@@ -173,6 +173,10 @@ struct Server::Impl {
     }
     std::lock_guard lock(mutex);
     open_sockets.erase(id);
+  }
+
+  void finished() {
+    std::lock_guard lock(mutex);
     --connections;
     idle.notify_all();
   }
@@ -204,7 +208,18 @@ struct Server::Impl {
         }
         ++connections;
       }
-      std::thread([this, s = std::move(socket)]() mutable { serve(std::move(s)); }).detach();
+      // The socket (and whatever serve() moves it into) is destroyed before
+      // the connection is counted out: the destructor may destroy the
+      // io_context, whose services a socket's destructor still uses, as
+      // soon as the count is 0.
+      auto* raw = new tcp::socket(std::move(socket));
+      std::thread([this, raw] {
+        {
+          std::unique_ptr<tcp::socket> mine(raw);
+          serve(std::move(*mine));
+        }
+        finished();
+      }).detach();
       accept_next();
     });
   }
@@ -230,8 +245,14 @@ Server::Server(ServerOptions options, std::function<std::optional<Response>(cons
 
 Server::~Server() {
   stop();
-  std::unique_lock lock(impl_->mutex);
-  impl_->idle.wait_for(lock, std::chrono::seconds(kIdleSeconds + 5), [&] { return impl_->connections == 0; });
+  bool idle = false;
+  {
+    std::unique_lock lock(impl_->mutex);
+    idle = impl_->idle.wait_for(lock, std::chrono::seconds(kIdleSeconds + 5), [&] { return impl_->connections == 0; });
+  }
+  // A connection still running past its idle timeout would use what the
+  // destructor frees: leave it to the process's exit instead.
+  if (!idle) (void)impl_.release();
 }
 
 void Server::on_live(std::function<void(const Send&)> stream) { impl_->live = std::move(stream); }
