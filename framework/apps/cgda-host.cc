@@ -186,6 +186,17 @@ struct DdsProgress {
   std::optional<cgda::dds::Participant> participant;
   std::unique_ptr<cgda::dds::ProgressPublisher> publisher;
   bool failed = false;  // a publishing error is reported once and never stops the run
+  // Runs one publication unless one failed before; a failure is said once.
+  template <class F>
+  void publish(F&& f) {
+    if (failed) return;
+    try {
+      f();
+    } catch (const std::exception& e) {
+      failed = true;
+      std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
+    }
+  }
 };
 
 cgda::dds::ParticipantOptions dds_options(const cgda::Config& config) {
@@ -471,23 +482,10 @@ int main(int argc, char** argv) {
       return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
     }
     host->move_observers().push_back([&dds, &host](std::uint32_t move, const cgda::Move& target) {
-      if (dds.failed) return;
-      try {
-        dds.publisher->publish_target(move, target, host->genes().joint_names());
-      } catch (const std::exception& e) {
-        dds.failed = true;
-        std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
-      }
+      dds.publish([&] { dds.publisher->publish_target(move, target, host->genes().joint_names()); });
     });
-    host->observers().push_back([&dds](const cgda::StepRecord& step) {
-      if (dds.failed) return;
-      try {
-        dds.publisher->publish_step(step);
-      } catch (const std::exception& e) {
-        dds.failed = true;
-        std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
-      }
-    });
+    host->observers().push_back(
+        [&dds](const cgda::StepRecord& step) { dds.publish([&] { dds.publisher->publish_step(step); }); });
   }
 
   // The run, then its record whatever happened: the report (complete or

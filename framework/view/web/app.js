@@ -358,30 +358,40 @@ function disposeObject(obj) {
   });
 }
 
+// One shape of a frame in `cache` under `key`, (re)built into `group` when
+// it changed; returns its cache entry, or null for a kind not drawn.
+function syncShape(cache, group, key, s) {
+  const sig = shapeSignature(s);
+  let entry = cache.get(key);
+  if (!entry || entry.sig !== sig) {
+    if (entry) { group.remove(entry.obj); disposeObject(entry.obj); cache.delete(key); }
+    entry = buildShape(s);
+    if (!entry) return null;
+    entry.sig = sig;
+    cache.set(key, entry);
+    group.add(entry.obj);
+  }
+  return entry;
+}
+
+// Drops what the frame no longer has.
+function pruneShapes(cache, group, seen) {
+  for (const [key, entry] of cache) {
+    if (!seen.has(key)) { group.remove(entry.obj); disposeObject(entry.obj); cache.delete(key); }
+  }
+}
+
 // The URDF's <visual> shapes of the robot (links without any are capsules).
 const visualCache = new Map();
 function drawVisuals(visuals) {
   const seen = new Set();
   let n = 0;
   (visuals || []).forEach((s, i) => {
-    if (!s) return;
-    const key = String(i);
-    const sig = shapeSignature(s);
-    let entry = visualCache.get(key);
-    if (!entry || entry.sig !== sig) {
-      if (entry) { robotGroup.remove(entry.obj); disposeObject(entry.obj); visualCache.delete(key); }
-      entry = buildShape(s);
-      if (!entry) return;
-      entry.sig = sig;
-      visualCache.set(key, entry);
-      robotGroup.add(entry.obj);
-    }
-    seen.add(key);
+    if (!s || !syncShape(visualCache, robotGroup, String(i), s)) return;
+    seen.add(String(i));
     n++;
   });
-  for (const [key, entry] of visualCache) {
-    if (!seen.has(key)) { robotGroup.remove(entry.obj); disposeObject(entry.obj); visualCache.delete(key); }
-  }
+  pruneShapes(visualCache, robotGroup, seen);
   return n;
 }
 
@@ -394,16 +404,8 @@ function drawObjects(objects) {
     (o.shapes || []).forEach((s, si) => {
       if (!s) return;
       const key = oi + '/' + si;
-      const sig = shapeSignature(s);
-      let entry = shapeCache.get(key);
-      if (!entry || entry.sig !== sig) {
-        if (entry) { objectsGroup.remove(entry.obj); disposeObject(entry.obj); shapeCache.delete(key); }
-        entry = buildShape(s);
-        if (!entry) return;
-        entry.sig = sig;
-        shapeCache.set(key, entry);
-        objectsGroup.add(entry.obj);
-      }
+      const entry = syncShape(shapeCache, objectsGroup, key, s);
+      if (!entry) return;
       seen.add(key);
       nShapes++;
       if (entry.kind === 'cells') {
@@ -413,9 +415,7 @@ function drawObjects(objects) {
       }
     });
   });
-  for (const [key, entry] of shapeCache) {
-    if (!seen.has(key)) { objectsGroup.remove(entry.obj); disposeObject(entry.obj); shapeCache.delete(key); }
-  }
+  pruneShapes(shapeCache, objectsGroup, seen);
   return { objects: nObjects, shapes: nShapes, cells_on: cellsOn, cells };
 }
 
