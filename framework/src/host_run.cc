@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -21,6 +24,60 @@
 namespace cgda {
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// What the arm hid of the watched objects over a run (cgda/scene.h,
+// arm_cover): the mind, synced to each perception, places the arm and the
+// objects where the robot perceived them, and the camera's rays say what of
+// each object the links stand in front of. A camera image shows the arm
+// there, not the object, so a feature read from it (the wall's paint) is
+// misread; a simulated camera, which does not draw the arm, reads the
+// object through it. Either way the run says so (once, at its end).
+class ArmCoverTally {
+ public:
+  // Every 8th pixel each way: 1200 rays on a 320 x 240 camera, a fraction
+  // to within a few tenths of a percent, in a small part of a move's RIT.
+  static constexpr int kStride = 8;
+
+  void add(Simulator& mind, const SensorData& perceived) {
+    mind.sync(perceived);
+    ++perceptions_;
+    for (const ArmCover& c : arm_cover(mind.scene(), kStride)) {
+      Tally& t = objects_[c.object];
+      if (c.covered == 0) continue;
+      ++t.perceptions;
+      if (c.fraction() > t.worst) t.worst = c.fraction(), t.worst_step = perceptions_;
+      for (const auto& [link, count] : c.by_link) t.links[link] += count;
+    }
+  }
+
+  // One warning per object the arm hid in any perception.
+  std::vector<std::string> warnings() const {
+    std::vector<std::string> out;
+    for (const auto& [object, t] : objects_) {
+      if (t.perceptions == 0) continue;
+      std::vector<std::pair<std::string, long>> links(t.links.begin(), t.links.end());
+      std::stable_sort(links.begin(), links.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+      std::string names;
+      for (std::size_t k = 0; k < links.size() && k < 3; ++k) names += (k ? ", " : "") + links[k].first;
+      if (links.size() > 3) names += fmt::format(" and {} more", links.size() - 3);
+      out.push_back(fmt::format(
+          "sensor perception: the arm ({}) stood between the camera and object '{}' in {} of {} perceptions, hiding "
+          "up to {:.1f}% of it (after motor execution {}): a camera image shows the arm there, not the object, and "
+          "a simulated camera reads the object through the arm",
+          names, object, t.perceptions, perceptions_, 100 * t.worst, t.worst_step));
+    }
+    return out;
+  }
+
+ private:
+  struct Tally {
+    int perceptions = 0, worst_step = 0;
+    double worst = 0;
+    std::map<std::string, long> links;
+  };
+  int perceptions_ = 0;
+  std::map<std::string, Tally> objects_;
+};
 }  // namespace
 
 Perception Host::perceive() {
@@ -140,6 +197,8 @@ RunReport Host::run() {
   context.perceive = [this] { return perceive(); };
   std::vector<double> robot_target(robot_index_.size());
   std::vector<bool> warned(static_cast<std::size_t>(model_.m()), false);  // divergence_warn, once per feature
+  ArmCoverTally cover;
+  std::shared_ptr<Simulator> cover_mind;  // the mind synced to each perception, for `cover`
   context.execute = [&](const Move& move) {
     const auto now = Clock::now();
     const std::size_t joints = genes_.joint_names().size();
@@ -165,6 +224,11 @@ RunReport Host::run() {
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
     last_motor_end = Clock::now();
     Perception perception = perceive();
+    if (!cover_mind) {
+      std::lock_guard lock(clone_mutex);
+      cover_mind = adopt<Simulator>(simulator_, simulator_->clone());
+    }
+    cover.add(*cover_mind, perception.sensors);
     StepRecord step;
     step.move = move;
     step.features = perception.features;
@@ -200,6 +264,13 @@ RunReport Host::run() {
     return perception;
   };
 
+  // The arm's cover, said whether the run completed or not.
+  auto say_cover = [&] {
+    for (const std::string& w : cover.warnings()) {
+      report.warnings.push_back(w);
+      if (progress_) *progress_ << "[" << strategy_name_ << "] warning: " << w << std::endl;
+    }
+  };
   RunResult result;
   try {
     check_stop();  // asked before the run started (while the plugins loaded)
@@ -225,6 +296,7 @@ RunReport Host::run() {
     if (!report.steps.empty()) report.fitness = report.steps.back().move.fitness;
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     finish_report();
+    say_cover();
     if (progress_)
       *progress_ << fmt::format("[{}] {}: {} motor executions, {} evaluations, {:.2f} s; the report is incomplete",
                                 strategy_name_, stop_requested() ? "stopped" : "failed", report.steps.size(),
@@ -241,6 +313,7 @@ RunReport Host::run() {
   report.fitness = result.fitness;
   report.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   finish_report();
+  say_cover();
 
   if (progress_) {
     // One RIT (host_report.h): the same mean and median as the report,

@@ -54,6 +54,7 @@ Scene SimbodySimulator::scene() const {
         case ModelVisual::Shape::sphere: shape.kind = SceneShape::Kind::sphere, shape.radius = v.radius; break;
       }
       s.visuals.push_back(std::move(shape));
+      s.visual_links.push_back(model.links()[k].name);
     }
   // The tool: from its link's origin to the tool point.
   const Eigen::Vector3d tool_link = link_pose[static_cast<std::size_t>(shared_->tool_link)].translation();
@@ -66,6 +67,7 @@ Scene SimbodySimulator::scene() const {
     SceneObject obj;
     obj.name = o.entry->name;
     obj.type = o.entry->type;
+    obj.watched = o.watched;
     o.entry->object->shapes(state, obj.shapes);
     const Eigen::Isometry3d root_from_object =
         o.on_link ? o.chain.pose(q_)

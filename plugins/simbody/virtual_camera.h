@@ -3,8 +3,9 @@
 // model, OpenCV axis convention (x right, y down, z forward), configurable
 // resolution, field of view, pose, mounting error and Gaussian pixel noise.
 // It draws the background, asks every object to draw itself (nearest one
-// wins a pixel), then adds its noise. The arm is not drawn (it never hides
-// the wall in this model); another object can, and render() says so.
+// wins a pixel), then adds its noise. The arm is not drawn, so it never hides
+// the wall here; the host says where it would (arm_cover(), cgda/scene.h).
+// Another object can hide it, and render() says so.
 #pragma once
 
 #include <cstdint>

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -142,6 +143,30 @@ TEST(Paint, TheReportHasEveryField) {
   const auto model = read_action_model(kConfigs / "models" / "paint.txt");
   EXPECT_DOUBLE_EQ(last["goal"].get<double>(), model.goals(model.n() - 1, 0));
   EXPECT_LE(json["goals_reached"].get<int>(), 13);
+}
+
+// The brush and the wrist stand between the head camera and the wall while
+// they paint it: a real camera would see them, not the cells behind, and the
+// simulated one reads the cells through them. The run says so, naming the
+// wall and the links, with a share of the wall that a brush of TEO's size
+// can hide (a few percent to a few tens).
+TEST(Paint, TheArmHidingTheWallFromTheCameraIsSaid) {
+  const auto report = run("paint.toml", 1);
+  std::vector<std::string> said;
+  for (const std::string& w : report.warnings)
+    if (w.find("stood between the camera and object 'wall'") != std::string::npos) said.push_back(w);
+  ASSERT_EQ(said.size(), 1u) << ::testing::PrintToString(report.warnings);
+  EXPECT_NE(said[0].find("the arm (tool"), std::string::npos) << said[0];
+  const std::regex share(R"(in (\d+) of (\d+) perceptions, hiding up to (\d+\.\d)% of it)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(said[0], m, share)) << said[0];
+  EXPECT_GT(std::stoi(m[1]), 0);
+  EXPECT_EQ(std::stoul(m[2]), report.steps.size());
+  EXPECT_GT(std::stod(m[3]), 1.0);
+  EXPECT_LT(std::stod(m[3]), 40.0);
+  // In JSON too, with the rest of the report's warnings.
+  const auto json = nlohmann::json::parse(to_json(report));
+  EXPECT_NE(json["warnings"].dump().find("object 'wall'"), std::string::npos);
 }
 
 TEST(Paint, AnInterventionMidRunIsPerceivedAndTheWallStillGetsPainted) {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -44,6 +45,9 @@ struct SceneLink {
 struct SceneObject {
   std::string name, type;
   std::vector<SceneShape> shapes;  // root frame
+  // A feature reads its state from the camera image (the wall's paint): what
+  // hides it from the camera is misread (arm_cover()).
+  bool watched = false;
 };
 
 // The world's camera, for a viewer that looks through it.
@@ -58,9 +62,30 @@ struct Scene {
   Eigen::Vector3d tool = Eigen::Vector3d::Zero();
   std::vector<SceneLink> links;      // a capsule per link drawn from the chain (one without <visual>)
   std::vector<SceneShape> visuals;   // the URDF's <visual> shapes of the other links, root frame
+  std::vector<std::string> visual_links;  // the link of each of `visuals`, same order
   std::vector<SceneObject> objects;
   bool has_camera = false;
   SceneCamera camera;
 };
+
+// How much of a watched object the robot hides from the scene's camera: a
+// camera image shows the arm, not the cells behind it, so a feature that
+// reads them from the image (painted_area) misreads them, and a simulated
+// camera, which does not draw the arm, reads them through it. Found by
+// casting a ray through every `stride`-th pixel in both directions.
+struct ArmCover {
+  std::string object;         // the watched object
+  long pixels = 0;            // the rays that meet it
+  long covered = 0;           // of those, the rays that meet a link first
+  std::vector<std::pair<std::string, long>> by_link;  // the nearer link, and how many of the covered rays; most first
+  double fraction() const { return pixels > 0 ? static_cast<double>(covered) / static_cast<double>(pixels) : 0.0; }
+};
+// One entry per watched object; none without a camera.
+std::vector<ArmCover> arm_cover(const Scene& scene, int stride = 4);
+
+// The distance along a ray (origin o, unit direction d, both in the root
+// frame) to where it first meets the shape or the capsule, or +infinity.
+double ray_hit(const SceneShape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
+double ray_hit(const SceneLink& link, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
 
 }  // namespace cgda
