@@ -22,14 +22,15 @@
 
 #include "cli.h"
 #include "signal_stop.h"
+#include "timings.h"
 #include "cgda/atomic_file.h"
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
-#include "cgda/dds/progress_publisher.h"
-#include "cgda/dds/ros2.h"
+#include "cgda/dds/run_publisher.h"
 #include "cgda/error.h"
 #include "cgda/input_file.h"
 #include "cgda/host.h"
+#include "cgda/host_text.h"
 #include "cgda/plugin.h"
 
 namespace {
@@ -54,9 +55,7 @@ int list_plugins(const std::string& config_file) {
   const cgda::PluginLoader loader = loader_for(config_file);
   std::vector<std::string> rejected;
   const auto found = loader.list(&rejected);
-  for (const auto& p : found)
-    std::cout << fmt::format("{:<10} {:<16} {:<8} {}  {}\n", cgda::to_string(p.info.kind), p.name, p.version,
-                             p.library.string(), p.description.summary);
+  std::cout << cgda::plugin_list_text(found);
   for (const auto& r : rejected) std::cerr << "cgda-host: rejected " << r << "\n";
   if (found.empty()) {
     std::string searched;
@@ -64,66 +63,6 @@ int list_plugins(const std::string& config_file) {
     std::cerr << "cgda-host: no plugins found; searched: " << (searched.empty() ? "(no folders)" : searched) << "\n";
   }
   return 0;
-}
-
-// The config table a plugin of `kind` takes its keys from.
-std::string table_of(cgda::PluginKind kind, const std::string& name) {
-  switch (kind) {
-    case cgda::PluginKind::feature: return "a [[features]] table";
-    case cgda::PluginKind::simulator: return fmt::format("[simulator] (its own keys also in [simulator.{}])", name);
-    case cgda::PluginKind::robot: return fmt::format("[robot] (its own keys also in [robot.{}])", name);
-    case cgda::PluginKind::optimizer: return fmt::format("[optimizer] (its own keys also in [optimizer.{}])", name);
-    case cgda::PluginKind::strategy: return fmt::format("[strategy] (its own keys also in [strategy.{}])", name);
-    case cgda::PluginKind::world_object: return "its object table";
-  }
-  return "its table";
-}
-
-std::string default_of(const cgda::KeySpec& k) {
-  if (k.required) return "required";
-  return k.default_value.empty() ? "none" : k.default_value;
-}
-
-void print_description(const cgda::FoundPlugin& p) {
-  const auto& d = p.description;
-  std::cout << fmt::format("{} {} {}\n", cgda::to_string(p.info.kind), p.name, p.version);
-  std::cout << fmt::format("  library  {}\n", p.library.string());
-  std::cout << fmt::format("  summary  {}\n", d.summary);
-  std::cout << fmt::format("  table    {}\n", table_of(p.info.kind, p.name));
-  if (!d.gives.empty()) {
-    std::string gives;
-    for (const auto& g : d.gives) gives += (gives.empty() ? "" : ", ") + g;
-    std::cout << fmt::format("  gives    {}\n", gives);
-  }
-  if (d.keys.empty()) {
-    std::cout << "  keys     none\n";
-    return;
-  }
-  std::size_t wk = 3, wt = 4, wd = 7, wu = 4;
-  for (const auto& k : d.keys) {
-    wk = std::max(wk, k.name.size());
-    wt = std::max(wt, k.type.size());
-    wd = std::max(wd, default_of(k).size());
-    wu = std::max(wu, k.unit.size());
-  }
-  std::cout << "  keys:\n";
-  std::cout << fmt::format("    {:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", "key", wk, "type", wt, "default", wd, "unit", wu,
-                           "meaning");
-  for (const auto& k : d.keys)
-    std::cout << fmt::format("    {:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", k.name, wk, k.type, wt, default_of(k), wd,
-                             k.unit, wu, k.doc);
-}
-
-// The keys as a table of docs/config.md (the doc's blocks are this output,
-// tested by docs_test).
-void print_markdown(const cgda::FoundPlugin& p) {
-  std::cout << "| key | type | default | unit | meaning |\n| --- | --- | --- | --- | --- |\n";
-  for (const auto& k : p.description.keys) {
-    std::string doc = k.doc;
-    for (std::size_t i = 0; (i = doc.find('|', i)) != std::string::npos; i += 2) doc.replace(i, 1, "\\|");
-    const std::string def = k.required ? "required" : k.default_value.empty() ? "none" : "`" + k.default_value + "`";
-    std::cout << fmt::format("| `{}` | `{}` | {} | {} | {} |\n", k.name, k.type, def, k.unit, doc);
-  }
 }
 
 int describe_plugin(const std::string& config_file, const std::string& name, bool markdown) {
@@ -134,10 +73,7 @@ int describe_plugin(const std::string& config_file, const std::string& name, boo
   for (const auto& p : found) {
     if (p.name != name) continue;
     if (shown++) std::cout << "\n";
-    if (markdown)
-      print_markdown(p);
-    else
-      print_description(p);
+    std::cout << (markdown ? cgda::describe_markdown(p) : cgda::describe_text(p));
   }
   if (shown) return 0;
   for (const auto& r : rejected)
@@ -149,130 +85,10 @@ int describe_plugin(const std::string& config_file, const std::string& name, boo
                                          names.empty() ? "none" : names));
 }
 
-void print_check(const std::string& config_file, const cgda::Host& host) {
-  const auto& model = host.model();
-  std::string names;
-  for (const auto& n : model.feature_names) names += (names.empty() ? "" : ", ") + n;
-  std::cout << config_file << ": ok\n";
-  std::cout << fmt::format("  action     {}: {} intermediate goals x {} feature{} ({}), {}\n", host.action_name(),
-                           model.n(), model.m(), model.m() == 1 ? "" : "s", names, host.model_origin());
-  for (const auto& p : host.loaded())
-    std::cout << fmt::format("  {:<10} {:<16} {:<8} {}  [{}]\n", cgda::to_string(p.kind), p.name, p.version,
-                             p.library.string(), p.table);
-  // Which path serves each feature in the mind (docs/plugins.md).
-  for (const auto& f : host.feature_paths()) {
-    std::string columns;
-    for (const auto& n : f.names) columns += (columns.empty() ? "" : ", ") + n;
-    std::string reads = "joints";
-    if (f.needs.wrench) reads += ", wrench";
-    if (f.needs.image) reads += ", camera image";
-    if (f.needs.world) reads += ", world estimates";
-    std::cout << fmt::format("  mind       {:<16} {}  [{}]\n", columns,
-                             f.mind_by_simulator ? "from the simulator's state (fast path)"
-                                                 : fmt::format("by feature plugin '{}' from the sensed {}", f.plugin, reads),
-                             f.table);
-  }
-  std::cout << fmt::format("  threads    {} evaluating a generation's candidates  [optimizer]\n", host.threads());
-  std::cout << fmt::format("  seed       {}\n", host.seed());
-}
-
-// The run on DDS (docs/topics.md), so that any run can be followed from
-// outside (cgda-echo cgda/progress): the action model at start, one progress
-// sample per motor execution, the summary at the end. The participant comes
-// from the config's optional [dds] table (read here, before the host checks
-// that every key was used), else the localhost-only defaults with the domain
-// of CGDA_DOMAIN.
-struct DdsProgress {
-  std::optional<cgda::dds::Participant> participant;
-  std::unique_ptr<cgda::dds::ProgressPublisher> publisher;
-  bool failed = false;  // a publishing error is reported once and never stops the run
-  // Runs one publication unless one failed before; a failure is said once.
-  template <class F>
-  void publish(F&& f) {
-    if (failed) return;
-    try {
-      f();
-    } catch (const std::exception& e) {
-      failed = true;
-      std::cerr << "cgda-host: warning: DDS progress stops: " << e.what() << "\n";
-    }
-  }
-};
-
-cgda::dds::ParticipantOptions dds_options(const cgda::Config& config) {
-  cgda::dds::ParticipantOptions options;
-  if (auto table = config.optional_section("dds")) options = cgda::dds::ParticipantOptions::from_config(*table);
-  if (options.name == "cgda") options.name = "cgda_host";
-  // With a ROS 2 robot the run's topics share its domain: ROS_DOMAIN_ID
-  // after CGDA_DOMAIN, as the ros2 plugin reads it (docs/ros2.md).
-  if (auto robot = config.optional_section("robot"); robot && robot->get_string("plugin", "") == "ros2")
-    options.domain_id = cgda::dds::ros2::resolve_domain_id(options.domain_id);
-  return options;
-}
-
-cgda::dds::RunSummaryRecord summary_of(const cgda::RunReport& report) {
-  cgda::dds::RunSummaryRecord out;
-  out.complete = report.complete;
-  out.error = report.error;
-  out.evaluations = report.evaluations;
-  out.fitness = report.fitness;
-  out.discrepancy = report.discrepancy.value_or(0.0);
-  out.goals_reached = report.goals_reached;
-  out.final_features = report.final_features;
-  const cgda::RitStats rit = cgda::rit_stats(report);
-  out.mean_rit_s = rit.mean_s;
-  out.median_rit_s = rit.median_s;
-  return out;
-}
-
-// --timings: where the process's time went, phase by phase, on stderr
-// when main returns (declared first in main, so destroyed last: after the
-// host and the DDS participants, whose teardown it times too).
-class Timings {
- public:
-  using Clock = std::chrono::steady_clock;
-  Timings() {
-    rusage u{};
-    ::getrusage(RUSAGE_SELF, &u);
-    before_main_ = seconds(u.ru_utime) + seconds(u.ru_stime);
-  }
-  Timings(const Timings&) = delete;
-  Timings& operator=(const Timings&) = delete;
-  ~Timings() {
-    if (!on) return;
-    mark("teardown: the host, its plugins, DDS");
-    std::cerr << fmt::format("cgda-host: timings\n  {:<44} {:8.1f} ms\n", "before main (CPU: loading the libraries)",
-                             1e3 * before_main_);
-    double total = 0;
-    for (const auto& [what, s] : phases_) {
-      std::cerr << fmt::format("  {:<44} {:8.1f} ms\n", what, 1e3 * s);
-      total += s;
-    }
-    std::cerr << fmt::format("  {:<44} {:8.1f} ms\n", "total from main", 1e3 * total);
-  }
-  void mark(const std::string& what) {
-    const auto now = Clock::now();
-    phases_.emplace_back(what, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-  }
-  // Phases measured elsewhere (the host's), taken as this one's.
-  void add(const std::vector<std::pair<std::string, double>>& phases, const std::string& prefix) {
-    for (const auto& [what, s] : phases) phases_.emplace_back(prefix + what, s);
-    last_ = Clock::now();
-  }
-  bool on = false;
-
- private:
-  static double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
-  double before_main_ = 0;
-  Clock::time_point last_ = Clock::now();
-  std::vector<std::pair<std::string, double>> phases_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  Timings timings;
+  cgda::cli::Timings timings;
   CLI::App app{
       "Runs a Continuous Goal-Directed Action: loads the plugins named in a config (features,\n"
       "simulator, robot, optimizer, strategy), reads the action model (or generalizes the\n"
@@ -407,7 +223,7 @@ int main(int argc, char** argv) {
       ::setenv("CGDA_DOMAIN", std::to_string(*domain).c_str(), 1);
       if (config.has("robot.dds.domain")) config.set("robot.dds.domain", std::to_string(*domain));
     }
-    participant_options = dds_options(config);
+    participant_options = cgda::dds::run_participant_options(config, "cgda_host");
     if (domain) participant_options.domain_id = domain;
     timings.mark("command line and config read");
     host.emplace(cgda::Host::from_config(config, options));
@@ -434,7 +250,7 @@ int main(int argc, char** argv) {
   if (!quiet)
     for (const auto& w : host->warnings()) std::cerr << "cgda-host: warning: " << w << "\n";
   if (check) {
-    print_check(config_file, *host);
+    std::cout << cgda::check_text(config_file, *host);
     if (no_dds) {
       std::cout << "  dds        off (--no-dds)\n";
     } else {
@@ -471,21 +287,15 @@ int main(int argc, char** argv) {
     });
   }
 
-  DdsProgress dds;
+  std::optional<cgda::dds::RunPublisher> dds;
   if (!no_dds) {
     try {
-      dds.participant.emplace(participant_options);
-      dds.publisher = std::make_unique<cgda::dds::ProgressPublisher>(
-          *dds.participant, host->action_name(), host->strategy_name(), host->model(), host->scales());
+      dds.emplace(participant_options, *host,
+                  [](const std::string& w) { std::cerr << "cgda-host: warning: " << w << "\n"; });
     } catch (const std::exception& e) {
       signals->on_stop(nullptr);
       return error(kRunFailed, fmt::format("DDS progress publisher: {} (--no-dds runs without it)", e.what()));
     }
-    host->move_observers().push_back([&dds, &host](std::uint32_t move, const cgda::Move& target) {
-      dds.publish([&] { dds.publisher->publish_target(move, target, host->genes().joint_names()); });
-    });
-    host->observers().push_back(
-        [&dds](const cgda::StepRecord& step) { dds.publish([&] { dds.publisher->publish_step(step); }); });
   }
 
   // The run, then its record whatever happened: the report (complete or
@@ -515,16 +325,9 @@ int main(int argc, char** argv) {
     }
     if (status == kRunFailed) error(kRunFailed, failure);
   }
-  if (dds.publisher && !dds.failed) {
-    try {
-      dds.publisher->publish_summary(summary_of(report));
-      // A follower (cgda-echo) gets the summary before this process goes.
-      if (!dds.publisher->flush(std::chrono::seconds(2)) && !quiet)
-        std::cerr << "cgda-host: warning: a DDS reader did not acknowledge the run summary within 2 s\n";
-    } catch (const std::exception& e) {
-      std::cerr << "cgda-host: warning: the DDS run summary: " << e.what() << "\n";
-    }
-  }
+  // A follower (cgda-echo) gets the summary before this process goes; a
+  // silent reader is a warning unless --quiet.
+  if (dds) dds->finish(report, !quiet);
   if (!report_file.empty()) {
     try {
       cgda::write_report(report, report_file);

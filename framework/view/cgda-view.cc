@@ -18,7 +18,7 @@
 #include "server.h"
 #include "signal_stop.h"
 #include "snapshot.h"
-#include "cgda/dds/ros2.h"
+#include "cgda/dds/run_publisher.h"
 #include "cgda/dds/security.h"
 #include "tool_participant.h"
 
@@ -88,10 +88,7 @@ int main(int argc, char** argv) {
     // The run's [dds] as the host reads it (the viewer's own participant,
     // for --live), then --domain and the security options over it.
     cgda::Config loaded = cgda::Config::load(config);
-    cgda::dds::ParticipantOptions participant;
-    if (auto table = loaded.optional_section("dds")) participant = cgda::dds::ParticipantOptions::from_config(*table);
-    if (auto robot = loaded.optional_section("robot"); robot && robot->get_string("plugin", "") == "ros2")
-      participant.domain_id = cgda::dds::ros2::resolve_domain_id(participant.domain_id);  // as the ros2 robot's
+    cgda::dds::ParticipantOptions participant = cgda::dds::run_participant_options(loaded, "cgda");
     if (domain) participant.domain_id = domain;
     if (auto security = cgda::dds::SecurityFiles::from_options(security_dir, identity, "tool")) {
       participant.security = security;

@@ -8,7 +8,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cgda/config.h"
 #include "cgda/dds/ros2.h"
+#include "cgda/dds/run_publisher.h"
 #include "cgda/error.h"
 
 namespace cgda::dds {
@@ -88,6 +90,22 @@ TEST(Ros2Names, TopicsGetTheRtPrefixAndFollowRos2Rules) {
       EXPECT_THAT(e.what(), HasSubstr(std::string("ROS 2 topic name '") + bad + "'"));
     }
   }
+}
+
+// A run's participant (cgda-host's, and cgda-view's that follows it): the
+// config's [dds] table, and ROS_DOMAIN_ID only when the robot is ROS 2's.
+TEST(Ros2Names, ARunSharesTheDomainOfItsRos2RobotOnly) {
+  ::unsetenv("CGDA_DOMAIN");
+  ::setenv("ROS_DOMAIN_ID", "42", 1);
+  const Config ros2_robot = Config::parse("[robot]\nplugin = \"ros2\"\n", "ros2.toml");
+  const Config teo_robot = Config::parse("[robot]\nplugin = \"teo\"\n", "teo.toml");
+  const Config named = Config::parse("[dds]\ndomain = 9\nname = \"mine\"\n[robot]\nplugin = \"ros2\"\n", "n.toml");
+  EXPECT_EQ(dds::run_participant_options(ros2_robot, "cgda_host").domain_id, 42);
+  EXPECT_EQ(dds::run_participant_options(ros2_robot, "cgda_host").name, "cgda_host");
+  EXPECT_EQ(dds::run_participant_options(teo_robot, "cgda_host").domain_id, std::nullopt);
+  EXPECT_EQ(dds::run_participant_options(named, "cgda_host").domain_id, 9);
+  EXPECT_EQ(dds::run_participant_options(named, "cgda_host").name, "mine");
+  ::unsetenv("ROS_DOMAIN_ID");
 }
 
 TEST(Ros2Names, RosDomainIdCountsWhenCgdaDomainIsUnset) {

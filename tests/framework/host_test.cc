@@ -21,6 +21,8 @@
 #include "cgda/action_model.h"
 #include "cgda/error.h"
 #include "cgda/host_report.h"
+#include "cgda/host_text.h"
+#include "cgda/plugin.h"
 #include "cgda/recognition.h"
 #include "test_files.h"
 
@@ -533,6 +535,36 @@ TEST_F(HostTest, CliDescribe) {
   o = host("--describe badabi", env);
   EXPECT_EQ(o.status, 2);
   EXPECT_THAT(o.err, AllOf(HasSubstr("rejected"), HasSubstr("ABI version 999")));
+}
+
+// The same words as a library piece (cgda/host_text.h), on the loader's
+// own find: every line in place, not only a substring of the process's
+// output.
+TEST_F(HostTest, TheDescriptionAndTheCheckAreTextOfTheLibrary) {
+  const PluginLoader loader({kTestPlugins});
+  const FoundPlugin simulator = loader.find(PluginKind::simulator, "testsimulator");
+  const std::string text = describe_text(simulator);
+  EXPECT_THAT(text, testing::StartsWith("simulator testsimulator "));
+  EXPECT_THAT(text, AllOf(HasSubstr("\n  library  " + simulator.library.string() + "\n"),
+                          HasSubstr("\n  table    [simulator] (its own keys also in [simulator.testsimulator])\n"),
+                          HasSubstr("\n  keys:\n    key ")));
+  // One key line per declared key, aligned under the header.
+  const std::string markdown = describe_markdown(simulator);
+  EXPECT_THAT(markdown, testing::StartsWith("| key | type | default | unit | meaning |\n| --- | --- | --- | --- | --- |\n"));
+  EXPECT_EQ(std::count(markdown.begin(), markdown.end(), '\n'),
+            static_cast<long>(simulator.description.keys.size()) + 2);
+  EXPECT_EQ(plugin_table_text(PluginKind::feature, "x"), "a [[features]] table");
+  const std::string list = plugin_list_text({simulator});
+  EXPECT_THAT(list, testing::MatchesRegex("simulator +testsimulator .*libcgda_plugin_testsimulator\\.so  .*\n"));
+
+  const Host h = Host::from_config(write_config());
+  const std::string check = check_text("toy.toml", h);
+  EXPECT_THAT(check, testing::StartsWith("toy.toml: ok\n  action     reach: 4 intermediate goals x 1 feature (reach), "));
+  EXPECT_THAT(check, AllOf(HasSubstr("\n  strategy   teststrategy "), HasSubstr("\n  seed       7\n"),
+                           HasSubstr("\n  threads    1 evaluating a generation's candidates  [optimizer]\n"),
+                           HasSubstr("\n  mind       reach ")));
+  EXPECT_EQ(std::count(check.begin(), check.end(), '\n'),
+            static_cast<long>(2 + h.loaded().size() + h.feature_paths().size() + 2));
 }
 
 // The simulator's state serves a feature in the mind only where it agrees
