@@ -154,5 +154,52 @@ TEST(CheckCommand, RefusesAJointNamedTwiceAndAnotherPartsCommand) {
   EXPECT_EQ(check_command(arm, command("rightArm", {"\x1b[2J"})).find('\x1b'), std::string::npos);
 }
 
+// An inbox keeps the latest accepted command of its part: targets by the
+// simulator's joint order, ids increasing per controller (a new controller
+// starts its own sequence), and nothing while the e-stop is engaged; each
+// refusal is counted and worded for the log.
+TEST(Inbox, TakesTheControllersLatestCommandAndCountsEachRefusal) {
+  RobotPart arm;
+  arm.name = "rightArm";
+  arm.command_topic = "teo/rightArm/command";
+  arm.joints = {"r_shoulder_pitch", "r_elbow_pitch"};
+  const std::vector<std::string> joints = {"waist", "r_shoulder_pitch", "r_elbow_pitch"};
+  PublishedPositions published;
+  published.add(Clock::now(), {0.0, 0.1, 0.1});
+  const detail::WriterId first{1}, second{2};
+  Inbox inbox;
+  msg::JointCommand c = command("rightArm", {"r_elbow_pitch", "r_shoulder_pitch"});
+  c.positions({0.3, 0.2});
+  c.move(4);
+  inbox.take(arm, joints, c, first, published, "");
+  EXPECT_TRUE(inbox.fresh);
+  EXPECT_EQ(inbox.accepted, 1);
+  EXPECT_THAT(inbox.targets, ElementsAre(std::pair(2, 0.3), std::pair(1, 0.2)));
+  ASSERT_EQ(inbox.events.size(), 1u);
+  EXPECT_EQ(inbox.events[0].move, 4u);
+  EXPECT_FALSE(inbox.events[0].still);  // 0.3 and 0.2 were not published
+  EXPECT_TRUE(inbox.events[0].new_controller);
+
+  inbox.take(arm, joints, c, first, published, "");  // the same id again
+  EXPECT_EQ(inbox.refused, 1);
+  EXPECT_EQ(inbox.last_refusal, "command 1 on 'teo/rightArm/command' refused: id 1 repeats the last accepted id");
+  c.id(2);
+  inbox.take(arm, joints, c, first, published, "the e-stop is engaged");
+  EXPECT_EQ(inbox.refused, 2);
+  EXPECT_THAT(inbox.last_refusal, testing::EndsWith("refused: the e-stop is engaged"));
+  EXPECT_EQ(inbox.accepted, 1);
+
+  // Another controller numbers from 1 again; its command at a published
+  // position stands still.
+  c.id(1);
+  c.positions({0.1, 0.1});
+  inbox.take(arm, joints, c, second, published, "");
+  EXPECT_EQ(inbox.accepted, 2);
+  EXPECT_EQ(inbox.writer, std::optional(second));
+  ASSERT_EQ(inbox.events.size(), 2u);
+  EXPECT_TRUE(inbox.events[1].still);
+  EXPECT_TRUE(inbox.events[1].new_controller);
+}
+
 }  // namespace
 }  // namespace cgda::dds::world

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cgda/dds/stamp.h"
 #include "cgda/dds/wire_text.h"
 
 namespace cgda::dds::world {
@@ -60,6 +63,38 @@ std::pair<double, double> follow(double q, double v, double goal, double speed, 
   // braking curve): there, rather than creeping closer for several periods.
   if (std::abs(d) <= 0.5 * a * dt * dt && std::abs(next_v) <= a * dt) return {goal, 0.0};
   return {next_q, next_v};
+}
+
+void Inbox::take(const RobotPart& part, const std::vector<std::string>& joints, const msg::JointCommand& c,
+                 const detail::WriterId& from, const PublishedPositions& published, const std::string& estop_refusal) {
+  std::string refusal = check_command(part, c);
+  std::lock_guard lock(mutex);
+  // A new controller: its own id sequence (and its own move numbers).
+  const bool new_controller = writer != from;
+  if (new_controller) {
+    writer = from;
+    id = 0;
+  }
+  if (refusal.empty()) refusal = check_command_id(c.id(), id);
+  if (refusal.empty()) refusal = estop_refusal;
+  if (!refusal.empty()) {
+    ++refused;
+    last_refusal = fmt::format("command {} on '{}' refused: {}", c.id(), part.command_topic, refusal);
+    return;
+  }
+  // check_command found every name among the part's joints, which are the
+  // simulator's (WorldOptions::read).
+  targets.clear();
+  for (std::size_t k = 0; k < c.names().size(); ++k) {
+    const auto it = std::find(joints.begin(), joints.end(), c.names()[k]);
+    targets.emplace_back(static_cast<int>(it - joints.begin()), c.positions()[k]);
+  }
+  events.push_back({c.move(), to_seconds(c.stamp()),
+                    published.contains(targets, c.max_velocity() * MotorExecutions::kStillFor), new_controller});
+  id = c.id();
+  max_velocity = c.max_velocity();
+  fresh = true;
+  ++accepted;
 }
 
 }  // namespace cgda::dds::world

@@ -34,6 +34,35 @@ struct CommandEvent {
   bool new_controller = false;
 };
 
+// The joint positions the world published lately, for MotorExecutions.
+class PublishedPositions {
+ public:
+  void add(Clock::time_point t, const std::vector<double>& q) {
+    std::lock_guard lock(mutex_);
+    recent_.emplace_back(t, q);
+    while (!recent_.empty() && t - recent_.front().first > std::chrono::seconds(1)) recent_.pop_front();
+  }
+  // Whether every (joint, position) is within `tolerance` of one published state.
+  bool contains(const std::vector<std::pair<int, double>>& targets, double tolerance) const {
+    std::lock_guard lock(mutex_);
+    if (recent_.empty()) return true;  // nothing published yet: a first command starts a motion
+    for (const auto& [t, q] : recent_) {
+      bool all = true;
+      for (const auto& [i, position] : targets)
+        if (!(std::abs(position - q[static_cast<std::size_t>(i)]) <= tolerance)) {
+          all = false;
+          break;
+        }
+      if (all) return true;
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::deque<std::pair<Clock::time_point, std::vector<double>>> recent_;
+};
+
 // The latest command of one body part, as the DDS thread left it.
 struct Inbox {
   std::mutex mutex;
@@ -49,6 +78,14 @@ struct Inbox {
   long accepted = 0;
   long refused = 0;
   std::string last_refusal;  // printed by the main loop
+
+  // Takes one command for `part` from `writer` (on the DDS thread): checked
+  // against the part (check_command) and its controller's id sequence, and
+  // refused while `estop_refusal` is not empty (why, in words). `joints`
+  // are the simulator's, in its order; `published` tells whether the
+  // command stands at a position the world published (a move's start).
+  void take(const RobotPart& part, const std::vector<std::string>& joints, const msg::JointCommand& c,
+            const detail::WriterId& from, const PublishedPositions& published, const std::string& estop_refusal);
 };
 
 // Counts motor executions in the command stream (after_step interventions,
@@ -168,33 +205,5 @@ inline double stopping_point(double position, double velocity, double accelerati
 std::pair<double, double> follow(double position, double velocity, double goal, double speed, double acceleration,
                                  double dt);
 
-// The joint positions the world published lately, for MotorExecutions.
-class PublishedPositions {
- public:
-  void add(Clock::time_point t, const std::vector<double>& q) {
-    std::lock_guard lock(mutex_);
-    recent_.emplace_back(t, q);
-    while (!recent_.empty() && t - recent_.front().first > std::chrono::seconds(1)) recent_.pop_front();
-  }
-  // Whether every (joint, position) is within `tolerance` of one published state.
-  bool contains(const std::vector<std::pair<int, double>>& targets, double tolerance) const {
-    std::lock_guard lock(mutex_);
-    if (recent_.empty()) return true;  // nothing published yet: a first command starts a motion
-    for (const auto& [t, q] : recent_) {
-      bool all = true;
-      for (const auto& [i, position] : targets)
-        if (!(std::abs(position - q[static_cast<std::size_t>(i)]) <= tolerance)) {
-          all = false;
-          break;
-        }
-      if (all) return true;
-    }
-    return false;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::deque<std::pair<Clock::time_point, std::vector<double>>> recent_;
-};
 
 }  // namespace cgda::dds::world

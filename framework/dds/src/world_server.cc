@@ -32,7 +32,9 @@
 #include "ros2_world.h"
 #include "world_commands.h"
 #include "world_hold.h"
+#include "world_options.h"
 #include "world_state_writer.h"
+#include "world_streams.h"
 
 namespace cgda::dds {
 
@@ -46,74 +48,9 @@ using world::PublishedPositions;
 using world::Seconds;
 using world::check_command;
 using world::check_command_id;
-
-std::string join(const std::vector<std::string>& items) {
-  return fmt::format("{}", fmt::join(items, ", "));
-}
-
-// ------------------------------------------------------------------ config
-
-struct Part {
-  RobotPart link;          // name, joints, topics
-  std::vector<int> index;  // of each joint in the simulator's joint vector
-};
-
-// The [robot] table: what the world looks like from DDS.
-struct WorldOptions {
-  RobotLink link;
-  std::vector<Part> parts;
-  double max_velocity = 2.0;   // [rad/s]: the fastest any joint follows a command
-  // [rad/s^2]: the fastest any joint's speed changes, also when it holds
-  // (from 2 rad/s: stopped in 0.1 s, 0.1 rad on).
-  double max_acceleration = 20.0;
-  double state_rate_hz = 200;  // joint states (and wrench)
-  double image_rate_hz = 15;   // camera frames when nothing moves
-  // The last motor execution of a run is over once the arm has been at its
-  // last command for rest_s (see MotorExecutions).
-  double rest_s = 0.1;
-  double progress_period_s = 5;  // a progress line every so often (0: none)
-};
-
-WorldOptions read_options(const Config& robot, const Simulator& world) {
-  WorldOptions o;
-  o.max_velocity = robot.get_number("max_velocity", o.max_velocity, 1e-3, 100.0);
-  o.max_acceleration = robot.get_number("max_acceleration", o.max_acceleration, 1e-2, 10000.0);
-  o.state_rate_hz = robot.get_number("state_rate_hz", o.state_rate_hz, 1.0, 2000.0);
-  o.image_rate_hz = robot.get_number("image_rate_hz", o.image_rate_hz, 0.1, 200.0);
-  o.rest_s = robot.get_number("rest_s", o.rest_s, 1e-3, 60.0);
-  o.progress_period_s = robot.get_number("progress_period_s", o.progress_period_s, 0.0, 3600.0);
-
-  const auto& sim_joints = world.joint_names();
-  // Said before RobotLink would, with what the parts are for here.
-  if (!robot.has("parts"))
-    robot.fail("parts", fmt::format("expected [[robot.parts]] tables (name, joints) covering the world's joints "
-                                    "({}), found none",
-                                    join(sim_joints)));
-  // The world publishes what it senses under TEO's names unless told otherwise.
-  o.link = RobotLink::from_config(robot, {.wrench_sensor = "jr3", .camera = "camera"});
-  for (const auto& linked : o.link.parts) {
-    Part part{linked, {}};
-    for (const auto& joint : linked.joints) {
-      const auto it = std::find(sim_joints.begin(), sim_joints.end(), joint);
-      if (it == sim_joints.end())
-        linked.table.fail("joints",
-                          fmt::format("joint '{}' is not a joint of the world; its joints: {}", joint, join(sim_joints)));
-      part.index.push_back(static_cast<int>(it - sim_joints.begin()));
-    }
-    o.parts.push_back(std::move(part));
-  }
-  return o;
-}
-
-struct Counters {
-  std::int64_t states = 0, images = 0, wrenches = 0;
-  Counters& operator+=(const Counters& o) {
-    states += o.states;
-    images += o.images;
-    wrenches += o.wrenches;
-    return *this;
-  }
-};
+using world::Counters;
+using world::Part;
+using world::WorldOptions;
 
 }  // namespace
 
@@ -131,16 +68,8 @@ struct WorldServer::Impl {
         limits_(sim_->joint_limits()),
         inboxes_(o_.parts.size()),
         hold_(participant_, o_.link.robot, o_.max_acceleration, log_) {
-    // What this world senses decides which streams exist.
-    const SensorData probe = sim_->sense_sensors();
-    if (probe.image && !o_.link.image_topic.empty())
-      image_writer_ = std::make_unique<Publisher<msg::Image>>(participant_, o_.link.image_topic, Qos::sensor());
-    if (probe.wrench && !o_.link.wrench_topic.empty())
-      wrench_writer_ = std::make_unique<Publisher<msg::Wrench>>(participant_, o_.link.wrench_topic, Qos::sensor());
     for (std::size_t p = 0; p < o_.parts.size(); ++p) {
       const RobotPart& part = o_.parts[p].link;
-      state_writers_.push_back(std::make_unique<Publisher<msg::JointState>>(participant_, part.state_topic,
-                                                                            Qos::sensor()));
       Inbox& inbox = inboxes_[p];
       const auto& names = sim_->joint_names();
       // Commands from one controller (the reader pins its writer; another
@@ -149,35 +78,11 @@ struct WorldServer::Impl {
       command_readers_.push_back(std::make_unique<Subscriber<msg::JointCommand>>(
           participant_, part.command_topic, Qos::command().from_one_writer(),
           [this, &part, &inbox, &names](const Received<msg::JointCommand>& sample) {
-            const auto& c = sample.data;
-            std::string refusal = check_command(part, c);
-            std::lock_guard lock(inbox.mutex);
-            // A new controller: its own id sequence (and its own move numbers).
-            const bool new_controller = inbox.writer != sample.writer;
-            if (new_controller) {
-              inbox.writer = sample.writer;
-              inbox.id = 0;
-            }
-            if (refusal.empty()) refusal = check_command_id(c.id(), inbox.id);
-            if (refusal.empty() && hold_.estop_engaged())
-              refusal = "the e-stop is engaged (" + o_.link.robot + "/estop); a release (engaged = false) ends it";
-            if (!refusal.empty()) {
-              ++inbox.refused;
-              inbox.last_refusal = fmt::format("command {} on '{}' refused: {}", c.id(), part.command_topic, refusal);
-              return;
-            }
-            inbox.targets.clear();
-            for (std::size_t k = 0; k < c.names().size(); ++k) {
-              const auto it = std::find(names.begin(), names.end(), c.names()[k]);
-              inbox.targets.emplace_back(static_cast<int>(it - names.begin()), c.positions()[k]);
-            }
-            inbox.events.push_back(
-                {c.move(), to_seconds(c.stamp()),
-                 published_.contains(inbox.targets, c.max_velocity() * MotorExecutions::kStillFor), new_controller});
-            inbox.id = c.id();
-            inbox.max_velocity = c.max_velocity();
-            inbox.fresh = true;
-            ++inbox.accepted;
+            const std::string estop =
+                hold_.estop_engaged()
+                    ? "the e-stop is engaged (" + o_.link.robot + "/estop); a release (engaged = false) ends it"
+                    : std::string();
+            inbox.take(part, names, sample.data, sample.writer, published_, estop);
           }));
     }
     for (const auto& reader : command_readers_) hold_.watch(*reader, "its commands are refused");
@@ -190,8 +95,8 @@ struct WorldServer::Impl {
     for (const auto& part : o_.parts) commands += (commands.empty() ? "" : ", ") + part.link.command_topic;
     std::string out =
         fmt::format("serving on DDS domain {}: {} at {} Hz", participant_.domain_id(), states, o_.state_rate_hz);
-    if (wrench_writer_) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
-    if (image_writer_) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
+    if (streams_.has_wrench()) out += fmt::format(", {} at {} Hz", o_.link.wrench_topic, o_.state_rate_hz);
+    if (streams_.has_image()) out += fmt::format(", {} at {} Hz (and on arrival)", o_.link.image_topic, o_.image_rate_hz);
     out += fmt::format("; following {} at up to {} rad/s, {} rad/s^2; holding on {} or a lost controller", commands,
                        o_.max_velocity, o_.max_acceleration, hold_.estop_topic());
     if (ros2_) out += ros2_->describe();
@@ -310,62 +215,15 @@ struct WorldServer::Impl {
     // Sensors: the image first, so that a reader that sees the arm arrive
     // already finds the frame of the arrival.
     const bool image_due =
-        image_writer_ && (Seconds(now - last_image_) >= image_period() || (moved && at_goal) || intervened);
+        streams_.has_image() && (Seconds(now - last_image_) >= image_period() || (moved && at_goal) || intervened);
     phases.moved = Clock::now();
-    phases.sensed = phases.moved;
-    if (image_due || wrench_writer_) {
-      SensorData sensed = sim_->sense_sensors();
-      phases.sensed = Clock::now();
-      const auto stamp = now_stamp();
-      if (image_due && sensed.image) {
-        image_.stamp(stamp);
-        image_.frame(o_.link.camera);
-        image_.width(static_cast<uint32_t>(sensed.image->width));
-        image_.height(static_cast<uint32_t>(sensed.image->height));
-        image_.encoding("rgb8");
-        image_.data(std::move(sensed.image->rgb));
-        if (image_writer_->write(image_)) ++window_.images;
-        if (ros2_) ros2_->publish_image(image_);
-        last_image_ = now;
-      }
-      if (wrench_writer_ && sensed.wrench) {
-        const auto& w = *sensed.wrench;
-        msg::Wrench out;
-        out.stamp(stamp);
-        out.frame(o_.link.wrench_sensor);
-        out.fx(w[0]);
-        out.fy(w[1]);
-        out.fz(w[2]);
-        out.tx(w[3]);
-        out.ty(w[4]);
-        out.tz(w[5]);
-        if (wrench_writer_->write(out)) ++window_.wrenches;
-        if (ros2_) ros2_->publish_wrench(out);
-      }
-    }
-    const auto stamp = now_stamp();
-    for (std::size_t p = 0; p < o_.parts.size(); ++p) {
-      const Part& part = o_.parts[p];
-      msg::JointState state;
-      state.stamp(stamp);
-      state.part(part.link.name);
-      state.names(part.link.joints);
-      std::vector<double> positions, velocities;
-      for (int i : part.index) {
-        positions.push_back(q_[static_cast<std::size_t>(i)]);
-        velocities.push_back(velocity_[static_cast<std::size_t>(i)]);
-      }
-      state.positions(std::move(positions));
-      state.velocities(std::move(velocities));
-      state.command_id(command_id_[p]);
-      state.controller(controller_text(p));
-      state.refusing(hold_.estop_refusal());
-      state_writers_[p]->write(state);
-    }
-    if (ros2_) ros2_->publish_joint_states(stamp, q_, velocity_);
+    phases.sensed = streams_.publish_sensors(*sim_, image_due, ros2_.get(), window_);
+    if (image_due) last_image_ = now;
+    streams_.publish_states(now_stamp(), q_, velocity_, command_id_,
+                            [this](std::size_t p) -> const std::string& { return controller_text(p); },
+                            hold_.estop_refusal(), ros2_.get(), window_);
     world_state_.tick(*sim_, moved || intervened, now);
     published_.add(now, q_);
-    ++window_.states;
     ++ticks_;
     warn_if_stalled(now, elapsed, phases);
 
@@ -502,11 +360,8 @@ struct WorldServer::Impl {
   // The e-stop and the watch on the controllers (before the readers).
   world::Hold hold_;
   world::WorldStateWriter world_state_{participant_, o_.link.robot};
-  std::vector<std::unique_ptr<Publisher<msg::JointState>>> state_writers_;
+  world::Streams streams_{participant_, o_, *sim_};
   std::vector<std::unique_ptr<Subscriber<msg::JointCommand>>> command_readers_;
-  std::unique_ptr<Publisher<msg::Image>> image_writer_;
-  std::unique_ptr<Publisher<msg::Wrench>> wrench_writer_;
-  msg::Image image_;  // reused: a frame's buffer is not reallocated each time
 
   // The loop (tick()), guarded by sim_mutex_ with the simulator: the
   // queries read them from other threads.
@@ -538,7 +393,7 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
   const std::string plugin = sim_table.get_string("plugin");
   if (plugin.empty()) sim_table.fail("plugin", "expected a simulator plugin name, found an empty string");
   std::shared_ptr<Simulator> sim = loader.create<Simulator>(plugin, sim_table);
-  WorldOptions world = read_options(config.section("robot"), *sim);
+  WorldOptions world = WorldOptions::read(config.section("robot"), *sim);
   std::optional<world::Ros2Options> ros2;
   if (auto table = config.section("robot").optional_section("ros2")) ros2 = world::Ros2Options::from_config(*table);
   std::vector<Intervention> interventions = read_interventions(config);
@@ -565,8 +420,8 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
                                  options.log ? *options.log : std::cerr, options.duration_s);
   if (ros2)
     impl_->ros2_ = std::make_unique<world::Ros2World>(impl_->participant_, std::move(*ros2), impl_->sim_->joint_names(),
-                                                      impl_->limits_, impl_->wrench_writer_ != nullptr,
-                                                      impl_->image_writer_ != nullptr);
+                                                      impl_->limits_, impl_->streams_.has_wrench(),
+                                                      impl_->streams_.has_image());
   if (impl_->ros2_) impl_->hold_.watch(impl_->ros2_->reader(), "its trajectories are refused");
 }
 
