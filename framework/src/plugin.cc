@@ -428,14 +428,18 @@ PluginLoader::PluginLoader(std::vector<fs::path> extra_paths) {
   // The build tree's plugin folder only for the build tree's libcgda: an
   // installed copy must not pick up the plugins of the tree it was built in.
   if (loaded_from_build_tree()) add(fs::path(CGDA_BUILD_PLUGIN_DIR), true);
-  add(fs::path(CGDA_INSTALL_PLUGIN_DIR), true);
-  // A relocated install: <prefix>/bin/cgda-host next to <prefix>/lib/cgda/plugins.
+  // The plugins installed with this libcgda: <prefix>/lib/libcgda.so beside
+  // <prefix>/lib/cgda/plugins. Found from the library itself, not from the
+  // program (a third party's, anywhere) or the prefix it was configured
+  // for, so that a moved prefix finds its own plugins, and finds them
+  // before those of another install at the old place.
   try {
-    const fs::path exe = boost::dll::program_location().string();
-    add(exe.parent_path() / ".." / "lib" / "cgda" / "plugins", true);
+    const fs::path library = boost::dll::this_line_location().string();
+    add(library.parent_path() / "cgda" / "plugins", true);
   } catch (const std::exception&) {
-    // No program location (unusual platforms): the other paths still apply.
+    // No library location (unusual platforms): the configured prefix still applies.
   }
+  add(fs::path(CGDA_INSTALL_PLUGIN_DIR), true);
 }
 
 std::vector<FoundPlugin> PluginLoader::list(std::vector<std::string>* rejected) const {

@@ -169,4 +169,33 @@ print(f"ee-distance: {r['goals_reached']} of {r['n_goals']} goals, {len(r['steps
       f"distance {r['steps'][0]['features'][0]:.4f} -> {r['steps'][-1]['features'][0]:.4f} m")
 sys.exit(0 if r["goals"][-1]["reached"] and r["steps"][-1]["features"][0] < r["steps"][0]["features"][0] else 1)
 PY
+echo "== a moved prefix: a program built against it finds the plugins installed with its libcgda"
+mkdir -p "$work/lister"
+cat >"$work/lister/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(lister LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(cgda REQUIRED)
+add_executable(lister lister.cc)
+target_link_libraries(lister PRIVATE cgda::cgda)
+CMAKE
+cat >"$work/lister/lister.cc" <<'CXX'
+#include <iostream>
+#include <cgda/plugin.h>
+int main() {
+  for (const auto& p : cgda::PluginLoader().list()) std::cout << p.name << " " << p.library.string() << "\n";
+}
+CXX
+cmake -S "$work/lister" -B "$work/lister/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >"$work/lister.log" 2>&1 &&
+  cmake --build "$work/lister/build" >>"$work/lister.log" 2>&1 || { cat "$work/lister.log"; fail "the lister does not build"; }
+moved=$work/moved-prefix
+mv "$prefix" "$moved"
+LD_LIBRARY_PATH=$moved/lib CGDA_PLUGIN_PATH= "$work/lister/build/lister" >"$work/moved.txt"
+grep -E "^oet $moved/lib/cgda/plugins/libcgda_plugin_oet\.so$" "$work/moved.txt" >/dev/null ||
+  fail "the program against the moved prefix did not find its oet: $(cat "$work/moved.txt")"
+if grep -v " $moved/lib/cgda/plugins/" "$work/moved.txt"; then fail "plugins from outside the moved prefix (above)"; fi
+CGDA_PLUGIN_PATH= "$moved/bin/cgda-host" --config "$moved/share/cgda/configs/paint.toml" --check >"$work/moved_check.txt" ||
+  fail "the moved prefix's cgda-host does not check paint: $(cat "$work/moved_check.txt")"
+grep -E "strategy +oet .*$moved/lib/cgda/plugins/libcgda_plugin_oet\.so" "$work/moved_check.txt" >/dev/null ||
+  fail "the moved cgda-host did not load oet from the moved prefix"
 echo "out-of-tree plugin: ok"
