@@ -3,11 +3,14 @@
 #include "cgda/action_model.h"
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -34,6 +37,96 @@ std::string join_fields(const std::vector<int>& fields) {
     out += std::to_string(fields[k]);
   }
   return out;
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (std::size_t k = 0; k < items.size(); ++k) out += (k > 0 ? separator : "") + items[k];
+  return out;
+}
+
+// The names that make a header's column the time (docs/algorithms.md §1).
+constexpr std::array<std::string_view, 3> kTimeNames = {"time", "t", "time_s"};
+
+bool is_time_name(std::string_view name) {
+  return std::find(kTimeNames.begin(), kTimeNames.end(), name) != kTimeNames.end();
+}
+
+// "'time', 't' or 'time_s'", for messages.
+std::string time_names() {
+  std::string out;
+  for (std::size_t k = 0; k < kTimeNames.size(); ++k)
+    out += (k == 0 ? "'" : k + 1 == kTimeNames.size() ? " or '" : ", '") + std::string(kTimeNames[k]) + "'";
+  return out;
+}
+
+// Splits a demonstration line at `separator`: ' ' splits at runs of white
+// space, ',' at each comma with the white space around a field trimmed (an
+// empty field is kept, for the reader to refuse).
+void split_fields(std::string_view line, char separator, std::vector<std::string_view>* out) {
+  if (separator == ' ') {
+    internal::split_whitespace(line, out);
+    return;
+  }
+  out->clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      out->push_back(internal::trim(line.substr(start)));
+      return;
+    }
+    out->push_back(internal::trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+// A header row's columns, for messages (cut when there are many).
+std::string column_list(const std::vector<std::string>& header) {
+  return internal::excerpt(join(header, ", "), 4 * internal::kExcerptBytes);
+}
+
+// What a header row says: which field is the time, and which fields the
+// names asked for are.
+struct Columns {
+  int time = -1;
+  std::vector<int> values;  // one a name, in the order asked
+};
+
+// Errors name the header's line (`where`), the name and the columns there are.
+Columns resolve_columns(const std::vector<std::string>& header, const std::vector<std::string>& names,
+                        const std::string& where) {
+  Columns found;
+  std::map<std::string_view, std::size_t, std::less<>> index;
+  for (std::size_t k = 0; k < header.size(); ++k) {
+    const auto [at, fresh] = index.emplace(header[k], k);
+    if (!fresh)
+      throw Error(where + "the header names '" + internal::excerpt(header[k]) + "' twice (fields " +
+                  std::to_string(at->second) + " and " + std::to_string(k) + "); expected one name a column");
+    if (!is_time_name(header[k])) continue;
+    if (found.time >= 0)
+      throw Error(where + "the header names two time columns, '" + header[static_cast<std::size_t>(found.time)] +
+                  "' (field " + std::to_string(found.time) + ") and '" + header[k] + "' (field " + std::to_string(k) +
+                  "); expected one");
+    found.time = static_cast<int>(k);
+  }
+  if (found.time < 0) {
+    std::string msg = where + "the header names no time column (expected one named " + time_names() +
+                      "); its columns: " + column_list(header);
+    if (auto near = internal::closest("time", header)) msg += " (is '" + *near + "' the time? name it 'time')";
+    throw Error(msg);
+  }
+  for (const std::string& name : names) {
+    const auto at = index.find(name);
+    if (at == index.end()) {
+      std::string msg = where + "no column named '" + internal::excerpt(name) + "'; the header's columns: " +
+                        column_list(header);
+      if (auto near = internal::closest(name, header)) msg += " (did you mean '" + *near + "'?)";
+      throw Error(msg);
+    }
+    found.values.push_back(static_cast<int>(at->second));
+  }
+  return found;
 }
 
 // A text file's whole contents, through the one input opener
@@ -106,13 +199,30 @@ DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
   require(!source.glob.empty(), what + "expected a file glob before the ':', found nothing");
   const std::string fields = spec.substr(colon + 1);
   require(!internal::trim(fields).empty(),
-          what + "expected comma-separated field numbers after the last ':', found none");
+          what + "expected comma-separated field numbers or column names after the last ':', found none");
   std::set<int> seen;
+  std::set<std::string, std::less<>> seen_names;
   for (const std::string_view token : internal::split(fields, ',')) {
     const std::string_view t = internal::trim(token);
+    require(!t.empty(), what + "expected a field number (0-based) or a column name, found '" +
+                            internal::excerpt(token) + "'");
+    // A token that starts like a number is one, so that "2x" is reported as
+    // a bad number rather than looked up as a column.
+    const bool numeric = (t.front() >= '0' && t.front() <= '9') || t.front() == '-' || t.front() == '+';
+    if (!numeric) {
+      require(source.fields.empty(), what + "expected a field number (0-based), found '" + internal::excerpt(token) +
+                                         "'; FIELDS are all numbers or all column names");
+      require(!is_time_name(t), what + "'" + internal::excerpt(t) + "' is the time column; expected value columns");
+      require(seen_names.insert(std::string(t)).second,
+              what + "column '" + internal::excerpt(t) + "' is listed twice");
+      source.names.emplace_back(t);
+      continue;
+    }
+    require(source.names.empty(), what + "expected a column name, found '" + internal::excerpt(token) +
+                                      "'; FIELDS are all numbers or all column names");
     int field = -1;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), field);
-    require(!t.empty() && ec == std::errc{} && ptr == t.data() + t.size(),
+    require(ec == std::errc{} && ptr == t.data() + t.size(),
             what + "expected a field number (0-based), found '" + internal::excerpt(token) + "'");
     require(field >= 2, what + "field " + std::to_string(field) +
                             ": expected a value field >= 2 (field 0 is the source id, 1 the time)");
@@ -122,15 +232,28 @@ DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
   return source;
 }
 
-std::string DemonstrationSource::spec() const { return glob + ":" + join_fields(fields); }
+std::string DemonstrationSource::spec() const {
+  return glob + ":" + (names.empty() ? join_fields(fields) : join(names, ","));
+}
 
-Demonstration read_demonstration(const fs::path& file, const std::vector<int>& fields) {
-  require(!fields.empty(), name_of(file) + ": no fields requested; expected at least one value field");
-  for (int f : fields) {
-    require(f >= 2, name_of(file) + ": field " + std::to_string(f) +
+namespace {
+
+// Reads `file` taking the value columns `numbers` (0-based field numbers) or
+// `names` (from its header row), one of the two empty. The format is
+// docs/algorithms.md §1: the first line that is neither blank nor a comment
+// decides the separator (commas if it has one) and is the header when its
+// field 1 is not a number, which a file without a header never has there
+// (its time), so every file that read before the header existed reads the
+// same.
+Demonstration read_columns(const fs::path& file, const std::vector<int>& numbers,
+                           const std::vector<std::string>& names) {
+  const std::string file_name = name_of(file);
+  require(!numbers.empty() || !names.empty(),
+          file_name + ": no fields requested; expected at least one value field");
+  for (int f : numbers) {
+    require(f >= 2, file_name + ": field " + std::to_string(f) +
                         " requested; expected value fields >= 2 (0 = source id, 1 = time)");
   }
-  const int needed = *std::max_element(fields.begin(), fields.end()) + 1;
   std::istringstream in = open_text(file, "demonstration file", kMaxDemonstrationBytes);
 
   Demonstration demo;
@@ -140,29 +263,106 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
   std::string line;
   int line_no = 0;
   int previous_line = 0;
+  int first_comment = 0;
+  int layout_line = 0;  // the first line that is neither blank nor a comment
+  char separator = ' ';
+  std::vector<std::string> header;
+  int header_line = 0;
+  int time_field = 1;
+  std::vector<int> fields = numbers;  // as field numbers, once the header is read
+  std::size_t needed =
+      numbers.empty() ? 0 : static_cast<std::size_t>(*std::max_element(numbers.begin(), numbers.end())) + 1;
+
+  // "field 3", or "field 3 (x)" when the header names it.
+  auto label = [&](std::size_t field) {
+    std::string out = "field " + std::to_string(field);
+    if (field < header.size()) out += " (" + internal::excerpt(header[field]) + ")";
+    return out;
+  };
+  // A decimal comma ("1,5") or a line in another kind of separator is read
+  // as commas between fields; the message says which separator was assumed.
+  auto separator_note = [&] {
+    return separator == ','
+               ? "; fields are separated by commas in this file (line " + std::to_string(layout_line) + " has one)"
+               : std::string();
+  };
+
   while (std::getline(in, line)) {
     ++line_no;
-    internal::split_whitespace(line, &tokens);
-    if (tokens.empty()) continue;  // blank line
-    const std::string where = name_of(file) + ":" + std::to_string(line_no) + ": ";
-    require(static_cast<int>(tokens.size()) >= needed,
-            where + "expected at least " + std::to_string(needed) + " fields, found " +
-                std::to_string(tokens.size()));
+    std::string_view text = line;
+    if (line_no == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 BOM, as spreadsheets write
+    const std::string_view trimmed = internal::trim(text);
+    if (trimmed.empty()) continue;  // blank line
+    if (trimmed.front() == '#') {   // comment line
+      if (first_comment == 0) first_comment = line_no;
+      continue;
+    }
+    const std::string where = file_name + ":" + std::to_string(line_no) + ": ";
+    if (layout_line == 0) {
+      layout_line = line_no;
+      if (text.find(',') != std::string_view::npos) separator = ',';
+    }
+    split_fields(text, separator, &tokens);
+    // (if, not require: a message built for every field would cost more than reading it)
+    for (std::size_t k = 0; k < tokens.size(); ++k) {
+      if (tokens[k].empty()) throw Error(where + label(k) + " is empty; expected a value between the commas");
+    }
+    if (layout_line == line_no) {
+      double number = 0.0;
+      const bool is_header =
+          tokens.size() >= 2 && internal::parse_double(tokens[1], &number) == internal::ParseResult::not_a_number;
+      if (is_header) {
+        header_line = line_no;
+        header.assign(tokens.begin(), tokens.end());
+        const Columns found = resolve_columns(header, names, where);
+        time_field = found.time;
+        if (!names.empty()) fields = found.values;
+        for (int f : fields) {
+          if (static_cast<std::size_t>(f) >= header.size())
+            throw Error(where + "field " + std::to_string(f) + " requested; the header names " +
+                        std::to_string(header.size()) + " columns (fields 0 to " + std::to_string(header.size() - 1) +
+                        "): " + column_list(header));
+          if (f == time_field)
+            throw Error(where + label(static_cast<std::size_t>(f)) + " is the time column; expected a value column");
+        }
+        needed = header.size();
+        continue;
+      }
+      if (!names.empty()) {
+        throw Error(where + "no header row, so column '" + internal::excerpt(names.front()) +
+                    "' cannot be found by name: this line is a sample (its field 1 is a number)" +
+                    (first_comment > 0 ? "; line " + std::to_string(first_comment) +
+                                             " is a comment (a header row is written without '#')"
+                                       : std::string()) +
+                    "; give the fields by number, or start the file with a header row (docs/algorithms.md §1)");
+      }
+    }
+    if (header_line > 0 && tokens.size() != needed) {
+      throw Error(where + "expected " + std::to_string(needed) + " fields, as the header on line " +
+                  std::to_string(header_line) + " names, found " + std::to_string(tokens.size()) + separator_note());
+    }
+    if (header_line == 0 && tokens.size() < needed) {
+      throw Error(where + "expected at least " + std::to_string(needed) + " fields, found " +
+                  std::to_string(tokens.size()) + separator_note());
+    }
     auto number = [&](int field) {
+      const std::string_view token = tokens[static_cast<std::size_t>(field)];
       double v = 0.0;
-      switch (internal::parse_double(tokens[static_cast<std::size_t>(field)], &v)) {
+      switch (internal::parse_double(token, &v)) {
         case internal::ParseResult::ok:
           return v;
         case internal::ParseResult::not_finite:
-          throw Error(where + "field " + std::to_string(field) + ": expected a finite number, found '" +
-                      internal::excerpt(tokens[static_cast<std::size_t>(field)]) + "'");
+          throw Error(where + label(static_cast<std::size_t>(field)) + ": expected a finite number, found '" +
+                      internal::excerpt(token) + "'");
         case internal::ParseResult::not_a_number:
           break;
       }
-      throw Error(where + "field " + std::to_string(field) + ": expected a number, found '" +
-                  internal::excerpt(tokens[static_cast<std::size_t>(field)]) + "'");
+      const bool spaced = std::any_of(token.begin(), token.end(),
+                                      [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; });
+      throw Error(where + label(static_cast<std::size_t>(field)) + ": expected a number, found '" +
+                  internal::excerpt(token) + "'" + (spaced ? separator_note() : std::string()));
     };
-    const double t = number(1);
+    const double t = number(time_field);
     if (!demo.time_s.empty() && t < demo.time_s.back()) {
       throw Error(where + "timestamp " + internal::format_double(t) + " is earlier than " +
                   internal::format_double(demo.time_s.back()) + " on line " +
@@ -172,14 +372,33 @@ Demonstration read_demonstration(const fs::path& file, const std::vector<int>& f
     previous_line = line_no;
     for (int f : fields) values.push_back(number(f));
   }
-  if (in.bad()) throw Error(name_of(file) + ": read error: " + std::strerror(errno));
-  require(!demo.time_s.empty(), name_of(file) + ": empty file; expected one sample a line (id, time, values)");
+  if (in.bad()) throw Error(file_name + ": read error: " + std::strerror(errno));
+  if (demo.time_s.empty()) {
+    if (header_line > 0)
+      throw Error(file_name + ": no samples after the header row on line " + std::to_string(header_line) +
+                  "; expected one sample a line");
+    throw Error(file_name + (first_comment > 0 ? ": no samples, only comment lines" : ": empty file") +
+                "; expected one sample a line (id, time, values)");
+  }
 
   const auto rows = static_cast<Eigen::Index>(demo.time_s.size());
   const auto cols = static_cast<Eigen::Index>(fields.size());
   demo.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       values.data(), rows, cols);
   return demo;
+}
+
+}  // namespace
+
+Demonstration read_demonstration(const fs::path& file, const std::vector<int>& fields) {
+  return read_columns(file, fields, {});
+}
+
+Demonstration read_demonstration(const fs::path& file, const DemonstrationSource& source) {
+  require(source.fields.empty() || source.names.empty(),
+          "demonstration source '" + internal::excerpt(source.spec()) +
+              "': fields given both by number and by name; expected one or the other");
+  return read_columns(file, source.fields, source.names);
 }
 
 std::vector<fs::path> DemonstrationSource::files() const {
@@ -205,7 +424,7 @@ std::vector<Demonstration> read_demonstrations(const DemonstrationSource& source
   const std::vector<fs::path> files = source.files();
   std::vector<Demonstration> demos;
   demos.reserve(files.size());
-  for (const fs::path& file : files) demos.push_back(read_demonstration(file, source.fields));
+  for (const fs::path& file : files) demos.push_back(read_demonstration(file, source));
   return demos;
 }
 

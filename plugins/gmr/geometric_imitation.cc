@@ -95,8 +95,8 @@ GeometricImitation::GeometricImitation(const Config& c) {
     DemonstrationSource s;
     try {
       s = DemonstrationSource::parse(spec);
-      if (s.fields.size() != 3)
-        throw Error(fmt::format("expected 3 fields (x y z), found {} in '{}'", s.fields.size(), spec));
+      if (s.width() != 3)
+        throw Error(fmt::format("expected 3 fields (x y z), found {} in '{}'", s.width(), spec));
       if (fs::path(s.glob).is_relative()) s.glob = (data_dir / s.glob).string();
       auto demos = read_demonstrations(s);
       for (auto& d : demos) demos_.push_back(std::move(d));
@@ -117,8 +117,8 @@ GeometricImitation::GeometricImitation(const Config& c) {
     const std::string spec = c.get_string("painted_source");
     try {
       DemonstrationSource s = DemonstrationSource::parse(spec);
-      if (s.fields.size() != 1)
-        throw Error(fmt::format("expected 1 field (the painted percentage), found {} in '{}'", s.fields.size(), spec));
+      if (s.width() != 1)
+        throw Error(fmt::format("expected 1 field (the painted percentage), found {} in '{}'", s.width(), spec));
       if (fs::path(s.glob).is_relative()) s.glob = (data_dir / s.glob).string();
       const auto painted = read_demonstrations(s);
       if (painted.size() != demos_.size())

@@ -64,7 +64,7 @@ TEST(DemonstrationSource, RejectsBadSpecs) {
   EXPECT_THAT(error_of([] { DemonstrationSource::parse("a:2,x"); }),
               HasSubstr("expected a field number (0-based), found 'x'"));
   EXPECT_THAT(error_of([] { DemonstrationSource::parse("a:2,,3"); }),
-              HasSubstr("expected a field number (0-based), found ''"));
+              HasSubstr("expected a field number (0-based) or a column name, found ''"));
   EXPECT_THAT(error_of([] { DemonstrationSource::parse("a:1"); }), HasSubstr("field 1: expected a value field >= 2"));
   EXPECT_THAT(error_of([] { DemonstrationSource::parse("a:-3"); }), HasSubstr("field -3"));
   EXPECT_THAT(error_of([] { DemonstrationSource::parse("a:2,3,2"); }), HasSubstr("field 2 is listed twice"));
@@ -131,9 +131,11 @@ TEST(ReadDemonstration, NotANumber) {
   const fs::path t = dir.write("time.csv", "0 0 1\n0 1s 1\n");
   EXPECT_THAT(error_of([&] { read_demonstration(t, {2}); }),
               HasSubstr(t.string() + ":2: field 1: expected a number, found '1s'"));
-  const fs::path comma = dir.write("comma.csv", "0 0 1,5\n");
+  // A decimal comma in a file whose first line has none (that would make
+  // it comma-separated: demonstration_format_test.cc).
+  const fs::path comma = dir.write("comma.csv", "0 0 1\n0 1 1,5\n");
   EXPECT_THAT(error_of([&] { read_demonstration(comma, {2}); }),
-              HasSubstr(comma.string() + ":1: field 2: expected a number, found '1,5'"));
+              HasSubstr(comma.string() + ":2: field 2: expected a number, found '1,5'"));
   // Field 0 (the id) is never read, so anything goes there.
   const fs::path id = dir.write("id.csv", "x 0 1\ny 1 2\n");
   EXPECT_EQ(read_demonstration(id, {2}).values(1, 0), 2.0);

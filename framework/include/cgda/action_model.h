@@ -12,32 +12,42 @@
 
 namespace cgda {
 
-// A demonstration source: files matched by a glob, and which 0-based fields
-// of each row to take as features (field 0 = source id, field 1 = time [s]).
+// A demonstration source: files matched by a glob, and which columns of each
+// file to take as features: by 0-based field number (field 0 = source id,
+// field 1 = time [s]) or by name from the files' header row
+// (docs/algorithms.md §1). One of `fields` and `names` is empty.
 struct DemonstrationSource {
   std::string glob;
   std::vector<int> fields;
+  std::vector<std::string> names;
 
-  // Parses "GLOB:FIELDS", e.g. "iron/jr3/*.csv:4" or "iron/teo/rightArm/*.csv:2,3,4".
+  // Parses "GLOB:FIELDS", e.g. "iron/teo/rightArm/*.csv:2,3,4" or "demos/*.csv:x,z":
+  // FIELDS all numbers or all names.
   static DemonstrationSource parse(const std::string& spec);
   // "GLOB:FIELDS", as parse() reads it (for messages).
   std::string spec() const;
   // The files it names, sorted (a plain path as it is, existing or not); a
   // glob matching nothing is an error naming the glob.
   std::vector<std::filesystem::path> files() const;
+  // How many feature columns it gives.
+  std::size_t width() const { return fields.empty() ? names.size() : fields.size(); }
 };
 
 // One recorded demonstration of one source: timestamps and a row per sample.
 struct Demonstration {
   std::filesystem::path file;
   std::vector<double> time_s;          // as recorded, strictly non-decreasing
-  Eigen::MatrixXd values;              // samples x fields.size()
+  Eigen::MatrixXd values;              // samples x the fields asked for, in their order
   double duration_s() const { return time_s.back() - time_s.front(); }
 };
 
-// Reads one demonstration file. Errors (cgda::Error) name the file and line:
-// missing or empty file, too few fields, a non-number, time going backwards.
+// Reads one demonstration file (the format: docs/algorithms.md §1). Errors
+// (cgda::Error) name the file and line: missing or empty file, too few
+// fields, an empty field, a non-number, time going backwards; with names, a
+// file without a header row or a name it lacks (and the columns it has).
 Demonstration read_demonstration(const std::filesystem::path& file, const std::vector<int>& fields);
+// The same with the fields of `source` (numbers or names); its glob is not used.
+Demonstration read_demonstration(const std::filesystem::path& file, const DemonstrationSource& source);
 
 // Expands the glob (sorted, so results are repeatable) and reads every file.
 // A glob matching nothing is an error naming the glob.
