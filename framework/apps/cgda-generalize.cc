@@ -75,9 +75,10 @@ int main(int argc, char** argv) {
                  "Folder the GLOBs are relative to (default: env CGDA_DATA, else the current directory),\n"
                  "e.g. the icra2018 dataset folder (docs/algorithms.md §1)");
   app.add_option("SOURCE", source_specs,
-                 "GLOB:FIELDS, e.g. 'iron/teo/rightArm/*.csv:2,3,4': the files matched by GLOB (sorted;\n"
-                 "relative to --data-dir) and their 0-based value FIELDS (field 0 is an id,\n"
-                 "field 1 the time in seconds). Quote the glob so the shell does not expand it.")
+                 "GLOB:FIELDS, e.g. 'iron/teo/rightArm/*.csv:2,3,4' or 'demos/*.csv:x,z': the files matched\n"
+                 "by GLOB (sorted; relative to --data-dir) and their value FIELDS, by 0-based number (field 0\n"
+                 "is an id, field 1 the time in seconds) or, in files with a header row, by column name\n"
+                 "(docs/algorithms.md §1). Quote the glob so the shell does not expand it.")
       ->required();
   app.footer(
       "Output: the model (one row per goal, one column per feature) on stdout or in --out, and one\n"
