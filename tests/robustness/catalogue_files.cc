@@ -53,6 +53,19 @@ Case generalize(std::string name, std::string bad, std::string error, std::strin
           }};
 }
 
+// cgda-generalize over demonstrations d/1.txt (`first`) and d/2.txt
+// (`second`), both given: files with header rows, fields by name.
+Case generalize_both(std::string name, std::string first, std::string second, std::string fields,
+                     std::string error) {
+  return {std::move(name), "cgda-generalize", {"--tmin", "1", "d/*.txt:" + fields}, 1, std::move(error),
+          [first, second](const fs::path& dir) {
+            write(dir, "d/1.txt", first);
+            write(dir, "d/2.txt", second);
+          }};
+}
+
+const std::string kHeaderDemo = "id,time,x\n0,0,1\n0,1,2\n0,2,3\n";
+
 // cgda-recognize of `observed` against a good model.
 Case recognize(std::string name, std::string model, std::string observed, std::vector<std::string> extra,
                std::string error) {
@@ -137,6 +150,21 @@ std::vector<Case> file_cases() {
                          "d/2.txt:2: field 2: expected a number, found 'x{80}\u2026\\(52428800 bytes\\)'"));
   c.push_back(generalize("demo_field_number_huge", "0 0 1\n", R"(expected a field number \(0-based\), found '99999999999')",
                          "99999999999"));
+  // ---- demonstrations with a header row or commas (docs/algorithms.md §1)
+  c.push_back(generalize("demo_empty_field", "0,0,1\n0,,2\n",
+                         R"(d/2.txt:2: field 1 is empty; expected a value between the commas)"));
+  c.push_back(generalize("demo_header_without_time", "id,stamp,x\n0,0,1\n0,1,2\n",
+                         R"(d/2.txt:1: the header names no time column \(expected one named 'time', 't' or 'time_s'\); its columns: id, stamp, x)"));
+  c.push_back(generalize("demo_header_ragged", "id,time,x\n0,0,1\n0,1\n",
+                         R"(d/2.txt:3: expected 3 fields, as the header on line 1 names, found 2)"));
+  c.push_back(generalize("demo_fields_numbers_and_names", "0 0 1\n",
+                         R"(expected a column name, found '3'; FIELDS are all numbers or all column names)", "x,3"));
+  c.push_back(generalize_both("demo_name_without_header", kHeaderDemo, "0 0 1\n0 1 2\n", "x",
+                              R"(d/2.txt:1: no header row, so column 'x' cannot be found by name)"));
+  c.push_back(generalize_both("demo_name_missing", kHeaderDemo, "id,time,ex\n0,0,1\n0,1,2\n", "x",
+                              R"(d/2.txt:1: no column named 'x'; the header's columns: id, time, ex \(did you mean 'ex'\?\))"));
+  c.push_back(generalize_both("demo_header_huge_name", kHeaderDemo, "id,time," + kHuge + "\n0,0,1\n", "x",
+                              "d/2.txt:1: no column named 'x'; the header's columns: id, time, x{310}\u2026\\(52428810 bytes\\)"));
   // ---- observed trajectories (cgda-recognize)
   c.push_back(recognize("observed_nan", kModel, "1 2\nnan 4\n", {}, R"(o.txt:2: column 1: expected a finite number, found 'nan')"));
   c.push_back(recognize("observed_too_few_columns", kModel, "1 2\n3\n", {}, R"(o.txt:2: expected 2 columns)"));
