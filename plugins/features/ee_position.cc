@@ -4,17 +4,43 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/error.h"
+#include "cgda/options.h"
 #include "config_vectors.h"
 #include "world_robot.h"
 
 namespace cgda::features {
+namespace {
+
+// The key added the new way (cgda/options.h); the older keys below are
+// still read one by one.
+struct AxesOption {
+  std::vector<std::string> axes = {"x", "y", "z"};
+  void visit(Keys& k) {
+    k("axes", axes, "the coordinates given, in this order (e.g. [\"x\", \"z\"] for a wipe along x at a height)",
+      {.choices = {"x", "y", "z"}});
+  }
+};
+
+}  // namespace
+
 EndEffectorPosition::EndEffectorPosition(const Config& c) {
+  const AxesOption chosen = read_keys<AxesOption>(c);
+  if (chosen.axes.empty()) c.fail("axes", "expected at least one of \"x\", \"y\", \"z\", found none");
+  for (const std::string& axis : chosen.axes) {
+    const int i = axis[0] - 'x';
+    if (std::find(axes_.begin(), axes_.end(), i) != axes_.end())
+      c.fail("axes", fmt::format("axis \"{}\" is given twice", axis));
+    axes_.push_back(i);
+    names_.push_back("ee_" + axis);
+  }
   if (c.has("names")) {
     names_ = c.get_strings("names");
-    if (names_.size() != 3)
-      c.fail("names", fmt::format("expected 3 names (x, y, z), found {}", names_.size()));
+    if (names_.size() != axes_.size())
+      c.fail("names", fmt::format("expected {} names (one per axis: {}), found {}", axes_.size(),
+                                  fmt::join(chosen.axes, ", "), names_.size()));
     for (const auto& n : names_)
       if (n.empty()) c.fail("names", "expected non-empty names");
   }
@@ -47,7 +73,8 @@ EndEffectorPosition::EndEffectorPosition(const Config& c) {
 }
 
 PluginDescription EndEffectorPosition::describe() {
-  return {"The end-effector position from the perceived joints, by the robot's forward kinematics",
+  PluginDescription d{
+      "The end-effector position from the perceived joints, by the robot's forward kinematics",
           {
               {"model", "path", "", "", "the robot's URDF (`teo/teo.urdf`)", true},
               {"world", "path", "", "",
@@ -59,14 +86,20 @@ PluginDescription EndEffectorPosition::describe() {
                "the tool frame's roll, pitch, yaw in the link frame (default [0, 0, 0] or the world's)", false},
               {"root_offset_xyz", "numbers", "", "m",
                "the model root in the demonstrations' frame (default [0, 0, 0] or the world's)", false},
-              {"names", "strings", "[\"ee_x\", \"ee_y\", \"ee_z\"]", "",
-               "the three columns' names (e.g. elbow_x, elbow_y, elbow_z for another point)", false},
+              {"names", "strings", "", "",
+               "the columns' names, one per axis (default ee_ and the axis; e.g. elbow_x, elbow_y, elbow_z for "
+               "another point)",
+               false},
           },
-          {"ee_x, ee_y, ee_z (or the `names` key)"}};
+          {"ee_x, ee_y, ee_z (or those of `axes`, or the `names` key)"}};
+  const std::vector<KeySpec> axes = declared_keys<AxesOption>();
+  d.keys.insert(d.keys.end(), axes.begin(), axes.end());
+  return d;
 }
 
 void EndEffectorPosition::extract(const SensorData& sensors, std::span<double> out, WorldEstimate&) const {
-  require(out.size() == 3, fmt::format("ee_position: expected room for 3 values, found {}", out.size()));
+  require(out.size() == axes_.size(),
+          fmt::format("ee_position: expected room for {} values, found {}", axes_.size(), out.size()));
   require(sensors.joint_names.size() == sensors.joint_positions.size(),
           fmt::format("ee_position: {} joint names but {} joint positions", sensors.joint_names.size(),
                       sensors.joint_positions.size()));
@@ -81,9 +114,7 @@ void EndEffectorPosition::extract(const SensorData& sensors, std::span<double> o
     q[static_cast<std::size_t>(i)] = v;
   }
   const Eigen::Vector3d p = chain_.position(q);
-  out[0] = p.x();
-  out[1] = p.y();
-  out[2] = p.z();
+  for (std::size_t k = 0; k < axes_.size(); ++k) out[k] = p[axes_[k]];
 }
 
 }  // namespace cgda::features

@@ -1,7 +1,9 @@
 // Feature "ee_position" -> {"ee_x", "ee_y", "ee_z"}: the end-effector
 // (tool frame) position [m] in the root frame of the demonstrations, from the
 // perceived joint positions through the URDF model (forward kinematics of
-// the same chain the simulator uses).
+// the same chain the simulator uses). `axes` keeps only some of them (a wipe
+// along x at a height: ["x", "z"]), so that no column of mere noise enters
+// the action model and its distances.
 #pragma once
 
 #include <span>
@@ -19,7 +21,8 @@ class EndEffectorPosition final : public Feature {
   // Keys: `model` (URDF path, required); `world` (a world toml: its tool frame
   // and root offset are used), and/or `link` + `xyz` (+ `rpy_deg`) +
   // `root_offset_xyz`, which override the world's. Without a world, `link`
-  // is required. `names` (3 strings, default ee_x ee_y ee_z) names the
+  // is required. `axes` (default ["x", "y", "z"]) are the coordinates given,
+  // in that order; `names` (one per axis, default ee_ and the axis) names the
   // columns, e.g. for a second point of the arm (elbow_x elbow_y elbow_z).
   explicit EndEffectorPosition(const Config& config);
   static PluginDescription describe();  // its config keys
@@ -29,7 +32,8 @@ class EndEffectorPosition final : public Feature {
   void extract(const SensorData& sensors, std::span<double> out, WorldEstimate& world) const override;
 
  private:
-  std::vector<std::string> names_ = {"ee_x", "ee_y", "ee_z"};
+  std::vector<std::string> names_;
+  std::vector<int> axes_;  // 0, 1, 2 for x, y, z: of each column
   RobotModel model_;
   KinematicChain chain_;
   std::vector<int> chain_joints_;  // joint vector indices the chain uses

@@ -75,6 +75,8 @@ inline constexpr int kRos2PaintRun = 72;
 inline constexpr int kRos2IronRun = 73;
 inline constexpr int kRos2Record = 74;
 inline constexpr int kRos2RecordBadInput = 75;
+// 70-79 are all taken: the ROS 2 record from the first motion is on 182 (181 is cgda-view's).
+inline constexpr int kRos2RecordFromMotion = 182;
 inline constexpr int kRos2WorldConfigErrors = 76;
 inline constexpr int kRos2WorldOneController = 78;
 inline constexpr int kRos2WorldHostKilled = 79;

@@ -550,7 +550,9 @@ TEST(CgdaRecordRos2, RecordsJointStatesEndEffectorAndWrenchIntoDemonstrations) {
       " --rate 10 --duration 4 --out demo.csv 2> record.log || exit 12\n" +
       kRecord + " --topic /joint_states --count 5 --out joints.csv 2>> record.log || exit 13\n" +
       kRecord + " --topic /joint_states --urdf " + urdf +
-      " --ee-link r_wrist_pitch_link --count 3 --out ee.csv 2>> record.log || exit 14\n" +
+      " --ee-link r_wrist_pitch_link --count 3 --out ee.csv 2>> record.log || exit 14\n" + kRecord +
+      " --topic /joint_states --urdf " + urdf +
+      " --ee-link r_wrist_pitch_link --ee-xyz 0,0,-0.1 --count 1 --out tip.csv 2>> record.log || exit 17\n" +
       kRecord + " --topic /wrench --count 5 --out wrench.csv 2>> record.log || exit 15\n" +
       kRecord + " --topic /camera/image_raw --count 1 2>> bad.log; echo \"no camera exit $?\"\n" +
       "kill -TERM $w; wait $w\n" + kGeneralize +
@@ -573,8 +575,9 @@ TEST(CgdaRecordRos2, RecordsJointStatesEndEffectorAndWrenchIntoDemonstrations) {
   for (const auto& line : demo) {
     const auto f = numbers_of(line);
     ASSERT_EQ(f.size(), 6u) << line;
-    EXPECT_GT(f[1], 1.6e9) << line;
+    EXPECT_LT(f[1], 10.0) << "times from the first sample: " << line;
   }
+  EXPECT_EQ(numbers_of(demo.front())[1], 0.0);
   std::vector<std::vector<double>> goals;
   for (const auto& line : lines_of(read(dir / "model.txt")))
     if (line[0] != '#') goals.push_back(numbers_of(line));
@@ -591,6 +594,11 @@ TEST(CgdaRecordRos2, RecordsJointStatesEndEffectorAndWrenchIntoDemonstrations) {
   const auto x = numbers_of(ee[0]);
   ASSERT_EQ(x.size(), 5u);
   EXPECT_GT(std::hypot(x[2], x[3], x[4]), 0.1);  // the wrist, away from the root
+  // 10 cm along the wrist's -z, the arm at rest since the push: the same
+  // link, the point 0.1 m from its origin.
+  const auto tip = numbers_of(lines_of(read(dir / "tip.csv")).at(0));
+  const auto last = numbers_of(ee.back());
+  EXPECT_NEAR(std::hypot(tip[2] - last[2], tip[3] - last[3], tip[4] - last[4]), 0.1, 1e-6);
   const auto wrench = lines_of(read(dir / "wrench.csv"));
   ASSERT_EQ(wrench.size(), 5u);
   EXPECT_EQ(numbers_of(wrench[0]).size(), 8u);
@@ -634,6 +642,65 @@ TEST(CgdaRecordRos2, LeavesOutMalformedJointStates) {
     EXPECT_THAT(line, testing::Not(HasSubstr("nan"))) << line;
     EXPECT_EQ(numbers_of(line).size(), 4u) << line;
   }
+}
+
+// A demonstration starts when the arm starts to move: samples that stay
+// within --from-motion of the first one are not written, the times count
+// from the first line written, and --header names the columns so that
+// cgda-generalize can take them by name; --ee-xyz records a point on the
+// link rather than its origin.
+TEST(CgdaRecordRos2, StartsAtTheFirstMotionWithTimesFromZeroAndAHeader) {
+  const fs::path dir = scratch("record_motion");
+  ParticipantOptions options;
+  options.domain_id = test_domain::kRos2RecordFromMotion;
+  Participant robot(options);
+  Publisher<ros2_msg::JointState> states(robot, "rt/joint_states", ros2::sensor_data_qos());
+  std::atomic<bool> done{false};
+  std::atomic<int> published{0};
+  std::thread publisher([&] {
+    // Still at 0.2 rad for 40 samples (0.8 s), then 0.01 rad more each sample.
+    for (int k = 0; !done; ++k) {
+      ros2_msg::JointState s;
+      s.header().stamp(ros2::now_time());
+      s.name({"a", "b"});
+      s.position({k < 40 ? 0.2 : 0.2 + 0.01 * (k - 39), -0.5});
+      states.write(s);
+      ++published;
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  const auto result = test::run("cd " + dir.string() + " && " + kRecord +
+                                    " --topic /joint_states --from-motion 0.025 --header --count 5 --domain " +
+                                    std::to_string(test_domain::kRos2RecordFromMotion) + " --out joints.csv",
+                                20);
+  done = true;
+  publisher.join();
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto lines = lines_of(read(dir / "joints.csv"));
+  ASSERT_EQ(lines.size(), 6u) << read(dir / "joints.csv");
+  EXPECT_EQ(lines[0], "id time a b");
+  double previous = -1;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto f = numbers_of(lines[k]);
+    ASSERT_EQ(f.size(), 4u) << lines[k];
+    EXPECT_EQ(f[0], static_cast<double>(k));
+    EXPECT_GT(f[1], previous) << lines[k];
+    EXPECT_LT(f[1], 1.0) << "times from the first line, not the epoch: " << lines[k];
+    // 0.2 + 0.01 j: the first beyond 0.025 of 0.2 is 0.23 (j = 3).
+    EXPECT_NEAR(f[2], 0.2 + 0.01 * static_cast<double>(k + 2), 1e-9) << lines[k];
+    previous = f[1];
+  }
+  EXPECT_EQ(numbers_of(lines[1])[1], 0.0);
+  // The generalizer takes the columns by name from the header.
+  const auto model = test::run("cd " + dir.string() + " && " + kGeneralize +
+                                   " --tmin 0.5 --names a --out model.txt 'joints.csv:a' 2>&1",
+                               20);
+  ASSERT_EQ(model.exit_code, 0) << model.output;
+  // Its goals begin where the motion did, past the still 0.2 rad.
+  for (const auto& line : lines_of(read(dir / "model.txt")))
+    if (line[0] != '#') {
+      EXPECT_GT(numbers_of(line).at(0), 0.225) << line;
+    }
 }
 
 }  // namespace

@@ -504,14 +504,22 @@ TEST(CgdaWorld, ARecordedDemonstrationGeneralizes) {
   // docs/algorithms.md §1: id, timestamp [s], the values; ids and times increase.
   const auto demo = lines_of(read(dir / "demo.csv"));
   ASSERT_GE(demo.size(), 30u);  // 4 s at 10 Hz
-  double previous_t = 0;
+  double previous_t = -1;
+  {
+    std::istringstream first(demo.front());
+    double id = 0, t = -1;
+    first >> id >> t;
+    EXPECT_EQ(t, 0.0) << demo.front();
+  }
   for (const auto& line : demo) {
     std::istringstream in(line);
     std::vector<double> f;
     for (double v; in >> v;) f.push_back(v);
     ASSERT_EQ(f.size(), 6u) << line;
-    EXPECT_GT(f[1], previous_t) << line;
-    EXPECT_GT(f[1], 1.6e9) << line;  // wall-clock stamps, like the icra2018 files
+    if (previous_t >= 0) {
+      EXPECT_GT(f[1], previous_t) << line;
+    }
+    EXPECT_LT(f[1], 10.0) << line;  // from the first sample (--epoch-times: wall-clock stamps)
     previous_t = f[1];
   }
 

@@ -87,6 +87,15 @@ std::string line(long id, double time_s, const std::vector<double>& values) {
   return out;
 }
 
+// How samples become lines: their times from the first line written (or as
+// stamped), from the first motion only (or from the first sample), with a
+// header row naming the columns (or none).
+struct LinePolicy {
+  bool epoch_times = false;
+  std::optional<double> motion;  // a change of any value beyond this starts the recording
+  bool header = false;
+};
+
 // Lines go to stdout, or to a file written as write_file_atomically()
 // writes one: a hidden temporary in the destination's folder, flushed line
 // by line, renamed over FILE by commit() once the recording is done (an
@@ -95,7 +104,7 @@ std::string line(long id, double time_s, const std::vector<double>& values) {
 // normally, so it keeps what it had.
 class Sink {
  public:
-  explicit Sink(const std::string& file) : file_name_(file) {
+  explicit Sink(const std::string& file, LinePolicy policy = {}) : file_name_(file), policy_(policy) {
     if (!file.empty()) {
       // A folder, a link, a device: refused with what it is, never replaced.
       cgda::check_writable(file, "the recording");
@@ -114,10 +123,29 @@ class Sink {
       ::unlink(temp_.c_str());
     }
   }
-  void write(const std::string& text) {
+  // One sample stamped `time_s` [s]; `columns` names its values (spaces
+  // between them; empty when unknown), for the header row.
+  void sample(double time_s, const std::vector<double>& values, const std::string& columns) {
     std::lock_guard lock(mutex_);
     if (committed_) return;  // a sample that came after the end
-    (file_.is_open() ? static_cast<std::ostream&>(file_) : std::cout) << text << '\n' << std::flush;
+    if (policy_.motion && lines_ == 0) {
+      // Still: the first sample is where the motion is measured from.
+      if (!still_) still_ = values;
+      bool moved = values.size() != still_->size();
+      for (std::size_t k = 0; !moved && k < values.size(); ++k) moved = std::abs(values[k] - (*still_)[k]) > *policy_.motion;
+      if (!moved) return;
+    }
+    std::ostream& out = file_.is_open() ? static_cast<std::ostream&>(file_) : std::cout;
+    if (lines_ == 0) {
+      first_time_s_ = time_s;
+      if (policy_.header) {
+        std::string names = columns;
+        if (names.empty())
+          for (std::size_t k = 0; k < values.size(); ++k) names += fmt::format("{}v{}", k ? " " : "", k + 1);
+        out << "id time " << names << '\n';
+      }
+    }
+    out << line(lines_ + 1, policy_.epoch_times ? time_s : time_s - first_time_s_, values) << '\n' << std::flush;
     ++lines_;
   }
   long lines() const {
@@ -144,10 +172,13 @@ class Sink {
  private:
   mutable std::mutex mutex_;
   std::string file_name_;
+  LinePolicy policy_;
   std::filesystem::path temp_;
   std::ofstream file_;
   long lines_ = 0;
   bool committed_ = false;
+  double first_time_s_ = 0;
+  std::optional<std::vector<double>> still_;  // the first sample, until the motion starts
 };
 
 // ------------------------------------------------------------- topic mode
@@ -217,7 +248,7 @@ struct TypedRecorder : TopicRecorder {
           if (!problem.empty()) return refusals.add(topic, problem);
           if (!thinner.keep(t)) return;
           if (columns.empty()) columns = names;
-          sink.write(line(++id, t, v));
+          sink.sample(t, v, columns);
         }) {}
   std::string header() const override {
     std::lock_guard lock(mutex);
@@ -225,7 +256,6 @@ struct TypedRecorder : TopicRecorder {
   }
   mutable std::mutex mutex;
   Thinner thinner;
-  long id = 0;
   std::string columns;
   dds::Subscriber<T> subscriber;  // last: it delivers into the members above
 };
@@ -261,13 +291,14 @@ std::unique_ptr<TopicRecorder> record_topic(const dds::Participant& participant,
 // model and the link whose origin a JointState topic is recorded as.
 std::unique_ptr<TopicRecorder> record_ros2_topic(const dds::Participant& participant, const std::string& ros_name,
                                                  const std::string& type, Sink& sink, double period_s, long count,
-                                                 const cgda::RobotModel* model, const std::string& link) {
+                                                 const cgda::RobotModel* model, const std::string& link,
+                                                 const Eigen::Vector3d& offset) {
   const std::string wire = dds::ros2::wire_topic(ros_name);
   if (type == dds::type_name<ros2_msg::JointState>()) {
     auto columns = std::make_shared<JointColumns>();
     if (model) {
       columns->model = model;
-      columns->chain = model->chain(link, Eigen::Isometry3d::Identity());
+      columns->chain = model->chain(link, Eigen::Isometry3d(Eigen::Translation3d(offset)));
     }
     return std::make_unique<TypedRecorder<ros2_msg::JointState>>(
         participant, wire, sink, period_s, count,
@@ -420,10 +451,29 @@ int main(int argc, char** argv) {
   std::string urdf, ee_link;
   auto* urdf_opt = app.add_option("--urdf", urdf, "With --ee-link: the robot's URDF")->check(CLI::ExistingFile);
   app.add_option("--ee-link", ee_link,
-                 "Record a ROS 2 JointState --topic as the x y z [m] of this link's origin in the URDF's\n"
-                 "root frame (forward kinematics, columns ee_x ee_y ee_z), e.g. r_wrist_pitch_link")
+                 "Record a ROS 2 JointState --topic as the x y z [m] of this link's origin (or of --ee-xyz)\n"
+                 "in the URDF's root frame (forward kinematics, columns ee_x ee_y ee_z), e.g. r_wrist_pitch_link")
       ->needs(urdf_opt)
       ->needs(topic_opt);
+  std::vector<double> ee_xyz;
+  app.add_option("--ee-xyz", ee_xyz,
+                 "With --ee-link: the recorded point in the link's frame [m] (a tool's tip), X Y Z;\n"
+                 "default 0 0 0, the link's origin")
+      ->expected(3)
+      ->delimiter(',')
+      ->check(cgda::cli::kFinite);
+  LinePolicy policy;
+  app.add_flag("--epoch-times", policy.epoch_times,
+               "Write the samples' own stamps (seconds since the epoch); by default the times count from\n"
+               "the first sample written (0)");
+  app.add_option("--from-motion", policy.motion,
+                 "Start at the first sample in which some value differs from the first sample's by more\n"
+                 "than DELTA (in the values' units: rad, m, N), e.g. 0.002: a demonstration begins when\n"
+                 "the arm begins to move, not when the recorder was started")
+      ->check(cgda::cli::kNonNegative);
+  app.add_flag("--header", policy.header,
+               "Begin with a header row naming the columns (id time NAME...), which cgda-generalize\n"
+               "takes columns by name from");
   app.add_option("--out,-o", out_file, "Write the demonstration to FILE (default: stdout)");
   app.add_option("--duration,-t", duration_s,
                  "Stop after S seconds (--features: from the first sample; default: at --count, or\n"
@@ -452,6 +502,12 @@ int main(int argc, char** argv) {
       "Example: cgda-record --features configs/iron-teo.toml --duration 20 --out iron/demo-1.csv\n"
       "         cgda-generalize --tmin 3 --names ee_x,ee_y,ee_z,fz 'iron/demo-*.csv:2,3,4,5'");
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
+  const Eigen::Vector3d ee_offset =
+      ee_xyz.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(ee_xyz[0], ee_xyz[1], ee_xyz[2]);
+  if (!ee_xyz.empty() && ee_link.empty()) {
+    std::cerr << "cgda-record: error: --ee-xyz goes with --ee-link\n";
+    return kUsage;
+  }
   if (topic.empty() && features_config.empty()) {
     std::cerr << "cgda-record: error: expected --topic TOPIC or --features CONFIG (run with --help for usage)\n";
     return kUsage;
@@ -482,7 +538,7 @@ int main(int argc, char** argv) {
       return kUsage;
     }
     try {
-      Sink sink(out_file);
+      Sink sink(out_file, policy);
       WriterType writer(dds::ros2::wire_topic(topic), stop_requested);
       dds::ParticipantOptions options;
       options.name = "cgda_record";
@@ -494,7 +550,7 @@ int main(int argc, char** argv) {
         throw cgda::Error(fmt::format("no writer of '{}' (DDS topic {}) on DDS domain {} within {} s", topic,
                                       dds::ros2::wire_topic(topic), participant.domain_id(), startup_timeout_s));
       const auto recorder = record_ros2_topic(participant, topic, type, sink, rate_hz > 0 ? 1.0 / rate_hz : 0.0,
-                                              count, model ? &*model : nullptr, ee_link);
+                                              count, model ? &*model : nullptr, ee_link, ee_offset);
       start = Clock::now();
       while (!finished(sink)) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       if (!recorder->header().empty()) std::cerr << "cgda-record: columns: id time " << recorder->header() << "\n";
@@ -518,7 +574,7 @@ int main(int argc, char** argv) {
       return kUsage;
     }
     try {
-      Sink sink(out_file);
+      Sink sink(out_file, policy);
       dds::ParticipantOptions options;
       options.name = "cgda_record";
       options.domain_id = domain;
@@ -556,7 +612,7 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   try {
-    Sink sink(out_file);
+    Sink sink(out_file, policy);
     if (const auto silent = recorder->wait_for_streams(Seconds(startup_timeout_s)); !silent.empty())
       throw cgda::Error(fmt::format("nothing arrived on '{}' within {} s (is the robot side running, on DDS domain {}?)",
                                     silent, startup_timeout_s, recorder->participant.domain_id()));
@@ -565,10 +621,10 @@ int main(int argc, char** argv) {
     std::cerr << "cgda-record: columns: id time" << names << "\n";
     start = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(Seconds(1.0 / (rate_hz > 0 ? rate_hz : 10.0)));
-    long id = 0;
+    const std::string columns = fmt::format("{}", fmt::join(recorder->names, " "));
     for (auto tick = Clock::now(); !finished(sink); tick += period) {
       double t = 0;
-      if (const auto values = recorder->sample(t)) sink.write(line(++id, t, *values));
+      if (const auto values = recorder->sample(t)) sink.sample(t, *values, columns);
       std::this_thread::sleep_until(tick + period);
     }
     sink.commit();

@@ -2,6 +2,7 @@
 // simulator's own painted cells (with noise and a misplaced camera),
 // ee_position and wrench_axis against the simulator's fast path, errors, and
 // loading through the plugin loader.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -186,6 +187,39 @@ TEST(EndEffectorPosition, ExplicitToolFrameAndErrors) {
             std::string::npos);
   EXPECT_NE(error_of([] { EndEffectorPosition e(config("model = \"teo/teo.urdf\"")); }).find("link"),
             std::string::npos);
+}
+
+// A wipe along x at a height reports x and z only, in the order asked, with
+// names that follow the axes unless given; the same point as all three.
+TEST(EndEffectorPosition, AxesKeepTheCoordinatesAskedFor) {
+  const std::string wrist = "model = \"teo/teo.urdf\"\nlink = \"r_wrist_pitch_link\"\nroot_offset_xyz = [0, 0, 1]\n";
+  const EndEffectorPosition all(config(wrist));
+  const EndEffectorPosition zx(config(wrist + "axes = [\"z\", \"x\"]"));
+  EXPECT_EQ(zx.names(), (std::vector<std::string>{"ee_z", "ee_x"}));
+  const EndEffectorPosition named(config(wrist + "axes = [\"y\"]\nnames = [\"side\"]"));
+  EXPECT_EQ(named.names(), (std::vector<std::string>{"side"}));
+  SensorData d;
+  d.joint_names = {"waist_yaw", "waist_pitch", "r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw",
+                   "r_elbow_pitch", "r_wrist_yaw", "r_wrist_pitch"};
+  d.joint_positions = {0.1, 0.05, -0.4, 0.2, 0.3, -0.6, 0.2, 0.1};
+  double xyz[3], two[2], one[1];
+  WorldEstimate w;
+  all.extract(d, xyz, w);
+  zx.extract(d, two, w);
+  named.extract(d, one, w);
+  EXPECT_DOUBLE_EQ(two[0], xyz[2]);
+  EXPECT_DOUBLE_EQ(two[1], xyz[0]);
+  EXPECT_DOUBLE_EQ(one[0], xyz[1]);
+  EXPECT_NE(error_of([&] { zx.extract(d, xyz, w); }).find("expected room for 2 values, found 3"), std::string::npos);
+
+  const auto fails = [&](const std::string& extra) {
+    return error_of([&] { EndEffectorPosition e(config(wrist + extra)); });
+  };
+  EXPECT_THAT(fails("axes = [\"x\", \"x\"]"), testing::HasSubstr("key 'axes': axis \"x\" is given twice"));
+  EXPECT_THAT(fails("axes = []"), testing::HasSubstr("key 'axes': expected at least one"));
+  EXPECT_THAT(fails("axes = [\"w\"]"), testing::HasSubstr("key 'axes[0]': expected one of x, y, z, found \"w\""));
+  EXPECT_THAT(fails("axes = [\"x\", \"z\"]\nnames = [\"a\", \"b\", \"c\"]"),
+              testing::HasSubstr("key 'names': expected 2 names (one per axis: x, z), found 3"));
 }
 
 TEST(WrenchAxis, PicksOneComponent) {
