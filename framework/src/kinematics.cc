@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <functional>
+#include <mutex>
+#include <numbers>
 #include <sstream>
+#include <string>
+#include <vector>
 
+#include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <urdf_model/model.h>
@@ -35,6 +41,39 @@ std::string joined(const std::vector<std::string>& names) {
   return fmt::format("{}", fmt::join(names, ", "));
 }
 
+// urdfdom says why it refused a file only through console_bridge, as a line
+// of its own on stderr. While it parses, its messages are caught here, so
+// that the error says why in cgda's words (and a message on a file it took
+// is still shown, naming the file). console_bridge's handler is global:
+// one parse at a time.
+class UrdfdomMessages final : public console_bridge::OutputHandler {
+ public:
+  UrdfdomMessages() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
+  ~UrdfdomMessages() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomMessages(const UrdfdomMessages&) = delete;
+  UrdfdomMessages& operator=(const UrdfdomMessages&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && said.size() < 8) said.push_back(internal::excerpt(text));
+  }
+  std::vector<std::string> said;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+};
+
+// What a URDF author can do about what urdfdom said.
+std::string hint_for(const std::vector<std::string>& said) {
+  for (const std::string& s : said)
+    if (s.find("limit") != std::string::npos)
+      return "; a revolute or prismatic joint needs <limit lower=\"...\" upper=\"...\" effort=\"...\" "
+             "velocity=\"...\"/> (a joint that turns freely is type=\"continuous\")";
+  return "";
+}
+
 }  // namespace
 
 Eigen::Matrix3d rpy_to_matrix(double roll, double pitch, double yaw) {
@@ -62,11 +101,22 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
     throw Error(fmt::format("{}:{}: not a valid URDF: elements nested more than {} deep", urdf_file.string(), line,
                             kMaxXmlDepth));
   }
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
-  require(urdf != nullptr && urdf->getRoot() != nullptr,
-          fmt::format("{}: not a valid URDF (urdfdom could not parse it; expected a <robot> with links "
-                      "and joints forming one tree)",
-                      urdf_file.string()));
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::vector<std::string> said;
+  {
+    UrdfdomMessages messages;
+    urdf = urdf::parseURDF(xml);
+    said = std::move(messages.said);
+  }
+  if (urdf == nullptr || urdf->getRoot() == nullptr) {
+    if (said.empty())
+      throw Error(fmt::format("{}: not a valid URDF (urdfdom could not parse it; expected a <robot> with links "
+                              "and joints forming one tree)",
+                              urdf_file.string()));
+    throw Error(fmt::format("{}: not a valid URDF: urdfdom says: {}{}", urdf_file.string(), fmt::join(said, "; "),
+                            hint_for(said)));
+  }
+  for (const std::string& s : said) std::cerr << urdf_file.string() << ": urdfdom: " << s << "\n";
 
   RobotModel model;
   model.file_ = urdf_file;
@@ -165,29 +215,48 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
     // urdfdom reads "nan" and "inf" as numbers: no such pose goes on.
     require(mj.origin.matrix().allFinite(), fmt::format("{}: joint '{}': <origin> is not finite", file, j->name));
     switch (j->type) {
-      case urdf::Joint::REVOLUTE: {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: {
         mj.movable = true;
         const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
         require(axis.allFinite() && axis.norm() > 1e-9,
                 fmt::format("{}: joint '{}' has a zero or non-finite axis", file, j->name));
         mj.axis = axis.normalized();
-        require(j->limits != nullptr && std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
-                    j->limits->lower <= j->limits->upper,
-                fmt::format("{}: revolute joint '{}' needs <limit lower upper> with finite lower <= upper", file,
-                            j->name));
-        mj.lower = j->limits->lower;
-        mj.upper = j->limits->upper;
+        mj.continuous = j->type == urdf::Joint::CONTINUOUS;
+        if (mj.continuous) {
+          // It turns freely; one turn either way reaches every angle, and
+          // keeps the genes, the simulator and the drivers on finite bounds.
+          mj.lower = -std::numbers::pi;
+          mj.upper = std::numbers::pi;
+        } else {
+          require(j->limits != nullptr && std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
+                      j->limits->lower <= j->limits->upper,
+                  fmt::format("{}: revolute joint '{}' needs <limit lower upper> with finite lower <= upper", file,
+                              j->name));
+          mj.lower = j->limits->lower;
+          mj.upper = j->limits->upper;
+        }
         mj.index = static_cast<int>(model.joint_names_.size());
         model.joint_names_.push_back(mj.name);
         break;
       }
       case urdf::Joint::FIXED:
         break;
-      default:
-        throw Error(fmt::format("{}: joint '{}' has a type the simulator does not handle "
-                                "(expected revolute or fixed)",
-                                file, j->name));
+      default: {
+        const char* type = j->type == urdf::Joint::PRISMATIC ? "prismatic"
+                           : j->type == urdf::Joint::FLOATING ? "floating"
+                           : j->type == urdf::Joint::PLANAR   ? "planar"
+                                                              : "unknown";
+        throw Error(fmt::format("{}: joint '{}' is {}, which cgda does not take (it takes revolute, continuous and "
+                                "fixed joints; docs/urdf.md): make it fixed, or model the motion with revolute "
+                                "joints",
+                                file, j->name, type));
+      }
     }
+    if (j->mimic)
+      throw Error(fmt::format("{}: joint '{}' has a <mimic>, which cgda does not take (docs/urdf.md): every movable "
+                              "joint is driven on its own; remove the <mimic> or make the joint fixed",
+                              file, j->name));
     model.joints_.push_back(mj);
     const int here = static_cast<int>(model.joints_.size()) - 1;
     const urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);

@@ -218,7 +218,21 @@ std::vector<Case> file_cases() {
                          R"(teo/bad.urdf:1: not a valid URDF: byte 5 \(0xED\) is not UTF-8)"));
   c.push_back(check_with("urdf_prismatic_joint", "teo/bad.urdf",
                          urdf("prismatic", "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"),
-                         {"--set", "simulator.model=\"teo/bad.urdf\""}, R"(teo/bad.urdf: joint 'j' has a type the simulator does not handle)"));
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf: joint 'j' is prismatic, which cgda does not take \(it takes revolute, continuous and fixed joints; docs/urdf.md\))"));
+  c.push_back(check_with("urdf_floating_joint", "teo/bad.urdf", urdf("floating", ""),
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf: joint 'j' is floating, which cgda does not take)"));
+  // urdfdom refuses a revolute joint without <limit> with a line of its own
+  // on stderr: the error now says what it said, and what to write.
+  c.push_back(check_with("urdf_revolute_without_limit", "teo/bad.urdf", urdf("revolute", ""),
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf: not a valid URDF: urdfdom says: Joint \[j\] is of type REVOLUTE but it does not specify limits.*; a revolute or prismatic joint needs <limit lower="..." upper="..." effort="..." velocity="..."/>)"));
+  c.push_back(check_with("urdf_mimic_joint", "teo/bad.urdf",
+                         urdf("revolute", "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+                                          "<mimic joint=\"j\" multiplier=\"1\"/>"),
+                         {"--set", "simulator.model=\"teo/bad.urdf\""},
+                         R"(teo/bad.urdf: joint 'j' has a <mimic>, which cgda does not take)"));
   c.push_back(check_with("urdf_limit_nan", "teo/bad.urdf",
                          urdf("revolute", "<limit lower=\"nan\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"),
                          {"--set", "simulator.model=\"teo/bad.urdf\""},

@@ -30,7 +30,8 @@ struct ModelJoint {
   std::string child_link;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent link -> joint frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           // unit, joint frame
-  bool movable = false;                                      // revolute (fixed otherwise)
+  bool movable = false;                                      // revolute or continuous (fixed otherwise)
+  bool continuous = false;                                   // turns freely: its limits are one turn each way
   double lower = 0, upper = 0;                               // [rad]
   int index = -1;                                            // into the joint vector, -1 if fixed
 };

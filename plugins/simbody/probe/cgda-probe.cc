@@ -18,11 +18,13 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "cgda/config.h"
 #include "cgda/error.h"
 #include "cgda/host.h"
+#include "cgda/kinematics.h"
 #include "cgda/plugin.h"
 #include "cli.h"
 #include "simbody_simulator.h"
@@ -306,6 +308,82 @@ int probe_press(const std::string& config_file, const std::string& object, const
   return 0;
 }
 
+// --urdf: what cgda makes of a robot model, before any config names it:
+// its joints (type, parent and child, axis, limits), each chain from the
+// root to a leaf link, and the links' masses. A model cgda does not take
+// is the error RobotModel::load gives, in cgda's words (exit 2).
+int probe_urdf(const std::string& file, bool json) {
+  cgda::RobotModel model;
+  try {
+    model = cgda::RobotModel::load(file);
+  } catch (const std::exception& e) {
+    std::cerr << "cgda-probe: error: " << e.what() << "\n";
+    return cgda::cli::kUsageError;
+  }
+  const auto& links = model.links();
+  const auto& joints = model.joints();
+  // A leaf: no joint has it as parent.
+  std::vector<std::string> leaves;
+  for (const auto& l : links)
+    if (std::none_of(joints.begin(), joints.end(), [&](const cgda::ModelJoint& j) { return j.parent_link == l.name; }))
+      leaves.push_back(l.name);
+  // The movable joints from the root to a link, by its parent joints.
+  const auto chain_to = [&](const std::string& link) {
+    std::vector<std::string> out;
+    for (int j = links[static_cast<std::size_t>(model.link_index(link, "--urdf"))].parent_joint; j >= 0;) {
+      const cgda::ModelJoint& joint = joints[static_cast<std::size_t>(j)];
+      if (joint.movable) out.insert(out.begin(), joint.name);
+      j = links[static_cast<std::size_t>(model.link_index(joint.parent_link, "--urdf"))].parent_joint;
+    }
+    return out;
+  };
+  const auto type_of = [](const cgda::ModelJoint& j) {
+    return !j.movable ? "fixed" : j.continuous ? "continuous" : "revolute";
+  };
+  if (json) {
+    nlohmann::json out;
+    out["urdf"] = file;
+    out["root"] = links.front().name;
+    for (const auto& j : joints) {
+      nlohmann::json row{{"name", j.name}, {"type", type_of(j)}, {"parent", j.parent_link}, {"child", j.child_link}};
+      if (j.movable) {
+        row["axis"] = {j.axis.x(), j.axis.y(), j.axis.z()};
+        row["lower_rad"] = j.lower;
+        row["upper_rad"] = j.upper;
+      }
+      out["joints"].push_back(row);
+    }
+    for (const auto& leaf : leaves) out["chains"].push_back({{"to", leaf}, {"joints", chain_to(leaf)}});
+    for (const auto& l : links) out["links"].push_back({{"name", l.name}, {"mass_kg", l.mass}});
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  const long movable = std::count_if(joints.begin(), joints.end(), [](const auto& j) { return j.movable; });
+  std::cout << fmt::format("{}: {} links, {} joints ({} movable), root link '{}'\n\n", file, links.size(),
+                           joints.size(), movable, links.front().name);
+  std::cout << "| joint | type | parent -> child | axis | lower [deg] | upper [deg] |\n"
+               "| --- | --- | --- | --- | ---: | ---: |\n";
+  for (const auto& j : joints) {
+    if (!j.movable) {
+      std::cout << fmt::format("| {} | fixed | {} -> {} |  |  |  |\n", j.name, j.parent_link, j.child_link);
+      continue;
+    }
+    std::cout << fmt::format("| {} | {} | {} -> {} | [{:.3g}, {:.3g}, {:.3g}] | {:.2f} | {:.2f} |\n", j.name,
+                             type_of(j), j.parent_link, j.child_link, j.axis.x(), j.axis.y(), j.axis.z(),
+                             j.lower / kDeg, j.upper / kDeg);
+  }
+  std::cout << "\nChains (the movable joints from the root to each leaf link):\n\n";
+  for (const auto& leaf : leaves) {
+    const auto chain = chain_to(leaf);
+    std::cout << fmt::format("- {} ({} movable): {}\n", leaf, chain.size(),
+                             chain.empty() ? std::string("none") : fmt::format("{}", fmt::join(chain, " -> ")));
+  }
+  std::cout << "\n| link | mass [kg] |\n| --- | ---: |\n";
+  for (const auto& l : links)
+    std::cout << fmt::format("| {} | {} |\n", l.name, l.mass > 0 ? fmt::format("{:.4g}", l.mass) : "none (no <inertial>)");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -316,9 +394,14 @@ int main(int argc, char** argv) {
   cgda::cli::setup(app, "cgda-probe");
   std::string config_file, joints, object, tool, depths_text = "0:0.05:0.005";
   bool deg = false, json = false;
-  app.add_option("--config,-c", config_file, "The run config (TOML), e.g. configs/iron.toml; --press reads only its "
-                                             "[simulator]")
-      ->required();
+  auto* config_option = app.add_option("--config,-c", config_file,
+                                       "The run config (TOML), e.g. configs/iron.toml; --press reads only its "
+                                       "[simulator]");
+  std::string urdf;
+  auto* urdf_option = app.add_option("--urdf", urdf,
+                                     "FILE: check a robot model and print its joints (type, axis, limits), the chain "
+                                     "to each\nleaf link and the links' masses, as cgda reads it (no config needed)");
+  urdf_option->excludes(config_option);
   auto* joints_option = app.add_option(
       "--joints", joints,
       "J1,J2,...: one pose, one value per gene joint ([genes] order; the others held as [genes]\n"
@@ -339,8 +422,12 @@ int main(int argc, char** argv) {
       "Exit status: 0 ok; 1 the probe failed; 2 the command line or the config is wrong (an unknown object,\n"
       "a bad depth range, a --joints count that fits neither the genes nor the simulator).\n"
       "Examples: cgda-probe --config configs/iron.toml --joints=-15,-23,26 --deg\n"
-      "          cgda-probe --config configs/iron.toml --press board --depths 0:0.01:0.001");
+      "          cgda-probe --config configs/iron.toml --press board --depths 0:0.01:0.001\n"
+      "          cgda-probe --urdf configs/teo/teo.urdf");
+  urdf_option->excludes(joints_option)->excludes(press_option);
   if (const auto status = cgda::cli::parse(app, argc, argv)) return *status;
+  if (*urdf_option) return probe_urdf(urdf, json);
+  if (config_file.empty()) return cgda::cli::usage_error(app, "--config is required (or --urdf FILE)");
   if (!*joints_option && !*press_option) return cgda::cli::usage_error(app, "expected --joints or --press");
   if (*joints_option) return probe_pose(config_file, joints, deg, json);
   std::string wrong;

@@ -3,10 +3,13 @@
 // own figures, force against depth on the table world's rigid_box against
 // SimbodySimulator::press, and the exit codes and messages of what a user
 // gets wrong.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -40,11 +43,51 @@ cgda::test::CommandResult probe(const std::vector<std::string>& args) {
 TEST(SimbodyProbe, HelpAndVersionExitZero) {
   const auto help = probe({"--help"});
   EXPECT_EQ(help.status, 0) << help.err;
-  for (const char* o : {"--config", "--joints", "--deg", "--press", "--depths", "--tool", "--json"})
+  for (const char* o : {"--config", "--urdf", "--joints", "--deg", "--press", "--depths", "--tool", "--json"})
     EXPECT_NE(help.out.find(o), std::string::npos) << o;
   const auto version = probe({"--version"});
   EXPECT_EQ(version.status, 0);
   EXPECT_EQ(version.out.rfind("cgda-probe ", 0), 0u) << version.out;
+}
+
+// --urdf: the model as cgda reads it, against the URDF's own text: TEO's 8
+// revolute joints with their limits in degrees, its one chain, and a
+// continuous joint taken as one turn each way. Links come from the file in
+// document order; the simulator builds the same chain.
+TEST(SimbodyProbe, AUrdfIsCheckedAndItsJointsChainsAndMassesPrinted) {
+  const auto r = probe({"--urdf", (kRepo / "configs/teo/teo.urdf").string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["root"], "waist");
+  ASSERT_EQ(j["joints"].size(), 8u);
+  EXPECT_EQ(j["joints"][5]["name"], "r_elbow_pitch");
+  EXPECT_EQ(j["joints"][5]["type"], "revolute");
+  // Its <limit> in configs/teo/teo.urdf, in degrees.
+  EXPECT_NEAR(j["joints"][5]["lower_rad"].get<double>() / kDeg, -10.0, 1e-3);
+  EXPECT_NEAR(j["joints"][5]["upper_rad"].get<double>() / kDeg, 100.0, 1e-3);
+  ASSERT_EQ(j["chains"].size(), 1u);
+  EXPECT_EQ(j["chains"][0]["to"], "r_wrist_pitch_link");
+  EXPECT_EQ(j["chains"][0]["joints"].size(), 8u);
+  const SimbodySimulator sim(kRepo / "configs/teo/teo.urdf", kRepo / "configs/worlds/paint.toml", false);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(j["chains"][0]["joints"][k], sim.joint_names()[k]);
+
+  const fs::path dir = fs::temp_directory_path() / ("cgda_probe_urdf_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::string urdf = cgda::test::read_file(kRepo / "configs/teo/teo.urdf");
+  const std::string revolute = "<joint name=\"r_wrist_yaw\" type=\"revolute\">";
+  ASSERT_NE(urdf.find(revolute), std::string::npos);
+  urdf.replace(urdf.find(revolute), revolute.size(), "<joint name=\"r_wrist_yaw\" type=\"continuous\">");
+  std::ofstream(dir / "continuous.urdf") << urdf;
+  const auto c = probe({"--urdf", (dir / "continuous.urdf").string()});
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_THAT(c.out, testing::HasSubstr("| r_wrist_yaw | continuous | r_elbow_pitch_link -> r_wrist_yaw_link | "
+                                        "[0, 0, -1] | -180.00 | 180.00 |"));
+  const auto missing = probe({"--urdf", (dir / "none.urdf").string()});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.err, testing::HasSubstr("none.urdf"));
+  const auto both = probe({"--urdf", (dir / "continuous.urdf").string(), "--config", kIron.string()});
+  EXPECT_EQ(both.status, 2);
+  fs::remove_all(dir);
 }
 
 // The iron's pressing posture: what the mind computes there is what the
