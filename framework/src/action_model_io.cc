@@ -17,6 +17,9 @@
 #include <string_view>
 #include <system_error>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "cgda/atomic_file.h"
 #include "cgda/error.h"
 #include "cgda/input_file.h"
@@ -36,12 +39,6 @@ std::string join_fields(const std::vector<int>& fields) {
     if (k > 0) out += ',';
     out += std::to_string(fields[k]);
   }
-  return out;
-}
-
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (std::size_t k = 0; k < items.size(); ++k) out += (k > 0 ? separator : "") + items[k];
   return out;
 }
 
@@ -83,7 +80,7 @@ void split_fields(std::string_view line, char separator, std::vector<std::string
 
 // A header row's columns, for messages (cut when there are many).
 std::string column_list(const std::vector<std::string>& header) {
-  return internal::excerpt(join(header, ", "), 4 * internal::kExcerptBytes);
+  return internal::excerpt(fmt::format("{}", fmt::join(header, ", ")), 4 * internal::kExcerptBytes);
 }
 
 // What a header row says: which field is the time, and which fields the
@@ -233,7 +230,7 @@ DemonstrationSource DemonstrationSource::parse(const std::string& spec) {
 }
 
 std::string DemonstrationSource::spec() const {
-  return glob + ":" + (names.empty() ? join_fields(fields) : join(names, ","));
+  return glob + ":" + (names.empty() ? join_fields(fields) : fmt::format("{}", fmt::join(names, ",")));
 }
 
 namespace {
