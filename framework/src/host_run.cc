@@ -38,10 +38,18 @@ class ArmCoverTally {
   // to within a few tenths of a percent, in a small part of a move's RIT.
   static constexpr int kStride = 8;
 
+  // False once a scene showed no camera or nothing it watches: that does
+  // not change within a run, so a world without them (iron) is not synced
+  // and drawn after every move for nothing.
+  bool wanted() const { return wanted_; }
+
   void add(Simulator& mind, const SensorData& perceived) {
     mind.sync(perceived);
     ++perceptions_;
-    for (const ArmCover& c : arm_cover(mind.scene(), kStride)) {
+    const Scene scene = mind.scene();
+    wanted_ = scene.has_camera && std::any_of(scene.objects.begin(), scene.objects.end(),
+                                              [](const SceneObject& o) { return o.watched; });
+    for (const ArmCover& c : arm_cover(scene, kStride)) {
       Tally& t = objects_[c.object];
       if (c.covered == 0) continue;
       ++t.perceptions;
@@ -75,6 +83,7 @@ class ArmCoverTally {
     double worst = 0;
     std::map<std::string, long> links;
   };
+  bool wanted_ = true;
   int perceptions_ = 0;
   std::map<std::string, Tally> objects_;
 };
@@ -224,11 +233,13 @@ RunReport Host::run() {
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
     last_motor_end = Clock::now();
     Perception perception = perceive();
-    if (!cover_mind) {
-      std::lock_guard lock(clone_mutex);
-      cover_mind = adopt<Simulator>(simulator_, simulator_->clone());
+    if (cover.wanted()) {
+      if (!cover_mind) {
+        std::lock_guard lock(clone_mutex);
+        cover_mind = adopt<Simulator>(simulator_, simulator_->clone());
+      }
+      cover.add(*cover_mind, perception.sensors);
     }
-    cover.add(*cover_mind, perception.sensors);
     StepRecord step;
     step.move = move;
     step.features = perception.features;
