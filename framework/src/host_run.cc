@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cgda/checked_optimizer.h"
 #include "cgda/error.h"
@@ -43,8 +45,8 @@ class ArmCoverTally {
   // and drawn after every move for nothing.
   bool wanted() const { return wanted_; }
 
-  void add(Simulator& mind, const SensorData& perceived) {
-    mind.sync(perceived);
+  // `mind`: synced to the perception.
+  void add(const Simulator& mind) {
     ++perceptions_;
     const Scene scene = mind.scene();
     wanted_ = scene.has_camera && std::any_of(scene.objects.begin(), scene.objects.end(),
@@ -203,13 +205,26 @@ RunReport Host::run() {
     copy->reset();
     return std::make_unique<MentalExecution>(std::move(copy), model_.feature_names, mind_features_);
   };
-  context.perceive = [this] { return perceive(); };
+  // The mind synced to each perception. Each move is made in a copy of it,
+  // `guard`, before it is sent: a move whose path takes a link into the
+  // world (Simulator::collision()) is never sent, whichever strategy chose
+  // it. The arm's cover is drawn from it too.
+  std::shared_ptr<Simulator> synced, guard;
+  {
+    std::lock_guard lock(clone_mutex);
+    synced = adopt<Simulator>(simulator_, simulator_->clone());
+    guard = adopt<Simulator>(simulator_, simulator_->clone());
+  }
+  synced->reset();
+  context.perceive = [this, &synced] {
+    Perception p = perceive();
+    synced->sync(p.sensors);
+    return p;
+  };
   std::vector<double> robot_target(robot_index_.size());
   std::vector<bool> warned(static_cast<std::size_t>(model_.m()), false);  // divergence_warn, once per feature
   ArmCoverTally cover;
-  std::shared_ptr<Simulator> cover_mind;  // the mind synced to each perception, for `cover`
   context.execute = [&](const Move& move) {
-    const auto now = Clock::now();
     const std::size_t joints = genes_.joint_names().size();
     if (move.joints_rad.size() != joints)
       throw Error(fmt::format("motor execution for goal {}: expected {} joint targets, found {}", move.goal,
@@ -222,10 +237,27 @@ RunReport Host::run() {
       throw Error(fmt::format("motor execution: goal {} outside the action model's 0..{}", move.goal, model_.n() - 1));
     for (std::size_t k = 0; k < robot_index_.size(); ++k)
       robot_target[k] = move.joints_rad[static_cast<std::size_t>(robot_index_[k])];
-    check_stop();  // no motion once a stop was asked for
     // The host's move number goes with the move (cgda/robot.h): the robot
     // side's count, its interventions and its log follow it.
     const auto move_number = static_cast<std::uint32_t>(report.steps.size() + 1);
+    if (!guard->copy_state_from(*synced)) {
+      std::lock_guard lock(clone_mutex);
+      guard = adopt<Simulator>(simulator_, synced->clone());
+    }
+    guard->move(move.joints_rad);
+    if (const std::optional<Collision> c = guard->collision()) {
+      std::vector<double> deg;
+      for (double q : c->joints) deg.push_back(q * 180 / M_PI);
+      throw Error(fmt::format(
+          "motor execution {} (goal {}) not sent: in the mind, its path takes link '{}' into object '{}' by {:.1f} "
+          "mm (joints {:.1f} deg){}; the arm holds where it is",
+          move_number, move.goal + 1, c->link, c->object, c->depth_m * 1e3, fmt::join(deg, ", "),
+          move.fitness >= kInfeasibleFitness ? ": the strategy found no move that keeps the arm out of the world"
+                                             : ""));
+    }
+    // Planning ends here, the move checked and about to go (RIT, below).
+    const auto now = Clock::now();
+    check_stop();  // no motion once a stop was asked for
     for (const auto& observer : move_observers_) observer(move_number, move);
     robot_->execute(robot_target, move_number);
     // RIT (docs/algorithms.md §7): from the end of one motor execution to the start of the
@@ -233,13 +265,8 @@ RunReport Host::run() {
     const double rit_s = std::chrono::duration<double>(now - last_motor_end).count();
     last_motor_end = Clock::now();
     Perception perception = perceive();
-    if (cover.wanted()) {
-      if (!cover_mind) {
-        std::lock_guard lock(clone_mutex);
-        cover_mind = adopt<Simulator>(simulator_, simulator_->clone());
-      }
-      cover.add(*cover_mind, perception.sensors);
-    }
+    synced->sync(perception.sensors);
+    if (cover.wanted()) cover.add(*synced);
     StepRecord step;
     step.move = move;
     step.features = perception.features;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <iostream>
 #include <functional>
@@ -150,45 +151,59 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file) {
       i << in_.ixx, in_.ixy, in_.ixz, in_.ixy, in_.iyy, in_.iyz, in_.ixz, in_.iyz, in_.izz;
       l.inertia = o.linear() * i * o.linear().transpose();
     }
-    for (const auto& visual : link->visual_array) {
-      if (!visual || !visual->geometry) continue;
+    // A <visual> or <collision> shape: box, cylinder or sphere; a mesh is
+    // not taken (nullopt).
+    const auto shape_of = [&](const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin,
+                              const char* tag) -> std::optional<ModelVisual> {
       ModelVisual v;
-      v.origin = to_isometry(visual->origin);
+      v.origin = to_isometry(origin);
       const auto bad = [&](const std::string& what) {
-        return fmt::format("{}: link '{}': <visual> {}", file, link->name, what);
+        return fmt::format("{}: link '{}': <{}> {}", file, link->name, tag, what);
       };
       require(v.origin.matrix().allFinite(), bad("<origin> is not finite"));
       const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-      switch (visual->geometry->type) {
+      switch (geometry->type) {
         case urdf::Geometry::BOX: {
-          const auto& d = static_cast<const urdf::Box&>(*visual->geometry).dim;
+          const auto& d = static_cast<const urdf::Box&>(*geometry).dim;
           v.shape = ModelVisual::Shape::box, v.size = Eigen::Vector3d(d.x, d.y, d.z);
           require(positive(d.x) && positive(d.y) && positive(d.z),
                   bad(fmt::format("<box size> must be three finite lengths > 0 [m], found {} {} {}", d.x, d.y, d.z)));
-          break;
+          return v;
         }
         case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(*visual->geometry);
+          const auto& c = static_cast<const urdf::Cylinder&>(*geometry);
           v.shape = ModelVisual::Shape::cylinder, v.radius = c.radius, v.length = c.length;
           require(positive(c.radius) && positive(c.length),
                   bad(fmt::format("<cylinder> radius and length must be finite and > 0 [m], found {} and {}",
                                   c.radius, c.length)));
-          break;
+          return v;
         }
         case urdf::Geometry::SPHERE: {
-          v.shape = ModelVisual::Shape::sphere, v.radius = static_cast<const urdf::Sphere&>(*visual->geometry).radius;
+          v.shape = ModelVisual::Shape::sphere, v.radius = static_cast<const urdf::Sphere&>(*geometry).radius;
           require(positive(v.radius), bad(fmt::format("<sphere radius> must be finite and > 0 [m], found {}", v.radius)));
-          break;
+          return v;
         }
         default:
-          continue;  // a mesh: not drawn (docs/viewer.md)
+          return std::nullopt;  // a mesh (docs/urdf.md)
       }
+    };
+    for (const auto& visual : link->visual_array) {
+      if (!visual || !visual->geometry) continue;
+      std::optional<ModelVisual> v = shape_of(visual->geometry, visual->origin, "visual");
+      if (!v) continue;  // not drawn (docs/viewer.md)
       if (visual->material) {
         const auto& c = visual->material->color;
         if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && (c.r > 0 || c.g > 0 || c.b > 0))
-          v.rgb = {std::clamp<double>(c.r, 0, 1), std::clamp<double>(c.g, 0, 1), std::clamp<double>(c.b, 0, 1)};
+          v->rgb = {std::clamp<double>(c.r, 0, 1), std::clamp<double>(c.g, 0, 1), std::clamp<double>(c.b, 0, 1)};
       }
-      l.visuals.push_back(v);
+      l.visuals.push_back(*v);
+    }
+    for (const auto& collision : link->collision_array) {
+      if (!collision || !collision->geometry) continue;
+      if (std::optional<ModelVisual> v = shape_of(collision->geometry, collision->origin, "collision"))
+        l.collisions.push_back(*v);
+      else
+        l.collision_meshes = true;
     }
     model.links_.push_back(l);
   };

@@ -65,6 +65,11 @@ MentalExecution& MentalExecution::restart(std::unique_ptr<MentalExecution>& slot
   return *slot;
 }
 
+double feasible_fitness(const MentalExecution& mental, double fitness) {
+  const std::optional<Collision> c = mental.simulator().collision();
+  return c ? kInfeasibleFitness * (1 + c->depth_m) : fitness;
+}
+
 const Eigen::VectorXd& MentalExecution::features() {
   if (any_fast_) {
     simulator_->features(raw_);

@@ -45,7 +45,7 @@ RunResult FullTrajectoryEvolution::run(Context& context) {
             observed->row(j) =
                 mental->move(genes, std::span<const double>(u.data() + j * dof, static_cast<std::size_t>(dof)))
                     .transpose();
-          return discrepancy(*observed, model.goals, context.scales, context.dtw_mode);
+          return feasible_fitness(*mental, discrepancy(*observed, model.goals, context.scales, context.dtw_mode));
         };
       },
       context.threads);

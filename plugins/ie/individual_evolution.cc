@@ -27,7 +27,8 @@ RunResult IndividualEvolution::run(Context& context) {
         std::shared_ptr<MentalExecution> mental = context.mental();
         return [&, mental](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
           mental->simulator().reset();
-          return point_distance(mental->move(genes, u), goal, context.scales, context.point_metric);
+          const double d = point_distance(mental->move(genes, u), goal, context.scales, context.point_metric);
+          return feasible_fitness(*mental, d);
         };
       });
   return execute_plan(context, plan, "ie");

@@ -33,8 +33,9 @@ RunResult IncrementallyEvolvedTrajectories::run(Context& context) {
       [&]() -> GoalFitness {
         auto candidate = std::make_shared<std::unique_ptr<MentalExecution>>();
         return [&, candidate](const Eigen::VectorXd& goal, const Eigen::VectorXd& u) {
-          return point_distance(MentalExecution::restart(*candidate, *prefix).move(genes, u), goal, context.scales,
-                                context.point_metric);
+          MentalExecution& mental = MentalExecution::restart(*candidate, *prefix);
+          const double d = point_distance(mental.move(genes, u), goal, context.scales, context.point_metric);
+          return feasible_fitness(mental, d);
         };
       },
       [&](const Eigen::VectorXd& chosen) {

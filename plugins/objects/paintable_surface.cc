@@ -34,6 +34,7 @@ constexpr std::uint8_t kWall[3] = {235, 235, 230};
 constexpr std::uint8_t kPaint[3] = {200, 40, 35};
 constexpr std::uint8_t kGrid[3] = {80, 80, 80};
 constexpr double kGridLine = 0.04;  // line half-width, fraction of a cell side
+constexpr double kBoard = 0.02;     // the wall's thickness behind its plane [m]
 
 class PaintableSurface final : public WorldObject {
  public:
@@ -218,6 +219,16 @@ class PaintableSurface final : public WorldObject {
         z_buffer[pixel] = t;
       }
     }
+  }
+
+  // The wall itself, a board behind its cells that the arm's links stay out
+  // of (the brush paints it without pressing on it: no contact shape).
+  std::vector<ContactSurface> solids() const override {
+    ContactSurface board;
+    board.shape = ContactSurface::Shape::box;
+    board.half_extents_m = Eigen::Vector3d(kBoard / 2, width_m() / 2, height_m() / 2);
+    board.pose = Eigen::Translation3d(kBoard / 2, 0, 0);
+    return {board};
   }
 
   // One cells shape on the wall plane: its x runs along the rows from the

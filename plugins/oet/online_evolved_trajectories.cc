@@ -92,8 +92,9 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
       [&]() -> Fitness {
         auto slot = std::make_shared<std::unique_ptr<MentalExecution>>();
         return [&, slot](const Eigen::VectorXd& u) {
-          return point_distance(MentalExecution::restart(*slot, *synced).move(genes, u), goal, context.scales,
-                                context.point_metric);
+          MentalExecution& mental = MentalExecution::restart(*slot, *synced);
+          const double d = point_distance(mental.move(genes, u), goal, context.scales, context.point_metric);
+          return feasible_fitness(mental, d);
         };
       },
       context.threads);

@@ -14,7 +14,8 @@ target_include_directories(cgda_world_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(cgda_world_robot PUBLIC cgda cgda_config_vectors Eigen3::Eigen PRIVATE cgda_warnings fmt::fmt)
 set_target_properties(cgda_world_robot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc simbody_press.cc simbody_scene.cc)
+add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc simbody_press.cc simbody_scene.cc
+  link_collisions.cc)
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -55,6 +56,9 @@ if(CGDA_BUILD_TESTS)
   cgda_add_test(contact_test SOURCES test/contact_test.cc LIBS cgda_simbody_core)
   add_dependencies(contact_test cgda_plugin_simbody)
   # The probe tool itself: its output and exit codes.
+  cgda_add_test(collision_test SOURCES test/collision_test.cc LIBS cgda_simbody_core fmt::fmt)
+  target_include_directories(collision_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/framework)  # test_files.h
+  add_dependencies(collision_test cgda_plugin_simbody)
   cgda_add_test(probe_test SOURCES test/probe_test.cc LIBS cgda_simbody_core fmt::fmt nlohmann_json::nlohmann_json)
   target_include_directories(probe_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/framework)  # test_files.h
   add_dependencies(probe_test cgda-probe cgda_plugin_simbody cgda_plugin_ee_position cgda_plugin_wrench_axis

@@ -15,7 +15,6 @@ namespace {
 // Joints closer than this to their parent's frame draw no segment (TEO's
 // wrist joints share one origin).
 constexpr double kShortestLink = 1e-3;  // [m]
-constexpr double kLinkRadius = 0.025;   // [m]
 
 }  // namespace
 

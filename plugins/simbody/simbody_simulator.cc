@@ -244,10 +244,37 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
     }
   }
   check_box_pairs(world);
+  // The solids the links stay out of: those of the objects fixed to the
+  // world (one fixed to a link moves with the arm: the tool's sponge).
+  // What a link carries is part of it (the spheres of the iron's sole).
+  std::vector<Solid> solids;
+  std::vector<LinkCapsule> carried;
+  for (std::size_t k = 0; k < shared->objects.size(); ++k) {
+    const ObjectSlot& o = shared->objects[k];
+    for (const ContactSurface& c : o.entry->object->solids()) {
+      if (!o.on_link) {
+        solids.push_back({k, o.entry->tool_contact, c.shape, o.entry->pose * c.pose, c.half_extents_m, c.radius_m});
+        continue;
+      }
+      const int link = model.link_index(o.entry->link, o.entry->where + ".link");
+      const Eigen::Isometry3d at = o.entry->pose * c.pose;
+      if (c.shape == ContactSurface::Shape::sphere)
+        carried.push_back({o.entry->name, link, false, at.translation(), at.translation(), c.radius_m});
+      else if (c.shape == ContactSurface::Shape::box) {
+        LinkCapsule box{o.entry->name, link};
+        bound_box(at, c.half_extents_m, box);
+        carried.push_back(box);
+      }
+    }
+  }
+  shared->collisions = LinkCollisions(model, world.robot.root_offset, shared->tool_link,
+                                      world.robot.tool.offset.translation(), std::move(carried), std::move(solids),
+                                      kLinkRadius);
   shared->contact_bodies = contact.bodies.size();
   shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.robot.root_offset, contact);
   shared_ = shared;
   start_instance();
+  check_start();
   if (check && world.reach) check_reach();
   if (key) {
     std::lock_guard lock(world_cache_mutex);
@@ -261,6 +288,9 @@ void SimbodySimulator::start_instance() {
   state_ = shared_->initial_state;
   simbody_->state = shared_->multibody->default_state();
   simbody_->displacements.assign(shared_->contact_bodies, Eigen::Vector3d::Zero());
+  simbody_->hit = {};
+  simbody_->hit_joints.assign(q_.size(), 0.0);
+  simbody_->shifts.assign(shared_->objects.size(), Eigen::Vector3d::Zero());
   if (shared_->world.camera) simbody_->camera_noise = shared_->world.camera->noise_start();
 }
 
@@ -307,6 +337,8 @@ bool SimbodySimulator::copy_state_from(const Simulator& other) {
   // The Simbody state is realized again from q_ and the object states when
   // asked (as after sync()): copying a SimTK::State would allocate.
   simbody_->valid = false;
+  simbody_->hit = o->simbody_->hit;
+  if (simbody_->hit) std::copy(o->simbody_->hit_joints.begin(), o->simbody_->hit_joints.end(), simbody_->hit_joints.begin());
   // The noise too: a frame depends on the state copied, not on this
   // instance's earlier frames.
   if (shared_->world.camera && shared_->world.camera->noisy()) simbody_->camera_noise = o->simbody_->camera_noise;
@@ -380,6 +412,7 @@ void SimbodySimulator::reset() {
   q_ = shared_->initial;
   std::copy(shared_->initial_state.begin(), shared_->initial_state.end(), state_.begin());
   simbody_->valid = false;
+  simbody_->hit = {};
   if (shared_->world.camera && shared_->world.camera->noisy())
     simbody_->camera_noise = shared_->world.camera->noise_start();
 }
@@ -402,6 +435,7 @@ void SimbodySimulator::sync(const SensorData& perceived) {
     for (std::size_t k = 0; k < shared_->objects.size(); ++k)
       shared_->objects[k].entry->object->sync(perceived.world, state_of(k));
   simbody_->valid = false;
+  simbody_->hit = {};
 }
 
 void SimbodySimulator::move(std::span<const double> target_in) {
@@ -419,6 +453,17 @@ void SimbodySimulator::move(std::span<const double> target_in) {
             fmt::format("simbody move: target of joint '{}' is {}, expected a finite angle [rad]", names[i], target[i]));
     target[i] = std::clamp(target[i], shared_->limits[i].first, shared_->limits[i].second);
     largest = std::max(largest, std::abs(target[i] - q_[i]));
+  }
+  // The links against the world, until the first contact (which makes
+  // every later move of this state infeasible too).
+  if (!shared_->collisions.empty() && !simbody_->hit) {
+    for (std::size_t k = 0; k < shared_->objects.size(); ++k)
+      if (!shared_->objects[k].on_link) simbody_->shifts[k] = shared_->objects[k].entry->object->displacement(state_of(k));
+    const LinkHit hit = shared_->collisions.path(q_, target, simbody_->shifts, simbody_->scratch);
+    if (hit) {
+      simbody_->hit = hit;
+      for (std::size_t i = 0; i < q_.size(); ++i) simbody_->hit_joints[i] = q_[i] + hit.s * (target[i] - q_[i]);
+    }
   }
   if (!shared_->followers.empty()) {
     // Sub-steps of at most max_step_deg in any joint; between sub-steps the
@@ -445,6 +490,33 @@ void SimbodySimulator::move(std::span<const double> target_in) {
 
 Eigen::Vector3d SimbodySimulator::tool_position() const { return shared_->tool_chain.position(q_); }
 Eigen::Isometry3d SimbodySimulator::tool_pose() const { return shared_->tool_chain.pose(q_); }
+
+std::optional<Collision> SimbodySimulator::collision() const {
+  const LinkHit& hit = simbody_->hit;
+  if (!hit) return std::nullopt;
+  const Solid& solid = shared_->collisions.solids()[static_cast<std::size_t>(hit.solid)];
+  return Collision{shared_->collisions.capsules()[static_cast<std::size_t>(hit.capsule)].link,
+                   shared_->objects[solid.object].entry->name, hit.depth_m, simbody_->hit_joints};
+}
+
+// A world whose objects stand inside the arm at its start would make every
+// move infeasible: said at load, where it can be fixed.
+void SimbodySimulator::check_start() const {
+  std::vector<Eigen::Vector3d> shifts(shared_->objects.size(), Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < shared_->objects.size(); ++k)
+    if (!shared_->objects[k].on_link) shifts[k] = shared_->objects[k].entry->object->displacement(state_of(k));
+  LinkCollisions::Scratch scratch;
+  const LinkHit hit = shared_->collisions.at(q_, shifts, scratch);
+  if (!hit) return;
+  const Solid& solid = shared_->collisions.solids()[static_cast<std::size_t>(hit.solid)];
+  const WorldObjectEntry& e = *shared_->objects[solid.object].entry;
+  throw Error(fmt::format("{}: at the start, link '{}' of the robot is inside object '{}' ({}) by {:.1f} mm, so "
+                          "every move would be infeasible: move the object ({}) or the arm (key "
+                          "'robot.initial_deg')",
+                          shared_->world.file.string(),
+                          shared_->collisions.capsules()[static_cast<std::size_t>(hit.capsule)].link, e.name, e.type,
+                          hit.depth_m * 1e3, e.where));
+}
 
 void SimbodySimulator::realize_contact() const {
   if (simbody_->valid) return;

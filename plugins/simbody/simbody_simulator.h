@@ -70,6 +70,9 @@ class SimbodySimulator final : public Simulator {
   // The links as capsules along the URDF chain, the objects' shapes where
   // the state has them, the camera (simbody_scene.cc).
   Scene scene() const override;
+  // The robot's links against the world's solids (WorldObject::solids(),
+  // link_collisions.h), along every move's path.
+  std::optional<Collision> collision() const override;
   std::unique_ptr<Simulator> clone() const override;
   bool copy_state_from(const Simulator& other) override;  // another SimbodySimulator of the same model and world
 
@@ -112,6 +115,7 @@ class SimbodySimulator final : public Simulator {
   struct Shared;
   void start_instance();  // this instance's state, at the shared world's start
   void check_reach() const;
+  void check_start() const;
   void check_sights(const std::vector<Sight>& sights) const;
   void realize_contact() const;
   std::span<double> state_of(std::size_t object);

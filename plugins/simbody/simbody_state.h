@@ -13,10 +13,15 @@
 
 #include <Eigen/Geometry>
 
+#include "link_collisions.h"
 #include "multibody.h"
 #include "simbody_simulator.h"
 
 namespace cgda::sim {
+
+// The radius of a link drawn, and kept out of the world, as a capsule along
+// the chain (a link without <collision> shapes).
+constexpr double kLinkRadius = 0.025;  // [m]
 
 // One object of the world as the simulator holds it.
 struct ObjectSlot {
@@ -48,6 +53,7 @@ struct SimbodySimulator::Shared {
   bool gives_estimates = false;
   std::size_t contact_bodies = 0;
   std::unique_ptr<Multibody> multibody;
+  LinkCollisions collisions;  // the links against the world's solids
 };
 
 struct SimbodySimulator::SimbodyState {
@@ -58,6 +64,12 @@ struct SimbodySimulator::SimbodyState {
   // The camera's noise generator: this instance's own, part of its state
   // (VirtualCamera::noise_start()); unused without a noisy camera.
   std::mt19937_64 camera_noise;
+  // The links against the world: the first contact since the state was
+  // set, where it was, and the buffers of the check.
+  LinkHit hit;
+  std::vector<double> hit_joints;
+  std::vector<Eigen::Vector3d> shifts;  // each object's displacement at a move's start
+  LinkCollisions::Scratch scratch;
 };
 
 // An object's contact shape in a frame, as the multibody takes it.

@@ -50,6 +50,7 @@ WorldObjectEntry object_entry(const Config& t, const PluginLoader& loader) {
   e.type = t.get_string("type");
   e.name = t.get_string("name", "");
   e.link = t.get_string("link", "");
+  e.tool_contact = t.get_bool("tool_contact", false);
   if (t.has("xyz")) e.pose.translation() = read_vec3(t, "xyz");
   if (t.has("rpy_deg")) {
     const Eigen::Vector3d rpy = read_vec3(t, "rpy_deg") * kDeg;

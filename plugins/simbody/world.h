@@ -31,6 +31,9 @@ struct WorldObjectEntry {
   // link (pose in that link's frame).
   std::string link;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  // The tool works on it and may touch it (the wall it paints, the board
+  // it presses); the robot's links and anything else may not.
+  bool tool_contact = false;
   std::string where;  // "FILE:LINE:COL: key 'objects[k]'" for messages
   std::shared_ptr<const WorldObject> object;
 };

@@ -51,6 +51,12 @@ struct ModelVisual {
 struct ModelLink {
   std::string name;
   std::vector<ModelVisual> visuals;
+  // Its <collision> shapes (the same kinds; rgb unused): what the mind keeps
+  // out of the world's objects. A link with none is kept out as a capsule
+  // along the chain (docs/urdf.md). collision_meshes: it had <mesh> ones,
+  // which are not taken.
+  std::vector<ModelVisual> collisions;
+  bool collision_meshes = false;
   double mass = 0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();             // link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         // about the COM, link axes

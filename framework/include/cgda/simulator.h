@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -17,6 +18,15 @@
 #include "cgda/sensors.h"
 
 namespace cgda {
+
+// A link of the robot that met an object of the world in the mind: what
+// makes a move infeasible, so that it is never chosen and never sent.
+struct Collision {
+  std::string link;             // the robot's link (its URDF name)
+  std::string object;           // the world's object
+  double depth_m = 0;           // how far the link went into it (its shape's margin included)
+  std::vector<double> joints;   // where along the path it first did [rad], the simulator's joint order
+};
 
 class Simulator {
  public:
@@ -72,6 +82,12 @@ class Simulator {
     s.joints = joint_positions();
     return s;
   }
+
+  // Whether the robot's links met the world's objects along the moves
+  // since the state was last set (reset, sync, copy_state_from): the first
+  // such contact, or none. The tool's own contact with the objects it works
+  // on is not one. The default: a simulator that checks nothing.
+  virtual std::optional<Collision> collision() const { return std::nullopt; }
 
   virtual std::unique_ptr<Simulator> clone() const = 0;
   // Makes this simulator's state (joints, world) equal to `other`'s, reusing

@@ -49,6 +49,7 @@ class MentalExecution {
   MentalExecution(std::shared_ptr<Simulator> simulator, const std::vector<std::string>& model_features,
                   std::vector<MentalFeature> plugin_features = {});
   Simulator& simulator() { return *simulator_; }
+  const Simulator& simulator() const { return *simulator_; }
   // Moves to the joints of `genes_deg` (through `map`) and returns the features.
   const Eigen::VectorXd& move(const GeneMap& map, std::span<const double> genes_deg);
   const Eigen::VectorXd& move(const GeneMap& map, const Eigen::VectorXd& genes_deg) {
@@ -74,6 +75,16 @@ class MentalExecution {
   std::vector<double> joints_;
   Eigen::VectorXd features_;
 };
+
+// A candidate whose mental execution took a link of the robot into the
+// world (Simulator::collision()) is infeasible: its fitness is
+// kInfeasibleFitness times one plus the depth in metres, worse than any
+// feasible candidate's, so that it is never chosen while one is found and an
+// optimizer is led out of the solid. A strategy passes each candidate's
+// fitness through feasible_fitness(); the host sends no infeasible move
+// whatever a strategy chose (Host::run).
+inline constexpr double kInfeasibleFitness = 1e12;
+double feasible_fitness(const MentalExecution& mental, double fitness);
 
 // What sensor perception returns: the raw data and the features in the
 // action model's order.

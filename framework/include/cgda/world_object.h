@@ -91,6 +91,12 @@ class WorldObject {
   // object (a translation along the root frame's axes; e.g. a board raised
   // by an intervention; ignored for objects fixed to a link).
   virtual std::vector<ContactSurface> contact_surfaces() const { return {}; }
+  // The solids the robot's links must stay out of (their shape and pose;
+  // the material is unused), moved as displacement() says: the mind takes
+  // a move whose path enters one as infeasible. The contact shapes by
+  // default; override for an object the tool works on without pressing on
+  // it (a wall it paints). The tool and what is fixed to it may touch them.
+  virtual std::vector<ContactSurface> solids() const { return contact_surfaces(); }
   virtual Eigen::Vector3d displacement(std::span<const double> state) const {
     (void)state;
     return Eigen::Vector3d::Zero();
