@@ -191,6 +191,14 @@ std::vector<Case> file_cases() {
                          "seed = 1\n[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\n"
                          "xyz = [0.32, -0.175, 0.45]\nsize_m = [0.08, 0.08, 0.08]\n",
                          R"(worlds/paint.toml:[0-9]+:[0-9]+: table 'objects\[0\]': the camera cannot see all of object 'wall', whose features it reads: it is behind object 'crate' \([0-9]+ of its [0-9]+ pixels\))"));
+  // ---- the arm inside the world at its start (every move would be refused)
+  c.push_back(edit_world("world_box_in_the_arm", "seed = 1",
+                         "seed = 1\n[[objects]]\ntype = \"rigid_box\"\nname = \"crate\"\n"
+                         "xyz = [0.0, -0.347, 0.35]\nsize_m = [0.1, 0.1, 0.1]\n",
+                         R"(worlds/paint.toml: at the start, link 'r_elbow_pitch_link' of the robot is inside object 'crate' \(rigid_box\) by [0-9.]+ mm, so every move would be infeasible: move the object \(.*worlds/paint.toml:[0-9]+:[0-9]+: table 'objects\[1\]'\) or the arm \(key 'robot.initial_deg'\))"));
+  c.push_back(edit_world("world_tool_contact_not_bool", "type = \"paintable_surface\"\ntool_contact = true",
+                         "type = \"paintable_surface\"\ntool_contact = \"yes\"",
+                         R"(worlds/paint.toml:[0-9]+:[0-9]+: key 'objects\[0\].tool_contact': expected true or false, found string .yes.)"));
   c.push_back(edit_world("world_camera_looks_away", "look_at_xyz = [0.59, -0.35, 0.27]",
                          "look_at_xyz = [0.59, 1.5, 0.27]", R"(object 'wall', whose features it reads: it is out of view)"));
   c.push_back(edit_world("world_camera_sees_part_of_the_wall", "fov_deg = 75.0", "fov_deg = 40.0",
