@@ -134,6 +134,12 @@ RunResult OnlineEvolvedTrajectories::run(Context& context) {
                                  : minimize(*context.optimizer, evaluator, per_step);
     result.evaluations += evolved.evaluations;
     evaluations_since_move += evolved.evaluations;
+    // Every candidate took a link into the world (feasible_fitness): no
+    // move of this step can be sent, and none is; the host holds the arm.
+    if (evolved.fitness >= kInfeasibleFitness)
+      throw Error(fmt::format("oet: step {} (towards goal {}): each of its {} candidate moves takes the arm into the "
+                              "world in the mind, so there is no feasible move to send",
+                              step + 1, j + 2, evolved.evaluations));
     // Optional, not in the paper: a move the mental model predicts to end no
     // nearer X_{j+1} than staying put (on paint: one that paints no new
     // cell) is not executed; the next step searches again from the same

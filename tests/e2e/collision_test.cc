@@ -103,6 +103,42 @@ TEST_P(ReachBox, OetGoesAroundABoxWhereTheToolWentOrStopsAndNeverEntersIt) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ReachBox, ::testing::Values(1, 2, 3));
 
+// Genes bounded to one degree about an arm whose tool stands in a box:
+// every candidate is infeasible, OET says so and sends nothing.
+TEST(ReachBox, OetWithNoFeasibleMoveStopsAndSendsNothing) {
+  test::TempDir dir;
+  Host free = Host::from_config(kConfigs / "reach.toml");
+  MentalExecution mind = free.mind();
+  SensorData d;
+  d.joint_names = mind.simulator().joint_names();
+  d.joint_positions = mind.simulator().joint_positions();
+  const Eigen::Vector3d start = mind.simulator().scene().tool;
+  for (const auto& [joint, deg] : {std::pair{2, 10.0}, {3, 10.0}, {5, 90.0}})
+    d.joint_positions[static_cast<std::size_t>(joint)] = deg * M_PI / 180;  // genes -10, -10, 90
+  mind.simulator().sync(d);
+  const Box box{mind.simulator().scene().tool, 0.03};
+  ASSERT_GT((box.centre - start).norm(), 0.2);
+
+  const fs::path world = dir.write("reach-box.toml", world_with(kConfigs / "worlds/reach.toml", box));
+  HostOptions options;
+  options.overrides = {fmt::format("simulator.world=\"{}\"", world.string()),
+                       fmt::format("robot.simulator.world=\"{}\"", world.string()),
+                       "strategy.oet.max_move_deg=360",
+                       "genes.joints[0].lower_deg=-10.5", "genes.joints[0].upper_deg=-9.5",
+                       "genes.joints[1].lower_deg=-10.5", "genes.joints[1].upper_deg=-9.5",
+                       "genes.joints[2].lower_deg=89.5", "genes.joints[2].upper_deg=90.5"};
+  Host host = Host::from_config(kConfigs / "reach.toml", options);
+  const std::string error = test::error_of([&] { host.run(); });
+  EXPECT_EQ(error.rfind("oet: step 1 (towards goal ", 0), 0u) << error;
+  EXPECT_NE(error.find("candidate moves takes the arm into the world in the mind, so there is no feasible move to "
+                       "send"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(host.report().complete);
+  EXPECT_TRUE(host.report().steps.empty());
+  EXPECT_GT(host.report().evaluations, 0);
+}
+
 // Geometric imitation plans by inverse kinematics and knows no world: the
 // host's own check is what keeps its move through a box from being sent.
 TEST(IronGmrBox, TheHostSendsNoMoveIntoTheWorldWhicheverStrategyChoseIt) {
