@@ -138,14 +138,15 @@ Bounds GeneMap::bounds() const {
 }
 
 void GeneMap::to_joints(std::span<const double> genes_deg, std::span<double> joints_rad) const {
-  require(genes_deg.size() == genes_.size(),
-          fmt::format("gene map: expected {} genes, found {}", genes_.size(), genes_deg.size()));
-  require(joints_rad.size() == joint_names_.size(),
-          fmt::format("gene map: expected {} joints, found {}", joint_names_.size(), joints_rad.size()));
+  // Every mental evaluation passes here: messages are made only on failure.
+  if (genes_deg.size() != genes_.size())
+    throw Error(fmt::format("gene map: expected {} genes, found {}", genes_.size(), genes_deg.size()));
+  if (joints_rad.size() != joint_names_.size())
+    throw Error(fmt::format("gene map: expected {} joints, found {}", joint_names_.size(), joints_rad.size()));
   std::copy(hold_rad_.begin(), hold_rad_.end(), joints_rad.begin());
   for (std::size_t i = 0; i < genes_.size(); ++i) {
     const double gene = genes_deg[i];
-    require(std::isfinite(gene), fmt::format("gene {} (joint '{}') is not finite", i, genes_[i].joint));
+    if (!std::isfinite(gene)) throw Error(fmt::format("gene {} (joint '{}') is not finite", i, genes_[i].joint));
     joints_rad[static_cast<std::size_t>(index_[i])] = (genes_[i].sign * gene + genes_[i].offset_deg) * kDegToRad;
   }
 }

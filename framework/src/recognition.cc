@@ -18,17 +18,17 @@ namespace {
 
 std::string num(double v) { return internal::format_double(v); }
 
-// Scales: empty = all 1, else m positive finite numbers. Cheap (m is small).
+// Scales: empty = all 1, else m positive finite numbers. Every mental
+// evaluation passes here: the messages are made only on failure.
 void check_scales(const Eigen::VectorXd& scales, Eigen::Index m, const char* who) {
   if (scales.size() == 0) return;
-  require(scales.size() == m, std::string(who) + ": " + std::to_string(scales.size()) +
-                                  " scales for " + std::to_string(m) +
-                                  " features; expected one scale a feature or none");
-  for (Eigen::Index i = 0; i < m; ++i) {
-    require(std::isfinite(scales[i]) && scales[i] > 0.0,
-            std::string(who) + ": scale " + std::to_string(i) + " is " + num(scales[i]) +
-                "; expected a positive finite number");
-  }
+  if (scales.size() != m)
+    throw Error(std::string(who) + ": " + std::to_string(scales.size()) + " scales for " + std::to_string(m) +
+                " features; expected one scale a feature or none");
+  for (Eigen::Index i = 0; i < m; ++i)
+    if (!(std::isfinite(scales[i]) && scales[i] > 0.0))
+      throw Error(std::string(who) + ": scale " + std::to_string(i) + " is " + num(scales[i]) +
+                  "; expected a positive finite number");
 }
 
 double scale_of(const Eigen::VectorXd& scales, Eigen::Index i) {
@@ -96,11 +96,14 @@ double dtw(Eigen::Index rows, Eigen::Index cols, std::vector<double>& row, const
 double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals, const Eigen::VectorXd& scales,
                    DtwMode mode) {
   const Eigen::Index m = goals.cols();
-  require(goals.rows() >= 1 && m >= 1, "discrepancy: expected at least one goal and one feature, found " +
-                                           std::to_string(goals.rows()) + " x " + std::to_string(m));
-  require(observed.rows() >= 1, "discrepancy: the observed trajectory has no rows; expected at least one");
-  require(observed.cols() == m, "discrepancy: the observed trajectory has " + std::to_string(observed.cols()) +
-                                    " features, the goals have " + std::to_string(m) + "; expected the same");
+  // FTE's every evaluation passes here: the messages are made only on failure.
+  if (goals.rows() < 1 || m < 1)
+    throw Error("discrepancy: expected at least one goal and one feature, found " + std::to_string(goals.rows()) +
+                " x " + std::to_string(m));
+  if (observed.rows() < 1) throw Error("discrepancy: the observed trajectory has no rows; expected at least one");
+  if (observed.cols() != m)
+    throw Error("discrepancy: the observed trajectory has " + std::to_string(observed.cols()) +
+                " features, the goals have " + std::to_string(m) + "; expected the same");
   check_scales(scales, m, "discrepancy");
   std::vector<double> row;
   row.reserve(static_cast<std::size_t>(goals.rows()));
@@ -129,10 +132,10 @@ double discrepancy(const Eigen::MatrixXd& observed, const Eigen::MatrixXd& goals
 
 double point_distance(const Eigen::VectorXd& observation, const Eigen::VectorXd& goal,
                       const Eigen::VectorXd& scales, PointMetric metric) {
-  require(observation.size() == goal.size(), "point distance: the observation has " +
-                                                 std::to_string(observation.size()) + " features, the goal " +
-                                                 std::to_string(goal.size()) + "; expected the same");
-  require(goal.size() >= 1, "point distance: expected at least one feature, found none");
+  if (observation.size() != goal.size())
+    throw Error("point distance: the observation has " + std::to_string(observation.size()) + " features, the goal " +
+                std::to_string(goal.size()) + "; expected the same");
+  if (goal.size() < 1) throw Error("point distance: expected at least one feature, found none");
   check_scales(scales, goal.size(), "point distance");
   double sum = 0.0;
   for (Eigen::Index i = 0; i < goal.size(); ++i) {

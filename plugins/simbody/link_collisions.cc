@@ -170,10 +170,11 @@ void LinkCollisions::poses(std::span<const double> from, std::span<const double>
 }
 
 void LinkCollisions::clearances(const std::vector<Eigen::Isometry3d>& poses, std::span<const Eigen::Vector3d> shift,
-                                std::vector<double>& out, LinkHit& hit) const {
+                                std::vector<double>& out, LinkHit& hit, const std::vector<char>* moved) const {
   out.resize(capsules_.size());
   for (std::size_t c = 0; c < capsules_.size(); ++c) {
     const LinkCapsule& cap = capsules_[c];
+    if (moved != nullptr && !(*moved)[static_cast<std::size_t>(cap.frame)]) continue;  // its clearance stands
     const Eigen::Isometry3d& frame = poses[static_cast<std::size_t>(cap.frame)];
     const Eigen::Vector3d a = frame * cap.a, b = frame * cap.b;
     const Eigen::Vector3d mid = (a + b) / 2;
@@ -210,22 +211,40 @@ LinkHit LinkCollisions::path(std::span<const double> from, std::span<const doubl
                              std::span<const Eigen::Vector3d> shift, Scratch& scratch) const {
   LinkHit hit;
   if (empty()) return hit;
-  // The start: as cached when the last path started here too.
+  // The start: as cached when the last path started here too (the
+  // candidates of one step all do).
   const bool same_start = scratch.cached && std::equal(from.begin(), from.end(), scratch.cached_from.begin(),
                                                        scratch.cached_from.end()) &&
                           std::equal(shift.begin(), shift.end(), scratch.cached_shift.begin(), scratch.cached_shift.end());
-  if (same_start) {
-    scratch.clearance = scratch.cached_clearance;
-    for (std::size_t c = 0; c < capsules_.size() && !hit; ++c)
-      if (scratch.clearance[c] <= 0) return at(from, shift, scratch);
-  } else {
-    poses(from, from, 0, scratch.poses);
-    clearances(scratch.poses, shift, scratch.clearance, hit);
+  if (!same_start) {
+    poses(from, from, 0, scratch.start_poses);
+    clearances(scratch.start_poses, shift, scratch.cached_clearance, hit);
     scratch.cached_from.assign(from.begin(), from.end());
     scratch.cached_shift.assign(shift.begin(), shift.end());
-    scratch.cached_clearance = scratch.clearance;
     scratch.cached = true;
-    if (hit) return hit;
+  } else {
+    for (std::size_t c = 0; c < capsules_.size(); ++c)
+      if (scratch.cached_clearance[c] <= 0) return at(from, shift, scratch);
+  }
+  if (hit) return hit;
+  scratch.clearance = scratch.cached_clearance;
+
+  // What moves along this path: the links after a joint whose angle
+  // changes. The others keep their start poses, and a joint that keeps its
+  // angle after one that moves is one fixed transform.
+  const std::size_t n = joints_.size();
+  scratch.moved.assign(links_, 0);
+  scratch.fixed.resize(n);
+  scratch.turns.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Joint& j = joints_[k];
+    const bool turns = j.index >= 0 && to[static_cast<std::size_t>(j.index)] != from[static_cast<std::size_t>(j.index)];
+    scratch.turns[k] = turns;
+    scratch.moved[static_cast<std::size_t>(j.child)] = turns || scratch.moved[static_cast<std::size_t>(j.parent)];
+    if (!turns) {
+      scratch.fixed[k] = j.origin;
+      if (j.index >= 0) scratch.fixed[k].rotate(Eigen::AngleAxisd(from[static_cast<std::size_t>(j.index)], j.axis));
+    }
   }
   // Each capsule's speed: a bound of any of its points' motion per unit of s [m].
   std::vector<double>& speed = scratch.speed;
@@ -237,6 +256,7 @@ LinkHit LinkCollisions::path(std::span<const double> from, std::span<const doubl
     fastest = std::max(fastest, speed[c]);
   }
   if (fastest == 0) return hit;  // nothing moves: the start was clear
+  scratch.poses = scratch.start_poses;
   double s = 0;
   while (s < 1) {
     // The largest step no capsule can cross its clearance in, and at least
@@ -245,23 +265,26 @@ LinkHit LinkCollisions::path(std::span<const double> from, std::span<const doubl
     for (std::size_t c = 0; c < capsules_.size(); ++c)
       if (speed[c] > 0) step = std::min(step, scratch.clearance[c] / speed[c]);
     s = std::min(1.0, s + std::max(step, kGraze / fastest));
-    poses(from, to, s, scratch.poses);
-    clearances(scratch.poses, shift, scratch.clearance, hit);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Joint& j = joints_[k];
+      const auto child = static_cast<std::size_t>(j.child);
+      if (!scratch.moved[child]) continue;
+      Eigen::Isometry3d& p = scratch.poses[child];
+      if (scratch.turns[k]) {
+        const auto i = static_cast<std::size_t>(j.index);
+        p = scratch.poses[static_cast<std::size_t>(j.parent)] * j.origin;
+        p.rotate(Eigen::AngleAxisd(from[i] + s * (to[i] - from[i]), j.axis));
+      } else {
+        p = scratch.poses[static_cast<std::size_t>(j.parent)] * scratch.fixed[k];
+      }
+    }
+    clearances(scratch.poses, shift, scratch.clearance, hit, &scratch.moved);
     if (hit) {
       hit.s = s;
       return hit;
     }
   }
   return hit;
-}
-
-std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> LinkCollisions::placed(std::span<const double> q) const {
-  std::vector<Eigen::Isometry3d> p;
-  poses(q, q, 0, p);
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
-  for (const LinkCapsule& c : capsules_)
-    out.emplace_back(p[static_cast<std::size_t>(c.frame)] * c.a, p[static_cast<std::size_t>(c.frame)] * c.b);
-  return out;
 }
 
 }  // namespace cgda::sim

@@ -70,7 +70,8 @@ class LinkCollisions {
   // start of the last path checked (the candidates of one step all start
   // from the same state).
   struct Scratch {
-    std::vector<Eigen::Isometry3d> poses;
+    std::vector<Eigen::Isometry3d> poses, start_poses, fixed;
+    std::vector<char> moved, turns;  // per link, per joint
     std::vector<double> clearance;
     std::vector<double> speed;
     std::vector<double> cached_from;
@@ -102,9 +103,6 @@ class LinkCollisions {
   // The contact at joints q, or none.
   LinkHit at(std::span<const double> q, std::span<const Eigen::Vector3d> shift, Scratch& scratch) const;
 
-  // The capsules at joints q, in the root frame: segment ends.
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> placed(std::span<const double> q) const;
-
  private:
   struct Joint {
     int parent = 0, child = 0;  // link indices
@@ -115,9 +113,10 @@ class LinkCollisions {
   void poses(std::span<const double> from, std::span<const double> to, double s,
              std::vector<Eigen::Isometry3d>& out) const;
   // Every capsule's clearance (a lower bound; <= 0: in contact) into
-  // `out`, and the worst contact into `hit` when there is one.
+  // `out`, and the worst contact into `hit` when there is one; only those
+  // on a link `moved` marks, when given (the others keep theirs).
   void clearances(const std::vector<Eigen::Isometry3d>& poses, std::span<const Eigen::Vector3d> shift,
-                  std::vector<double>& out, LinkHit& hit) const;
+                  std::vector<double>& out, LinkHit& hit, const std::vector<char>* moved = nullptr) const;
 
   std::vector<Joint> joints_;  // parents first, only those before a capsule
   std::size_t links_ = 0;

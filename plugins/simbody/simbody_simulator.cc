@@ -418,16 +418,18 @@ void SimbodySimulator::reset() {
 }
 
 void SimbodySimulator::sync(const SensorData& perceived) {
-  require(perceived.joint_names.size() == perceived.joint_positions.size(),
-          fmt::format("simbody sync: {} joint names but {} joint positions", perceived.joint_names.size(),
-                      perceived.joint_positions.size()));
+  // Checks of every candidate's path: the message is made only on failure.
+  if (perceived.joint_names.size() != perceived.joint_positions.size())
+    throw Error(fmt::format("simbody sync: {} joint names but {} joint positions", perceived.joint_names.size(),
+                            perceived.joint_positions.size()));
   const auto& names = shared_->model.joint_names();
   for (std::size_t k = 0; k < perceived.joint_names.size(); ++k) {
     const auto it = std::find(names.begin(), names.end(), perceived.joint_names[k]);
     if (it == names.end()) continue;  // a joint of the robot this model leaves out
     const double v = perceived.joint_positions[k];
-    require(std::isfinite(v), fmt::format("simbody sync: joint '{}' perceived at {}, expected a finite angle [rad]",
-                                          perceived.joint_names[k], v));
+    if (!std::isfinite(v))
+      throw Error(fmt::format("simbody sync: joint '{}' perceived at {}, expected a finite angle [rad]",
+                              perceived.joint_names[k], v));
     const auto i = static_cast<std::size_t>(it - names.begin());
     q_[i] = std::clamp(v, shared_->limits[i].first, shared_->limits[i].second);
   }
@@ -440,17 +442,18 @@ void SimbodySimulator::sync(const SensorData& perceived) {
 
 void SimbodySimulator::move(std::span<const double> target_in) {
   const auto& names = shared_->model.joint_names();
-  require(target_in.size() == names.size(),
-          fmt::format("simbody move: expected {} joint targets ({}), found {}", names.size(), joined(names),
-                      target_in.size()));
+  if (target_in.size() != names.size())
+    throw Error(fmt::format("simbody move: expected {} joint targets ({}), found {}", names.size(), joined(names),
+                            target_in.size()));
   // Local copy (no allocation after the first call would need a member; a
   // small vector here is cheap next to the path).
   thread_local std::vector<double> target;
   target.assign(target_in.begin(), target_in.end());
   double largest = 0;
   for (std::size_t i = 0; i < target.size(); ++i) {
-    require(std::isfinite(target[i]),
-            fmt::format("simbody move: target of joint '{}' is {}, expected a finite angle [rad]", names[i], target[i]));
+    if (!std::isfinite(target[i]))
+      throw Error(
+          fmt::format("simbody move: target of joint '{}' is {}, expected a finite angle [rad]", names[i], target[i]));
     target[i] = std::clamp(target[i], shared_->limits[i].first, shared_->limits[i].second);
     largest = std::max(largest, std::abs(target[i] - q_[i]));
   }
@@ -546,9 +549,9 @@ Eigen::Vector3d SimbodySimulator::simbody_tool_position() const {
 }
 
 void SimbodySimulator::features(std::span<double> out) const {
-  require(out.size() == shared_->feature_names.size(),
-          fmt::format("simbody features: expected room for {} values, found {}", shared_->feature_names.size(),
-                      out.size()));
+  if (out.size() != shared_->feature_names.size())
+    throw Error(fmt::format("simbody features: expected room for {} values, found {}", shared_->feature_names.size(),
+                            out.size()));
   const Eigen::Vector3d p = tool_position();
   out[0] = p.x();
   out[1] = p.y();
