@@ -66,7 +66,7 @@ inline constexpr int kWorldLivelinessHold = 53;
 inline constexpr int kWorldHostKilled = 54;
 inline constexpr int kWorldEstopTool = 57;
 inline constexpr int kWorldNotObeyed = 104;
-// plugins/teo/test/teo_one_writer_test.cc (constants there): 55 (a second
+// plugins/dds_robot/test/dds_robot_one_writer_test.cc (constants there): 55 (a second
 // state writer), 56 (malformed samples), 58 (the target sent again).
 // ros2_world_test.cc: cgda-world playing a ROS 2 robot, the ROS 2 tools' view.
 inline constexpr int kRos2WorldFollows = 70;

@@ -11,7 +11,7 @@ function(cgda_fuzz_links exe target)
   target_link_libraries(${exe} PRIVATE cgda cgda_warnings)
   target_compile_definitions(${exe} PRIVATE CGDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(target STREQUAL "cdr")
-    target_link_libraries(${exe} PRIVATE cgda_dds cgda_teo_core fmt::fmt)
+    target_link_libraries(${exe} PRIVATE cgda_dds cgda_dds_robot_core fmt::fmt)
     # world_commands.h: the robot side's check of a command (private to cgda_dds).
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/framework/dds/src)
   elseif(target STREQUAL "world")

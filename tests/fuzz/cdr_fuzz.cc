@@ -17,7 +17,7 @@
 #include "cgda/dds/robot_table.h"
 #include "cgda/dds/types.h"
 #include "cgda/error.h"
-#include "teo_samples.h"
+#include "dds_robot_samples.h"
 #include "world_commands.h"
 
 namespace {
@@ -44,7 +44,7 @@ void echo(const T& sample) {
 
 void sense(const msg::JointState& s) {
   try {
-    const auto q = cgda::teo::state_positions(s, kJoints, "teo/rightArm/state");
+    const auto q = cgda::dds_robot::state_positions(s, kJoints, "teo/rightArm/state");
     if (q.size() != kJoints.size()) __builtin_trap();
   } catch (const cgda::Error&) {
   }
@@ -52,14 +52,14 @@ void sense(const msg::JointState& s) {
 
 void sense(const msg::Wrench& w) {
   try {
-    cgda::teo::wrench_of(w, "teo/jr3/wrench");
+    cgda::dds_robot::wrench_of(w, "teo/jr3/wrench");
   } catch (const cgda::Error&) {
   }
 }
 
 void sense(const msg::Image& f) {
   try {
-    const cgda::Image image = cgda::teo::image_of(f, "teo/camera/rgb");
+    const cgda::Image image = cgda::dds_robot::image_of(f, "teo/camera/rgb");
     // What the feature plugins rely on (painted_area reads width * height pixels).
     if (image.width < 0 || image.height < 0 ||
         image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)

@@ -19,7 +19,7 @@
 #include "cgda/options.h"
 #include "cgda/robot.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 struct BodyPart {
   std::string name;                 // e.g. "rightArm": topic segment
@@ -28,7 +28,7 @@ struct BodyPart {
   std::vector<double> upper;
 };
 
-struct TeoOptions {
+struct DdsRobotOptions {
   std::string robot = "teo";       // first topic segment
   std::vector<BodyPart> parts;     // at least one
   std::string wrench_sensor;       // e.g. "jr3"; empty: no wrench in perception
@@ -52,7 +52,7 @@ struct TeoOptions {
   // or else from `model`, the robot's URDF. With `model`, every joint must
   // be one of the URDF's and every limit within the URDF's (1e-6 rad for
   // rounding): a limit beyond what the model allows is an error.
-  static TeoOptions from_config(const Config& config);
+  static DdsRobotOptions from_config(const Config& config);
   // The driver's numeric keys, declared once (cgda/options.h): read by
   // from_config(), listed by describe(), checked by check().
   void visit(Keys& keys);
@@ -62,14 +62,14 @@ struct TeoOptions {
   void check() const;
 };
 
-class TeoDriver : public Robot {
+class DdsRobot : public Robot {
  public:
-  explicit TeoDriver(const Config& config);
+  explicit DdsRobot(const Config& config);
   static PluginDescription describe();  // its config keys
-  explicit TeoDriver(TeoOptions options);
-  ~TeoDriver() override;
-  TeoDriver(const TeoDriver&) = delete;
-  TeoDriver& operator=(const TeoDriver&) = delete;
+  explicit DdsRobot(DdsRobotOptions options);
+  ~DdsRobot() override;
+  DdsRobot(const DdsRobot&) = delete;
+  DdsRobot& operator=(const DdsRobot&) = delete;
 
   // Every part's joints, parts in config order.
   const std::vector<std::string>& joint_names() const override;
@@ -84,7 +84,7 @@ class TeoDriver : public Robot {
     return {!options().wrench_sensor.empty(), !options().camera.empty(), false};
   }
 
-  const TeoOptions& options() const;
+  const DdsRobotOptions& options() const;
 
  private:
   void connect();  // waits for the robot side once, at first use
@@ -92,4 +92,4 @@ class TeoDriver : public Robot {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

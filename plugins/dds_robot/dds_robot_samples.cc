@@ -1,4 +1,4 @@
-#include "teo_samples.h"
+#include "dds_robot_samples.h"
 
 #include <algorithm>
 #include <climits>
@@ -9,7 +9,7 @@
 #include "cgda/dds/wire_text.h"
 #include "cgda/error.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 SampleFault check_state(const std::vector<std::string>& joints, const msg::JointState& s) {
   if (s.names().size() != s.positions().size())
@@ -88,4 +88,4 @@ Image image_of(const msg::Image& f, const std::string& topic) {
   return image;
 }
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

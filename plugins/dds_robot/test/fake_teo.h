@@ -23,7 +23,7 @@
 #include "cgda/dds/subscriber.h"
 #include "cgda/dds/topics.h"
 
-namespace cgda::teo::test {
+namespace cgda::dds_robot::test {
 
 struct FakePart {
   std::string name;
@@ -178,4 +178,4 @@ class FakeTeo {
   std::thread thread_;
 };
 
-}  // namespace cgda::teo::test
+}  // namespace cgda::dds_robot::test

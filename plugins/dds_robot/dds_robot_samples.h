@@ -14,7 +14,7 @@
 
 #include "cgda/sensors.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 // Why a sample is malformed: `cause`, a few fixed words that the driver
 // counts dropped samples by ("with a position not finite"), and `text`,
@@ -36,4 +36,4 @@ Wrench wrench_of(const msg::Wrench& sample, const std::string& topic);
 // An rgb8 frame with width * height * 3 bytes.
 Image image_of(const msg::Image& frame, const std::string& topic);
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

@@ -1,7 +1,7 @@
-// TeoOptions: the teo driver's keys (describe(), from_config(), the joint
+// DdsRobotOptions: the teo driver's keys (describe(), from_config(), the joint
 // limits from the URDF or a limits CSV) and their check, apart from the
-// driver that streams commands (teo_driver.cc).
-#include "teo_driver.h"
+// driver that streams commands (dds_robot.cc).
+#include "dds_robot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 #include "cgda/input_file.h"
 #include "cgda/kinematics.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 namespace {
 
@@ -82,7 +82,7 @@ std::pair<double, double> urdf_limits(const RobotModel& model, const Config& par
 
 }  // namespace
 
-void TeoOptions::check() const {
+void DdsRobotOptions::check() const {
   require(!parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
   check_keys(*this, "teo");
   std::map<std::string, std::string> seen;  // joint -> part
@@ -103,7 +103,7 @@ void TeoOptions::check() const {
   }
 }
 
-void TeoOptions::visit(Keys& k) {
+void DdsRobotOptions::visit(Keys& k) {
   k("max_velocity", max_velocity, "the fastest any joint is commanded to move", {.min = 1e-6, .max = 10, .unit = "rad/s"});
   k("max_acceleration", max_acceleration,
     "the fastest any joint's commanded speed changes (the path speeds up and slows down)",
@@ -121,8 +121,8 @@ void TeoOptions::visit(Keys& k) {
     {.min = 1e-3, .max = 3600, .unit = "s"});
 }
 
-PluginDescription TeoDriver::describe() {
-  const TeoOptions d;
+PluginDescription DdsRobot::describe() {
+  const DdsRobotOptions d;
   PluginDescription out{
       "The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
       "and camera streams",
@@ -131,7 +131,7 @@ PluginDescription TeoDriver::describe() {
       {}};
   // The robot link's keys (name, wrench, camera, parts) are cgda::dds::RobotLink's,
   // read as every DDS tool reads them; the rest are the driver's.
-  for (KeySpec& key : declared_keys<TeoOptions>()) out.keys.push_back(std::move(key));
+  for (KeySpec& key : declared_keys<DdsRobotOptions>()) out.keys.push_back(std::move(key));
   const std::vector<KeySpec> rest = {
       {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none", false},
       {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
@@ -149,8 +149,8 @@ PluginDescription TeoDriver::describe() {
   return out;
 }
 
-TeoOptions TeoOptions::from_config(const Config& config) {
-  TeoOptions o;
+DdsRobotOptions DdsRobotOptions::from_config(const Config& config) {
+  DdsRobotOptions o;
   Keys keys(config);
   o.visit(keys);
   if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
@@ -236,4 +236,4 @@ TeoOptions TeoOptions::from_config(const Config& config) {
   return o;
 }
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

@@ -6,7 +6,7 @@
 
 #include "cgda/error.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 VelocityLimitedPath::VelocityLimitedPath(std::vector<double> start, std::vector<double> target, double max_velocity,
                                          double max_acceleration)
@@ -49,4 +49,4 @@ std::vector<double> VelocityLimitedPath::at(double t_s) const {
   return out;
 }
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

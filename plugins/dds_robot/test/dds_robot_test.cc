@@ -20,16 +20,16 @@
 #include "cgda/plugin.h"
 #include "cgda/robot.h"
 #include "fake_teo.h"
-#include "teo_driver.h"
+#include "dds_robot.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 namespace {
 
 using namespace std::chrono_literals;
 using testing::AllOf;
 using testing::HasSubstr;
 
-// One DDS domain per test case (ctest runs them in parallel); plugins/teo owns 150..169.
+// One DDS domain per test case (ctest runs them in parallel); plugins/dds_robot owns 150..169.
 constexpr int kConverges = 150;
 constexpr int kTimesOut = 151;
 constexpr int kOutOfLimits = 152;
@@ -44,8 +44,8 @@ constexpr int kHold = 43;  // the orderly stops' range, 40..49 (docs/topics.md)
 const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
 const std::vector<std::string> kLeftArm = {"l_shoulder_pitch"};
 
-TeoOptions options(int domain) {
-  TeoOptions o;
+DdsRobotOptions options(int domain) {
+  DdsRobotOptions o;
   o.parts = {{"rightArm", kRightArm, {-0.85, -0.65, -0.86}, {0.92, 0.19, 0.85}},
              {"leftArm", kLeftArm, {-0.84}, {0.98}}};
   o.max_velocity = 1.0;
@@ -62,9 +62,9 @@ std::vector<test::FakePart> fake_parts() {
   return {{"rightArm", kRightArm, {0.0, 0.0, 0.0}}, {"leftArm", kLeftArm, {0.1}}};
 }
 
-TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
+TEST(DdsRobot, ConvergesAlongAVelocityLimitedPath) {
   test::FakeTeo robot(kConverges, fake_parts(), /*speed_rad_s=*/5.0);
-  TeoDriver driver(options(kConverges));
+  DdsRobot driver(options(kConverges));
   EXPECT_EQ(driver.joint_names(),
             (std::vector<std::string>{"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch", "l_shoulder_pitch"}));
   const std::vector<double> target = {0.3, -0.2, 0.15, 0.1};
@@ -118,11 +118,11 @@ TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
   }
 }
 
-TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
+TEST(DdsRobot, TimesOutWhenTheRobotDoesNotGetThere) {
   test::FakeTeo robot(kTimesOut, fake_parts());
   auto o = options(kTimesOut);
   o.settle_timeout_s = 0.3;
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   robot.set_stuck(true);
   try {
     driver.execute(std::vector<double>{0.2, 0.0, 0.0, 0.1}, 1);
@@ -134,9 +134,9 @@ TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
   }
 }
 
-TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
+TEST(DdsRobot, RefusesTargetsOutsideTheJointLimits) {
   test::FakeTeo robot(kOutOfLimits, fake_parts());
-  TeoDriver driver(options(kOutOfLimits));
+  DdsRobot driver(options(kOutOfLimits));
   const auto before = robot.commands().size();
   try {
     driver.execute(std::vector<double>{0.0, 0.5, 0.0, 0.1}, 1);  // shoulder roll upper limit 0.19
@@ -153,9 +153,9 @@ TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
   EXPECT_EQ(robot.commands().size(), before);
 }
 
-TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
+TEST(DdsRobot, StopsWhenAStateStreamGoesQuiet) {
   test::FakeTeo robot(kStale, fake_parts(), /*speed_rad_s=*/0.05);  // slow: the move lasts
-  TeoDriver driver(options(kStale));
+  DdsRobot driver(options(kStale));
   std::thread silence([&] {
     // Quiet once the move is under way (the driver connected and commands),
     // not at a fixed time: on a loaded machine discovery alone can take
@@ -188,9 +188,9 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
 // hold() from another thread mid-move: the pending execute() throws that it
 // was stopped, the last command is where the arm was (not the target), the
 // arm stays there, and later moves are refused without a command.
-TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
+TEST(DdsRobot, HoldStopsAMoveWhereTheRobotIs) {
   test::FakeTeo robot(kHold, fake_parts(), /*speed_rad_s=*/5.0);
-  TeoDriver driver(options(kHold));  // 1 rad/s: the 0.8 rad move takes 0.8 s
+  DdsRobot driver(options(kHold));  // 1 rad/s: the 0.8 rad move takes 0.8 s
   std::thread stopper([&] {
     for (auto deadline = std::chrono::steady_clock::now() + 10s;
          robot.commands().empty() && std::chrono::steady_clock::now() < deadline;)
@@ -228,11 +228,11 @@ TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
   driver.hold();  // again: harmless
 }
 
-TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
+TEST(DdsRobot, NoRobotIsAnErrorNamingTheTopic) {
   auto o = options(kNoRobot);
   o.startup_timeout_s = 0.3;
   // Made without a robot (cgda-host --check needs no robot side) ...
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   EXPECT_EQ(driver.joint_names().size(), 4u);
   // ... the first use waits for it and says which stream is missing.
   try {
@@ -247,10 +247,10 @@ TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
 // A stop while the driver waits for a robot side that is not there (hold(),
 // as the host calls it from its signal thread) ends the wait with the
 // stop's error, not the start-up timeout's 30 s later.
-TEST(TeoDriver, AStopEndsTheStartUpWait) {
+TEST(DdsRobot, AStopEndsTheStartUpWait) {
   auto o = options(kStopsTheWait);
   o.startup_timeout_s = 30;
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   const auto started = std::chrono::steady_clock::now();
   std::thread stopper([&] {
     std::this_thread::sleep_for(300ms);
@@ -273,7 +273,7 @@ TEST(TeoDriver, AStopEndsTheStartUpWait) {
 // (one joint of three, or three names with two positions): the start-up
 // timeout says what came, counted by cause, and why the last was dropped,
 // not "is the robot side running?".
-TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
+TEST(DdsRobot, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
   auto o = options(kOnlyMalformed);
   o.startup_timeout_s = 1.0;
   dds::ParticipantOptions po;
@@ -297,7 +297,7 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
       std::this_thread::sleep_for(10ms);
     }
   });
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   std::string error;
   try {
     driver.perceive();
@@ -313,12 +313,12 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
                            testing::Not(HasSubstr("is the robot side running"))));
 }
 
-TEST(TeoDriver, PerceivesWrenchAndImage) {
+TEST(DdsRobot, PerceivesWrenchAndImage) {
   test::FakeTeo robot(kPerceive, fake_parts());
   auto o = options(kPerceive);
   o.wrench_sensor = "jr3";
   o.camera = "camera";
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   const auto sensed = driver.perceive();
   ASSERT_TRUE(sensed.wrench.has_value());
   EXPECT_DOUBLE_EQ((*sensed.wrench)[2], -12.5);
@@ -331,7 +331,7 @@ TEST(TeoDriver, PerceivesWrenchAndImage) {
   EXPECT_GT(sensed.time_s, 1e9);  // a wall-clock stamp
 }
 
-TEST(TeoOptions, FromConfigWithLimitsFromTheTeoTable) {
+TEST(DdsRobotOptions, FromConfigWithLimitsFromTheTeoTable) {
   const auto config = Config::parse(R"(
 name = "teo"
 max_velocity = 0.4
@@ -349,7 +349,7 @@ lower = [-0.5]
 upper = [0.5]
 )",
                                     "robot.toml");
-  const auto o = TeoOptions::from_config(config);
+  const auto o = DdsRobotOptions::from_config(config);
   EXPECT_NO_THROW(config.check_all_used());
   EXPECT_EQ(o.robot, "teo");
   EXPECT_DOUBLE_EQ(o.max_velocity, 0.4);
@@ -363,11 +363,11 @@ upper = [0.5]
 
 // With `model` (the URDF), no limit may lie beyond the URDF's; parts
 // without limits take the URDF's.
-TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
+TEST(DdsRobotOptions, LimitsAreCheckedAgainstTheUrdf) {
   const std::string model = "model = \"" CGDA_SOURCE_DIR "/configs/teo/teo.urdf\"\n";
   auto message = [&](const std::string& toml) {
     try {
-      TeoOptions::from_config(Config::parse(model + toml, "robot.toml"));
+      DdsRobotOptions::from_config(Config::parse(model + toml, "robot.toml"));
     } catch (const Error& e) {
       return std::string(e.what());
     }
@@ -386,7 +386,7 @@ TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
   EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
               HasSubstr("joint 'r_nose_yaw' is not a movable joint of the URDF"));
   // Rounded outward by less than 1e-6 rad: the URDF's limit.
-  const auto o = TeoOptions::from_config(Config::parse(
+  const auto o = DdsRobotOptions::from_config(Config::parse(
       model + "[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\", \"r_wrist_yaw\"]\n"
               "lower = [-0.174533, -1.570797]\nupper = [1.745330, 1.570797]\n"
               "[[parts]]\nname = \"t\"\njoints = [\"waist_yaw\"]\n",
@@ -397,10 +397,10 @@ TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
 }
 
 // Options made in code are held to the ranges the config keys declare
-// (TeoOptions::visit), not only to "positive": a settle timeout of two hours
+// (DdsRobotOptions::visit), not only to "positive": a settle timeout of two hours
 // is refused as it would be in a config, naming the key and the range.
-TEST(TeoOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
-  TeoOptions o = options(0);
+TEST(DdsRobotOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
+  DdsRobotOptions o = options(0);
   EXPECT_NO_THROW(o.check());
   o.settle_timeout_s = 7200;
   try {
@@ -409,17 +409,17 @@ TEST(TeoOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
   } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("teo: key 'settle_timeout_s': expected a number 0.001 to 3600, found 7200"));
   }
-  const auto keys = TeoDriver::describe().keys;
+  const auto keys = DdsRobot::describe().keys;
   const auto declared = std::find_if(keys.begin(), keys.end(), [](const KeySpec& k) { return k.name == "settle_timeout_s"; });
   ASSERT_NE(declared, keys.end());
   EXPECT_EQ(declared->default_value, "5");
   EXPECT_THAT(declared->doc, HasSubstr("0.001 to 3600"));
 }
 
-TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
+TEST(DdsRobotOptions, ConfigErrorsNameFileKeyAndValues) {
   auto message = [](const std::string& toml) {
     try {
-      TeoOptions::from_config(Config::parse(toml, "robot.toml"));
+      DdsRobotOptions::from_config(Config::parse(toml, "robot.toml"));
     } catch (const Error& e) {
       return std::string(e.what());
     }
@@ -440,7 +440,7 @@ TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
               HasSubstr("'r_nose_yaw' has no row"));
   const auto typo = Config::parse("max_velocty = 1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n",
                                   "robot.toml");
-  TeoOptions::from_config(typo);
+  DdsRobotOptions::from_config(typo);
   EXPECT_THROW(typo.check_all_used(), Error);
 }
 
@@ -468,4 +468,4 @@ upper = [0.92, 0.19, 0.85]
 }
 
 }  // namespace
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

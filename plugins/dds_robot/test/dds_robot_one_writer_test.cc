@@ -18,9 +18,9 @@
 #include "cgda/dds/stamp.h"
 #include "cgda/error.h"
 #include "fake_teo.h"
-#include "teo_driver.h"
+#include "dds_robot.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 namespace {
 
 using namespace std::chrono_literals;
@@ -35,8 +35,8 @@ constexpr int kResends = 58;
 
 const std::vector<std::string> kArm = {"r_shoulder_pitch", "r_elbow_pitch"};
 
-TeoOptions options(int domain) {
-  TeoOptions o;
+DdsRobotOptions options(int domain) {
+  DdsRobotOptions o;
   o.parts = {{"rightArm", kArm, {-0.85, -0.86}, {0.92, 0.85}}};
   o.camera = "camera";
   o.stale_after_s = 0.25;
@@ -48,9 +48,9 @@ TeoOptions options(int domain) {
 
 std::vector<test::FakePart> fake_parts() { return {{"rightArm", kArm, {0.0, 0.0}}}; }
 
-TEST(TeoDriver, ASecondStateWriterStopsTheRunNamingTheTopicAndBothWriters) {
+TEST(DdsRobot, ASecondStateWriterStopsTheRunNamingTheTopicAndBothWriters) {
   test::FakeTeo robot(kSecondStateWriter, fake_parts());
-  TeoDriver driver(options(kSecondStateWriter));
+  DdsRobot driver(options(kSecondStateWriter));
   ASSERT_NO_THROW(driver.perceive());  // one writer: fine
 
   dds::ParticipantOptions o;
@@ -82,9 +82,9 @@ TEST(TeoDriver, ASecondStateWriterStopsTheRunNamingTheTopicAndBothWriters) {
   EXPECT_THROW(driver.execute(std::vector<double>{0.1, 0.1}, 1), Error);
 }
 
-TEST(TeoDriver, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFails) {
+TEST(DdsRobot, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFails) {
   test::FakeTeo robot(kMalformedSamples, fake_parts());
-  TeoDriver driver(options(kMalformedSamples));
+  DdsRobot driver(options(kMalformedSamples));
   ASSERT_NO_THROW(driver.perceive());
 
   testing::internal::CaptureStderr();
@@ -146,12 +146,12 @@ TEST(TeoDriver, OneMalformedSampleIsDroppedWithOneWarningAndOnlyAStaleStreamFail
 // A robot that held (here: ignored every command for a while, as a robot
 // side holding after a liveliness lapse or an e-stop does) gets the target
 // again while the driver waits, and the move completes.
-TEST(TeoDriver, SendsTheTargetAgainWhileItWaitsForTheRobot) {
+TEST(DdsRobot, SendsTheTargetAgainWhileItWaitsForTheRobot) {
   test::FakeTeo robot(kResends, fake_parts());
   auto o = options(kResends);
   o.camera.clear();
   o.settle_timeout_s = 3;
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   driver.perceive();
   robot.set_stuck(true);
   std::thread unstick([&] {
@@ -172,4 +172,4 @@ TEST(TeoDriver, SendsTheTargetAgainWhileItWaitsForTheRobot) {
 }
 
 }  // namespace
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

@@ -6,7 +6,7 @@
 
 #include "cgda/error.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 namespace {
 
 TEST(VelocityLimitedPath, LongestJointSetsTheDuration) {
@@ -72,4 +72,4 @@ TEST(VelocityLimitedPath, AccelerationLimitedTrapezoid) {
 }
 
 }  // namespace
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

@@ -1,4 +1,4 @@
-#include "teo_driver.h"
+#include "dds_robot.h"
 
 #include <algorithm>
 #include <atomic>
@@ -20,10 +20,10 @@
 #include "cgda/dds/topics.h"
 #include "cgda/dds/wire_text.h"
 #include "cgda/error.h"
-#include "teo_samples.h"
+#include "dds_robot_samples.h"
 #include "velocity_limited_path.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 namespace msg = cgda::msg;
 using Clock = std::chrono::steady_clock;
@@ -83,8 +83,8 @@ struct PartLink {
   std::unique_ptr<dds::Publisher<msg::JointCommand>> commands;
 };
 
-struct TeoDriver::Impl {
-  explicit Impl(TeoOptions o) : options(std::move(o)), participant(options.dds) {}
+struct DdsRobot::Impl {
+  explicit Impl(DdsRobotOptions o) : options(std::move(o)), participant(options.dds) {}
 
   // The latest sample of a stream, checked for presence and freshness:
   // `what` names a sample ("joint state"), `stream` and `sample` word the
@@ -186,7 +186,7 @@ struct TeoDriver::Impl {
     for (const auto& link : parts) fresh_state(link);
   }
 
-  TeoOptions options;
+  DdsRobotOptions options;
   dds::Participant participant;
   std::vector<PartLink> parts;
   std::vector<std::string> joint_names;
@@ -210,9 +210,9 @@ struct TeoDriver::Impl {
   mutable std::map<std::string, std::uint64_t> warned_;  // malformed samples warned about, by topic
 };
 
-TeoDriver::TeoDriver(const Config& config) : TeoDriver(TeoOptions::from_config(config)) {}
+DdsRobot::DdsRobot(const Config& config) : DdsRobot(DdsRobotOptions::from_config(config)) {}
 
-TeoDriver::TeoDriver(TeoOptions options) {
+DdsRobot::DdsRobot(DdsRobotOptions options) {
   options.check();
   impl_ = std::make_unique<Impl>(std::move(options));
   auto& o = impl_->options;
@@ -255,7 +255,7 @@ TeoDriver::TeoDriver(TeoOptions options) {
 // of every command topic, within startup_timeout_s. Waited for at the first
 // motor execution or perception, not when the driver is made, so that
 // `cgda-host --check` checks a config with no robot running.
-void TeoDriver::connect() {
+void DdsRobot::connect() {
   if (impl_->connected) return;
   auto& o = impl_->options;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(o.startup_timeout_s));
@@ -309,12 +309,12 @@ void TeoDriver::connect() {
   impl_->connected = true;
 }
 
-TeoDriver::~TeoDriver() = default;
+DdsRobot::~DdsRobot() = default;
 
-const std::vector<std::string>& TeoDriver::joint_names() const { return impl_->joint_names; }
-const TeoOptions& TeoDriver::options() const { return impl_->options; }
+const std::vector<std::string>& DdsRobot::joint_names() const { return impl_->joint_names; }
+const DdsRobotOptions& DdsRobot::options() const { return impl_->options; }
 
-void TeoDriver::execute(std::span<const double> target_span, std::uint32_t move) {
+void DdsRobot::execute(std::span<const double> target_span, std::uint32_t move) {
   connect();
   auto& d = *impl_;
   const auto& o = d.options;
@@ -427,7 +427,7 @@ void TeoDriver::execute(std::span<const double> target_span, std::uint32_t move)
 // the command, after which execute() sends nothing more. With no fresh
 // state (a stream gone quiet) no stale position is commanded: the robot
 // side then holds on its own (docs/topics.md).
-void TeoDriver::hold() noexcept {
+void DdsRobot::hold() noexcept {
   auto& d = *impl_;
   d.held.store(true);
   if (!d.connected.load()) return;  // nothing was ever commanded
@@ -441,7 +441,7 @@ void TeoDriver::hold() noexcept {
   }
 }
 
-SensorData TeoDriver::perceive() {
+SensorData DdsRobot::perceive() {
   connect();
   auto& d = *impl_;
   SensorData out;
@@ -458,4 +458,4 @@ SensorData TeoDriver::perceive() {
   return out;
 }
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 
 class VelocityLimitedPath {
  public:
@@ -36,4 +36,4 @@ class VelocityLimitedPath {
   double duration_s_ = 0;
 };
 
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot
