@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   report_option->excludes(live_option);
   std::string world_topic;
   app.add_option("--world-topic", world_topic,
-                 "--live: the world's drawable state (default: ROBOT/world for a teo robot, none for ros2: a real "
+                 "--live: the world's drawable state (default: ROBOT/world for a dds_robot or teo robot, none for ros2: a real "
                  "world's state is what the camera shows; cgda-world playing a ROS 2 robot publishes teo/world)");
   app.add_option("--domain", domain, "DDS domain of --live (default: the config's [dds], env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));

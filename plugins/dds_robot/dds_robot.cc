@@ -104,15 +104,15 @@ struct DdsRobot::Impl {
       // One warning a malformed sample, at most a few, then every hundredth.
       for (; warned < malformed; ++warned)
         if (warned < 5 || (warned + 1) % 100 == 0)
-          std::cerr << fmt::format("teo: warning: '{}': dropped malformed sample {} ({})\n", topic, warned + 1,
+          std::cerr << fmt::format("{}: warning: '{}': dropped malformed sample {} ({})\n", options.plugin, topic, warned + 1,
                                    subscriber.last_rejection());
     }
     auto latest = subscriber.latest();
-    require(latest.has_value(), fmt::format("teo: no {} received on '{}'{}", what, topic, dropped));
+    require(latest.has_value(), fmt::format("{}: no {} received on '{}'{}", options.plugin, what, topic, dropped));
     const double age = latest->age().count();
     require(age <= options.stale_after_s,
-            fmt::format("teo: the {} stream '{}' went quiet: last valid {} {:.3f} s ago (stale_after_s = {}){}",
-                        stream, topic, sample, age, options.stale_after_s, dropped));
+            fmt::format("{}: the {} stream '{}' went quiet: last valid {} {:.3f} s ago (stale_after_s = {}){}",
+                        options.plugin, stream, topic, sample, age, options.stale_after_s, dropped));
     return *latest;
   }
 
@@ -137,7 +137,7 @@ struct DdsRobot::Impl {
 
   // The part's joint positions from one of its states, matched by name.
   std::vector<double> positions(const PartLink& link, const msg::JointState& state) const {
-    return state_positions(state, link.part.joints, link.state_topic);
+    return state_positions(state, link.part.joints, link.state_topic, options.plugin);
   }
 
   std::vector<double> current_positions(double* newest_stamp_s = nullptr) const {
@@ -161,8 +161,8 @@ struct DdsRobot::Impl {
     send_locked(setpoint);
   }
 
-  static std::string stopped_message() {
-    return "teo: motor execution stopped: the robot was told to hold (its last command is where it was)";
+  std::string stopped_message() const {
+    return options.plugin + ": motor execution stopped: the robot was told to hold (its last command is where it was)";
   }
 
   void send_locked(const std::vector<double>& setpoint) {
@@ -177,7 +177,7 @@ struct DdsRobot::Impl {
       command.positions(std::vector<double>(setpoint.begin() + static_cast<long>(link.offset),
                                             setpoint.begin() + static_cast<long>(link.offset + link.part.joints.size())));
       command.max_velocity(options.max_velocity);
-      require(link.commands->write(command), fmt::format("teo: DDS refused the command on '{}'", link.command_topic));
+      require(link.commands->write(command), fmt::format("{}: DDS refused the command on '{}'", options.plugin, link.command_topic));
     }
   }
 
@@ -276,17 +276,17 @@ void DdsRobot::connect() {
   const auto none = [&](const auto& subscriber, const Drops& drops, const char* what, const std::string& topic,
                         bool first) {
     const std::uint64_t dropped = subscriber.rejected();
-    if (dropped == 0) return fmt::format("teo: no {} on '{}'{}", what, topic, first ? silent() : hint);
-    return fmt::format("teo: no valid {} on '{}' within startup_timeout_s = {} s: {} sample(s) arrived and were "
+    if (dropped == 0) return fmt::format("{}: no {} on '{}'{}", o.plugin, what, topic, first ? silent() : hint);
+    return fmt::format("{}: no valid {} on '{}' within startup_timeout_s = {} s: {} sample(s) arrived and were "
                        "dropped as malformed{}, the last: {}",
-                       what, topic, o.startup_timeout_s, dropped, drops.by_cause(), subscriber.last_rejection());
+                       o.plugin, what, topic, o.startup_timeout_s, dropped, drops.by_cause(), subscriber.last_rejection());
   };
   // Each wait in slices of kStopSlice, so that a stop (hold(), called from
   // the host's signal thread) ends it within one slice, not after the whole
   // startup_timeout_s (up to an hour).
   const auto waited = [&](const auto& attempt) {
     for (;;) {
-      if (impl_->held.load()) throw Error(Impl::stopped_message());
+      if (impl_->held.load()) throw Error(impl_->stopped_message());
       const Seconds left = remaining();
       const Seconds slice = std::min(left, Seconds(kStopSlice));
       if (attempt(slice)) return true;
@@ -300,7 +300,7 @@ void DdsRobot::connect() {
     const bool first = &link == &impl_->parts.front();
     if (!sample(*link.states)) throw Error(none(*link.states, *link.drops, "joint state", link.state_topic, first));
     require(waited([&](Seconds slice) { return link.commands->wait_for_matched(1, slice); }),
-            fmt::format("teo: nobody reads the commands on '{}'{}", link.command_topic, hint));
+            fmt::format("{}: nobody reads the commands on '{}'{}", o.plugin, link.command_topic, hint));
   }
   if (impl_->wrench && !sample(*impl_->wrench))
     throw Error(none(*impl_->wrench, impl_->wrench_drops, "wrench", impl_->wrench_topic, false));
@@ -319,20 +319,21 @@ void DdsRobot::execute(std::span<const double> target_span, std::uint32_t move) 
   auto& d = *impl_;
   const auto& o = d.options;
   require(target_span.size() == d.joint_names.size(),
-          fmt::format("teo: expected {} joint targets ({}), found {}", d.joint_names.size(),
+          fmt::format("{}: expected {} joint targets ({}), found {}", o.plugin, d.joint_names.size(),
                       fmt::join(d.joint_names, ", "), target_span.size()));
   const std::vector<double> target(target_span.begin(), target_span.end());
   // Refuse the whole move before anything is sent.
   for (std::size_t i = 0; i < target.size(); ++i) {
-    require(std::isfinite(target[i]), fmt::format("teo: target of joint '{}' is not finite; nothing was sent",
-                                                  d.joint_names[i]));
+    require(std::isfinite(target[i]), fmt::format("{}: target of joint '{}' is not finite; nothing was sent",
+                                                  o.plugin, d.joint_names[i]));
     require(target[i] >= d.lower[i] && target[i] <= d.upper[i],
-            fmt::format("teo: target of joint '{}' is {} rad, outside its limits [{}, {}] rad; nothing was sent",
-                        d.joint_names[i], target[i], d.lower[i], d.upper[i]));
+            fmt::format("{}: target of joint '{}' is {} rad, outside its limits [{}, {}] rad; nothing was sent",
+                        o.plugin, d.joint_names[i], target[i], d.lower[i], d.upper[i]));
   }
   for (const auto& link : d.parts) {
     require(link.commands->matched() > 0,
-            fmt::format("teo: nobody reads the commands on '{}' any more; nothing was sent", link.command_topic));
+            fmt::format("{}: nobody reads the commands on '{}' any more; nothing was sent", o.plugin,
+                        link.command_topic));
   }
   {
     std::lock_guard lock(d.send_mutex);
@@ -400,11 +401,11 @@ void DdsRobot::execute(std::span<const double> target_span, std::uint32_t move) 
       if (!there && waiting == nullptr) waiting = &link;
     }
     if (waiting == nullptr) return;
-    if (d.held.load()) throw Error(Impl::stopped_message());
+    if (d.held.load()) throw Error(d.stopped_message());
     const auto now = Clock::now();
     if (now >= deadline) {
-      throw Error(fmt::format("teo: motor execution timed out {} s after the path ended (settle_timeout_s): {}{}",
-                              o.settle_timeout_s,
+      throw Error(fmt::format("{}: motor execution timed out {} s after the path ended (settle_timeout_s): {}{}",
+                              o.plugin, o.settle_timeout_s,
                               off.empty() ? std::string("no state arrived after the final command") : off,
                               why.empty() ? std::string() : "; " + why));
     }
@@ -449,11 +450,11 @@ SensorData DdsRobot::perceive() {
   out.joint_positions = d.current_positions(&out.time_s);
   if (d.wrench) {
     const auto w = d.fresh(*d.wrench, d.wrench_drops, d.wrench_topic, "wrench", "wrench", "sample");
-    out.wrench = wrench_of(w.data, d.wrench_topic);
+    out.wrench = wrench_of(w.data, d.wrench_topic, d.options.plugin);
   }
   if (d.image) {
     const auto frame = d.fresh(*d.image, d.image_drops, d.image_topic, "image", "camera", "frame");
-    out.image = image_of(frame.data, d.image_topic);
+    out.image = image_of(frame.data, d.image_topic, d.options.plugin);
   }
   return out;
 }

@@ -1,4 +1,6 @@
-// Robot plugin "teo": the TEO humanoid over DDS (docs/topics.md).
+// Robot plugin "dds_robot": any robot over cgda's DDS topics
+// (docs/topics.md); robot plugin "teo" is the same driver with TEO's
+// settings (Preset::teo()).
 // Motor execution streams a velocity-limited joint-space path as
 // JointCommands per body part (ROBOT/PART/command) and returns once the
 // joint states (ROBOT/PART/state) are within a tolerance of the target;
@@ -16,6 +18,7 @@
 
 #include "cgda/config.h"
 #include "cgda/dds/participant.h"
+#include "cgda/dds/robot_table.h"
 #include "cgda/options.h"
 #include "cgda/robot.h"
 
@@ -28,8 +31,22 @@ struct BodyPart {
   std::vector<double> upper;
 };
 
+// What a registration of the driver fills in for the keys a config leaves
+// out, and the words it speaks in: "dds_robot", any robot, fills in nothing
+// of a robot's (its name is required); "teo" is TEO's.
+struct Preset {
+  std::string plugin;            // the registered name: errors and warnings start with it
+  dds::RobotLink::Defaults link;  // name (empty: required), wrench and camera when the table has none
+  std::string participant;       // the DDS participant's name when [dds] names none
+  std::string summary;           // describe()'s first line
+
+  static Preset generic();  // "dds_robot"
+  static Preset teo();      // "teo": name "teo", participant "cgda_teo_driver"
+};
+
 struct DdsRobotOptions {
-  std::string robot = "teo";       // first topic segment
+  std::string plugin = "dds_robot";  // the registration (Preset::plugin), for messages
+  std::string robot;               // first topic segment; required
   std::vector<BodyPart> parts;     // at least one
   std::string wrench_sensor;       // e.g. "jr3"; empty: no wrench in perception
   std::string camera;              // e.g. "camera"; empty: no image in perception
@@ -52,11 +69,15 @@ struct DdsRobotOptions {
   // or else from `model`, the robot's URDF. With `model`, every joint must
   // be one of the URDF's and every limit within the URDF's (1e-6 rad for
   // rounding): a limit beyond what the model allows is an error.
-  static DdsRobotOptions from_config(const Config& config);
+  // `preset` gives the defaults of name, wrench and camera, and the
+  // participant's name; without a default, a missing name is an error
+  // naming the key.
+  static DdsRobotOptions from_config(const Config& config, const Preset& preset = Preset::generic());
   // The driver's numeric keys, declared once (cgda/options.h): read by
   // from_config(), listed by describe(), checked by check().
   void visit(Keys& keys);
-  // Throws cgda::Error for the first option out of range: no part, a part
+  // Throws cgda::Error for the first option out of range: no robot name
+  // (or one that is no topic segment), no part, a part
   // without joints or with mismatched limits, a joint in two parts, a
   // speed, period, tolerance or timeout outside what visit() declares.
   void check() const;
@@ -64,8 +85,9 @@ struct DdsRobotOptions {
 
 class DdsRobot : public Robot {
  public:
-  explicit DdsRobot(const Config& config);
-  static PluginDescription describe();  // its config keys
+  explicit DdsRobot(const Config& config);  // Preset::generic()
+  // Its config keys, with the defaults `preset` fills in.
+  static PluginDescription describe(const Preset& preset = Preset::generic());
   explicit DdsRobot(DdsRobotOptions options);
   ~DdsRobot() override;
   DdsRobot(const DdsRobot&) = delete;

@@ -1,5 +1,6 @@
-// DdsRobotOptions: the teo driver's keys (describe(), from_config(), the joint
-// limits from the URDF or a limits CSV) and their check, apart from the
+// DdsRobotOptions: the dds_robot driver's keys (describe(), from_config(),
+// the joint limits from the URDF or a limits CSV), their check and the
+// presets the registrations fill them with (dds_robot, teo), apart from the
 // driver that streams commands (dds_robot.cc).
 #include "dds_robot.h"
 
@@ -82,22 +83,35 @@ std::pair<double, double> urdf_limits(const RobotModel& model, const Config& par
 
 }  // namespace
 
+Preset Preset::generic() {
+  return {"dds_robot", *dds::RobotLink::of_plugin("dds_robot"), "cgda_dds_robot",
+          "Any robot over cgda's DDS topics (docs/topics.md): joint commands along a velocity-limited path per body "
+          "part; state, wrench and camera streams. No robot's defaults: `name` is required"};
+}
+
+Preset Preset::teo() {
+  return {"teo", *dds::RobotLink::of_plugin("teo"), "cgda_teo_driver",
+          "The TEO humanoid over DDS: the dds_robot driver with TEO's settings (name \"teo\"): joint commands along "
+          "a velocity-limited path per body part; state, wrench and camera streams"};
+}
+
 void DdsRobotOptions::check() const {
-  require(!parts.empty(), "teo: expected at least one body part ([[robot.parts]]), found none");
-  check_keys(*this, "teo");
+  require(!robot.empty(), fmt::format("{}: expected the robot's name (its topics' first segment), found none", plugin));
+  require(!parts.empty(), fmt::format("{}: expected at least one body part ([[robot.parts]]), found none", plugin));
+  check_keys(*this, plugin);
   std::map<std::string, std::string> seen;  // joint -> part
   for (const auto& part : parts) {
-    require(!part.joints.empty(), fmt::format("teo: body part '{}' has no joints", part.name));
+    require(!part.joints.empty(), fmt::format("{}: body part '{}' has no joints", plugin, part.name));
     require(part.lower.size() == part.joints.size() && part.upper.size() == part.joints.size(),
-            fmt::format("teo: body part '{}': expected {} lower and upper limits (one per joint), found {} and {}",
-                        part.name, part.joints.size(), part.lower.size(), part.upper.size()));
+            fmt::format("{}: body part '{}': expected {} lower and upper limits (one per joint), found {} and {}",
+                        plugin, part.name, part.joints.size(), part.lower.size(), part.upper.size()));
     for (std::size_t i = 0; i < part.joints.size(); ++i) {
       const auto& joint = part.joints[i];
       require(std::isfinite(part.lower[i]) && std::isfinite(part.upper[i]) && part.lower[i] <= part.upper[i],
-              fmt::format("teo: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad", joint,
-                          part.lower[i], part.upper[i]));
+              fmt::format("{}: joint '{}': expected finite limits with lower <= upper, found [{}, {}] rad", plugin,
+                          joint, part.lower[i], part.upper[i]));
       auto [it, fresh] = seen.emplace(joint, part.name);
-      require(fresh, fmt::format("teo: joint '{}' is listed in body parts '{}' and '{}'", joint, it->second,
+      require(fresh, fmt::format("{}: joint '{}' is listed in body parts '{}' and '{}'", plugin, joint, it->second,
                                  part.name));
     }
   }
@@ -121,20 +135,24 @@ void DdsRobotOptions::visit(Keys& k) {
     {.min = 1e-3, .max = 3600, .unit = "s"});
 }
 
-PluginDescription DdsRobot::describe() {
-  const DdsRobotOptions d;
+PluginDescription DdsRobot::describe(const Preset& preset) {
+  const std::string& name = preset.link.robot;
   PluginDescription out{
-      "The TEO humanoid over DDS: joint commands along a velocity-limited path per body part; state, wrench "
-      "and camera streams",
-      {{"name", "string", fmt::format("\"{}\"", d.robot), "",
-        "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...", false}},
+      preset.summary,
+      {{"name", "string", name.empty() ? "" : fmt::format("\"{}\"", name), "",
+        name.empty() ? "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ... (no default: every robot "
+                       "has its own)"
+                     : "the robot's topic prefix: NAME/PART/state, NAME/PART/command, ...",
+        name.empty()}},
       {}};
   // The robot link's keys (name, wrench, camera, parts) are cgda::dds::RobotLink's,
   // read as every DDS tool reads them; the rest are the driver's.
   for (KeySpec& key : declared_keys<DdsRobotOptions>()) out.keys.push_back(std::move(key));
   const std::vector<KeySpec> rest = {
-      {"wrench", "string", "\"\"", "", "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none", false},
-      {"camera", "string", "\"\"", "", "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
+      {"wrench", "string", fmt::format("\"{}\"", preset.link.wrench_sensor), "",
+       "the force/torque sensor's topic segment (NAME/SENSOR/wrench); empty: none", false},
+      {"camera", "string", fmt::format("\"{}\"", preset.link.camera), "",
+       "the camera's topic segment (NAME/CAMERA/rgb); empty: none", false},
       {"limits_csv", "path", "", "",
        "a joint limits file (columns Joint, Soft Min, Soft Max [rad]) for parts without lower/upper", false},
       {"model", "path", "", "",
@@ -149,16 +167,18 @@ PluginDescription DdsRobot::describe() {
   return out;
 }
 
-DdsRobotOptions DdsRobotOptions::from_config(const Config& config) {
+DdsRobotOptions DdsRobotOptions::from_config(const Config& config, const Preset& preset) {
   DdsRobotOptions o;
+  o.plugin = preset.plugin;
   Keys keys(config);
   o.visit(keys);
   if (auto dds = config.optional_section("dds")) o.dds = dds::ParticipantOptions::from_config(*dds);
-  o.dds.name = o.dds.name == "cgda" ? "cgda_teo_driver" : o.dds.name;
+  o.dds.name = o.dds.name == "cgda" ? preset.participant : o.dds.name;
 
   // Name, parts, wrench and camera as cgda-world reads them; the driver
-  // reads only the streams named (no wrench or camera by default).
-  const dds::RobotLink link = dds::RobotLink::from_config(config);
+  // reads only the streams named (no wrench or camera by default), and has
+  // a robot's name only from its preset (teo's).
+  const dds::RobotLink link = dds::RobotLink::from_config(config, preset.link);
   o.robot = link.robot;
   o.wrench_sensor = link.wrench_sensor;
   o.camera = link.camera;

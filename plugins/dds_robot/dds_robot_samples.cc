@@ -51,9 +51,9 @@ SampleFault check_image(const msg::Image& f) {
 }
 
 std::vector<double> state_positions(const msg::JointState& state, const std::vector<std::string>& joints,
-                                    const std::string& topic) {
+                                    const std::string& topic, const std::string& who) {
   require(state.names().size() == state.positions().size(),
-          fmt::format("teo: '{}': a state with {} names but {} positions", topic, state.names().size(),
+          fmt::format("{}: '{}': a state with {} names but {} positions", who, topic, state.names().size(),
                       state.positions().size()));
   std::vector<double> out;
   out.reserve(joints.size());
@@ -63,24 +63,24 @@ std::vector<double> state_positions(const msg::JointState& state, const std::vec
       std::string names;
       for (const auto& n : state.names()) names += (names.empty() ? "" : ", ") + dds::wire_text(n);
       names = dds::wire_text(names, 400);
-      throw Error(fmt::format("teo: '{}' has no joint '{}' (its states name: {})", topic, joint, names));
+      throw Error(fmt::format("{}: '{}' has no joint '{}' (its states name: {})", who, topic, joint, names));
     }
     const double v = state.positions()[static_cast<std::size_t>(it - state.names().begin())];
-    require(std::isfinite(v), fmt::format("teo: '{}': joint '{}' position is not finite", topic, joint));
+    require(std::isfinite(v), fmt::format("{}: '{}': joint '{}' position is not finite", who, topic, joint));
     out.push_back(v);
   }
   return out;
 }
 
-Wrench wrench_of(const msg::Wrench& v, const std::string& topic) {
+Wrench wrench_of(const msg::Wrench& v, const std::string& topic, const std::string& who) {
   const std::string why = check_wrench(v).text;
-  require(why.empty(), fmt::format("teo: '{}': {}", topic, why));
+  require(why.empty(), fmt::format("{}: '{}': {}", who, topic, why));
   return Wrench{v.fx(), v.fy(), v.fz(), v.tx(), v.ty(), v.tz()};
 }
 
-Image image_of(const msg::Image& f, const std::string& topic) {
+Image image_of(const msg::Image& f, const std::string& topic, const std::string& who) {
   const std::string why = check_image(f).text;
-  require(why.empty(), fmt::format("teo: '{}': {}", topic, why));
+  require(why.empty(), fmt::format("{}: '{}': {}", who, topic, why));
   Image image;
   image.width = static_cast<int>(f.width());
   image.height = static_cast<int>(f.height());

@@ -1,8 +1,9 @@
-// The teo driver's reading of one sample from the wire into cgda's plain
+// The dds_robot driver's reading of one sample from the wire into cgda's plain
 // types (cgda/sensors.h): a part's joint positions from a JointState, the
 // wrist wrench, the camera frame. Free functions of the sample alone, so
 // that a fuzz target (tests/fuzz) can feed them what any writer could send.
-// A sample that cannot be read is a cgda::Error naming the topic.
+// A sample that cannot be read is a cgda::Error naming the topic, after
+// `who` (the registered plugin, e.g. "dds_robot").
 #pragma once
 
 #include <string>
@@ -30,10 +31,10 @@ SampleFault check_image(const msg::Image& f);
 
 // The positions [rad] of `joints`, in that order, matched by name in `state`.
 std::vector<double> state_positions(const msg::JointState& state, const std::vector<std::string>& joints,
-                                    const std::string& topic);
+                                    const std::string& topic, const std::string& who);
 // Forces [N] and torques [N m], every one finite.
-Wrench wrench_of(const msg::Wrench& sample, const std::string& topic);
+Wrench wrench_of(const msg::Wrench& sample, const std::string& topic, const std::string& who);
 // An rgb8 frame with width * height * 3 bytes.
-Image image_of(const msg::Image& frame, const std::string& topic);
+Image image_of(const msg::Image& frame, const std::string& topic, const std::string& who);
 
 }  // namespace cgda::dds_robot

@@ -11,15 +11,15 @@ namespace cgda::dds_robot {
 VelocityLimitedPath::VelocityLimitedPath(std::vector<double> start, std::vector<double> target, double max_velocity,
                                          double max_acceleration)
     : start_(std::move(start)), target_(std::move(target)) {
-  require(start_.size() == target_.size(), "teo path: " + std::to_string(start_.size()) + " start positions but " +
+  require(start_.size() == target_.size(), "velocity-limited path: " + std::to_string(start_.size()) + " start positions but " +
                                                std::to_string(target_.size()) + " targets");
   require(std::isfinite(max_velocity) && max_velocity > 0,
-          "teo path: max_velocity must be > 0 rad/s, found " + std::to_string(max_velocity));
+          "velocity-limited path: max_velocity must be > 0 rad/s, found " + std::to_string(max_velocity));
   require(std::isfinite(max_acceleration) && max_acceleration >= 0,
-          "teo path: max_acceleration must be > 0 rad/s^2 (or 0: none), found " + std::to_string(max_acceleration));
+          "velocity-limited path: max_acceleration must be > 0 rad/s^2 (or 0: none), found " + std::to_string(max_acceleration));
   for (std::size_t i = 0; i < start_.size(); ++i) {
     require(std::isfinite(start_[i]) && std::isfinite(target_[i]),
-            "teo path: joint " + std::to_string(i) + " has a non-finite start or target");
+            "velocity-limited path: joint " + std::to_string(i) + " has a non-finite start or target");
     longest_ = std::max(longest_, std::abs(target_[i] - start_[i]));
   }
   peak_ = max_velocity;

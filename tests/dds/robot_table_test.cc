@@ -1,6 +1,7 @@
-// RobotLink: the one reading of a [robot] table that the teo driver,
-// cgda-world and cgda-record share (names, parts, topics, sensors), and its
-// errors, which name the file, the line and the key.
+// RobotLink: the one reading of a [robot] table that the dds_robot driver
+// (and teo), cgda-world and cgda-record share (names, parts, topics,
+// sensors), its readers' defaults, and its errors, which name the file, the
+// line and the key.
 #include <string>
 #include <vector>
 
@@ -27,7 +28,10 @@ joints = ["r_shoulder_pitch", "r_elbow_pitch"]
 lower = [-1.0, 0.0]
 )";
 
-std::string error_of(const std::string& toml, const RobotLink::Defaults& defaults = {}) {
+// A reader with a default name, so that the errors below are the other keys'.
+const RobotLink::Defaults kNamed{.robot = "teo", .wrench_sensor = "", .camera = ""};
+
+std::string error_of(const std::string& toml, const RobotLink::Defaults& defaults = kNamed) {
   try {
     RobotLink::from_config(Config::parse(toml, "robot.toml"), defaults);
   } catch (const Error& e) {
@@ -57,7 +61,7 @@ TEST(RobotLink, ReadsNamePartsAndTheirTopics) {
 }
 
 TEST(RobotLink, DefaultsAreTheReadersAndAnEmptyNameMeansNoStream) {
-  const RobotLink::Defaults world{.wrench_sensor = "jr3", .camera = "camera"};
+  const RobotLink::Defaults world{.robot = "teo", .wrench_sensor = "jr3", .camera = "camera"};
   const RobotLink served = RobotLink::from_config(Config::parse(kTwoParts, "world.toml"), world);
   EXPECT_EQ(served.robot, "teo");
   EXPECT_EQ(served.wrench_topic, "teo/jr3/wrench");
@@ -79,13 +83,25 @@ TEST(RobotLink, ErrorsNameTheFileTheLineAndTheKey) {
               AllOf(HasSubstr("robot.toml:1:"), HasSubstr("'name'"), HasSubstr("'te/o'")));
   EXPECT_THAT(error_of(std::string("camera = \"head cam\"\n") + kTwoParts),
               AllOf(HasSubstr("robot.toml:1:"), HasSubstr("'camera'"), HasSubstr("the camera name")));
-  EXPECT_THAT(error_of(std::string("wrench = \"\"\n") + kTwoParts, {.wrench_sensor = "jr3", .camera = ""}), "no error");
+  EXPECT_THAT(error_of(std::string("wrench = \"\"\n") + kTwoParts, {.robot = "teo", .wrench_sensor = "jr3", .camera = ""}),
+              "no error");
   EXPECT_THAT(error_of("[[parts]]\nname = \"arm\"\njoints = [\"a\"]\n[[parts]]\nname = \"arm\"\njoints = [\"b\"]\n"),
               AllOf(HasSubstr("parts[1].name"), HasSubstr("body part 'arm' is listed twice")));
   EXPECT_THAT(error_of("[[parts]]\nname = \"arm\"\njoints = [\"a\"]\n[[parts]]\nname = \"leg\"\njoints = [\"a\"]\n"),
               AllOf(HasSubstr("robot.toml:6:"), HasSubstr("parts[1].joints"),
                     HasSubstr("joint 'a' is already in body part 'arm'")));
   EXPECT_THAT(error_of("[[parts]]\nname = \"arm\"\n"), AllOf(HasSubstr("parts[0].joints"), HasSubstr("missing")));
+}
+
+// Without a default name (dds_robot's reading), the name is required.
+TEST(RobotLink, ANameIsRequiredWhereTheReaderHasNone) {
+  EXPECT_THAT(error_of(kTwoParts, {}), AllOf(HasSubstr("robot.toml"), HasSubstr("'name'"),
+                                             HasSubstr("expected the robot's name")));
+  EXPECT_EQ(RobotLink::from_config(Config::parse(std::string("name = \"arm7\"\n") + kTwoParts, "robot.toml"), {}).robot,
+            "arm7");
+  EXPECT_EQ(RobotLink::of_plugin("dds_robot")->robot, "");
+  EXPECT_EQ(RobotLink::of_plugin("teo")->robot, "teo");
+  EXPECT_FALSE(RobotLink::of_plugin("ros2"));
 }
 
 }  // namespace

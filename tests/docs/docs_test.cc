@@ -123,7 +123,8 @@ std::string show(const Key& k) {
 // the optional keys (interventions of every kind, the [dds] and [plugins]
 // tables, the other optimizer, demonstrations instead of a model, the teo
 // robot: it waits for a robot only at first use, so --check passes without
-// one). Each entry: the arguments after cgda-host.
+// one; and the dds_robot robot, teo without TEO's defaults). Each entry: the
+// arguments after cgda-host.
 struct Check {
   std::vector<std::string> args;
 };
@@ -184,6 +185,14 @@ std::vector<Check> write_configs(const fs::path& configs) {
             "joints = [\"r_shoulder_pitch\", \"r_shoulder_roll\", \"r_shoulder_yaw\", \"r_elbow_pitch\"]\n"
             "lower = [-0.78, -1.22, -0.17, -0.17]\nupper = [1.22, 0.26, 1.30, 1.74]\n"
             "[[robot.parts]]\nname = \"rightWrist\"\njoints = [\"r_wrist_yaw\", \"r_wrist_pitch\"]\n");
+  // The generic robot over the same topics: teo's keys, its name required.
+  write(configs / "paint-dds-robot.toml",
+        without_tables(paint, {"robot"}) +
+            "[robot]\nplugin = \"dds_robot\"\nname = \"teo\"\nstartup_timeout_s = 0.001\nmodel = \"teo/teo.urdf\"\n"
+            "[robot.dds]\ndomain = " + std::to_string(kTeoDomain) + "\n"
+            "[[robot.parts]]\nname = \"rightArm\"\n"
+            "joints = [\"r_shoulder_pitch\", \"r_shoulder_roll\", \"r_shoulder_yaw\", \"r_elbow_pitch\", \"r_wrist_yaw\", "
+            "\"r_wrist_pitch\"]\n");
 
   // The ros2 robot (plugins/ros2), every key: it too waits for the robot
   // only at first use.
@@ -208,6 +217,7 @@ std::vector<Check> write_configs(const fs::path& configs) {
       {{"--config", (configs / "paint-de.toml").string()}},
       {{"--config", (configs / "paint-sources.toml").string()}},
       {{"--config", (configs / "paint-teo-keys.toml").string()}},
+      {{"--config", (configs / "paint-dds-robot.toml").string()}},
       {{"--config", (configs / "reach-ros2-keys.toml").string()}},
       // The geometric baseline (plugins/gmr), its demonstrations read in place.
       {{"--config", (configs / "paint-gmr.toml").string(), "--set",

@@ -2,7 +2,7 @@
 // the rest is its serialized payload (encapsulation + CDR), decoded by the
 // TopicDataType the project's readers register (cgda/dds/checked_type.h
 // over cgda/dds/types.h), as Fast DDS decodes what any writer sends. Then what the project makes of it: the
-// teo driver's conversion into SensorData (joint positions, wrench, camera
+// dds_robot driver's conversion into SensorData (joint positions, wrench, camera
 // frame), the robot side's check of a command, and cgda-echo's JSON line.
 #include <climits>
 #include <cstdint>
@@ -44,7 +44,7 @@ void echo(const T& sample) {
 
 void sense(const msg::JointState& s) {
   try {
-    const auto q = cgda::dds_robot::state_positions(s, kJoints, "teo/rightArm/state");
+    const auto q = cgda::dds_robot::state_positions(s, kJoints, "teo/rightArm/state", "teo");
     if (q.size() != kJoints.size()) __builtin_trap();
   } catch (const cgda::Error&) {
   }
@@ -52,14 +52,14 @@ void sense(const msg::JointState& s) {
 
 void sense(const msg::Wrench& w) {
   try {
-    cgda::dds_robot::wrench_of(w, "teo/jr3/wrench");
+    cgda::dds_robot::wrench_of(w, "teo/jr3/wrench", "teo");
   } catch (const cgda::Error&) {
   }
 }
 
 void sense(const msg::Image& f) {
   try {
-    const cgda::Image image = cgda::dds_robot::image_of(f, "teo/camera/rgb");
+    const cgda::Image image = cgda::dds_robot::image_of(f, "teo/camera/rgb", "teo");
     // What the feature plugins rely on (painted_area reads width * height pixels).
     if (image.width < 0 || image.height < 0 ||
         image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)

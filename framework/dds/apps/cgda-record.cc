@@ -225,7 +225,7 @@ std::unique_ptr<TopicRecorder> record_ros2_topic(const dds::Participant& partici
 // ---------------------------------------------------------- features mode
 
 // The streams a run config's [robot] table names (cgda::dds::RobotLink, as
-// the teo driver reads them), and the config's feature plugins.
+// the dds_robot and teo drivers read them), and the config's feature plugins.
 struct FeatureRecorder {
   FeatureRecorder(const cgda::Config& config, const dds::ParticipantOptions& dds_options)
       : participant(dds_options) {
@@ -236,12 +236,21 @@ struct FeatureRecorder {
       for (const auto& n : features.back()->names()) names.push_back(n);
     }
     if (features.empty()) config.fail("features", "expected [[features]] tables, found none");
-    if (const cgda::Config robot = config.section("robot"); robot.get_string("plugin", "") == "ros2") {
+    const cgda::Config robot = config.section("robot");
+    const std::string plugin = robot.get_string("plugin", "");
+    if (plugin == "ros2") {
       ros2 = std::make_unique<Ros2Streams>(participant, robot, refusals);
       return;
     }
-    // The host's reading of [robot] (no wrench or camera unless named).
-    const dds::RobotLink link = dds::RobotLink::from_config(config.section("robot"));
+    // The host's reading of [robot], as its driver's (dds_robot, or teo:
+    // no wrench or camera unless named).
+    const std::optional<dds::RobotLink::Defaults> defaults = dds::RobotLink::of_plugin(plugin);
+    if (!defaults)
+      robot.fail("plugin", fmt::format("cgda-record --features follows a robot on cgda's DDS topics (plugin "
+                                       "\"dds_robot\", or \"teo\") or on ROS 2's (\"ros2\"); this config's robot "
+                                       "is '{}'",
+                                       plugin));
+    const dds::RobotLink link = dds::RobotLink::from_config(robot, *defaults);
     for (const auto& part : link.parts) {
       states.push_back(
           std::make_unique<dds::Subscriber<msg::JointState>>(participant, part.state_topic, dds::Qos::sensor()));

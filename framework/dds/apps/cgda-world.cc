@@ -35,9 +35,9 @@ int main(int argc, char** argv) {
       "(docs/topics.md): joint states, wrench and camera images, and moves the arm toward each\n"
       "joint command at a finite joint speed, so that the world follows the whole path. Scripted\n"
       "interventions ([[interventions]]) change the world mid-run, as a person would.\n"
-      "Run the host against it with a config whose [robot] plugin is \"teo\". With a [robot.ros2]\n"
-      "table it also plays a ros2_control robot on ROS 2's topics and types (docs/ros2.md), for\n"
-      "the \"ros2\" robot plugin or any ROS 2 node.",
+      "Run the host against it with a config whose [robot] plugin is \"teo\" (or \"dds_robot\"\n"
+      "with the world's name). With a [robot.ros2] table it also plays a ros2_control robot on\n"
+      "ROS 2's topics and types (docs/ros2.md), for the \"ros2\" robot plugin or any ROS 2 node.",
       "cgda-world"};
   cgda::cli::setup(app, "cgda-world");
   std::string config_file;

@@ -25,9 +25,19 @@ std::string topic_at(const Config& table, std::string_view key, Make make) {
 
 }  // namespace
 
+std::optional<RobotLink::Defaults> RobotLink::of_plugin(std::string_view plugin) {
+  if (plugin == "dds_robot") return Defaults{};
+  if (plugin == "teo") return Defaults{.robot = "teo", .wrench_sensor = "", .camera = ""};
+  return std::nullopt;
+}
+
 RobotLink RobotLink::from_config(const Config& robot, const Defaults& defaults) {
   RobotLink link;
-  link.robot = robot.get_string("name", link.robot);
+  if (defaults.robot.empty() && !robot.has("name"))
+    robot.fail("name", "expected the robot's name, the first segment of its topics (NAME/PART/state, "
+                       "NAME/PART/command, ...), found none: a robot on cgda's topics has no default name (robot "
+                       "plugin \"teo\", TEO's settings, defaults to \"teo\")");
+  link.robot = defaults.robot.empty() ? robot.get_string("name") : robot.get_string("name", defaults.robot);
   link.wrench_sensor = robot.get_string("wrench", defaults.wrench_sensor);
   link.camera = robot.get_string("camera", defaults.camera);
   // The robot name alone (a part segment that is surely valid), so that a bad

@@ -25,8 +25,9 @@ WorldOptions WorldOptions::read(const Config& robot, const Simulator& world) {
     robot.fail("parts", fmt::format("expected [[robot.parts]] tables (name, joints) covering the world's joints "
                                     "({}), found none",
                                     fmt::join(sim_joints, ", ")));
-  // The world publishes what it senses under TEO's names unless told otherwise.
-  o.link = RobotLink::from_config(robot, {.wrench_sensor = "jr3", .camera = "camera"});
+  // The world, a stand-in for TEO, publishes what it senses under TEO's
+  // names unless told otherwise (the shipped world configs say them).
+  o.link = RobotLink::from_config(robot, {.robot = "teo", .wrench_sensor = "jr3", .camera = "camera"});
   for (const auto& linked : o.link.parts) {
     Part part{linked, {}};
     for (const auto& joint : linked.joints) {

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -43,8 +44,11 @@ struct Live::Impl {
     const Config robot = host.config().section("robot");
     const std::string plugin = robot.get_string("plugin");
     std::string world_name = world_topic;
-    if (plugin == "teo") {
-      const dds::RobotLink link = dds::RobotLink::from_config(robot, {"", "camera"});
+    if (std::optional<dds::RobotLink::Defaults> defaults = dds::RobotLink::of_plugin(plugin)) {
+      // A robot on cgda's topics (dds_robot, or teo): its streams as its
+      // driver reads them, and the camera "camera" unless the table says.
+      defaults->camera = "camera";
+      const dds::RobotLink link = dds::RobotLink::from_config(robot, *defaults);
       for (const dds::RobotPart& part : link.parts)
         states.push_back(std::make_unique<dds::Subscriber<msg::JointState>>(
             participant, part.state_topic, dds::Qos::sensor(), [this](const dds::Received<msg::JointState>& s) {
@@ -76,8 +80,8 @@ struct Live::Impl {
               if (auto im = dds::ros2::image_of(s.data, problem)) take_image(std::move(*im));
             });
     } else {
-      throw Error(fmt::format("{}: cgda-view --live follows a robot on cgda's DDS topics (plugin \"teo\") or on "
-                              "ROS 2's (plugin \"ros2\"); this config's robot is '{}'",
+      throw Error(fmt::format("{}: cgda-view --live follows a robot on cgda's DDS topics (plugin \"dds_robot\", or "
+                              "\"teo\") or on ROS 2's (plugin \"ros2\"); this config's robot is '{}'",
                               robot.where("plugin"), plugin));
     }
     if (!world_name.empty())

@@ -37,6 +37,7 @@ const std::vector<std::string> kArm = {"r_shoulder_pitch", "r_elbow_pitch"};
 
 DdsRobotOptions options(int domain) {
   DdsRobotOptions o;
+  o.robot = "teo";  // test::FakeTeo's topics
   o.parts = {{"rightArm", kArm, {-0.85, -0.86}, {0.92, 0.85}}};
   o.camera = "camera";
   o.stale_after_s = 0.25;

@@ -1,6 +1,7 @@
-// The TEO driver against a scripted fake robot in this process: it
-// converges, times out, refuses out-of-limit targets, stops on a stream
-// gone quiet, and never commands a path faster than max_velocity.
+// The dds_robot driver against a scripted fake robot on TEO's topics in
+// this process: it converges, times out, refuses out-of-limit targets, stops
+// on a stream gone quiet, and never commands a path faster than
+// max_velocity. Its options alone: dds_robot_options_test.cc.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -46,6 +47,7 @@ const std::vector<std::string> kLeftArm = {"l_shoulder_pitch"};
 
 DdsRobotOptions options(int domain) {
   DdsRobotOptions o;
+  o.robot = "teo";  // test::FakeTeo's topics
   o.parts = {{"rightArm", kRightArm, {-0.85, -0.65, -0.86}, {0.92, 0.19, 0.85}},
              {"leftArm", kLeftArm, {-0.84}, {0.98}}};
   o.max_velocity = 1.0;
@@ -329,119 +331,6 @@ TEST(DdsRobot, PerceivesWrenchAndImage) {
   EXPECT_EQ(sensed.joint_names, driver.joint_names());
   EXPECT_NEAR(sensed.joint_positions[3], 0.1, 1e-12);
   EXPECT_GT(sensed.time_s, 1e9);  // a wall-clock stamp
-}
-
-TEST(DdsRobotOptions, FromConfigWithLimitsFromTheTeoTable) {
-  const auto config = Config::parse(R"(
-name = "teo"
-max_velocity = 0.4
-limits_csv = ")" CGDA_SHARED_DIR R"(/models/teo/joint_limits.csv"
-wrench = "jr3"
-[dds]
-domain = 12
-[[parts]]
-name = "rightArm"
-joints = ["r_shoulder_pitch", "r_elbow_pitch"]
-[[parts]]
-name = "leftArm"
-joints = ["l_elbow_pitch"]
-lower = [-0.5]
-upper = [0.5]
-)",
-                                    "robot.toml");
-  const auto o = DdsRobotOptions::from_config(config);
-  EXPECT_NO_THROW(config.check_all_used());
-  EXPECT_EQ(o.robot, "teo");
-  EXPECT_DOUBLE_EQ(o.max_velocity, 0.4);
-  EXPECT_EQ(o.wrench_sensor, "jr3");
-  EXPECT_EQ(o.dds.domain_id, 12);
-  ASSERT_EQ(o.parts.size(), 2u);
-  EXPECT_NEAR(o.parts[0].lower[0], -0.856083998103219, 1e-15);  // Soft Min of r_shoulder_pitch
-  EXPECT_NEAR(o.parts[0].upper[1], 0.85870199198121, 1e-15);    // Soft Max of r_elbow_pitch
-  EXPECT_EQ(o.parts[1].lower, std::vector<double>{-0.5});
-}
-
-// With `model` (the URDF), no limit may lie beyond the URDF's; parts
-// without limits take the URDF's.
-TEST(DdsRobotOptions, LimitsAreCheckedAgainstTheUrdf) {
-  const std::string model = "model = \"" CGDA_SOURCE_DIR "/configs/teo/teo.urdf\"\n";
-  auto message = [&](const std::string& toml) {
-    try {
-      DdsRobotOptions::from_config(Config::parse(model + toml, "robot.toml"));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  // r_elbow_pitch: the URDF allows [-0.174532925199, 1.74532925199] rad.
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.1]\nupper = [2.0]\n"),
-              AllOf(HasSubstr("robot.toml:6:"), HasSubstr("key 'parts[0].upper[0]': joint 'r_elbow_pitch': upper limit 2 "
-                                                          "rad lies beyond the URDF's 1.74532925199 rad")));
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.2]\nupper = [1.0]\n"),
-              HasSubstr("key 'parts[0].lower[0]': joint 'r_elbow_pitch': lower limit -0.2 rad"));
-  // TEO's joint_limits.csv is in other axes: its r_shoulder_pitch exceeds the URDF's.
-  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
-                      "[[parts]]\nname = \"r\"\njoints = [\"r_shoulder_pitch\"]\n"),
-              AllOf(HasSubstr("key 'limits_csv'"), HasSubstr("lies beyond the URDF's")));
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
-              HasSubstr("joint 'r_nose_yaw' is not a movable joint of the URDF"));
-  // Rounded outward by less than 1e-6 rad: the URDF's limit.
-  const auto o = DdsRobotOptions::from_config(Config::parse(
-      model + "[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\", \"r_wrist_yaw\"]\n"
-              "lower = [-0.174533, -1.570797]\nupper = [1.745330, 1.570797]\n"
-              "[[parts]]\nname = \"t\"\njoints = [\"waist_yaw\"]\n",
-      "robot.toml"));
-  ASSERT_EQ(o.parts.size(), 2u);
-  EXPECT_DOUBLE_EQ(o.parts[1].lower[0], -1.0349802464);  // from the URDF
-  EXPECT_DOUBLE_EQ(o.parts[1].upper[0], 0.8080874437);
-}
-
-// Options made in code are held to the ranges the config keys declare
-// (DdsRobotOptions::visit), not only to "positive": a settle timeout of two hours
-// is refused as it would be in a config, naming the key and the range.
-TEST(DdsRobotOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
-  DdsRobotOptions o = options(0);
-  EXPECT_NO_THROW(o.check());
-  o.settle_timeout_s = 7200;
-  try {
-    o.check();
-    ADD_FAILURE() << "a settle timeout of 7200 s was taken";
-  } catch (const Error& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("teo: key 'settle_timeout_s': expected a number 0.001 to 3600, found 7200"));
-  }
-  const auto keys = DdsRobot::describe().keys;
-  const auto declared = std::find_if(keys.begin(), keys.end(), [](const KeySpec& k) { return k.name == "settle_timeout_s"; });
-  ASSERT_NE(declared, keys.end());
-  EXPECT_EQ(declared->default_value, "5");
-  EXPECT_THAT(declared->doc, HasSubstr("0.001 to 3600"));
-}
-
-TEST(DdsRobotOptions, ConfigErrorsNameFileKeyAndValues) {
-  auto message = [](const std::string& toml) {
-    try {
-      DdsRobotOptions::from_config(Config::parse(toml, "robot.toml"));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_THAT(message("name = \"teo\"\n"), HasSubstr("parts"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\", \"b\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("expected 2 limits"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\n"), HasSubstr("limits_csv"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\nlower = [1.0]\nupper = [0.0]\n"),
-              HasSubstr("lower <= upper"));
-  EXPECT_THAT(message("[[parts]]\nname = \"right arm\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("'right arm'"));
-  EXPECT_THAT(message("max_velocity = -1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("max_velocity"));
-  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
-                      "[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
-              HasSubstr("'r_nose_yaw' has no row"));
-  const auto typo = Config::parse("max_velocty = 1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n",
-                                  "robot.toml");
-  DdsRobotOptions::from_config(typo);
-  EXPECT_THROW(typo.check_all_used(), Error);
 }
 
 TEST(TeoPlugin, LoadsAndDrivesThroughThePluginLoader) {

@@ -1,7 +1,7 @@
 // WorldServer: the robot side of a DDS run on a machine with no robot (what
 // cgda-world runs). It serves a simulator world (the config's [simulator]
 // plugin, e.g. simbody) on the topics of the real TEO (docs/topics.md), as
-// the teo driver expects them:
+// the dds_robot driver (teo) expects them:
 //   ROBOT/PART/state    joint states of every body part, at state_rate_hz
 //   ROBOT/SENSOR/wrench the wrist wrench, at state_rate_hz (worlds that sense one)
 //   ROBOT/CAMERA/rgb    the camera image, at image_rate_hz and whenever the
