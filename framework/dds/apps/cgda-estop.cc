@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli.h"
+#include "cgda/config.h"
 #include "cgda/dds/participant.h"
 #include "cgda/dds/publisher.h"
 #include "tool_participant.h"
@@ -25,6 +26,18 @@ namespace {
 // not one; the cap also keeps the wait a finite duration.
 constexpr double kMaxTimeout_s = 3600;
 
+// The robot's name in `config_file`'s [robot] table (a world's or a run's,
+// whatever its robot plugin: a dds_robot table names it), else "teo", the
+// shipped worlds' (and the teo plugin's default).
+std::string robot_of(const std::string& config_file) {
+  if (!config_file.empty()) {
+    const auto config = cgda::Config::load(config_file);
+    if (const auto table = config.optional_section("robot"); table && table->has("name"))
+      return table->get_string("name");
+  }
+  return "teo";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,13 +48,14 @@ int main(int argc, char** argv) {
       "cgda-estop"};
   cgda::cli::setup(app, "cgda-estop");
   bool release = false;
-  std::string robot = "teo";
+  std::string robot;
   std::string source = "cgda-estop";
   double timeout_s = 5;
   std::optional<int> domain;
   std::string config_file, security_dir, identity;
   app.add_flag("--release", release, "Release the e-stop instead of engaging it");
-  app.add_option("--robot", robot, "The robot's topic prefix (default: teo, topic teo/estop)");
+  app.add_option("--robot", robot,
+                 "The robot's topic prefix (default: the --config's [robot] name, else teo: topic teo/estop)");
   app.add_option("--source", source, "Who sends it, for the robot side's log (default: cgda-estop)");
   app.add_option("--timeout", timeout_s,
                  fmt::format("Seconds to wait for a robot side to read it, finite, > 0 and at most {} (default: 5)",
@@ -62,8 +76,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain,-d", domain, "DDS domain id (default: the --config [dds] domain, else env CGDA_DOMAIN, else 0)")
       ->check(CLI::Range(0, cgda::dds::kMaxDomainId));
   app.add_option("--config,-c", config_file,
-                 "TOML file whose [dds] table sets up the participant, [dds.security] included (e.g. the\n"
-                 "robot side's configs/paint-world-secure.toml)");
+                 "TOML file whose [dds] table sets up the participant, [dds.security] included, and whose\n"
+                 "[robot] name is the default --robot (e.g. the robot side's configs/paint-world-secure.toml)");
   cgda::dds::tools::add_security_options(app, security_dir, identity, "--config's [dds.security]",
                                          "operator, allowed to write */estop and nothing else");
   app.footer(
@@ -77,6 +91,7 @@ int main(int argc, char** argv) {
     cgda::dds::ParticipantOptions options =
         cgda::dds::tools::participant_options(config_file, domain, security_dir, identity, "operator");
     options.name = "cgda_estop";
+    if (robot.empty()) robot = robot_of(config_file);
     const cgda::dds::Participant participant(options);
     const std::string topic = cgda::dds::topics::estop(robot);
     cgda::dds::Publisher<cgda::msg::EmergencyStop> writer(participant, topic, cgda::dds::Qos::estop());
