@@ -42,12 +42,17 @@ ros2_msg::Time ros_time(const msg::Time& t) {
 
 }  // namespace
 
-Ros2Options Ros2Options::from_config(const Config& table) {
+Ros2Options Ros2Options::from_config(const Config& table, bool wrench) {
   Ros2Options o;
   o.joint_states = topic_key(table, "joint_states_topic", o.joint_states, false);
   o.trajectory = topic_key(table, "trajectory_topic", o.trajectory, false);
   o.wrench = topic_key(table, "wrench_topic", o.wrench, true);
   o.image = topic_key(table, "image_topic", o.image, true);
+  if (wrench && !o.wrench.empty() && !table.has("wrench_frame"))
+    table.fail("wrench_frame", fmt::format("expected the header.frame_id of the WrenchStamped on {}: the link the "
+                                           "world's force/torque sensor is on (e.g. \"r_wrist_pitch_link\" for "
+                                           "TEO's JR3), found none",
+                                           o.wrench));
   o.wrench_frame = table.get_string("wrench_frame", o.wrench_frame);
   o.camera_frame = table.get_string("camera_frame", o.camera_frame);
   o.trajectory_lease_s = table.get_number("trajectory_lease_s", o.trajectory_lease_s, 0.0, 3600.0);

@@ -36,8 +36,8 @@ struct Ros2Options {
   std::string trajectory = "/joint_trajectory_controller/joint_trajectory";
   std::string wrench = "/wrench";            // "": no WrenchStamped stream
   std::string image = "/camera/image_raw";   // "": no Image stream
-  std::string wrench_frame = "r_wrist_pitch_link";  // header.frame_id of the wrench
-  std::string camera_frame = "camera";              // header.frame_id of the image
+  std::string wrench_frame;              // header.frame_id of the wrench: the sensor's link, no default
+  std::string camera_frame = "camera";   // header.frame_id of the image
   // The AUTOMATIC liveliness lease the trajectory reader asks of its writer
   // [s]: the controller is lost (and the world holds) when it lapses. 0:
   // infinite, ROS 2's default, which any ROS 2 publisher offers; then the
@@ -45,7 +45,11 @@ struct Ros2Options {
   double trajectory_lease_s = kCommandLease_s;
 
   // Reads the keys above; a bad topic name is a cgda::Error naming the key.
-  static Ros2Options from_config(const Config& table);
+  // `wrench`: whether the world senses a wrench (WorldStreams publishes
+  // one): then, with a wrench_topic, wrench_frame is required, since the
+  // link a robot's sensor sits on is that robot's (TEO's JR3:
+  // r_wrist_pitch_link, as configs/iron-world-ros2.toml says).
+  static Ros2Options from_config(const Config& table, bool wrench);
 };
 
 // One trajectory as the DDS thread checked it.

@@ -395,7 +395,10 @@ WorldServer::WorldServer(Config config, WorldServerOptions options) {
   std::shared_ptr<Simulator> sim = loader.create<Simulator>(plugin, sim_table);
   WorldOptions world = WorldOptions::read(config.section("robot"), *sim);
   std::optional<world::Ros2Options> ros2;
-  if (auto table = config.section("robot").optional_section("ros2")) ros2 = world::Ros2Options::from_config(*table);
+  // The world publishes a wrench when it senses one and has a topic for it (world::Streams).
+  const bool wrench = sim->provides().wrench && !world.link.wrench_topic.empty();
+  if (auto table = config.section("robot").optional_section("ros2"))
+    ros2 = world::Ros2Options::from_config(*table, wrench);
   std::vector<Intervention> interventions = read_interventions(config);
   // A dry run of each intervention on a clone: a misspelt name or key
   // fails now, not mid-run (as the simulated robot does).
