@@ -92,14 +92,14 @@ struct Inbox {
 // the log and the stats need them), and numbers each one that ends.
 //
 // By number: a command that carries the host's move number (JointCommand.
-// move > 0, as the teo driver sends) belongs to that move. A number other
+// move > 0, as the dds_robot driver sends) belongs to that move. A number other
 // than the current move's starts a new move and ends the current one; so
 // does the first command of a new controller once the current move is over
 // (a new run numbers from 1 again). Commands of a move that is over (a
 // resend of its target) start nothing. A move ends, and is numbered, once.
 //
 // By timing, for commands without a number (0: a person jogging, another
-// vendor's controller): the teo driver's way of streaming a move is a path
+// vendor's controller): the dds_robot driver's way of streaming a move is a path
 // that starts where the arm is: its first setpoint (every part commanded
 // with one stamp) is, to a few microseconds of motion, a position the
 // world published; the later ones lead the arm. So a setpoint "at a

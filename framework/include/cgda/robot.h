@@ -1,5 +1,5 @@
 // Robot plugin: the real world, reached only by motor execution and sensor
-// perception (the TEO driver over DDS, or a simulated robot).
+// perception (the dds_robot driver over DDS, e.g. TEO, or a simulated robot).
 #pragma once
 
 #include <cstdint>

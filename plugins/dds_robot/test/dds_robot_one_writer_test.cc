@@ -1,4 +1,4 @@
-// The TEO driver takes each stream from one writer: a second writer of a
+// The dds_robot driver takes each stream from one writer: a second writer of a
 // joint state stops the run with an error naming the topic and both
 // writers; a malformed sample of the robot's own writer is dropped and
 // counted with one warning, and only a stream with no valid sample for
