@@ -1,6 +1,7 @@
-// The TEO driver against a scripted fake robot in this process: it
-// converges, times out, refuses out-of-limit targets, stops on a stream
-// gone quiet, and never commands a path faster than max_velocity.
+// The dds_robot driver against a scripted fake robot on TEO's topics in
+// this process: it converges, times out, refuses out-of-limit targets, stops
+// on a stream gone quiet, and never commands a path faster than
+// max_velocity. Its options alone: dds_robot_options_test.cc.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -20,16 +21,16 @@
 #include "cgda/plugin.h"
 #include "cgda/robot.h"
 #include "fake_teo.h"
-#include "teo_driver.h"
+#include "dds_robot.h"
 
-namespace cgda::teo {
+namespace cgda::dds_robot {
 namespace {
 
 using namespace std::chrono_literals;
 using testing::AllOf;
 using testing::HasSubstr;
 
-// One DDS domain per test case (ctest runs them in parallel); plugins/teo owns 150..169.
+// One DDS domain per test case (ctest runs them in parallel); plugins/dds_robot owns 150..169.
 constexpr int kConverges = 150;
 constexpr int kTimesOut = 151;
 constexpr int kOutOfLimits = 152;
@@ -44,8 +45,9 @@ constexpr int kHold = 43;  // the orderly stops' range, 40..49 (docs/topics.md)
 const std::vector<std::string> kRightArm = {"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch"};
 const std::vector<std::string> kLeftArm = {"l_shoulder_pitch"};
 
-TeoOptions options(int domain) {
-  TeoOptions o;
+DdsRobotOptions options(int domain) {
+  DdsRobotOptions o;
+  o.robot = "teo";  // test::FakeTeo's topics
   o.parts = {{"rightArm", kRightArm, {-0.85, -0.65, -0.86}, {0.92, 0.19, 0.85}},
              {"leftArm", kLeftArm, {-0.84}, {0.98}}};
   o.max_velocity = 1.0;
@@ -62,9 +64,9 @@ std::vector<test::FakePart> fake_parts() {
   return {{"rightArm", kRightArm, {0.0, 0.0, 0.0}}, {"leftArm", kLeftArm, {0.1}}};
 }
 
-TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
+TEST(DdsRobot, ConvergesAlongAVelocityLimitedPath) {
   test::FakeTeo robot(kConverges, fake_parts(), /*speed_rad_s=*/5.0);
-  TeoDriver driver(options(kConverges));
+  DdsRobot driver(options(kConverges));
   EXPECT_EQ(driver.joint_names(),
             (std::vector<std::string>{"r_shoulder_pitch", "r_shoulder_roll", "r_elbow_pitch", "l_shoulder_pitch"}));
   const std::vector<double> target = {0.3, -0.2, 0.15, 0.1};
@@ -118,11 +120,11 @@ TEST(TeoDriver, ConvergesAlongAVelocityLimitedPath) {
   }
 }
 
-TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
+TEST(DdsRobot, TimesOutWhenTheRobotDoesNotGetThere) {
   test::FakeTeo robot(kTimesOut, fake_parts());
   auto o = options(kTimesOut);
   o.settle_timeout_s = 0.3;
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   robot.set_stuck(true);
   try {
     driver.execute(std::vector<double>{0.2, 0.0, 0.0, 0.1}, 1);
@@ -134,9 +136,9 @@ TEST(TeoDriver, TimesOutWhenTheRobotDoesNotGetThere) {
   }
 }
 
-TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
+TEST(DdsRobot, RefusesTargetsOutsideTheJointLimits) {
   test::FakeTeo robot(kOutOfLimits, fake_parts());
-  TeoDriver driver(options(kOutOfLimits));
+  DdsRobot driver(options(kOutOfLimits));
   const auto before = robot.commands().size();
   try {
     driver.execute(std::vector<double>{0.0, 0.5, 0.0, 0.1}, 1);  // shoulder roll upper limit 0.19
@@ -153,9 +155,9 @@ TEST(TeoDriver, RefusesTargetsOutsideTheJointLimits) {
   EXPECT_EQ(robot.commands().size(), before);
 }
 
-TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
+TEST(DdsRobot, StopsWhenAStateStreamGoesQuiet) {
   test::FakeTeo robot(kStale, fake_parts(), /*speed_rad_s=*/0.05);  // slow: the move lasts
-  TeoDriver driver(options(kStale));
+  DdsRobot driver(options(kStale));
   std::thread silence([&] {
     // Quiet once the move is under way (the driver connected and commands),
     // not at a fixed time: on a loaded machine discovery alone can take
@@ -188,9 +190,9 @@ TEST(TeoDriver, StopsWhenAStateStreamGoesQuiet) {
 // hold() from another thread mid-move: the pending execute() throws that it
 // was stopped, the last command is where the arm was (not the target), the
 // arm stays there, and later moves are refused without a command.
-TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
+TEST(DdsRobot, HoldStopsAMoveWhereTheRobotIs) {
   test::FakeTeo robot(kHold, fake_parts(), /*speed_rad_s=*/5.0);
-  TeoDriver driver(options(kHold));  // 1 rad/s: the 0.8 rad move takes 0.8 s
+  DdsRobot driver(options(kHold));  // 1 rad/s: the 0.8 rad move takes 0.8 s
   std::thread stopper([&] {
     for (auto deadline = std::chrono::steady_clock::now() + 10s;
          robot.commands().empty() && std::chrono::steady_clock::now() < deadline;)
@@ -228,11 +230,11 @@ TEST(TeoDriver, HoldStopsAMoveWhereTheRobotIs) {
   driver.hold();  // again: harmless
 }
 
-TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
+TEST(DdsRobot, NoRobotIsAnErrorNamingTheTopic) {
   auto o = options(kNoRobot);
   o.startup_timeout_s = 0.3;
   // Made without a robot (cgda-host --check needs no robot side) ...
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   EXPECT_EQ(driver.joint_names().size(), 4u);
   // ... the first use waits for it and says which stream is missing.
   try {
@@ -247,10 +249,10 @@ TEST(TeoDriver, NoRobotIsAnErrorNamingTheTopic) {
 // A stop while the driver waits for a robot side that is not there (hold(),
 // as the host calls it from its signal thread) ends the wait with the
 // stop's error, not the start-up timeout's 30 s later.
-TEST(TeoDriver, AStopEndsTheStartUpWait) {
+TEST(DdsRobot, AStopEndsTheStartUpWait) {
   auto o = options(kStopsTheWait);
   o.startup_timeout_s = 30;
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   const auto started = std::chrono::steady_clock::now();
   std::thread stopper([&] {
     std::this_thread::sleep_for(300ms);
@@ -273,7 +275,7 @@ TEST(TeoDriver, AStopEndsTheStartUpWait) {
 // (one joint of three, or three names with two positions): the start-up
 // timeout says what came, counted by cause, and why the last was dropped,
 // not "is the robot side running?".
-TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
+TEST(DdsRobot, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
   auto o = options(kOnlyMalformed);
   o.startup_timeout_s = 1.0;
   dds::ParticipantOptions po;
@@ -297,7 +299,7 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
       std::this_thread::sleep_for(10ms);
     }
   });
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   std::string error;
   try {
     driver.perceive();
@@ -313,12 +315,12 @@ TEST(TeoDriver, OnlyMalformedStatesAreNamedAtTheStartUpTimeout) {
                            testing::Not(HasSubstr("is the robot side running"))));
 }
 
-TEST(TeoDriver, PerceivesWrenchAndImage) {
+TEST(DdsRobot, PerceivesWrenchAndImage) {
   test::FakeTeo robot(kPerceive, fake_parts());
   auto o = options(kPerceive);
   o.wrench_sensor = "jr3";
   o.camera = "camera";
-  TeoDriver driver(o);
+  DdsRobot driver(o);
   const auto sensed = driver.perceive();
   ASSERT_TRUE(sensed.wrench.has_value());
   EXPECT_DOUBLE_EQ((*sensed.wrench)[2], -12.5);
@@ -329,119 +331,6 @@ TEST(TeoDriver, PerceivesWrenchAndImage) {
   EXPECT_EQ(sensed.joint_names, driver.joint_names());
   EXPECT_NEAR(sensed.joint_positions[3], 0.1, 1e-12);
   EXPECT_GT(sensed.time_s, 1e9);  // a wall-clock stamp
-}
-
-TEST(TeoOptions, FromConfigWithLimitsFromTheTeoTable) {
-  const auto config = Config::parse(R"(
-name = "teo"
-max_velocity = 0.4
-limits_csv = ")" CGDA_SHARED_DIR R"(/models/teo/joint_limits.csv"
-wrench = "jr3"
-[dds]
-domain = 12
-[[parts]]
-name = "rightArm"
-joints = ["r_shoulder_pitch", "r_elbow_pitch"]
-[[parts]]
-name = "leftArm"
-joints = ["l_elbow_pitch"]
-lower = [-0.5]
-upper = [0.5]
-)",
-                                    "robot.toml");
-  const auto o = TeoOptions::from_config(config);
-  EXPECT_NO_THROW(config.check_all_used());
-  EXPECT_EQ(o.robot, "teo");
-  EXPECT_DOUBLE_EQ(o.max_velocity, 0.4);
-  EXPECT_EQ(o.wrench_sensor, "jr3");
-  EXPECT_EQ(o.dds.domain_id, 12);
-  ASSERT_EQ(o.parts.size(), 2u);
-  EXPECT_NEAR(o.parts[0].lower[0], -0.856083998103219, 1e-15);  // Soft Min of r_shoulder_pitch
-  EXPECT_NEAR(o.parts[0].upper[1], 0.85870199198121, 1e-15);    // Soft Max of r_elbow_pitch
-  EXPECT_EQ(o.parts[1].lower, std::vector<double>{-0.5});
-}
-
-// With `model` (the URDF), no limit may lie beyond the URDF's; parts
-// without limits take the URDF's.
-TEST(TeoOptions, LimitsAreCheckedAgainstTheUrdf) {
-  const std::string model = "model = \"" CGDA_SOURCE_DIR "/configs/teo/teo.urdf\"\n";
-  auto message = [&](const std::string& toml) {
-    try {
-      TeoOptions::from_config(Config::parse(model + toml, "robot.toml"));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  // r_elbow_pitch: the URDF allows [-0.174532925199, 1.74532925199] rad.
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.1]\nupper = [2.0]\n"),
-              AllOf(HasSubstr("robot.toml:6:"), HasSubstr("key 'parts[0].upper[0]': joint 'r_elbow_pitch': upper limit 2 "
-                                                          "rad lies beyond the URDF's 1.74532925199 rad")));
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\"]\nlower = [-0.2]\nupper = [1.0]\n"),
-              HasSubstr("key 'parts[0].lower[0]': joint 'r_elbow_pitch': lower limit -0.2 rad"));
-  // TEO's joint_limits.csv is in other axes: its r_shoulder_pitch exceeds the URDF's.
-  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
-                      "[[parts]]\nname = \"r\"\njoints = [\"r_shoulder_pitch\"]\n"),
-              AllOf(HasSubstr("key 'limits_csv'"), HasSubstr("lies beyond the URDF's")));
-  EXPECT_THAT(message("[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
-              HasSubstr("joint 'r_nose_yaw' is not a movable joint of the URDF"));
-  // Rounded outward by less than 1e-6 rad: the URDF's limit.
-  const auto o = TeoOptions::from_config(Config::parse(
-      model + "[[parts]]\nname = \"r\"\njoints = [\"r_elbow_pitch\", \"r_wrist_yaw\"]\n"
-              "lower = [-0.174533, -1.570797]\nupper = [1.745330, 1.570797]\n"
-              "[[parts]]\nname = \"t\"\njoints = [\"waist_yaw\"]\n",
-      "robot.toml"));
-  ASSERT_EQ(o.parts.size(), 2u);
-  EXPECT_DOUBLE_EQ(o.parts[1].lower[0], -1.0349802464);  // from the URDF
-  EXPECT_DOUBLE_EQ(o.parts[1].upper[0], 0.8080874437);
-}
-
-// Options made in code are held to the ranges the config keys declare
-// (TeoOptions::visit), not only to "positive": a settle timeout of two hours
-// is refused as it would be in a config, naming the key and the range.
-TEST(TeoOptions, OptionsMadeInCodeAreCheckedAgainstTheDeclaredRanges) {
-  TeoOptions o = options(0);
-  EXPECT_NO_THROW(o.check());
-  o.settle_timeout_s = 7200;
-  try {
-    o.check();
-    ADD_FAILURE() << "a settle timeout of 7200 s was taken";
-  } catch (const Error& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("teo: key 'settle_timeout_s': expected a number 0.001 to 3600, found 7200"));
-  }
-  const auto keys = TeoDriver::describe().keys;
-  const auto declared = std::find_if(keys.begin(), keys.end(), [](const KeySpec& k) { return k.name == "settle_timeout_s"; });
-  ASSERT_NE(declared, keys.end());
-  EXPECT_EQ(declared->default_value, "5");
-  EXPECT_THAT(declared->doc, HasSubstr("0.001 to 3600"));
-}
-
-TEST(TeoOptions, ConfigErrorsNameFileKeyAndValues) {
-  auto message = [](const std::string& toml) {
-    try {
-      TeoOptions::from_config(Config::parse(toml, "robot.toml"));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_THAT(message("name = \"teo\"\n"), HasSubstr("parts"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\", \"b\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("expected 2 limits"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\n"), HasSubstr("limits_csv"));
-  EXPECT_THAT(message("[[parts]]\nname = \"rightArm\"\njoints = [\"a\"]\nlower = [1.0]\nupper = [0.0]\n"),
-              HasSubstr("lower <= upper"));
-  EXPECT_THAT(message("[[parts]]\nname = \"right arm\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("'right arm'"));
-  EXPECT_THAT(message("max_velocity = -1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n"),
-              HasSubstr("max_velocity"));
-  EXPECT_THAT(message("limits_csv = \"" CGDA_SHARED_DIR "/models/teo/joint_limits.csv\"\n"
-                      "[[parts]]\nname = \"r\"\njoints = [\"r_nose_yaw\"]\n"),
-              HasSubstr("'r_nose_yaw' has no row"));
-  const auto typo = Config::parse("max_velocty = 1.0\n[[parts]]\nname = \"r\"\njoints = [\"a\"]\nlower = [0.0]\nupper = [1.0]\n",
-                                  "robot.toml");
-  TeoOptions::from_config(typo);
-  EXPECT_THROW(typo.check_all_used(), Error);
 }
 
 TEST(TeoPlugin, LoadsAndDrivesThroughThePluginLoader) {
@@ -468,4 +357,4 @@ upper = [0.92, 0.19, 0.85]
 }
 
 }  // namespace
-}  // namespace cgda::teo
+}  // namespace cgda::dds_robot
