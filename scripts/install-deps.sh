@@ -18,6 +18,8 @@ packages=(
   clang clang-14 libclang-rt-14-dev
   # cgda-view: three.js for its page, and Chromium that tests the page.
   libjs-three chromium
+  # cgda-jog's test drives it under tmux, as a person at a terminal would.
+  tmux
 )
 missing=()
 for p in "${packages[@]}"; do

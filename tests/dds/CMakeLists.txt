@@ -41,6 +41,12 @@ if(TARGET security_test)
     cgda_plugin_simbody cgda_plugin_teo cgda_plugin_painted_area cgda_plugin_sst cgda_plugin_oet)
 endif()
 
+# cgda-jog against cgda-world (jog_test.cc), under tmux and from a script.
+if(TARGET jog_test)
+  add_dependencies(jog_test cgda-jog cgda-world cgda-echo cgda_plugin_simbody cgda_plugin_paintable_surface)
+  target_link_libraries(jog_test PRIVATE fmt::fmt)
+endif()
+
 # Orderly stops over DDS (stop_test.cc): cgda-host against cgda-world,
 # stopped by SIGINT or by the world's death; cgda-echo reads the summary.
 if(TARGET stop_test)

@@ -82,5 +82,8 @@ inline constexpr int kRos2WorldOneController = 78;
 inline constexpr int kRos2WorldHostKilled = 79;
 // progress_publisher_test.cc: progress and summary as std_msgs/String.
 inline constexpr int kRos2Progress = 77;
+// jog_test.cc: cgda-jog against cgda-world (each in a network namespace too).
+inline constexpr int kJogTmux = 183;
+inline constexpr int kJogScript = 184;
 
 }  // namespace cgda::dds::test_domain
