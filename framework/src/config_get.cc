@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -242,6 +243,29 @@ std::string Config::get_choice(std::string_view key, const std::string& def,
   fail(key, fmt::format("expected one of {}, found \"{}\"{}", list, internal::excerpt(v), hint));
 }
 
+namespace {
+
+// The configs cgda ships (TEO's model, the reference worlds), for a path
+// written "cgda:teo/teo.urdf": <prefix>/share/cgda/configs beside the
+// libcgda that runs (an install, moved or not, whoever's program loaded
+// it), else the source tree's configs/ (a build tree's libcgda), so that a
+// config copied anywhere still names them (docs/config.md).
+std::filesystem::path shipped_configs() {
+  try {
+    const std::filesystem::path library = boost::dll::this_line_location().string();
+    const std::filesystem::path installed = library.parent_path().parent_path() / "share" / "cgda" / "configs";
+    std::error_code ec;
+    if (std::filesystem::is_directory(installed, ec)) return installed;
+  } catch (const std::exception&) {
+    // No library location (unusual platforms): the source tree's, below.
+  }
+  return CGDA_SOURCE_CONFIG_DIR;
+}
+
+constexpr std::string_view kShipped = "cgda:";
+
+}  // namespace
+
 std::filesystem::path Config::get_path(std::string_view key, bool must_exist) const {
   note_query(*state_, scope(key), key, "path");
   const std::string text = with_node(*state_, scope(key), key, [&](const toml::node* n) {
@@ -251,6 +275,14 @@ std::filesystem::path Config::get_path(std::string_view key, bool must_exist) co
   });
   if (text.empty()) fail(key, "expected a path, found an empty string");
   std::filesystem::path p(text);
+  if (text.starts_with(kShipped)) {
+    p = std::filesystem::path(text.substr(kShipped.size()));
+    if (p.empty() || p.is_absolute())
+      fail(key, fmt::format("expected a path inside cgda's shipped configs after 'cgda:' (e.g. cgda:teo/teo.urdf), "
+                            "found '{}'",
+                            text));
+    p = shipped_configs() / p;
+  }
   if (p.is_relative()) p = state_->base_dir / p;
   p = p.lexically_normal();
   std::error_code ec;

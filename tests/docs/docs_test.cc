@@ -188,7 +188,8 @@ std::vector<Check> write_configs(const fs::path& configs) {
   // The generic robot over the same topics: teo's keys, its name required.
   write(configs / "paint-dds-robot.toml",
         without_tables(paint, {"robot"}) +
-            "[robot]\nplugin = \"dds_robot\"\nname = \"teo\"\nstartup_timeout_s = 0.001\nmodel = \"teo/teo.urdf\"\n"
+            "[robot]\nplugin = \"dds_robot\"\nname = \"teo\"\ncamera = \"camera\"\nstartup_timeout_s = 0.001\n"
+            "model = \"teo/teo.urdf\"\n"
             "[robot.dds]\ndomain = " + std::to_string(kTeoDomain) + "\n"
             "[[robot.parts]]\nname = \"rightArm\"\n"
             "joints = [\"r_shoulder_pitch\", \"r_shoulder_roll\", \"r_shoulder_yaw\", \"r_elbow_pitch\", \"r_wrist_yaw\", "

@@ -213,6 +213,22 @@ TEST_F(ConfigFileTest, PathsResolveAgainstTheConfigFolder) {
   EXPECT_EQ(c.get_path("missing", false), (dir_.path() / "models" / "none.txt").lexically_normal());
 }
 
+// A build tree's libcgda has no share/cgda/configs beside it: cgda: paths
+// are the source tree's configs/ (tests/sdk/out_of_tree.sh checks an
+// installed and a moved prefix).
+TEST_F(ConfigFileTest, CgdaPathsNameTheShippedConfigsWhereverTheConfigIs) {
+  Config c = Config::load(write("model = \"cgda:teo/teo.urdf\"\nworld = \"cgda:worlds/../worlds/reach.toml\"\n"
+                                "none = \"cgda:teo/none.urdf\"\nempty = \"cgda:\"\nabsolute = \"cgda:/etc/passwd\"\n"));
+  const std::filesystem::path configs = std::filesystem::path(CGDA_SOURCE_DIR) / "configs";
+  EXPECT_EQ(c.get_path("model"), (configs / "teo/teo.urdf").lexically_normal());
+  EXPECT_EQ(c.get_path("world"), (configs / "worlds/reach.toml").lexically_normal());
+  EXPECT_THAT(error_of([&] { c.get_path("none"); }),
+              AllOf(HasSubstr("run.toml:3:1: key 'none': file not found"), HasSubstr("configs/teo/none.urdf")));
+  EXPECT_THAT(error_of([&] { c.get_path("empty"); }), HasSubstr("key 'empty': expected a path inside cgda's shipped configs"));
+  EXPECT_THAT(error_of([&] { c.get_path("absolute"); }),
+              HasSubstr("key 'absolute': expected a path inside cgda's shipped configs after 'cgda:'"));
+}
+
 TEST_F(ConfigFileTest, SyntaxErrorInFileNamesFileAndLine) {
   const auto file = write("[a]\nx = 1\n[a]\n");  // a table defined twice
   EXPECT_THAT(error_of([&] { Config::load(file); }), HasSubstr(file.string() + ":3:"));

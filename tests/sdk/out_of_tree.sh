@@ -154,8 +154,10 @@ ee_dir=$work/ee_distance/build
 [ -e "$ee_dir/libcgda_plugin_ee_distance.so" ] || fail "the template built no libcgda_plugin_ee_distance.so"
 "$ee_dir/ee_distance_test"
 
-echo "== the installed host runs OET with it: the plugin serves the mind, every goal reached"
-ee_config=$source/docs/plugin-template/ee_distance/ee-distance.toml
+echo "== the installed host runs OET with it from the copied folder: the plugin serves the mind, every goal reached"
+# The copy names TEO's model and the reach world as cgda:teo/teo.urdf and
+# cgda:worlds/reach.toml: the installed ones, wherever the folder is.
+ee_config=$work/ee_distance/ee-distance.toml
 CGDA_PLUGIN_PATH=$ee_dir "$prefix/bin/cgda-host" --config "$ee_config" --check | tee "$work/ee_check.txt"
 grep -E "feature +ee_distance +1\.0\.0 +$ee_dir/libcgda_plugin_ee_distance\.so" "$work/ee_check.txt" >/dev/null ||
   fail "--check did not load ee_distance from the template's build"
@@ -198,4 +200,17 @@ CGDA_PLUGIN_PATH= "$moved/bin/cgda-host" --config "$moved/share/cgda/configs/pai
   fail "the moved prefix's cgda-host does not check paint: $(cat "$work/moved_check.txt")"
 grep -E "strategy +oet .*$moved/lib/cgda/plugins/libcgda_plugin_oet\.so" "$work/moved_check.txt" >/dev/null ||
   fail "the moved cgda-host did not load oet from the moved prefix"
+echo "== the copied template folder runs against the moved prefix: its cgda: paths are the moved prefix's"
+CGDA_PLUGIN_PATH=$ee_dir "$moved/bin/cgda-host" --config "$ee_config" --check >"$work/moved_ee_check.txt" ||
+  fail "the copied ee-distance.toml does not check against the moved prefix: $(cat "$work/moved_ee_check.txt")"
+# Without the moved prefix's TEO model, the copy says that file is missing.
+mv "$moved/share/cgda/configs/teo" "$work/teo-aside"
+if CGDA_PLUGIN_PATH=$ee_dir "$moved/bin/cgda-host" --config "$ee_config" --check >"$work/moved_ee_missing.txt" 2>&1; then
+  fail "ee-distance.toml checked without the moved prefix's TEO model"
+fi
+grep -F "file not found: $moved/share/cgda/configs/teo/teo.urdf" "$work/moved_ee_missing.txt" >/dev/null ||
+  fail "cgda:teo/teo.urdf is not the moved prefix's: $(cat "$work/moved_ee_missing.txt")"
+mv "$work/teo-aside" "$moved/share/cgda/configs/teo"
+CGDA_PLUGIN_PATH=$ee_dir "$moved/bin/cgda-host" --config "$ee_config" --report "$work/moved_ee.json" --quiet ||
+  fail "the copied ee-distance.toml does not run against the moved prefix"
 echo "out-of-tree plugin: ok"
