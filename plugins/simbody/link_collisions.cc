@@ -68,7 +68,7 @@ void bound_box(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half, LinkC
   half.maxCoeff(&longest);
   const Eigen::Vector3d along = pose.linear().col(longest) * half[longest];
   out.a = pose.translation() - along, out.b = pose.translation() + along;
-  out.radius = std::sqrt(half.squaredNorm() - half[longest] * half[longest]);
+  out.radius = std::sqrt(std::max(0.0, half.squaredNorm() - half[longest] * half[longest]));  // >= 0 in exact arithmetic
 }
 
 double segment_distance(const Solid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
