@@ -174,8 +174,9 @@ int main(int argc, char** argv) {
       bool quit = false;
       std::string line;
       while (!quit && signals.signal() == 0 && std::getline(std::cin, line)) {
-        // A script waits for the robot's state rather than failing its first step.
-        for (int i = 0; i < 100 && !jog.state(); ++i) usleep(20000);
+        // A script waits for the robot's state (up to 10 s: discovery on a
+        // loaded machine) rather than failing its first step.
+        for (int i = 0; i < 500 && !jog.state(); ++i) usleep(20000);
         const auto step = run_line(jog, line, quit);
         if (!step) continue;
         // Each step done before the next (and before the end: the robot
