@@ -15,7 +15,7 @@ target_link_libraries(cgda_world_robot PUBLIC cgda cgda_config_vectors Eigen3::E
 set_target_properties(cgda_world_robot PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 add_library(cgda_simbody_core STATIC virtual_camera.cc world.cc simbody_simulator.cc simbody_press.cc simbody_scene.cc
-  link_collisions.cc)
+  link_collisions.cc simbody_collisions.cc)
 # Simbody 3.7 headers are not C++20-clean: its system lives in a C++17 library.
 add_library(cgda_multibody STATIC multibody.cc)
 set_target_properties(cgda_multibody PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

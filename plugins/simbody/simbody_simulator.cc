@@ -244,32 +244,7 @@ SimbodySimulator::SimbodySimulator(const std::filesystem::path& model_file, cons
     }
   }
   check_box_pairs(world);
-  // The solids the links stay out of: those of the objects fixed to the
-  // world (one fixed to a link moves with the arm: the tool's sponge).
-  // What a link carries is part of it (the spheres of the iron's sole).
-  std::vector<Solid> solids;
-  std::vector<LinkCapsule> carried;
-  for (std::size_t k = 0; k < shared->objects.size(); ++k) {
-    const ObjectSlot& o = shared->objects[k];
-    for (const ContactSurface& c : o.entry->object->solids()) {
-      if (!o.on_link) {
-        solids.push_back({k, o.entry->tool_contact, c.shape, o.entry->pose * c.pose, c.half_extents_m, c.radius_m});
-        continue;
-      }
-      const int link = model.link_index(o.entry->link, o.entry->where + ".link");
-      const Eigen::Isometry3d at = o.entry->pose * c.pose;
-      if (c.shape == ContactSurface::Shape::sphere)
-        carried.push_back({o.entry->name, link, false, at.translation(), at.translation(), c.radius_m});
-      else if (c.shape == ContactSurface::Shape::box) {
-        LinkCapsule box{o.entry->name, link};
-        bound_box(at, c.half_extents_m, box);
-        carried.push_back(box);
-      }
-    }
-  }
-  shared->collisions = LinkCollisions(model, world.robot.root_offset, shared->tool_link,
-                                      world.robot.tool.offset.translation(), std::move(carried), std::move(solids),
-                                      kLinkRadius);
+  shared->collisions = world_collisions(model, world, shared->objects, shared->tool_link);
   shared->contact_bodies = contact.bodies.size();
   shared->multibody = std::make_unique<Multibody>(multibody_links(model), world.robot.root_offset, contact);
   shared_ = shared;
@@ -460,8 +435,7 @@ void SimbodySimulator::move(std::span<const double> target_in) {
   // The links against the world, until the first contact (which makes
   // every later move of this state infeasible too).
   if (!shared_->collisions.empty() && !simbody_->hit) {
-    for (std::size_t k = 0; k < shared_->objects.size(); ++k)
-      if (!shared_->objects[k].on_link) simbody_->shifts[k] = shared_->objects[k].entry->object->displacement(state_of(k));
+    shifts(simbody_->shifts);
     const LinkHit hit = shared_->collisions.path(q_, target, simbody_->shifts, simbody_->scratch);
     if (hit) {
       simbody_->hit = hit;
@@ -493,33 +467,6 @@ void SimbodySimulator::move(std::span<const double> target_in) {
 
 Eigen::Vector3d SimbodySimulator::tool_position() const { return shared_->tool_chain.position(q_); }
 Eigen::Isometry3d SimbodySimulator::tool_pose() const { return shared_->tool_chain.pose(q_); }
-
-std::optional<Collision> SimbodySimulator::collision() const {
-  const LinkHit& hit = simbody_->hit;
-  if (!hit) return std::nullopt;
-  const Solid& solid = shared_->collisions.solids()[static_cast<std::size_t>(hit.solid)];
-  return Collision{shared_->collisions.capsules()[static_cast<std::size_t>(hit.capsule)].link,
-                   shared_->objects[solid.object].entry->name, hit.depth_m, simbody_->hit_joints};
-}
-
-// A world whose objects stand inside the arm at its start would make every
-// move infeasible: said at load, where it can be fixed.
-void SimbodySimulator::check_start() const {
-  std::vector<Eigen::Vector3d> shifts(shared_->objects.size(), Eigen::Vector3d::Zero());
-  for (std::size_t k = 0; k < shared_->objects.size(); ++k)
-    if (!shared_->objects[k].on_link) shifts[k] = shared_->objects[k].entry->object->displacement(state_of(k));
-  LinkCollisions::Scratch scratch;
-  const LinkHit hit = shared_->collisions.at(q_, shifts, scratch);
-  if (!hit) return;
-  const Solid& solid = shared_->collisions.solids()[static_cast<std::size_t>(hit.solid)];
-  const WorldObjectEntry& e = *shared_->objects[solid.object].entry;
-  throw Error(fmt::format("{}: at the start, link '{}' of the robot is inside object '{}' ({}) by {:.1f} mm, so "
-                          "every move would be infeasible: move the object ({}) or the arm (key "
-                          "'robot.initial_deg')",
-                          shared_->world.file.string(),
-                          shared_->collisions.capsules()[static_cast<std::size_t>(hit.capsule)].link, e.name, e.type,
-                          hit.depth_m * 1e3, e.where));
-}
 
 void SimbodySimulator::realize_contact() const {
   if (simbody_->valid) return;

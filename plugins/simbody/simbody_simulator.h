@@ -116,6 +116,7 @@ class SimbodySimulator final : public Simulator {
   void start_instance();  // this instance's state, at the shared world's start
   void check_reach() const;
   void check_start() const;
+  void shifts(std::vector<Eigen::Vector3d>& out) const;
   void check_sights(const std::vector<Sight>& sights) const;
   void realize_contact() const;
   std::span<double> state_of(std::size_t object);

@@ -72,6 +72,11 @@ struct SimbodySimulator::SimbodyState {
   LinkCollisions::Scratch scratch;
 };
 
+// The links against the world's solids (simbody_collisions.cc): those of
+// the objects fixed to the world, what the links carry as part of them.
+LinkCollisions world_collisions(const RobotModel& model, const WorldDescription& world,
+                                const std::vector<ObjectSlot>& objects, int tool_link);
+
 // An object's contact shape in a frame, as the multibody takes it.
 MultibodySurface multibody_surface(const ContactSurface& c, const Eigen::Isometry3d& frame);
 
